@@ -1,0 +1,1 @@
+//! colony-analysis (skeleton; owner fills in).

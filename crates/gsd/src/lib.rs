@@ -1,0 +1,1 @@
+//! colony-gsd (skeleton; owner fills in).

@@ -1,0 +1,1 @@
+//! colony-render (skeleton; owner fills in).

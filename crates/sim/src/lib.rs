@@ -1,0 +1,1 @@
+//! colony-sim (skeleton; owner fills in).

@@ -1,0 +1,1 @@
+//! colony-sweep (skeleton; owner fills in).
