@@ -9,6 +9,8 @@
 
 pub mod snapshot;
 
+pub mod grid;
+pub mod npy;
 pub mod fields;
 pub mod defects;
 pub mod tracking;
