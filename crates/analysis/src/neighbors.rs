@@ -1,1 +1,244 @@
-//! (to be written)
+//! Neighbour search over rod centres (cell list, O(N) for bounded density) and
+//! the "touching pairs" of spherocylinders.
+//!
+//! Output is deterministic: pairs come sorted by (i, j) with i < j, whatever
+//! the order the cells were visited in.
+
+use crate::snapshot::Snapshot;
+
+/// Why a neighbour query was refused.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum NeighborError {
+    #[error("search radius {0} must be finite and > 0")]
+    BadRadius(f64),
+    #[error("point {index} has a non-finite coordinate ({x}, {y})")]
+    NonFinite { index: usize, x: f64, y: f64 },
+    #[error("touching tolerance {0} must be finite and >= 0")]
+    BadTolerance(f64),
+}
+
+/// All pairs (i, j), i < j, of points closer than `radius` (strictly: |r_i − r_j| < radius),
+/// with their distance, sorted by (i, j).
+///
+/// Method: square cells of side ≥ `radius` (enlarged when the bounding box is
+/// sparse, so that there are at most ~4N cells); each point is compared with
+/// points in its own cell and the 8 surrounding ones. Cost O(N + pairs).
+///
+/// # Example
+/// ```
+/// use colony_analysis::neighbors::pairs_within;
+/// let p = [(0.0, 0.0), (0.5, 0.0), (3.0, 0.0)];
+/// let pairs = pairs_within(&p, 1.0).unwrap();
+/// assert_eq!(pairs, vec![(0, 1, 0.5)]);
+/// ```
+pub fn pairs_within(points: &[(f64, f64)], radius: f64) -> Result<Vec<(u32, u32, f64)>, NeighborError> {
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(NeighborError::BadRadius(radius));
+    }
+    let grid = Grid::new(points, radius)?;
+    let r2 = radius * radius;
+    let mut out = Vec::new();
+    for i in 0..points.len() {
+        let (pi, (cx, cy)) = (points[i], grid.cell_of(points[i]));
+        let start = out.len();
+        for gy in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
+                for &j in grid.members(gx, gy) {
+                    if (j as usize) <= i {
+                        continue;
+                    }
+                    let pj = points[j as usize];
+                    let d2 = (pi.0 - pj.0).powi(2) + (pi.1 - pj.1).powi(2);
+                    if d2 < r2 {
+                        out.push((i as u32, j, d2.sqrt()));
+                    }
+                }
+            }
+        }
+        out[start..].sort_unstable_by_key(|p| p.1);
+    }
+    Ok(out)
+}
+
+/// Symmetric neighbour lists in compressed form: the neighbours of point i are
+/// `neighbors[offsets[i]..offsets[i + 1]]`, ascending.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighborList {
+    pub offsets: Vec<usize>,
+    pub neighbors: Vec<u32>,
+}
+
+impl NeighborList {
+    /// Builds the lists from i < j pairs over `n` points.
+    pub fn from_pairs(n: usize, pairs: &[(u32, u32, f64)]) -> Self {
+        let mut count = vec![0usize; n + 1];
+        for &(i, j, _) in pairs {
+            count[i as usize + 1] += 1;
+            count[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            count[k + 1] += count[k];
+        }
+        let offsets = count.clone();
+        let mut fill = count;
+        let mut neighbors = vec![0u32; 2 * pairs.len()];
+        // Pairs are sorted by (i, j): pushing j to i's list and i to j's list in this
+        // order leaves every list ascending.
+        for &(i, j, _) in pairs {
+            neighbors[fill[j as usize]] = i;
+            fill[j as usize] += 1;
+        }
+        for &(i, j, _) in pairs {
+            neighbors[fill[i as usize]] = j;
+            fill[i as usize] += 1;
+        }
+        NeighborList { offsets, neighbors }
+    }
+    /// Neighbours of point `i`.
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.neighbors[self.offsets[i]..self.offsets[i + 1]]
+    }
+}
+
+/// Points bucketed by square cell (counting sort, so O(N)).
+struct Grid {
+    x0: f64,
+    y0: f64,
+    side: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<usize>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(points: &[(f64, f64)], radius: f64) -> Result<Self, NeighborError> {
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for (index, &(x, y)) in points.iter().enumerate() {
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(NeighborError::NonFinite { index, x, y });
+            }
+            x0 = x0.min(x);
+            y0 = y0.min(y);
+            x1 = x1.max(x);
+            y1 = y1.max(y);
+        }
+        if points.is_empty() {
+            (x0, y0, x1, y1) = (0.0, 0.0, 0.0, 0.0);
+        }
+        // Keep the cell count O(N): a sparse cloud gets bigger cells (still ≥ radius).
+        let area = (x1 - x0).max(radius) * (y1 - y0).max(radius);
+        let side = radius.max((area / (4.0 * points.len().max(1) as f64)).sqrt());
+        let nx = ((x1 - x0) / side) as usize + 1;
+        let ny = ((y1 - y0) / side) as usize + 1;
+        let mut g = Grid { x0, y0, side, nx, ny, start: vec![0; nx * ny + 1], items: vec![0; points.len()] };
+        for &p in points {
+            let (cx, cy) = g.cell_of(p);
+            g.start[cy * nx + cx + 1] += 1;
+        }
+        for k in 0..nx * ny {
+            g.start[k + 1] += g.start[k];
+        }
+        let mut fill = g.start.clone();
+        for (i, &p) in points.iter().enumerate() {
+            let (cx, cy) = g.cell_of(p);
+            g.items[fill[cy * nx + cx]] = i as u32;
+            fill[cy * nx + cx] += 1;
+        }
+        Ok(g)
+    }
+    fn cell_of(&self, p: (f64, f64)) -> (usize, usize) {
+        let cx = (((p.0 - self.x0) / self.side) as usize).min(self.nx - 1);
+        let cy = (((p.1 - self.y0) / self.side) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+    fn members(&self, cx: usize, cy: usize) -> &[u32] {
+        let k = cy * self.nx + cx;
+        &self.items[self.start[k]..self.start[k + 1]]
+    }
+}
+
+/// Shortest distance between segments [p0, p1] and [q0, q1] in the plane.
+///
+/// Exact: two segments that do not cross are closest at an endpoint of one of
+/// them, so the answer is 0 when they properly intersect and otherwise the
+/// minimum of the four endpoint-to-segment distances. Degenerate (zero-length)
+/// segments are points and need no special case.
+///
+/// # Example
+/// ```
+/// use colony_analysis::neighbors::segment_distance;
+/// // Parallel unit segments one apart.
+/// let d = segment_distance((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0));
+/// assert!((d - 1.0).abs() < 1e-12);
+/// // Crossing segments.
+/// assert_eq!(segment_distance((-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)), 0.0);
+/// ```
+pub fn segment_distance(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64)) -> f64 {
+    if segments_cross(p0, p1, q0, q1) {
+        return 0.0;
+    }
+    point_segment_distance(p0, q0, q1)
+        .min(point_segment_distance(p1, q0, q1))
+        .min(point_segment_distance(q0, p0, p1))
+        .min(point_segment_distance(q1, p0, p1))
+}
+
+/// Distance from point `p` to segment [a, b].
+pub fn point_segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    ((p.0 - a.0 - t * dx).powi(2) + (p.1 - a.1 - t * dy).powi(2)).sqrt()
+}
+
+/// True when the segments cross at a single interior point (strict sign
+/// changes); touching and collinear cases are left to the endpoint distances,
+/// which then give 0 anyway.
+fn segments_cross(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64)) -> bool {
+    let orient = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+    let (d1, d2) = (orient(q0, q1, p0), orient(q0, q1, p1));
+    let (d3, d4) = (orient(p0, p1, q0), orient(p0, p1, q1));
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
+/// Backbone (the segment between the two cap centres) of rod `i`: half-length
+/// max(0, (length − d0)/2) along the axis.
+pub fn backbone(snap: &Snapshot, i: usize) -> ((f64, f64), (f64, f64)) {
+    let r = &snap.rods[i];
+    let h = 0.5 * (r.length - snap.diameter).max(0.0);
+    let (c, s) = r.axis();
+    ((r.x - h * c, r.y - h * s), (r.x + h * c, r.y + h * s))
+}
+
+/// Pairs of rods in contact: backbone–backbone distance < d0 + `tolerance`
+/// (spherocylinders of diameter d0 overlap when that distance is < d0).
+/// Sorted (i, j), i < j. Candidates come from [`pairs_within`] on the centres
+/// with radius 2·h_max + d0 + tolerance, h_max the largest backbone half-length.
+///
+/// # Example
+/// ```
+/// use colony_analysis::{Rod, Snapshot, neighbors::touching_pairs};
+/// let s = Snapshot::new(vec![Rod::new(0.0, 0.0, 0.0, 1.0), Rod::new(0.0, 0.095, 0.0, 1.0),
+///                            Rod::new(0.0, 0.5, 0.0, 1.0)], 0.1, 0.0);
+/// assert_eq!(touching_pairs(&s, 0.0).unwrap(), vec![(0, 1)]);
+/// ```
+pub fn touching_pairs(snap: &Snapshot, tolerance: f64) -> Result<Vec<(u32, u32)>, NeighborError> {
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return Err(NeighborError::BadTolerance(tolerance));
+    }
+    let d0 = snap.diameter;
+    let hmax = snap.rods.iter().map(|r| 0.5 * (r.length - d0).max(0.0)).fold(0.0, f64::max);
+    let centres: Vec<(f64, f64)> = snap.rods.iter().map(|r| (r.x, r.y)).collect();
+    let reach = d0 + tolerance;
+    let cand = pairs_within(&centres, 2.0 * hmax + reach + 1e-12 * (1.0 + hmax))?;
+    let bb: Vec<_> = (0..snap.rods.len()).map(|i| backbone(snap, i)).collect();
+    Ok(cand
+        .into_iter()
+        .filter(|&(i, j, _)| {
+            let (a, b) = (bb[i as usize], bb[j as usize]);
+            segment_distance(a.0, a.1, b.0, b.1) < reach
+        })
+        .map(|(i, j, _)| (i, j))
+        .collect())
+}
