@@ -1,1 +1,25 @@
-//! colony-sim (skeleton; owner fills in).
+//! `colony-sim`: growing colonies of rod-shaped bacteria as 2D Hertzian
+//! spherocylinders with overdamped dynamics, growth and division.
+//!
+//! Data model: [`colony::State`] (live cells as arrays + the lineage + time) is
+//! advanced by [`simulation::Simulation::step`], an explicit pipeline of
+//! neighbour list → forces → integrator → growth → division. The physics is in
+//! [`contact`] and [`geometry`]; the numerics in [`neighbor`], [`forces`] and
+//! [`integrator`]; randomness in [`rng`] (counter-based, keyed by seed, cell id and purpose).
+//! See docs/MODEL.md for the equations and every modelling choice.
+
+pub mod colony;
+pub mod contact;
+pub mod division;
+pub mod forces;
+pub mod geometry;
+pub mod initial;
+pub mod integrator;
+pub mod neighbor;
+pub mod params;
+pub mod rng;
+pub mod simulation;
+
+pub use colony::{Colony, Lineage, LineageRecord, State};
+pub use params::Params;
+pub use simulation::{SimError, Simulation};

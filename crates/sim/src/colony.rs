@@ -1,0 +1,133 @@
+//! The colony state: live cells (structure of arrays) and the lineage of every
+//! cell ever born.
+
+use serde::{Deserialize, Serialize};
+
+/// Live cells, one entry per cell in every array. The order is the memory
+/// order (spatially sorted at each neighbour-list rebuild); identity is `id`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Colony {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// orientation angle of the long axis (rad)
+    pub theta: Vec<f64>,
+    /// total tip-to-tip length (caps included)
+    pub length: Vec<f64>,
+    /// growth rate dl/dt of this cell
+    pub growth_rate: Vec<f64>,
+    /// cell id (index into the lineage)
+    pub id: Vec<u64>,
+    /// velocity and angular velocity of the most recent step
+    pub vx: Vec<f64>,
+    pub vy: Vec<f64>,
+    pub omega: Vec<f64>,
+}
+
+impl Colony {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Append a cell at rest.
+    pub fn push(&mut self, x: f64, y: f64, theta: f64, length: f64, growth_rate: f64, id: u64) {
+        self.x.push(x);
+        self.y.push(y);
+        self.theta.push(theta);
+        self.length.push(length);
+        self.growth_rate.push(growth_rate);
+        self.id.push(id);
+        self.vx.push(0.0);
+        self.vy.push(0.0);
+        self.omega.push(0.0);
+    }
+
+    /// Reorder every array by `perm` (new position k holds old cell perm[k]).
+    pub fn permute(&mut self, perm: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32]) {
+            let new: Vec<T> = perm.iter().map(|&k| v[k as usize]).collect();
+            *v = new;
+        }
+        apply(&mut self.x, perm);
+        apply(&mut self.y, perm);
+        apply(&mut self.theta, perm);
+        apply(&mut self.length, perm);
+        apply(&mut self.growth_rate, perm);
+        apply(&mut self.id, perm);
+        apply(&mut self.vx, perm);
+        apply(&mut self.vy, perm);
+        apply(&mut self.omega, perm);
+    }
+
+    /// Σ l_i, the quantity division conserves.
+    pub fn total_length(&self) -> f64 {
+        self.length.iter().sum()
+    }
+}
+
+/// One cell of the lineage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LineageRecord {
+    pub id: u64,
+    /// parent id, `None` for founders
+    pub parent: Option<u64>,
+    pub birth_time: f64,
+    /// `None` while alive
+    pub division_time: Option<f64>,
+    /// number of divisions since the founder (founders: 0)
+    pub generation: u32,
+    pub growth_rate: f64,
+}
+
+/// Every cell ever born, indexed by id (ids are 0, 1, 2, … in birth order).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Lineage {
+    pub records: Vec<LineageRecord>,
+}
+
+impl Lineage {
+    /// The id the next newborn cell gets.
+    pub fn next_id(&self) -> u64 {
+        self.records.len() as u64
+    }
+
+    pub fn get(&self, id: u64) -> &LineageRecord {
+        &self.records[id as usize]
+    }
+
+    pub fn push(&mut self, rec: LineageRecord) {
+        debug_assert_eq!(rec.id, self.next_id());
+        self.records.push(rec);
+    }
+
+    /// Write the lineage as CSV: `cell_id,parent_id,birth_time,division_time,generation,growth_rate`
+    /// (empty parent for founders, empty division time while alive). Floats use Rust's
+    /// shortest round-trip representation, so the file reproduces the values exactly.
+    pub fn write_csv<W: std::io::Write>(&self, mut w: W) -> std::io::Result<()> {
+        writeln!(w, "cell_id,parent_id,birth_time,division_time,generation,growth_rate")?;
+        for r in &self.records {
+            write!(w, "{},", r.id)?;
+            if let Some(p) = r.parent {
+                write!(w, "{p}")?;
+            }
+            write!(w, ",{:?},", r.birth_time)?;
+            if let Some(t) = r.division_time {
+                write!(w, "{t:?}")?;
+            }
+            writeln!(w, ",{},{:?}", r.generation, r.growth_rate)?;
+        }
+        Ok(())
+    }
+}
+
+/// Everything that evolves: the live cells, the lineage, time and step count.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    pub colony: Colony,
+    pub lineage: Lineage,
+    pub time: f64,
+    pub step: u64,
+}

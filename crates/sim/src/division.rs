@@ -1,0 +1,131 @@
+//! Growth and division.
+//!
+//! Growth: dl_i/dt = g_i, with g_i ~ U[g/2, 3g/2] drawn once per newborn cell.
+//! Division: a cell with l_i ≥ l0 is replaced by two daughters of length l_i/2
+//! (= l0/2 up to the overshoot g_i·Δt of the last step; halving l_i rather than
+//! setting l0/2 conserves total length exactly) centred at r_i ∓ (l_i/4)·e_i,
+//! each with its orientation perturbed by a uniform angle in [−η, η].
+//! Cells divide in increasing id order, so daughter ids are deterministic.
+
+use crate::colony::{LineageRecord, State};
+use crate::params::Params;
+use crate::rng::{uniform, Purpose};
+
+/// The division length l0 (the unit of length).
+pub const L0: f64 = 1.0;
+
+/// Growth rate of a newborn cell: g·(1/2 + U), U ~ U[0,1), g = 1.
+pub fn newborn_growth_rate(seed: u64, id: u64) -> f64 {
+    0.5 + uniform(seed, id, Purpose::GrowthRate, 0)
+}
+
+/// Orientation perturbation of a newborn cell: η·(2U − 1).
+pub fn newborn_angle_kick(seed: u64, id: u64, noise: f64) -> f64 {
+    noise * (2.0 * uniform(seed, id, Purpose::DivisionAngle, 0) - 1.0)
+}
+
+/// Advance every length by g_i·dt.
+pub fn grow(state: &mut State, dt: f64) {
+    let c = &mut state.colony;
+    for (l, g) in c.length.iter_mut().zip(&c.growth_rate) {
+        *l += g * dt;
+    }
+}
+
+/// Divide every cell with l ≥ l0. Returns the number of divisions.
+pub fn divide_ready(state: &mut State, params: &Params) -> usize {
+    let c = &state.colony;
+    let mut ready: Vec<usize> = (0..c.len()).filter(|&i| c.length[i] >= L0).collect();
+    if ready.is_empty() {
+        return 0;
+    }
+    ready.sort_unstable_by_key(|&i| c.id[i]);
+    let time = state.time;
+    for &i in &ready {
+        let c = &mut state.colony;
+        let parent = c.id[i];
+        let (x, y, th, l) = (c.x[i], c.y[i], c.theta[i], c.length[i]);
+        let (vx, vy, om) = (c.vx[i], c.vy[i], c.omega[i]);
+        let (s, co) = th.sin_cos();
+        let generation = state.lineage.get(parent).generation + 1;
+        state.lineage.records[parent as usize].division_time = Some(time);
+        for (k, sign) in [(0u8, -1.0), (1u8, 1.0)] {
+            let id = state.lineage.next_id();
+            let g = newborn_growth_rate(params.seed, id);
+            let theta = th + newborn_angle_kick(params.seed, id, params.division_noise);
+            let (dx, dy) = (sign * 0.25 * l * co, sign * 0.25 * l * s);
+            state.lineage.push(LineageRecord { id, parent: Some(parent), birth_time: time, division_time: None, generation, growth_rate: g });
+            let c = &mut state.colony;
+            if k == 0 {
+                c.x[i] = x + dx;
+                c.y[i] = y + dy;
+                c.theta[i] = theta;
+                c.length[i] = 0.5 * l;
+                c.growth_rate[i] = g;
+                c.id[i] = id;
+            } else {
+                c.push(x + dx, y + dy, theta, 0.5 * l, g, id);
+                let j = c.len() - 1;
+                c.vx[j] = vx;
+                c.vy[j] = vy;
+                c.omega[j] = om;
+            }
+        }
+    }
+    ready.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::colony::State;
+
+    fn founder_state(n: usize) -> State {
+        let mut s = State::default();
+        for i in 0..n as u64 {
+            s.lineage.push(LineageRecord { id: i, parent: None, birth_time: 0.0, division_time: None, generation: 0, growth_rate: 1.0 });
+            s.colony.push(i as f64 * 3.0, 0.0, 0.2 * i as f64, 0.5 + 0.2 * i as f64, 1.0, i);
+        }
+        s
+    }
+
+    #[test]
+    fn division_conserves_length_and_places_daughters_on_the_axis() {
+        let mut s = founder_state(4);
+        s.colony.length[2] = 1.003;
+        s.colony.length[3] = 1.1;
+        let before = s.colony.total_length();
+        let p = Params { division_noise: 0.0, ..Params::default() };
+        assert_eq!(divide_ready(&mut s, &p), 2);
+        assert_eq!(s.colony.len(), 6);
+        assert!((s.colony.total_length() - before).abs() < 1e-15);
+        // daughters of cell 2 (ids 4, 5): at ±l/4 along θ = 0.4, halves of 1.003
+        let i4 = s.colony.id.iter().position(|&id| id == 4).unwrap();
+        let i5 = s.colony.id.iter().position(|&id| id == 5).unwrap();
+        let sep = ((s.colony.x[i5] - s.colony.x[i4]).powi(2) + (s.colony.y[i5] - s.colony.y[i4]).powi(2)).sqrt();
+        assert!((sep - 1.003 / 2.0).abs() < 1e-12);
+        assert!(((s.colony.y[i5] - s.colony.y[i4]).atan2(s.colony.x[i5] - s.colony.x[i4]) - 0.4).abs() < 1e-12);
+        assert_eq!(s.colony.length[i4], 0.5015);
+        // lineage: parents closed, daughters point at them, generation + 1
+        assert_eq!(s.lineage.get(2).division_time, Some(0.0));
+        assert_eq!(s.lineage.get(4).parent, Some(2));
+        assert_eq!(s.lineage.get(6).parent, Some(3));
+        assert_eq!(s.lineage.get(7).generation, 1);
+    }
+
+    #[test]
+    fn growth_rates_are_uniform_on_half_to_three_halves() {
+        let n = 50_000;
+        let g: Vec<f64> = (0..n).map(|id| newborn_growth_rate(9, id)).collect();
+        assert!(g.iter().all(|&v| (0.5..1.5).contains(&v)));
+        let mean = g.iter().sum::<f64>() / n as f64;
+        assert!((mean - 1.0).abs() < 4.0 * (1.0f64 / 12.0).sqrt() / (n as f64).sqrt());
+    }
+
+    #[test]
+    fn angle_kicks_are_bounded_by_the_noise() {
+        let k: Vec<f64> = (0..10_000).map(|id| newborn_angle_kick(1, id, 0.05)).collect();
+        assert!(k.iter().all(|v| v.abs() <= 0.05));
+        assert!(k.iter().any(|v| *v > 0.045) && k.iter().any(|v| *v < -0.045));
+    }
+}

@@ -1,0 +1,160 @@
+//! Contact forces and torques on every cell, deterministic in parallel.
+//!
+//! Two passes: (1) every pair of the Verlet list is evaluated independently
+//! (parallel over pairs, results stored by pair index); (2) every cell sums
+//! its own pair results in increasing pair index (parallel over cells). Each
+//! sum has a fixed order, so the result is bit-identical for any thread count.
+
+use crate::colony::Colony;
+use crate::contact::{hertz_contact, Contact, RodGeom};
+use crate::neighbor::VerletList;
+use rayon::prelude::*;
+
+/// Forces, torques and the quantities the integrators need, per cell.
+#[derive(Clone, Debug, Default)]
+pub struct Forces {
+    pub fx: Vec<f64>,
+    pub fy: Vec<f64>,
+    pub torque: Vec<f64>,
+    /// Σ_j k_ij (μ_i + μ_j): the Gershgorin bound on the local relaxation rate,
+    /// with k the contact stiffness and μ = 4/(ζ l) the largest mobility of a rod point.
+    pub relax_rate: Vec<f64>,
+    /// largest overlap h and the memory indices of its pair (if any pair touches)
+    pub max_overlap: f64,
+    pub max_overlap_pair: Option<[u32; 2]>,
+    /// number of touching pairs
+    pub contacts: usize,
+    pairs: Vec<Contact>,
+}
+
+/// Physical constants the contact law needs.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactLaw {
+    pub d0: f64,
+    /// F0·√d0
+    pub f0_sqrt_d0: f64,
+}
+
+impl Forces {
+    /// Evaluate all contacts of `list` on `c`.
+    pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
+        let n = c.len();
+        let geom: Vec<RodGeom> = (0..n).into_par_iter().map(|i| RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0)).collect();
+        self.pairs.resize(list.pairs.len(), Contact::default());
+        self.pairs.par_iter_mut().with_min_len(1024).zip(list.pairs.par_iter()).for_each(|(out, p)| {
+            *out = hertz_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0);
+        });
+        let pairs = &self.pairs;
+        let mobility = |i: usize| 4.0 / c.length[i];
+        let per_cell: Vec<[f64; 4]> = (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let (mut fx, mut fy, mut t, mut k) = (0.0, 0.0, 0.0, 0.0);
+                for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
+                    let pc = &pairs[(e >> 1) as usize];
+                    if pc.overlap <= 0.0 {
+                        continue;
+                    }
+                    let other = list.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize;
+                    if e & 1 == 0 {
+                        fx += pc.force[0];
+                        fy += pc.force[1];
+                        t += pc.torque_i;
+                    } else {
+                        fx -= pc.force[0];
+                        fy -= pc.force[1];
+                        t += pc.torque_j;
+                    }
+                    k += pc.stiffness * (mobility(i) + mobility(other));
+                }
+                [fx, fy, t, k]
+            })
+            .collect();
+        self.fx = per_cell.iter().map(|v| v[0]).collect();
+        self.fy = per_cell.iter().map(|v| v[1]).collect();
+        self.torque = per_cell.iter().map(|v| v[2]).collect();
+        self.relax_rate = per_cell.iter().map(|v| v[3]).collect();
+        // deterministic arg-max: largest overlap, ties to the lowest pair index
+        let best = pairs
+            .par_iter()
+            .enumerate()
+            .filter(|(_, p)| p.overlap > 0.0)
+            .map(|(k, p)| (p.overlap, k))
+            .reduce_with(|a, b| if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a });
+        self.contacts = pairs.par_iter().filter(|p| p.overlap > 0.0).count();
+        match best {
+            Some((h, k)) => {
+                self.max_overlap = h;
+                self.max_overlap_pair = Some(list.pairs[k]);
+            }
+            None => {
+                self.max_overlap = 0.0;
+                self.max_overlap_pair = None;
+            }
+        }
+    }
+
+    /// Index of the first cell with a non-finite force or torque.
+    pub fn first_non_finite(&self) -> Option<usize> {
+        (0..self.fx.len()).find(|&i| !(self.fx[i].is_finite() && self.fy[i].is_finite() && self.torque[i].is_finite()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::cross;
+    use crate::rng::{uniform, Purpose};
+
+    fn dense_colony(n: usize, d0: f64) -> Colony {
+        // rods on a jittered lattice denser than contact: many overlaps
+        let mut c = Colony::default();
+        let side = (n as f64).sqrt().ceil() as usize;
+        for i in 0..n {
+            let u = |k| uniform(5, i as u64, Purpose::Initial, k);
+            let (gx, gy) = ((i % side) as f64, (i / side) as f64);
+            c.push(gx * 0.5 + 0.1 * u(0), gy * 0.08 + 0.02 * u(1), 0.3 * (u(2) - 0.5), 0.5 + 0.5 * u(3), 1.0, i as u64);
+        }
+        c
+    }
+
+    #[test]
+    fn total_force_and_angular_momentum_vanish() {
+        let d0 = 0.1;
+        let mut c = dense_colony(400, d0);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, d0, 0.05);
+        let mut f = Forces::default();
+        let law = ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt() };
+        f.compute(&c, &vl, law);
+        assert!(f.contacts > 200, "{}", f.contacts);
+        let scale: f64 = f.fx.iter().map(|v| v.abs()).sum::<f64>();
+        let sx: f64 = f.fx.iter().sum();
+        let sy: f64 = f.fy.iter().sum();
+        let l: f64 = (0..c.len()).map(|i| cross([c.x[i], c.y[i]], [f.fx[i], f.fy[i]]) + f.torque[i]).sum();
+        assert!(sx.abs() < 1e-12 * scale && sy.abs() < 1e-12 * scale, "{sx} {sy} {scale}");
+        assert!(l.abs() < 1e-11 * scale * 20.0, "{l}");
+    }
+
+    #[test]
+    fn same_result_with_one_and_many_threads() {
+        let d0 = 0.1;
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut c = dense_colony(3000, d0);
+                let mut vl = VerletList::default();
+                vl.rebuild(&mut c, d0, 0.05);
+                let mut f = Forces::default();
+                f.compute(&c, &vl, ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt() });
+                (f.fx, f.fy, f.torque, f.max_overlap)
+            })
+        };
+        let a = run(1);
+        let b = run(3);
+        assert!(a.0.iter().zip(&b.0).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(a.2.iter().zip(&b.2).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert_eq!(a.3.to_bits(), b.3.to_bits());
+    }
+}

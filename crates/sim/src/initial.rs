@@ -1,0 +1,243 @@
+//! Initial conditions: one rod, an isolated ±1/2 defect, or a user's CSV.
+
+use crate::colony::{LineageRecord, State};
+use crate::division::newborn_growth_rate;
+use crate::geometry::closest_points_segment_segment;
+use crate::params::{InitialKind, Params};
+use crate::rng::{uniform, Purpose};
+use std::path::Path;
+
+/// A problem with the initial condition.
+#[derive(Debug, thiserror::Error)]
+pub enum InitialError {
+    #[error("cannot read initial CSV {path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error("{path}:{line}: {message}")]
+    Csv { path: String, line: usize, message: String },
+    #[error("initial rods overlap: rods on lines {a} and {b} of {path} overlap by {overlap:.3e} (more than max_overlap·d0)")]
+    Overlap { path: String, a: usize, b: usize, overlap: f64 },
+}
+
+/// A rod given by an initial condition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialRod {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub length: f64,
+}
+
+/// Build the founders' state for the configured initial condition.
+pub fn initial_state(p: &Params) -> Result<State, InitialError> {
+    let rods = match p.initial {
+        InitialKind::Single => vec![InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }],
+        InitialKind::PlusHalfDefect => defect_patch(p, 0.5),
+        InitialKind::MinusHalfDefect => defect_patch(p, -0.5),
+        InitialKind::Csv => read_rods_csv(p.initial_csv.as_deref().expect("validated"), p)?,
+    };
+    Ok(state_from_rods(&rods, p.seed))
+}
+
+/// Founders at time 0, ids in the given order.
+pub fn state_from_rods(rods: &[InitialRod], seed: u64) -> State {
+    let mut s = State::default();
+    for (i, r) in rods.iter().enumerate() {
+        let id = i as u64;
+        let g = newborn_growth_rate(seed, id);
+        s.lineage.push(LineageRecord { id, parent: None, birth_time: 0.0, division_time: None, generation: 0, growth_rate: g });
+        s.colony.push(r.x, r.y, r.theta, r.length, g, id);
+    }
+    s
+}
+
+/// A disk of radius R of non-overlapping rods with θ = k·φ (k = ±1/2) about the origin.
+///
+/// Rods of length U[l0/2, l0) (or 3/4, 1/2, 1/4 of it when the full rod does not fit) are placed greedily at candidate centres on a
+/// square lattice of spacing d0/2, visited in a seeded random order; a
+/// candidate is kept if its rod lies inside the disk and touches no rod kept
+/// before. This gives a dense, disordered packing that follows the director
+/// field exactly at every rod's centre.
+pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
+    let d0 = p.diameter();
+    let r_disk = p.defect_radius;
+    let step = 0.5 * d0;
+    let m = (r_disk / step).ceil() as i64;
+    let mut cands: Vec<(u64, f64, f64)> = Vec::new();
+    let mut idx = 0u64;
+    for iy in -m..=m {
+        for ix in -m..=m {
+            let (x, y) = (ix as f64 * step, iy as f64 * step);
+            idx += 1;
+            if x * x + y * y < r_disk * r_disk {
+                cands.push((crate::rng::random_u64(p.seed, idx, Purpose::Initial, 0), x, y));
+            }
+        }
+    }
+    cands.sort_unstable_by_key(|c| c.0);
+    // uniform grid for overlap checks, bin size l0 + d0
+    let w = 1.0 + d0;
+    let nb = ((2.0 * r_disk + 2.0) / w).ceil() as usize + 1;
+    let off = r_disk + 1.0;
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nb * nb];
+    let mut rods: Vec<InitialRod> = Vec::new();
+    let fits = |rods: &[InitialRod], grid: &[Vec<usize>], x: f64, y: f64, theta: f64, length: f64| -> bool {
+        let half = 0.5 * (length - d0).max(0.0);
+        let (s, c) = theta.sin_cos();
+        // whole rod inside the disk
+        let far = ((x.abs() + half * c.abs() + 0.5 * d0).powi(2) + (y.abs() + half * s.abs() + 0.5 * d0).powi(2)).sqrt();
+        if far > r_disk {
+            return false;
+        }
+        let bx = (((x + off) / w) as usize).min(nb - 1);
+        let by = (((y + off) / w) as usize).min(nb - 1);
+        for gy in by.saturating_sub(1)..=(by + 1).min(nb - 1) {
+            for gx in bx.saturating_sub(1)..=(bx + 1).min(nb - 1) {
+                for &j in &grid[gy * nb + gx] {
+                    let o: &InitialRod = &rods[j];
+                    let oh = 0.5 * (o.length - d0).max(0.0);
+                    let cp = closest_points_segment_segment([x, y], [c, s], half, [o.x, o.y], [o.theta.cos(), o.theta.sin()], oh);
+                    if cp.dist2 < d0 * d0 {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    };
+    for (n, &(key, x, y)) in cands.iter().enumerate() {
+        let phi = y.atan2(x);
+        let theta = k * phi;
+        let drawn = 0.5 + 0.5 * uniform(p.seed, key ^ n as u64, Purpose::Initial, 1);
+        // try the drawn length, then shorter ones: the greedy packing fills gaps better
+        let mut placed = None;
+        for length in [drawn, 0.75 * drawn, 0.5 * drawn, 0.25 * drawn] {
+            if length < d0 {
+                break;
+            }
+            if fits(&rods, &grid, x, y, theta, length) {
+                placed = Some(length);
+                break;
+            }
+        }
+        if let Some(length) = placed {
+            let bx = (((x + off) / w) as usize).min(nb - 1);
+            let by = (((y + off) / w) as usize).min(nb - 1);
+            grid[by * nb + bx].push(rods.len());
+            rods.push(InitialRod { x, y, theta, length });
+        }
+    }
+    rods
+}
+
+/// Read rods from a CSV with a header naming the columns x, y, theta, length (any order).
+pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, InitialError> {
+    let ps = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| InitialError::Io { path: ps.clone(), source: e })?;
+    let err = |line: usize, message: String| InitialError::Csv { path: ps.clone(), line, message };
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (hl, header) = lines.next().ok_or_else(|| err(1, "empty file (expected a header x,y,theta,length)".into()))?;
+    let names: Vec<String> = header.split(',').map(|s| s.trim().to_ascii_lowercase()).collect();
+    let mut col = [usize::MAX; 4];
+    for (k, want) in ["x", "y", "theta", "length"].iter().enumerate() {
+        col[k] = names.iter().position(|n| n == want).ok_or_else(|| err(hl + 1, format!("missing column `{want}` (header must name x, y, theta, length)")))?;
+    }
+    if let Some(extra) = names.iter().find(|n| !["x", "y", "theta", "length"].contains(&n.as_str())) {
+        return Err(err(hl + 1, format!("unknown column `{extra}` (expected only x, y, theta, length)")));
+    }
+    let mut rods = Vec::new();
+    let mut lineno = Vec::new();
+    for (ln, line) in lines {
+        let fields: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
+        if fields.len() != names.len() {
+            return Err(err(ln + 1, format!("expected {} fields, found {}", names.len(), fields.len())));
+        }
+        let mut v = [0.0; 4];
+        for (k, want) in ["x", "y", "theta", "length"].iter().enumerate() {
+            let s = fields[col[k]];
+            let x: f64 = s.parse().map_err(|_| err(ln + 1, format!("column `{want}`: `{s}` is not a number")))?;
+            if !x.is_finite() {
+                return Err(err(ln + 1, format!("column `{want}`: `{s}` is not finite")));
+            }
+            v[k] = x;
+        }
+        if !(v[3] > 0.0 && v[3] <= 1.0) {
+            return Err(err(ln + 1, format!("column `length`: {} is outside (0, 1] (lengths are in l0; cells divide at l0)", v[3])));
+        }
+        rods.push(InitialRod { x: v[0], y: v[1], theta: v[2], length: v[3] });
+        lineno.push(ln + 1);
+    }
+    if rods.is_empty() {
+        return Err(err(hl + 1, "no rods after the header".into()));
+    }
+    // reject initial overlaps deeper than the failure threshold (brute force is fine for user tables
+    // up to a few thousand rods; larger tables use a grid)
+    let d0 = p.diameter();
+    let lim = p.max_overlap * d0;
+    let st = state_from_rods(&rods, p.seed);
+    let mut c = st.colony.clone();
+    let mut vl = crate::neighbor::VerletList::default();
+    vl.rebuild(&mut c, d0, 0.0);
+    for pr in &vl.pairs {
+        let (i, j) = (pr[0] as usize, pr[1] as usize);
+        let h = |k: usize| 0.5 * (c.length[k] - d0).max(0.0);
+        let cp = closest_points_segment_segment([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], h(i), [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], h(j));
+        let ov = d0 - cp.dist2.sqrt();
+        if ov > lim {
+            let (a, b) = (lineno[c.id[i] as usize], lineno[c.id[j] as usize]);
+            return Err(InitialError::Overlap { path: ps.clone(), a: a.min(b), b: a.max(b), overlap: ov });
+        }
+    }
+    Ok(rods)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defect_patch_is_non_overlapping_and_follows_the_director() {
+        let p = Params { defect_radius: 2.0, ..Params::default() };
+        let d0 = p.diameter();
+        for k in [0.5, -0.5] {
+            let rods = defect_patch(&p, k);
+            assert!(rods.len() > 150, "{}", rods.len());
+            // packing: rod area fraction of the disk
+            let area: f64 = rods.iter().map(|r| (r.length - d0) * d0 + std::f64::consts::PI * d0 * d0 / 4.0).sum();
+            let frac = area / (std::f64::consts::PI * 4.0);
+            assert!(frac > 0.5, "packing fraction {frac}"); // measured 0.55 for R = 2, d0 = 0.1
+            for (i, a) in rods.iter().enumerate() {
+                assert!((a.theta - k * a.y.atan2(a.x)).abs() < 1e-12);
+                for b in &rods[i + 1..] {
+                    let cp = closest_points_segment_segment(
+                        [a.x, a.y], [a.theta.cos(), a.theta.sin()], 0.5 * (a.length - d0),
+                        [b.x, b.y], [b.theta.cos(), b.theta.sin()], 0.5 * (b.length - d0),
+                    );
+                    assert!(cp.dist2 >= d0 * d0 * (1.0 - 1e-12));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn csv_errors_name_line_and_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = Params::default();
+        let cases = [
+            ("x,y,theta\n0,0,0\n", "missing column `length`"),
+            ("x,y,theta,length\n0,0,abc,0.5\n", ":2: column `theta`"),
+            ("x,y,theta,length\n0,0,0,0.5\n1,1,0\n", ":3: expected 4 fields"),
+            ("x,y,theta,length\n0,0,0,nan\n", "not finite"),
+            ("x,y,theta,length\n", "no rods"),
+            ("x,y,theta,length\n0,0,0,0.5\n0,0.01,0,0.5\n", "lines 2 and 3"),
+        ];
+        for (i, (text, want)) in cases.iter().enumerate() {
+            let f = dir.path().join(format!("c{i}.csv"));
+            std::fs::write(&f, text).unwrap();
+            let e = read_rods_csv(&f, &p).unwrap_err().to_string();
+            assert!(e.contains(want), "{text:?}: {e}");
+        }
+        let f = dir.path().join("ok.csv");
+        std::fs::write(&f, "length,theta,x,y\n0.5,1.0,2.0,3.0\n").unwrap();
+        assert_eq!(read_rods_csv(&f, &p).unwrap(), vec![InitialRod { x: 2.0, y: 3.0, theta: 1.0, length: 0.5 }]);
+    }
+}

@@ -1,0 +1,41 @@
+//! Integrators of the overdamped mechanics, swappable behind one trait.
+//!
+//! An integrator advances positions and orientations by one step, given the
+//! forces on the current state (already computed and checked by the
+//! simulation), and returns the step it took. Growth and division are not its
+//! business: the simulation applies them explicitly between steps, so every
+//! integrator shares one growth law and one division rule.
+
+pub mod explicit_euler;
+
+pub use explicit_euler::ExplicitEuler;
+
+use crate::colony::Colony;
+use crate::forces::{ContactLaw, Forces};
+use crate::neighbor::VerletList;
+use crate::params::{IntegratorKind, Params};
+
+/// What an integrator may touch during a step.
+pub struct StepContext<'a> {
+    pub colony: &'a mut Colony,
+    pub list: &'a mut VerletList,
+    /// forces on the current state (fresh)
+    pub forces: &'a mut Forces,
+    pub law: ContactLaw,
+    pub params: &'a Params,
+}
+
+/// One mechanics step.
+pub trait Integrator: Send {
+    fn name(&self) -> &'static str;
+    /// Advance by at most `dt_limit`; store each cell's velocity and angular
+    /// velocity of this step in the colony; return the step taken (> 0).
+    fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64;
+}
+
+/// The integrator a run asks for.
+pub fn make_integrator(kind: IntegratorKind) -> Box<dyn Integrator> {
+    match kind {
+        IntegratorKind::Explicit => Box::new(ExplicitEuler),
+    }
+}

@@ -1,0 +1,221 @@
+//! Run parameters: one flat table, readable from TOML, every field validated.
+//!
+//! Units: lengths in l0 (the division length), time in l0/g, with g the mean
+//! growth rate and ζ the friction coefficient set to 1. The table below
+//! ([`FIELDS`]) is the single source of the documentation the command line
+//! shows, so `colony run --help` and the config file cannot drift apart.
+
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Which integrator advances the mechanics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Forward Euler with an adaptive, stability-bounded step (the reference).
+    Explicit,
+}
+
+/// The initial condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialKind {
+    /// One rod of length l0/2 at the origin along x.
+    Single,
+    /// A disk of rods with θ = +φ/2 (an isolated +1/2 defect).
+    PlusHalfDefect,
+    /// A disk of rods with θ = −φ/2 (an isolated −1/2 defect).
+    MinusHalfDefect,
+    /// Rods read from `initial_csv` (columns x, y, theta, length).
+    Csv,
+}
+
+/// All parameters of a run. See [`FIELDS`] for units, defaults and ranges.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    pub aspect_ratio: f64,
+    pub stiffness_ratio: f64,
+    pub max_cells: u64,
+    pub max_time: f64,
+    pub seed: u64,
+    pub frame_interval: f64,
+    pub checkpoint_every: u64,
+    pub division_noise: f64,
+    pub integrator: IntegratorKind,
+    pub initial: InitialKind,
+    pub initial_csv: Option<PathBuf>,
+    pub defect_radius: f64,
+    pub dt_max: f64,
+    pub stability_factor: f64,
+    pub max_displacement: f64,
+    pub skin: f64,
+    pub max_overlap: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            aspect_ratio: 10.0,
+            stiffness_ratio: 5e-7,
+            max_cells: 25_000,
+            max_time: 100.0,
+            seed: 1,
+            frame_interval: 0.05,
+            checkpoint_every: 1,
+            division_noise: 0.01,
+            integrator: IntegratorKind::Explicit,
+            initial: InitialKind::Single,
+            initial_csv: None,
+            defect_radius: 3.0,
+            dt_max: 1e-3,
+            stability_factor: 0.5,
+            max_displacement: 0.01,
+            skin: 0.5,
+            max_overlap: 0.5,
+        }
+    }
+}
+
+/// Documentation of one parameter.
+pub struct FieldDoc {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub help: &'static str,
+}
+
+/// Every parameter, in the order `--help` lists them.
+pub const FIELDS: &[FieldDoc] = &[
+    FieldDoc { name: "aspect_ratio", unit: "l0/d0", help: "cell aspect ratio a = l0/d0 at division; d0 = 1/a. Range ≥ 1. Default 10" },
+    FieldDoc { name: "stiffness_ratio", unit: "g·ζ/(F0·l0)", help: "growth-to-contact stiffness ratio; F0 = 1/stiffness_ratio. Range > 0. Default 5e-7 (the seed's value)" },
+    FieldDoc { name: "max_cells", unit: "cells", help: "stop when the colony holds this many cells. Range ≥ 1. Default 25000" },
+    FieldDoc { name: "max_time", unit: "l0/g", help: "stop at this simulated time. Range > 0. Default 100" },
+    FieldDoc { name: "seed", unit: "", help: "random seed (growth rates, division angles). Default 1" },
+    FieldDoc { name: "frame_interval", unit: "l0/g", help: "simulated time between trajectory frames. Range > 0. Default 0.05" },
+    FieldDoc { name: "checkpoint_every", unit: "frames", help: "write a checkpoint every this many frames. Range ≥ 1. Default 1" },
+    FieldDoc { name: "division_noise", unit: "rad", help: "each daughter's orientation is perturbed by a uniform angle in [−η, η]. Range [0, π/2]. Default 0.01" },
+    FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: explicit. Default explicit" },
+    FieldDoc { name: "initial", unit: "", help: "initial condition: single | plus-half-defect | minus-half-defect | csv. Default single" },
+    FieldDoc { name: "initial_csv", unit: "", help: "CSV of initial rods (x, y, theta, length), used with initial = csv" },
+    FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range > 0. Default 3" },
+    FieldDoc { name: "dt_max", unit: "l0/g", help: "largest time step. Range > 0. Default 1e-3" },
+    FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 0.5" },
+    FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
+    FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
+    FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 0.5" },
+];
+
+/// A configuration problem, naming the field and what was expected.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamsError {
+    #[error("invalid value for `{field}`: {value} (expected {expected})")]
+    Invalid { field: &'static str, value: String, expected: &'static str },
+    #[error("{0}")]
+    Parse(String),
+}
+
+impl Params {
+    /// Parse a TOML table (unknown keys and wrong types are errors) and validate.
+    pub fn from_toml_table(table: toml::Table) -> Result<Params, ParamsError> {
+        let p: Params = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Parse TOML text and validate.
+    pub fn from_toml_str(text: &str) -> Result<Params, ParamsError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamsError::Parse(e.to_string()))?;
+        Params::from_toml_table(table)
+    }
+
+    /// Rod diameter d0 = l0 / aspect ratio.
+    pub fn diameter(&self) -> f64 {
+        1.0 / self.aspect_ratio
+    }
+
+    /// Contact strength F0 = 1 / stiffness_ratio (units g = ζ = l0 = 1).
+    pub fn f0(&self) -> f64 {
+        1.0 / self.stiffness_ratio
+    }
+
+    /// Check every range; the first violation is reported.
+    pub fn validate(&self) -> Result<(), ParamsError> {
+        fn check(ok: bool, field: &'static str, value: impl std::fmt::Display, expected: &'static str) -> Result<(), ParamsError> {
+            if ok { Ok(()) } else { Err(ParamsError::Invalid { field, value: value.to_string(), expected }) }
+        }
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        check(self.aspect_ratio.is_finite() && self.aspect_ratio >= 1.0, "aspect_ratio", self.aspect_ratio, "a finite number ≥ 1")?;
+        check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
+        check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
+        check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
+        check(pos(self.max_time), "max_time", self.max_time, "a finite number > 0")?;
+        check(pos(self.frame_interval), "frame_interval", self.frame_interval, "a finite number > 0")?;
+        check(self.checkpoint_every >= 1, "checkpoint_every", self.checkpoint_every, "an integer ≥ 1")?;
+        check(
+            self.division_noise.is_finite() && (0.0..=std::f64::consts::FRAC_PI_2).contains(&self.division_noise),
+            "division_noise",
+            self.division_noise,
+            "a number in [0, π/2]",
+        )?;
+        check(pos(self.defect_radius), "defect_radius", self.defect_radius, "a finite number > 0")?;
+        check(pos(self.dt_max), "dt_max", self.dt_max, "a finite number > 0")?;
+        check(pos(self.stability_factor) && self.stability_factor <= 1.0, "stability_factor", self.stability_factor, "a number in (0, 1]")?;
+        check(pos(self.max_displacement), "max_displacement", self.max_displacement, "a finite number > 0")?;
+        check(pos(self.skin), "skin", self.skin, "a finite number > 0")?;
+        check(pos(self.max_overlap) && self.max_overlap <= 1.0, "max_overlap", self.max_overlap, "a number in (0, 1]")?;
+        match (self.initial, &self.initial_csv) {
+            (InitialKind::Csv, None) => {
+                return Err(ParamsError::Invalid { field: "initial_csv", value: "(none)".into(), expected: "a CSV path when initial = csv" })
+            }
+            (k, Some(p)) if k != InitialKind::Csv => {
+                return Err(ParamsError::Invalid { field: "initial", value: format!("{k:?} with initial_csv = {}", p.display()), expected: "csv when initial_csv is given" })
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_documented() {
+        Params::default().validate().unwrap();
+        let t = toml::Value::try_from(Params { initial_csv: None, ..Params::default() }).unwrap();
+        let keys: Vec<_> = t.as_table().unwrap().keys().cloned().collect();
+        for k in &keys {
+            assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
+        }
+        // initial_csv (None) is not serialised, every other field is
+        assert_eq!(keys.len() + 1, FIELDS.len());
+    }
+
+    #[test]
+    fn unknown_key_and_wrong_type_are_errors() {
+        let e = Params::from_toml_str("aspect_ratoi = 3.0").unwrap_err().to_string();
+        assert!(e.contains("aspect_ratoi"), "{e}");
+        let e = Params::from_toml_str("aspect_ratio = \"big\"").unwrap_err().to_string();
+        assert!(e.contains("invalid type"), "{e}");
+    }
+
+    #[test]
+    fn ranges_are_enforced() {
+        for (text, field) in [
+            ("aspect_ratio = 0.5", "aspect_ratio"),
+            ("aspect_ratio = nan", "aspect_ratio"),
+            ("stiffness_ratio = 0.0", "stiffness_ratio"),
+            ("stiffness_ratio = -1e-7", "stiffness_ratio"),
+            ("max_cells = 0", "max_cells"),
+            ("frame_interval = -1.0", "frame_interval"),
+            ("division_noise = 3.0", "division_noise"),
+            ("initial = \"csv\"", "initial_csv"),
+        ] {
+            let e = Params::from_toml_str(text).unwrap_err().to_string();
+            assert!(e.contains(field), "{text}: {e}");
+        }
+        let e = Params::from_toml_str("max_cells = -3").unwrap_err().to_string();
+        assert!(e.contains("max_cells") || e.contains("invalid value"), "{e}");
+    }
+}

@@ -1,0 +1,136 @@
+//! The explicit pipeline of one step (rapier style: plain state, explicit stages).
+//!
+//! step(dt_limit):
+//! 1. neighbour list: rebuild (with spatial sort) if stale or a cell moved > skin/2;
+//! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
+//! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
+//! 4. growth l += g·dt, time += dt;
+//! 5. division of every cell with l ≥ l0 (list marked stale if any divided).
+
+use crate::colony::State;
+use crate::division::{divide_ready, grow};
+use crate::forces::{ContactLaw, Forces};
+use crate::integrator::{make_integrator, Integrator, StepContext};
+use crate::neighbor::VerletList;
+use crate::params::Params;
+
+/// A numerical failure, with where and when it happened.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error("overlap {overlap:.4e} between cells {a} and {b} exceeds max_overlap·d0 = {limit:.4e} at time {time} (step {step})")]
+    Overlap { time: f64, step: u64, a: u64, b: u64, overlap: f64, limit: f64 },
+    #[error("non-finite force or position on cell {id} at time {time} (step {step})")]
+    NonFinite { time: f64, step: u64, id: u64 },
+}
+
+/// Counters for diagnostics and benchmarks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Stats {
+    pub steps: u64,
+    pub rebuilds: u64,
+    pub divisions: u64,
+    /// pair evaluations (list entries evaluated, touching or not)
+    pub pair_evaluations: u64,
+    pub last_dt: f64,
+}
+
+/// A colony and everything needed to advance it.
+pub struct Simulation {
+    pub params: Params,
+    pub state: State,
+    law: ContactLaw,
+    list: VerletList,
+    forces: Forces,
+    forces_fresh: bool,
+    integrator: Box<dyn Integrator>,
+    pub stats: Stats,
+}
+
+impl Simulation {
+    pub fn new(params: Params, state: State) -> Simulation {
+        let d0 = params.diameter();
+        let law = ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt() };
+        let integrator = make_integrator(params.integrator);
+        Simulation { params, state, law, list: VerletList::default(), forces: Forces::default(), forces_fresh: false, integrator, stats: Stats::default() }
+    }
+
+    pub fn num_cells(&self) -> usize {
+        self.state.colony.len()
+    }
+
+    pub fn law(&self) -> ContactLaw {
+        self.law
+    }
+
+    /// Rebuild the neighbour list now (spatial sort included). The runner does
+    /// this at every frame, so the memory order, and with it every floating-point
+    /// sum, is a function of the state at the frame alone: a run resumed from a
+    /// checkpoint continues bit for bit.
+    pub fn rebuild_neighbors(&mut self) {
+        self.list.rebuild(&mut self.state.colony, self.law.d0, self.params.skin * self.law.d0);
+        self.stats.rebuilds += 1;
+        self.forces_fresh = false;
+    }
+
+    /// Make list and forces current and check the state; the forces are reused by the next step.
+    pub fn refresh(&mut self) -> Result<&Forces, SimError> {
+        if self.list.needs_rebuild(&self.state.colony, self.law.d0) {
+            self.rebuild_neighbors();
+        }
+        if !self.forces_fresh {
+            self.forces.compute(&self.state.colony, &self.list, self.law);
+            self.stats.pair_evaluations += self.list.pairs.len() as u64;
+            self.forces_fresh = true;
+        }
+        self.check()?;
+        Ok(&self.forces)
+    }
+
+    fn check(&self) -> Result<(), SimError> {
+        let (t, step) = (self.state.time, self.state.step);
+        let c = &self.state.colony;
+        if let Some(i) = self.forces.first_non_finite() {
+            return Err(SimError::NonFinite { time: t, step, id: c.id[i] });
+        }
+        if let Some(i) = (0..c.len()).find(|&i| !(c.x[i].is_finite() && c.y[i].is_finite() && c.theta[i].is_finite())) {
+            return Err(SimError::NonFinite { time: t, step, id: c.id[i] });
+        }
+        let limit = self.params.max_overlap * self.law.d0;
+        if self.forces.max_overlap > limit {
+            let [a, b] = self.forces.max_overlap_pair.expect("overlap implies a pair");
+            return Err(SimError::Overlap { time: t, step, a: c.id[a as usize], b: c.id[b as usize], overlap: self.forces.max_overlap, limit });
+        }
+        Ok(())
+    }
+
+    /// One step of at most `dt_limit`; returns the step taken.
+    pub fn step(&mut self, dt_limit: f64) -> Result<f64, SimError> {
+        self.refresh()?;
+        let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params };
+        let dt = self.integrator.step(ctx, dt_limit);
+        self.forces_fresh = false;
+        grow(&mut self.state, dt);
+        self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
+        self.state.step += 1;
+        let nd = divide_ready(&mut self.state, &self.params);
+        if nd > 0 {
+            self.list.invalidate();
+            self.stats.divisions += nd as u64;
+        }
+        self.stats.steps += 1;
+        self.stats.last_dt = dt;
+        Ok(dt)
+    }
+
+    /// Step until `time == t_end` exactly (the last step is shortened) or the colony reaches `max_cells`.
+    pub fn advance_to(&mut self, t_end: f64, max_cells: usize) -> Result<(), SimError> {
+        while self.state.time < t_end && self.num_cells() < max_cells {
+            let remaining = t_end - self.state.time;
+            let dt = self.step(remaining)?;
+            if dt >= remaining {
+                self.state.time = t_end;
+            }
+        }
+        Ok(())
+    }
+}
