@@ -132,7 +132,7 @@ pub fn draw_colony_styled(
     let radius_px = 0.5 * diameter * view.scale;
     let outline = match outline {
         Outline::None => None,
-        Outline::Auto if 2.0 * radius_px >= 4.0 => Some((Color::rgba(0, 0, 0, 140), (0.16 * radius_px).clamp(0.5, 2.0) as f32)),
+        Outline::Auto if 2.0 * radius_px >= 4.0 => Some((Color::rgba(0, 0, 0, 110), (0.16 * radius_px).clamp(0.75, 2.0) as f32)),
         Outline::Auto => None,
         Outline::Fixed(c, w) => Some((c, w as f32)),
     };

@@ -3,7 +3,7 @@
 
 use crate::drawing::{Drawing, HAlign, Item, LineCap, StrokeStyle};
 use crate::geom::{Path, Rect, Seg};
-use crate::raster::{encode_png, RgbaImage};
+use crate::raster::{encode_png, outline_mix, RgbaImage};
 use crate::text::{anchor_offset, FONT_FAMILY};
 use crate::{Color, RenderError};
 use std::collections::HashMap;
@@ -192,14 +192,18 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
             }
             Item::Capsules(c) => {
                 // A spherocylinder is exactly a segment stroked with round caps, width 2r.
-                let layers: Vec<(f32, Option<Color>)> = match c.outline {
-                    Some((oc, ow)) if ow < c.radius => vec![(c.radius, Some(oc)), (c.radius - ow, None)],
-                    _ => vec![(c.radius, None)],
+                let layers: Vec<(f32, bool)> = match c.outline {
+                    Some((_, ow)) if ow < c.radius => vec![(c.radius, true), (c.radius - ow, false)],
+                    _ => vec![(c.radius, false)],
                 };
-                for (r, over) in layers {
+                for (r, is_outline) in layers {
                     writeln!(s, "<g stroke-linecap=\"round\" stroke-width=\"{}\"{clip}>", n(2.0 * r as f64)).ok();
                     for (i, a) in c.axes.iter().enumerate() {
-                        let col = over.unwrap_or(c.colors[if c.colors.len() == 1 { 0 } else { i }]);
+                        let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];
+                        let col = match c.outline {
+                            Some((oc, _)) if is_outline => outline_mix(fill, oc),
+                            _ => fill,
+                        };
                         writeln!(
                             s,
                             "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\"/>",
