@@ -73,7 +73,7 @@ fn sampled(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64), m: us
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(200) })]
     #[test]
     fn segment_distance_matches_sampling(c in prop::array::uniform8(-2.0f64..2.0), degenerate in 0usize..3) {
         let p0 = (c[0], c[1]);
