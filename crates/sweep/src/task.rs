@@ -1,0 +1,314 @@
+//! Running one task: `colony run` (then optionally `colony analyze`), log, lock, and the completion marker.
+//!
+//! Task directory layout:
+//! ```text
+//! tasks/0007/config.toml        the colony config (base + axis values)
+//! tasks/0007/log.txt            stdout+stderr of every attempt, appended
+//! tasks/0007/run/               colony run --out: run.json, trajectory.gsd, lineage.csv
+//! tasks/0007/run/analysis/      colony analyze --out: summary.json (when the manifest asks for analysis)
+//! tasks/0007/lock               present while a process works on the task
+//! tasks/0007/done.json          completion marker (atomic; only after every stage succeeded)
+//! tasks/0007/failed.json        why the last attempt failed
+//! ```
+
+use crate::error::SweepError;
+use crate::fsutil::{create_dir_all, fnv1a_hex, write_atomic};
+use crate::lock::{self, Acquire, LockInfo, Liveness};
+use crate::manifest::Manifest;
+use crate::plan::Task;
+use crate::procs::{describe, supervise, ChildEnd};
+use crate::signals::stop_requested;
+use serde::{Deserialize, Serialize};
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Config file of a task.
+pub const CONFIG_FILE: &str = "config.toml";
+/// Log file of a task.
+pub const LOG_FILE: &str = "log.txt";
+/// Completion marker.
+pub const DONE_FILE: &str = "done.json";
+/// Failure marker.
+pub const FAILED_FILE: &str = "failed.json";
+/// `colony run --out` directory, relative to the task directory.
+pub const RUN_DIR: &str = "run";
+/// Files `colony run` must have produced for the task to count as complete.
+pub const RUN_OUTPUTS: [&str; 3] = ["run.json", "trajectory.gsd", "lineage.csv"];
+/// `colony analyze --out` directory, relative to the task directory.
+pub const ANALYSIS_DIR: &str = "run/analysis";
+/// The per-run measures written by `colony analyze`, relative to the task directory.
+pub const SUMMARY_FILE: &str = "run/analysis/summary.json";
+
+/// How tasks are executed: which `colony` binary runs colonies, and which command line re-enters the
+/// sweep (used in generated SLURM scripts as `<driver...> task MANIFEST --index I`).
+#[derive(Debug, Clone)]
+pub struct Context {
+    /// The `colony` executable (`run` and `analyze` subcommands).
+    pub colony_exe: PathBuf,
+    /// Program and leading arguments that reach the sweep subcommands, e.g. `[colony, "sweep"]`.
+    pub driver: Vec<OsString>,
+    /// How long an interrupted child gets between SIGTERM and SIGKILL.
+    pub grace: Duration,
+}
+
+impl Context {
+    /// The usual setup: the sweep is mounted as `colony sweep` in the same binary.
+    pub fn new(colony_exe: &Path) -> Context {
+        Context {
+            colony_exe: colony_exe.to_path_buf(),
+            driver: vec![colony_exe.as_os_str().to_owned(), "sweep".into()],
+            grace: Duration::from_secs(5),
+        }
+    }
+}
+
+/// The completion marker's content.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DoneMarker {
+    /// Task number.
+    pub index: usize,
+    /// FNV-1a hash of the config text the outputs were produced from.
+    pub config_hash: String,
+    /// Whether `colony analyze` ran too.
+    pub analyzed: bool,
+    /// Axis values (for humans and for aggregation without the manifest).
+    pub params: serde_json::Map<String, serde_json::Value>,
+    /// Wall time of the attempt that completed the task, seconds.
+    pub seconds: f64,
+}
+
+/// The failure marker's content.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedMarker {
+    /// Task number.
+    pub index: usize,
+    /// `run` or `analyze` (or `outputs`, when `colony run` succeeded but files are missing).
+    pub stage: String,
+    /// Exit status or what is missing.
+    pub reason: String,
+    /// The task's log.
+    pub log: PathBuf,
+}
+
+/// What a task's directory says about it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskState {
+    /// Complete for the current config (and analysed, if the manifest asks for it).
+    Done,
+    /// Colony complete for the current config, analysis still to run.
+    NeedsAnalysis,
+    /// A live process holds the lock (or one on another host that cannot be checked).
+    Running(LockInfo),
+    /// The last attempt failed.
+    Failed(FailedMarker),
+    /// Never run, interrupted, or run for a different config (a stale marker).
+    Missing,
+}
+
+/// What [`run_task`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskOutcome {
+    /// Nothing to do: the task was already complete.
+    AlreadyDone,
+    /// Ran and completed now.
+    Done {
+        /// Wall time, seconds.
+        seconds: f64,
+    },
+    /// Ran and failed; the marker and log say why.
+    Failed(FailedMarker),
+    /// Someone else is working on it.
+    Busy(LockInfo),
+    /// A stop was requested: children were killed, no marker was written.
+    Interrupted,
+}
+
+/// The hash that ties a marker to a config.
+pub fn config_hash(task: &Task) -> String {
+    fnv1a_hex(task.config_text().as_bytes())
+}
+
+/// Reads a task's completion marker if it is valid for the task's current config.
+pub fn read_done(task: &Task) -> Option<DoneMarker> {
+    let text = std::fs::read_to_string(task.dir.join(DONE_FILE)).ok()?;
+    let m: DoneMarker = serde_json::from_str(&text).ok()?;
+    (m.index == task.index && m.config_hash == config_hash(task)).then_some(m)
+}
+
+/// The state of a task as seen from its directory. `slurm_live` decides locks held on other hosts.
+pub fn state(m: &Manifest, task: &Task, slurm_live: &dyn Fn(&str) -> Option<bool>) -> TaskState {
+    if let Some(done) = read_done(task) {
+        if done.analyzed || !m.analyze {
+            return TaskState::Done;
+        }
+    }
+    if let Some(Some(info)) = lock::read(&task.dir) {
+        if lock::liveness(&info, slurm_live) != Liveness::Dead {
+            return TaskState::Running(info);
+        }
+    }
+    if read_done(task).is_some() {
+        return TaskState::NeedsAnalysis;
+    }
+    if let Ok(text) = std::fs::read_to_string(task.dir.join(FAILED_FILE)) {
+        if let Ok(f) = serde_json::from_str::<FailedMarker>(&text) {
+            return TaskState::Failed(f);
+        }
+    }
+    TaskState::Missing
+}
+
+/// Converts a TOML value to JSON (datetimes become strings).
+pub fn toml_to_json(v: &toml::Value) -> serde_json::Value {
+    use serde_json::Value as J;
+    match v {
+        toml::Value::String(s) => J::String(s.clone()),
+        toml::Value::Integer(i) => J::from(*i),
+        toml::Value::Float(f) => serde_json::Number::from_f64(*f).map(J::Number).unwrap_or(J::Null),
+        toml::Value::Boolean(b) => J::Bool(*b),
+        toml::Value::Datetime(d) => J::String(d.to_string()),
+        toml::Value::Array(a) => J::Array(a.iter().map(toml_to_json).collect()),
+        toml::Value::Table(t) => J::Object(t.iter().map(|(k, v)| (k.clone(), toml_to_json(v))).collect()),
+    }
+}
+
+/// Runs one task unless it is complete or held by another process.
+///
+/// Behaviour: writes `config.toml`, takes the lock, runs
+/// `colony run --config <dir>/config.toml --out <dir>/run --force` (and, if the manifest says `analyze = true`,
+/// `colony analyze <dir>/run --out <dir>/run/analysis`) with output appended to `log.txt`, checks that the
+/// run's files exist, and only then writes `done.json` atomically. A failing stage writes `failed.json` and
+/// returns [`TaskOutcome::Failed`]. If a stop is requested at any point during the attempt, the children
+/// are killed and reaped and no marker is written, so the task re-runs next time.
+pub fn run_task(
+    ctx: &Context,
+    m: &Manifest,
+    task: &Task,
+    slurm_live: &dyn Fn(&str) -> Option<bool>,
+) -> Result<TaskOutcome, SweepError> {
+    let existing = read_done(task);
+    if matches!(&existing, Some(d) if d.analyzed || !m.analyze) {
+        return Ok(TaskOutcome::AlreadyDone);
+    }
+    if stop_requested() {
+        return Ok(TaskOutcome::Interrupted);
+    }
+    create_dir_all(&task.dir)?;
+    let _lock = match lock::acquire(&task.dir, slurm_live)? {
+        Acquire::Held(l) => l,
+        Acquire::Busy(info) => return Ok(TaskOutcome::Busy(info)),
+    };
+    // Re-check under the lock: another process may have finished it while we were deciding.
+    let existing = read_done(task);
+    if matches!(&existing, Some(d) if d.analyzed || !m.analyze) {
+        return Ok(TaskOutcome::AlreadyDone);
+    }
+    let started = Instant::now();
+    let _ = std::fs::remove_file(task.dir.join(FAILED_FILE));
+    let config_path = task.dir.join(CONFIG_FILE);
+    write_atomic(&config_path, task.config_text().as_bytes())?;
+    let log_path = task.dir.join(LOG_FILE);
+    let run_dir = task.dir.join(RUN_DIR);
+    let fail = |stage: &str, reason: String| -> Result<TaskOutcome, SweepError> {
+        let f = FailedMarker { index: task.index, stage: stage.into(), reason, log: log_path.clone() };
+        write_atomic(&task.dir.join(FAILED_FILE), serde_json::to_string_pretty(&f).expect("serializes").as_bytes())?;
+        Ok(TaskOutcome::Failed(f))
+    };
+
+    if existing.is_none() {
+        // A stale marker (other config) must not survive a partial re-run.
+        let _ = std::fs::remove_file(task.dir.join(DONE_FILE));
+        let args: Vec<OsString> = vec![
+            "run".into(),
+            "--config".into(),
+            config_path.clone().into(),
+            "--out".into(),
+            run_dir.clone().into(),
+            "--force".into(),
+        ];
+        match stage(ctx, &log_path, &args)? {
+            ChildEnd::Stopped => return Ok(TaskOutcome::Interrupted),
+            ChildEnd::Exited(s) if !s.success() => return fail("run", describe(&s)),
+            ChildEnd::Exited(_) => {}
+        }
+        let missing: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| !run_dir.join(f).is_file()).collect();
+        if !missing.is_empty() {
+            return fail("outputs", format!("colony run exited 0 but {} missing in {}", missing.join(", "), run_dir.display()));
+        }
+    }
+    if m.analyze {
+        match run_analysis(ctx, task)? {
+            StageEnd::Ok => {}
+            StageEnd::Stopped => return Ok(TaskOutcome::Interrupted),
+            StageEnd::Failed { stage, reason } => return fail(&stage, reason),
+        }
+    }
+    // A stop that arrived while the last stage was finishing: leave the task unmarked (it re-runs).
+    if stop_requested() {
+        return Ok(TaskOutcome::Interrupted);
+    }
+    let seconds = started.elapsed().as_secs_f64() + existing.map(|e| e.seconds).unwrap_or(0.0);
+    let marker = DoneMarker {
+        index: task.index,
+        config_hash: config_hash(task),
+        analyzed: m.analyze,
+        params: task.params.iter().map(|(k, v)| (k.clone(), toml_to_json(v))).collect(),
+        seconds,
+    };
+    write_atomic(&task.dir.join(DONE_FILE), serde_json::to_string_pretty(&marker).expect("serializes").as_bytes())?;
+    Ok(TaskOutcome::Done { seconds })
+}
+
+/// How a stage (`colony analyze`) ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StageEnd {
+    /// Succeeded and produced its files.
+    Ok,
+    /// Failed: which stage and why.
+    Failed {
+        /// `analyze` or `outputs`.
+        stage: String,
+        /// Exit status or the missing file.
+        reason: String,
+    },
+    /// A stop was requested; the child was killed.
+    Stopped,
+}
+
+/// Runs `colony analyze <dir>/run --out <dir>/run/analysis` (into a fresh analysis directory), appending to
+/// the task's log, and checks that `summary.json` exists.
+pub fn run_analysis(ctx: &Context, task: &Task) -> Result<StageEnd, SweepError> {
+    let run_dir = task.dir.join(RUN_DIR);
+    let analysis = task.dir.join(ANALYSIS_DIR);
+    let _ = std::fs::remove_dir_all(&analysis);
+    let args: Vec<OsString> = vec!["analyze".into(), run_dir.into(), "--out".into(), analysis.into()];
+    Ok(match stage(ctx, &task.dir.join(LOG_FILE), &args)? {
+        ChildEnd::Stopped => StageEnd::Stopped,
+        ChildEnd::Exited(s) if !s.success() => StageEnd::Failed { stage: "analyze".into(), reason: describe(&s) },
+        ChildEnd::Exited(_) if !task.dir.join(SUMMARY_FILE).is_file() => StageEnd::Failed {
+            stage: "outputs".into(),
+            reason: format!("colony analyze exited 0 but {} is missing", task.dir.join(SUMMARY_FILE).display()),
+        },
+        ChildEnd::Exited(_) => StageEnd::Ok,
+    })
+}
+
+/// Runs `colony_exe args...` with stdout and stderr appended to the log, under supervision.
+fn stage(ctx: &Context, log_path: &Path, args: &[OsString]) -> Result<ChildEnd, SweepError> {
+    let mut log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(log_path)
+        .map_err(|e| SweepError::io("opening log", log_path, e))?;
+    let shown: Vec<String> = args.iter().map(|a| a.to_string_lossy().into_owned()).collect();
+    let when = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+    writeln!(log, "=== [unix {when}] {} {}", ctx.colony_exe.display(), shown.join(" "))
+        .map_err(|e| SweepError::io("writing log", log_path, e))?;
+    let out = log.try_clone().map_err(|e| SweepError::io("opening log", log_path, e))?;
+    let mut cmd = Command::new(&ctx.colony_exe);
+    cmd.args(args).stdin(Stdio::null()).stdout(out).stderr(log);
+    supervise(cmd, &ctx.colony_exe.display().to_string(), ctx.grace)
+}
