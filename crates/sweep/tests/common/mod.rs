@@ -1,0 +1,125 @@
+//! Test helpers: a fake `colony` executable (a shell script) and a driver for the `colony-sweep` binary.
+#![allow(dead_code)]
+
+use std::os::unix::fs::PermissionsExt;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The fake colony. `run` copies the config into the three outputs (so outputs are a pure function of the
+/// config, as real runs are of config + seed) and `analyze` derives a summary from `aspect_ratio` and `seed`.
+/// Knobs (environment): FAKE_CALLS (file: one line per invocation), FAKE_PIDS (file: pids of the script and
+/// of its `sleep` child), FAKE_SLEEP (seconds `run` sleeps in a child process), FAKE_FAIL_SEED (seed whose
+/// run exits 1), FAKE_NO_LINEAGE (run exits 0 without writing lineage.csv).
+pub const FAKE_COLONY: &str = r#"#!/bin/bash
+set -eu
+cmd="$1"; shift
+field() { sed -n "s/^$1 = //p" "$2" | head -1; }
+case "$cmd" in
+run)
+    [ "$1" = --config ] && [ "$3" = --out ] && [ "$5" = --force ] || { echo "bad args: $*" >&2; exit 2; }
+    cfg="$2"; out="$4"
+    seed=$(field seed "$cfg")
+    [ -n "${FAKE_CALLS:-}" ] && echo "run $cfg" >> "$FAKE_CALLS"
+    [ -n "${FAKE_PIDS:-}" ] && echo "$$" >> "$FAKE_PIDS"
+    echo "fake colony running $cfg"
+    if [ "${FAKE_FAIL_SEED:-}" = "$seed" ]; then echo "fake failure for seed $seed" >&2; exit 1; fi
+    if [ -n "${FAKE_SLEEP:-}" ]; then
+        sleep "$FAKE_SLEEP" & s=$!
+        [ -n "${FAKE_PIDS:-}" ] && echo "$s" >> "$FAKE_PIDS"
+        wait "$s"
+    fi
+    rm -rf "$out"; mkdir -p "$out"
+    cp "$cfg" "$out/trajectory.gsd"
+    [ -z "${FAKE_NO_LINEAGE:-}" ] && { echo "id,parent"; cat "$cfg"; } > "$out/lineage.csv"
+    echo "{\"seed\": $seed}" > "$out/run.json"
+    ;;
+analyze)
+    run="$1"; [ "$2" = --out ] || exit 2; out="$3"
+    [ -n "${FAKE_CALLS:-}" ] && echo "analyze $run" >> "$FAKE_CALLS"
+    ar=$(field aspect_ratio "$run/trajectory.gsd"); seed=$(field seed "$run/trajectory.gsd")
+    mkdir -p "$out"
+    awk -v a="$ar" -v s="$seed" 'BEGIN { printf "{\"tau_bar\": %.17g, \"H0\": %.17g, \"defects\": {\"plus\": %d, \"minus\": %d}, \"label\": \"x\"}\n", a * s, 1 / (a + s), s, s + 1 }' > "$out/summary.json"
+    ;;
+*) echo "unknown command $cmd" >&2; exit 2 ;;
+esac
+"#;
+
+/// A temporary sweep workspace.
+pub struct Sandbox {
+    pub dir: tempfile::TempDir,
+    pub colony: PathBuf,
+    pub calls: PathBuf,
+    pub pids: PathBuf,
+}
+
+impl Sandbox {
+    pub fn new() -> Sandbox {
+        let dir = tempfile::tempdir().unwrap();
+        let colony = dir.path().join("fake-colony");
+        write_exec(&colony, FAKE_COLONY);
+        let calls = dir.path().join("calls.txt");
+        let pids = dir.path().join("pids.txt");
+        Sandbox { dir, colony, calls, pids }
+    }
+
+    pub fn path(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// Writes a manifest `name.toml` with the given axes and returns its path. Output root: `<name>-out`.
+    pub fn manifest(&self, name: &str, extra: &str) -> PathBuf {
+        let p = self.path().join(format!("{name}.toml"));
+        std::fs::write(&p, format!("out = \"{name}-out\"\n{extra}")).unwrap();
+        p
+    }
+
+    /// The `colony-sweep` command with the fake colony and the call log wired in.
+    pub fn sweep(&self) -> Command {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_colony-sweep"));
+        c.arg("--colony-exe").arg(&self.colony).env("FAKE_CALLS", &self.calls).env("FAKE_PIDS", &self.pids);
+        c.current_dir(self.path());
+        c
+    }
+
+    pub fn run(&self, args: &[&str]) -> Output {
+        self.sweep().args(args).output().unwrap()
+    }
+
+    /// Lines of the call log (empty if none).
+    pub fn calls(&self) -> Vec<String> {
+        std::fs::read_to_string(&self.calls).unwrap_or_default().lines().map(str::to_string).collect()
+    }
+
+    pub fn clear_calls(&self) {
+        let _ = std::fs::remove_file(&self.calls);
+    }
+}
+
+pub fn write_exec(path: &Path, text: &str) {
+    std::fs::write(path, text).unwrap();
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
+
+pub fn text(o: &Output) -> String {
+    format!("stdout:\n{}\nstderr:\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// The standard test manifest body: 2 aspect ratios × 2 seeds (+ optional more), analysis on.
+pub const AXES_2X2: &str = "analyze = true\n[base]\nmax_cells = 50\n[axes]\naspect_ratio = [2.0, 10.0]\nseed = [1, 2]\n";
+
+/// Bytes of every file under `dir`, by relative path (for comparing output trees).
+pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    fn walk(base: &Path, d: &Path, out: &mut std::collections::BTreeMap<String, Vec<u8>>) {
+        for e in std::fs::read_dir(d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(base, &p, out);
+            } else {
+                out.insert(p.strip_prefix(base).unwrap().display().to_string(), std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    walk(dir, dir, &mut out);
+    out
+}
