@@ -1,1 +1,243 @@
-//! (to be written)
+//! Finite-time Lyapunov exponents (FTLE) of a 2D flow, on analytic flows or
+//! on the gridded velocity fields of successive frames.
+//!
+//! Tracers are advected with classical RK4 from t0 to t0 + T. The flow-map
+//! gradient F = ∂φ/∂x0 at each seed comes from four auxiliary tracers at
+//! x0 ± δ·ê_x, x0 ± δ·ê_y (centred differences), the Cauchy–Green tensor is
+//! C = FᵀF and FTLE = ln λ_max(C) / (2|T|) (Haller 2001; Shadden, Lekien &
+//! Marsden 2005). A colony that grows uniformly, v = c·r, has F = e^{cT}·I and
+//! FTLE = c = ½ d ln A/dt; so the seed's question — is there chaotic stretching
+//! beyond the expansion? — is answered by FTLE − ½ d ln A/dt (the "relative" FTLE).
+
+use rayon::prelude::*;
+
+use crate::fields::Fields;
+use crate::grid::{Grid, GridSpec};
+use crate::msd::fit_line;
+
+/// A velocity field v(t, x, y); `None` where it is undefined (outside the data).
+pub trait VelocityField: Sync {
+    fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]>;
+}
+
+/// Wraps a closure `|t, x, y| [vx, vy]` as a [`VelocityField`].
+pub struct AnalyticFlow<F>(pub F);
+
+impl<F: Fn(f64, f64, f64) -> [f64; 2] + Sync> VelocityField for AnalyticFlow<F> {
+    fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]> {
+        Some((self.0)(t, x, y))
+    }
+}
+
+/// Velocity fields of successive frames: bilinear in space within each frame,
+/// linear in time between the two frames around t. Undefined before the first
+/// and after the last frame and where either frame's field is NaN/outside its grid.
+pub struct GriddedFlow {
+    times: Vec<f64>,
+    vx: Vec<Grid>,
+    vy: Vec<Grid>,
+}
+
+/// Errors building a [`GriddedFlow`].
+#[derive(Debug, thiserror::Error)]
+pub enum FlowError {
+    #[error("need at least two frames, got {0}")]
+    TooFewFrames(usize),
+    #[error("frame times must be finite and strictly increasing (frame {0})")]
+    Times(usize),
+}
+
+impl GriddedFlow {
+    /// From `(time, fields)` per frame, using the density-normalised velocity.
+    pub fn from_fields(frames: &[(f64, &Fields)]) -> Result<Self, FlowError> {
+        if frames.len() < 2 {
+            return Err(FlowError::TooFewFrames(frames.len()));
+        }
+        for k in 0..frames.len() {
+            if !frames[k].0.is_finite() || (k > 0 && frames[k].0 <= frames[k - 1].0) {
+                return Err(FlowError::Times(k));
+            }
+        }
+        Ok(GriddedFlow {
+            times: frames.iter().map(|f| f.0).collect(),
+            vx: frames.iter().map(|f| Grid { spec: f.1.spec, data: f.1.vx.clone() }).collect(),
+            vy: frames.iter().map(|f| Grid { spec: f.1.spec, data: f.1.vy.clone() }).collect(),
+        })
+    }
+}
+
+impl VelocityField for GriddedFlow {
+    fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]> {
+        let n = self.times.len();
+        if !(t >= self.times[0] && t <= self.times[n - 1]) {
+            return None;
+        }
+        // Frame k with times[k] ≤ t < times[k+1] (the last interval is closed).
+        let k = self.times.partition_point(|&s| s <= t).saturating_sub(1).min(n - 2);
+        let s = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);
+        let at = |m: usize| Some([self.vx[m].at(x, y)?, self.vy[m].at(x, y)?]);
+        let a = at(k)?;
+        if s == 0.0 {
+            return Some(a);
+        }
+        let b = at(k + 1)?;
+        Some([(1.0 - s) * a[0] + s * b[0], (1.0 - s) * a[1] + s * b[1]])
+    }
+}
+
+/// One RK4 step of dx/dt = v(t, x).
+fn rk4<V: VelocityField + ?Sized>(flow: &V, t: f64, p: [f64; 2], h: f64) -> Option<[f64; 2]> {
+    let k1 = flow.velocity(t, p[0], p[1])?;
+    let k2 = flow.velocity(t + h / 2.0, p[0] + h / 2.0 * k1[0], p[1] + h / 2.0 * k1[1])?;
+    let k3 = flow.velocity(t + h / 2.0, p[0] + h / 2.0 * k2[0], p[1] + h / 2.0 * k2[1])?;
+    let k4 = flow.velocity(t + h, p[0] + h * k3[0], p[1] + h * k3[1])?;
+    Some([
+        p[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        p[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+    ])
+}
+
+/// Advect a tracer from `p` at `t0` over `duration` (may be negative) in steps of at most `dt`.
+/// `None` if the tracer leaves the region where the field is defined.
+pub fn advect<V: VelocityField + ?Sized>(flow: &V, p: [f64; 2], t0: f64, duration: f64, dt: f64) -> Option<[f64; 2]> {
+    let steps = (duration.abs() / dt).ceil().max(1.0) as usize;
+    let h = duration / steps as f64;
+    let mut q = p;
+    for n in 0..steps {
+        // t from the step count, not by accumulation, so the last step ends exactly at t0 + T.
+        q = rk4(flow, t0 + n as f64 * h, q, h)?;
+    }
+    Some(q)
+}
+
+/// FTLE parameters.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FtleParams {
+    /// Start time and integration time T (negative for backward FTLE).
+    pub t0: f64,
+    pub duration: f64,
+    /// Largest RK4 step.
+    pub dt: f64,
+    /// Offset δ of the auxiliary tracers (`None`: half the seed spacing).
+    pub delta: Option<f64>,
+}
+
+/// FTLE on a grid of seeds, with summary statistics.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FtleResult {
+    pub params: FtleParams,
+    /// Seed grid; `ftle` is row-major on it (NaN: not seeded or tracer lost).
+    pub spec: GridSpec,
+    #[serde(skip)]
+    pub ftle: Vec<f64>,
+    /// Summary of the finite values.
+    pub n: usize,
+    pub mean: f64,
+    pub median: f64,
+    pub std: f64,
+    pub max: f64,
+    /// Uniform dilation rate ½ d ln A/dt used for the relative FTLE (0 if not given).
+    pub dilation_rate: f64,
+    /// mean − dilation_rate.
+    pub mean_relative: f64,
+}
+
+impl FtleResult {
+    /// The raw FTLE as a grid.
+    pub fn grid(&self) -> Grid {
+        Grid { spec: self.spec, data: self.ftle.clone() }
+    }
+    /// FTLE − dilation_rate as a grid.
+    pub fn relative_grid(&self) -> Grid {
+        Grid { spec: self.spec, data: self.ftle.iter().map(|v| v - self.dilation_rate).collect() }
+    }
+}
+
+/// FTLE at the points of `seeds` where `seed_mask` (row-major on `seeds`, `None`: all) is true.
+pub fn ftle<V: VelocityField + ?Sized>(
+    flow: &V,
+    seeds: GridSpec,
+    seed_mask: Option<&[bool]>,
+    params: &FtleParams,
+    dilation_rate: f64,
+) -> FtleResult {
+    let delta = params.delta.unwrap_or(0.5 * seeds.spacing);
+    let t = params.duration.abs();
+    let values: Vec<f64> = (0..seeds.len())
+        .into_par_iter()
+        .map(|k| {
+            if seed_mask.is_some_and(|m| !m[k]) {
+                return f64::NAN;
+            }
+            let (x, y) = (seeds.x(k % seeds.nx), seeds.y(k / seeds.nx));
+            let go = |dx: f64, dy: f64| advect(flow, [x + dx, y + dy], params.t0, params.duration, params.dt);
+            let (Some(xp), Some(xm), Some(yp), Some(ym)) = (go(delta, 0.0), go(-delta, 0.0), go(0.0, delta), go(0.0, -delta))
+            else {
+                return f64::NAN;
+            };
+            // F columns: ∂φ/∂x0 and ∂φ/∂y0.
+            let (a, c) = ((xp[0] - xm[0]) / (2.0 * delta), (xp[1] - xm[1]) / (2.0 * delta));
+            let (b, d) = ((yp[0] - ym[0]) / (2.0 * delta), (yp[1] - ym[1]) / (2.0 * delta));
+            // C = FᵀF = [[a²+c², ab+cd], [ab+cd, b²+d²]].
+            let (c11, c12, c22) = (a * a + c * c, a * b + c * d, b * b + d * d);
+            let tr = c11 + c22;
+            let disc = ((c11 - c22).powi(2) + 4.0 * c12 * c12).sqrt();
+            let lmax = 0.5 * (tr + disc);
+            if lmax > 0.0 && t > 0.0 {
+                lmax.ln() / (2.0 * t)
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let mut fin: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    fin.sort_by(f64::total_cmp);
+    let n = fin.len();
+    let mean = if n > 0 { fin.iter().sum::<f64>() / n as f64 } else { f64::NAN };
+    let std = if n > 1 { (fin.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { f64::NAN };
+    let median = if n == 0 { f64::NAN } else if n % 2 == 1 { fin[n / 2] } else { 0.5 * (fin[n / 2 - 1] + fin[n / 2]) };
+    FtleResult {
+        params: params.clone(),
+        spec: seeds,
+        ftle: values,
+        n,
+        mean,
+        median,
+        std,
+        max: fin.last().copied().unwrap_or(f64::NAN),
+        dilation_rate,
+        mean_relative: mean - dilation_rate,
+    }
+}
+
+/// Uniform dilation rate ½ d ln A/dt: half the least-squares slope of ln A
+/// versus t. `None` with fewer than two positive areas at distinct times.
+pub fn dilation_rate(times: &[f64], areas: &[f64]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = times.iter().zip(areas).filter(|(_, a)| **a > 0.0).map(|(t, a)| (*t, a.ln())).collect();
+    fit_line(&pts).map(|(slope, _)| 0.5 * slope)
+}
+
+/// Colony area as the sum of rod areas, (l − d0)·d0 + π d0²/4 per
+/// spherocylinder of tip-to-tip length l (rods shorter than d0 count as disks).
+pub fn rod_area(snap: &crate::Snapshot) -> f64 {
+    let d = snap.diameter;
+    snap.rods.iter().map(|r| (r.length - d).max(0.0) * d + std::f64::consts::PI * d * d / 4.0).sum()
+}
+
+/// FTLE of a sequence of frames over their whole time span: seeds on the
+/// first frame's grid (spacing × `seed_stride`) inside its colony mask, the
+/// dilation rate from the mask areas of all frames.
+pub fn ftle_of_frames(frames: &[(f64, &Fields)], seed_stride: usize, dt: f64) -> Result<FtleResult, FlowError> {
+    let flow = GriddedFlow::from_fields(frames)?;
+    let first = frames[0].1;
+    let stride = seed_stride.max(1);
+    let s = first.spec;
+    let seeds = GridSpec { origin: s.origin, spacing: s.spacing * stride as f64, nx: s.nx.div_ceil(stride), ny: s.ny.div_ceil(stride) };
+    let mask: Vec<bool> = (0..seeds.len()).map(|k| first.mask[s.index((k % seeds.nx) * stride, (k / seeds.nx) * stride)]).collect();
+    let times: Vec<f64> = frames.iter().map(|f| f.0).collect();
+    let areas: Vec<f64> = frames.iter().map(|f| f.1.mask_area()).collect();
+    let rate = dilation_rate(&times, &areas).unwrap_or(0.0);
+    let t0 = times[0];
+    let params = FtleParams { t0, duration: times[times.len() - 1] - t0, dt, delta: Some(0.5 * s.spacing) };
+    Ok(ftle(&flow, seeds, Some(&mask), &params, rate))
+}
