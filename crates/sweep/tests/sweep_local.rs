@@ -136,7 +136,7 @@ fn bad_input_is_exit_code_2_with_the_field_named() {
 }
 
 /// Runs the sweep of `manifest` uninterrupted in a fresh sandbox and returns its aggregate files.
-fn reference_aggregate(body: &str) -> std::collections::BTreeMap<String, Vec<u8>> {
+fn reference_aggregate(body: &str) -> std::collections::BTreeMap<String, String> {
     let sb = Sandbox::new();
     let m = sb.manifest("k", body);
     assert!(sb.run(&["run", m.to_str().unwrap(), "-j", "2"]).status.success());

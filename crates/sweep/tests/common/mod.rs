@@ -5,44 +5,12 @@ use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The fake colony. `run` copies the config into the three outputs (so outputs are a pure function of the
+/// The fake colony (tests/fake-colony.sh, also used by scripts/ci-sweep.sh). `run` copies the config into the three outputs (so outputs are a pure function of the
 /// config, as real runs are of config + seed) and `analyze` derives a summary from `aspect_ratio` and `seed`.
 /// Knobs (environment): FAKE_CALLS (file: one line per invocation), FAKE_PIDS (file: pids of the script and
 /// of its `sleep` child), FAKE_SLEEP (seconds `run` sleeps in a child process), FAKE_FAIL_SEED (seed whose
 /// run exits 1), FAKE_NO_LINEAGE (run exits 0 without writing lineage.csv).
-pub const FAKE_COLONY: &str = r#"#!/bin/bash
-set -eu
-cmd="$1"; shift
-field() { sed -n "s/^$1 = //p" "$2" | head -1; }
-case "$cmd" in
-run)
-    [ "$1" = --config ] && [ "$3" = --out ] && [ "$5" = --force ] || { echo "bad args: $*" >&2; exit 2; }
-    cfg="$2"; out="$4"
-    seed=$(field seed "$cfg")
-    [ -n "${FAKE_CALLS:-}" ] && echo "run $cfg" >> "$FAKE_CALLS"
-    [ -n "${FAKE_PIDS:-}" ] && echo "$$" >> "$FAKE_PIDS"
-    echo "fake colony running $cfg"
-    if [ "${FAKE_FAIL_SEED:-}" = "$seed" ]; then echo "fake failure for seed $seed" >&2; exit 1; fi
-    if [ -n "${FAKE_SLEEP:-}" ]; then
-        sleep "$FAKE_SLEEP" & s=$!
-        [ -n "${FAKE_PIDS:-}" ] && echo "$s" >> "$FAKE_PIDS"
-        wait "$s"
-    fi
-    rm -rf "$out"; mkdir -p "$out"
-    cp "$cfg" "$out/trajectory.gsd"
-    [ -z "${FAKE_NO_LINEAGE:-}" ] && { echo "id,parent"; cat "$cfg"; } > "$out/lineage.csv"
-    echo "{\"seed\": $seed}" > "$out/run.json"
-    ;;
-analyze)
-    run="$1"; [ "$2" = --out ] || exit 2; out="$3"
-    [ -n "${FAKE_CALLS:-}" ] && echo "analyze $run" >> "$FAKE_CALLS"
-    ar=$(field aspect_ratio "$run/trajectory.gsd"); seed=$(field seed "$run/trajectory.gsd")
-    mkdir -p "$out"
-    awk -v a="$ar" -v s="$seed" 'BEGIN { printf "{\"tau_bar\": %.17g, \"H0\": %.17g, \"defects\": {\"plus\": %d, \"minus\": %d}, \"label\": \"x\"}\n", a * s, 1 / (a + s), s, s + 1 }' > "$out/summary.json"
-    ;;
-*) echo "unknown command $cmd" >&2; exit 2 ;;
-esac
-"#;
+pub const FAKE_COLONY: &str = include_str!("../fake-colony.sh");
 
 /// A temporary sweep workspace.
 pub struct Sandbox {
@@ -107,16 +75,16 @@ pub fn text(o: &Output) -> String {
 /// The standard test manifest body: 2 aspect ratios × 2 seeds (+ optional more), analysis on.
 pub const AXES_2X2: &str = "analyze = true\n[base]\nmax_cells = 50\n[axes]\naspect_ratio = [2.0, 10.0]\nseed = [1, 2]\n";
 
-/// Bytes of every file under `dir`, by relative path (for comparing output trees).
-pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+/// Contents (lossy UTF-8) of every file under `dir`, by relative path (for comparing output trees).
+pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, String> {
     let mut out = std::collections::BTreeMap::new();
-    fn walk(base: &Path, d: &Path, out: &mut std::collections::BTreeMap<String, Vec<u8>>) {
+    fn walk(base: &Path, d: &Path, out: &mut std::collections::BTreeMap<String, String>) {
         for e in std::fs::read_dir(d).unwrap() {
             let p = e.unwrap().path();
             if p.is_dir() {
                 walk(base, &p, out);
             } else {
-                out.insert(p.strip_prefix(base).unwrap().display().to_string(), std::fs::read(&p).unwrap());
+                out.insert(p.strip_prefix(base).unwrap().display().to_string(), String::from_utf8_lossy(&std::fs::read(&p).unwrap()).into_owned());
             }
         }
     }
