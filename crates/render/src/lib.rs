@@ -25,6 +25,7 @@ pub mod colormap;
 pub mod drawing;
 mod error;
 pub mod geom;
+pub mod plot;
 pub mod raster;
 pub mod rods;
 pub mod svg;
