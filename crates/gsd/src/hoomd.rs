@@ -219,12 +219,6 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
             None
         }
     };
-    let scalar = |name: &str| -> Result<Option<Vec<u8>>> {
-        Ok(match src(name) {
-            Some(f) => r.read_bytes(f, name)?.map(|(_, b)| b),
-            None => None,
-        })
-    };
     let d = HoomdFrame::default();
     let mut out = HoomdFrame { log_particles: Vec::new(), log_scalars: Vec::new(), ..d.clone() };
     if let Some(f) = src("configuration/step") {
@@ -233,8 +227,8 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
     if let Some(f) = src("configuration/dimensions") {
         out.dimensions = one::<u8>(r, f, "configuration/dimensions")?;
     }
-    if let Some(b) = scalar("configuration/box")? {
-        let v: Vec<f32> = b.chunks_exact(4).map(f32::decode_le).collect();
+    if let Some(f) = src("configuration/box") {
+        let v = read_floats(r, f, "configuration/box")?;
         out.box_ = v.try_into().map_err(|v: Vec<f32>| bad(format!("configuration/box has {} values, expected 6", v.len())))?;
     }
     let n_of = |f: u64| -> Result<u64> {
@@ -269,15 +263,15 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
         None => vec![0; n_us],
     };
     out.position = match per_particle("particles/position", 3)? {
-        Some(f) => read_typed::<f32>(r, f, "particles/position")?.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        Some(f) => read_floats(r, f, "particles/position")?.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
         None => vec![[0.0; 3]; n_us],
     };
     out.orientation = match per_particle("particles/orientation", 4)? {
-        Some(f) => read_typed::<f32>(r, f, "particles/orientation")?.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
+        Some(f) => read_floats(r, f, "particles/orientation")?.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
         None => vec![[1.0, 0.0, 0.0, 0.0]; n_us],
     };
     out.diameter = match per_particle("particles/diameter", 1)? {
-        Some(f) => read_typed::<f32>(r, f, "particles/diameter")?,
+        Some(f) => read_floats(r, f, "particles/diameter")?,
         None => vec![1.0; n_us],
     };
     for name in r.chunk_names() {
@@ -301,6 +295,14 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
         }
     }
     Ok(out)
+}
+
+/// Float chunks may be f32 (HOOMD) or f64 (gsd >= 4 keeps float64 input); both become f32.
+fn read_floats(r: &GsdReader, f: u64, name: &str) -> Result<Vec<f32>> {
+    match r.find_chunk(f, name).map(|c| c.ty) {
+        Some(GsdType::F64) => Ok(read_typed::<f64>(r, f, name)?.into_iter().map(|x| x as f32).collect()),
+        _ => read_typed::<f32>(r, f, name),
+    }
 }
 
 fn read_typed<T: GsdScalar>(r: &GsdReader, f: u64, name: &str) -> Result<Vec<T>> {

@@ -160,5 +160,29 @@ pub(crate) fn repair(raw: &mut RawFile, keep: u64) -> Result<()> {
         raw.set_len(end)?;
         raw.sync()?;
     }
+    // Stale copies of moved blocks below the cut may still hold entries or names of dropped
+    // frames: zero every byte that nothing references any more.
+    let mut used: Vec<(u64, u64)> = kept.iter().map(|e| (e.location as u64, Parsed::data_end(e))).collect();
+    used.push((0, HEADER_SIZE));
+    used.push((header.index_location, header.index_location + header.index_allocated_entries * ENTRY_SIZE));
+    used.push((header.namelist_location, header.namelist_location + header.namelist_allocated_entries * NAME_UNIT));
+    used.sort_unstable();
+    let mut pos = 0;
+    let mut zeroed = false;
+    for (start, stop) in used.into_iter().chain([(end, end)]) {
+        if start > pos {
+            let mut gap = vec![0u8; (start - pos) as usize];
+            raw.pread(pos, &mut gap)?;
+            if gap.iter().any(|&c| c != 0) {
+                gap.fill(0);
+                raw.pwrite(pos, &gap)?;
+                zeroed = true;
+            }
+        }
+        pos = pos.max(stop);
+    }
+    if zeroed {
+        raw.sync()?;
+    }
     Ok(())
 }

@@ -225,10 +225,9 @@ impl GsdWriter {
         self.write_raw(name, T::TYPE, n, m, encode_slice(data))
     }
 
-    /// Add a UTF-8 text chunk (type `char`, N = bytes + 1 for a NUL terminator, M = 1).
+    /// Add a UTF-8 text chunk (type `char`, N = bytes, M = 1, no NUL: as gsd.fl writes a `str`).
     pub fn write_chars(&mut self, name: &str, text: &str) -> Result<()> {
-        let mut bytes = text.as_bytes().to_vec();
-        bytes.push(0);
+        let bytes = text.as_bytes().to_vec();
         self.write_raw(name, GsdType::Char, bytes.len() as u64, 1, bytes)
     }
 
