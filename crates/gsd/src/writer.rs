@@ -92,7 +92,7 @@ impl GsdWriter {
         index_entries: u64,
         namelist_bytes: u64,
     ) -> Result<GsdWriter> {
-        assert!(index_entries > 0 && namelist_bytes > 0 && namelist_bytes % NAME_UNIT == 0);
+        assert!(index_entries > 0 && namelist_bytes > 0 && (namelist_bytes / NAME_UNIT) * NAME_UNIT == namelist_bytes);
         let file = OpenOptions::new()
             .read(true)
             .write(true)
