@@ -5,7 +5,7 @@
 //! Module owners (parallel development, keep to your files):
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `ftle` — continuum fields and defect dynamics.
-//! - `table`, `order`, `lineage`, `phylo`, `alleles`, `neighbors` — input tables, order and genetics.
+//! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
 
 pub mod snapshot;
 
@@ -23,5 +23,6 @@ pub mod order;
 pub mod lineage;
 pub mod phylo;
 pub mod alleles;
+pub mod interface;
 
 pub use snapshot::{Rod, Snapshot};

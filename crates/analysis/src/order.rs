@@ -15,7 +15,7 @@ use serde::Serialize;
 use std::io::Write;
 
 /// Parameters of [`orientational_order`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct OrderParams {
     /// Bin width in r (length units). Default 0.05 (half a default rod diameter).
     pub bin_width: f64,

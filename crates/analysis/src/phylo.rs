@@ -139,7 +139,7 @@ impl Phylo {
 }
 
 /// Parameters of [`tau_map`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct TauParams {
     /// Neighbourhood size λ in r_cut = √(λ d0 l0 / π). Default 125 (seed).
     pub lambda: f64,
