@@ -51,6 +51,14 @@ impl Drawing {
         std::fs::write(path, bytes).map_err(|source| RenderError::Io { path: path.display().to_string(), source })
     }
 
+    /// Write a small indexed-colour PNG (≤ 256 colours, see [`raster::encode_png_indexed`]),
+    /// e.g. for pictures embedded in documentation.
+    pub fn save_png_compact(&self, path: impl AsRef<FsPath>) -> Result<(), RenderError> {
+        let path = path.as_ref();
+        let bytes = raster::encode_png_indexed(&raster::render_rgba(self)?, self.dpi, 3)?;
+        std::fs::write(path, bytes).map_err(|source| RenderError::Io { path: path.display().to_string(), source })
+    }
+
     /// Write `<stem>.png` and `<stem>.svg`.
     pub fn save_both(&self, stem: impl AsRef<FsPath>) -> Result<(), RenderError> {
         let stem = stem.as_ref();

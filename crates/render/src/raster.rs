@@ -246,6 +246,8 @@ pub fn encode_png(img: &RgbaImage, dpi: f64) -> Result<Vec<u8>, RenderError> {
         enc.set_color(if opaque { png::ColorType::Rgb } else { png::ColorType::Rgba });
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::Default);
+        // per-row filter choice: 20–40 % smaller files for plots and colonies
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let ppm = (dpi / 0.0254).round() as u32; // pixels per metre
         enc.set_pixel_dims(Some(png::PixelDimensions { xppu: ppm, yppu: ppm, unit: png::Unit::Meter }));
         let mut w = enc.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
@@ -263,4 +265,31 @@ pub fn encode_png(img: &RgbaImage, dpi: f64) -> Result<Vec<u8>, RenderError> {
 /// Render and encode as PNG bytes.
 pub fn to_png(d: &Drawing) -> Result<Vec<u8>, RenderError> {
     encode_png(&render_rgba(d)?, d.dpi)
+}
+
+/// Encode as an indexed (≤ 256 colour) PNG, quantised with NeuQuant (Dekker 1994, via the
+/// `color_quant` crate; `sample` 1 = best, 30 = fastest). Colonies coloured by a map
+/// compress 2–4× better this way, at the cost of slightly stepped anti-aliasing.
+pub fn encode_png_indexed(img: &RgbaImage, dpi: f64, sample: i32) -> Result<Vec<u8>, RenderError> {
+    let nq = color_quant::NeuQuant::new(sample.clamp(1, 30), 256, &img.data);
+    let map = nq.color_map_rgba();
+    let indices: Vec<u8> = img.data.chunks_exact(4).map(|c| nq.index_of(c) as u8).collect();
+    let rgb: Vec<u8> = map.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect();
+    let alpha: Vec<u8> = map.chunks_exact(4).map(|c| c[3]).collect();
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, img.width, img.height);
+        enc.set_color(png::ColorType::Indexed);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_palette(rgb);
+        if alpha.iter().any(|&a| a != 255) {
+            enc.set_trns(alpha);
+        }
+        enc.set_compression(png::Compression::Best);
+        let ppm = (dpi / 0.0254).round() as u32;
+        enc.set_pixel_dims(Some(png::PixelDimensions { xppu: ppm, yppu: ppm, unit: png::Unit::Meter }));
+        let mut w = enc.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
+        w.write_image_data(&indices).map_err(|e| RenderError::Png(e.to_string()))?;
+    }
+    Ok(out)
 }

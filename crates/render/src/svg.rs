@@ -177,7 +177,7 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
                     &RgbaImage { width: image.width, height: image.height, data: image.rgba.clone() },
                     d.dpi,
                 )?;
-                let rendering = if image.smooth { "" } else { " style=\"image-rendering:pixelated\"" };
+                let rendering = if image.smooth { "" } else { " image-rendering=\"optimizeSpeed\" style=\"image-rendering:pixelated\"" };
                 writeln!(
                     s,
                     "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\"{rendering}{clip} \

@@ -313,8 +313,9 @@ impl Axes {
             d.text(pt(p.center().x, y), &self.xlabel, TextStyle::new(ls).align(HAlign::Center, VAlign::Top));
         }
         if !self.ylabel.is_empty() {
-            // rotated label: its "top" (ascender side) faces left
-            let x = p.x0 - tick - pad - widest - pad - ls * m.ascender;
+            // rotated 90°: the glyphs' ascender side faces left, the descender side right,
+            // so the baseline sits one descender left of the tick labels
+            let x = p.x0 - tick - pad - widest - pad - ls * m.descender;
             d.text(pt(x, p.center().y), &self.ylabel, TextStyle::new(ls).align(HAlign::Center, VAlign::Baseline).rotated(90.0));
         }
     }
