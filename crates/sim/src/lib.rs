@@ -18,6 +18,7 @@ pub mod integrator;
 pub mod neighbor;
 pub mod params;
 pub mod rng;
+pub mod run;
 pub mod simulation;
 
 pub use colony::{Colony, Lineage, LineageRecord, State};

@@ -128,6 +128,11 @@ impl Params {
         Params::from_toml_table(table)
     }
 
+    /// True when the field named `name` holds a float (so an integer literal may be widened).
+    pub fn default_is_float(name: &str) -> bool {
+        matches!(toml::Value::try_from(Params::default()).ok().and_then(|t| t.get(name).cloned()), Some(toml::Value::Float(_)))
+    }
+
     /// Rod diameter d0 = l0 / aspect ratio.
     pub fn diameter(&self) -> f64 {
         1.0 / self.aspect_ratio

@@ -1,0 +1,148 @@
+//! `colony run`: parameters from defaults ← config file ← flags, validated
+//! before anything is written; then a fresh run or a resumed one.
+
+use crate::progress::Reporter;
+use crate::UsageError;
+use anyhow::{Context, Result};
+use clap::{Arg, ArgAction, ArgMatches, Command};
+use colony_sim::params::{Params, FIELDS};
+use colony_sim::run::{self, output};
+use std::path::{Path, PathBuf};
+
+pub const DEFAULT_OUT: &str = "runs/default";
+
+fn flag(name: &str) -> String {
+    name.replace('_', "-")
+}
+
+pub fn command() -> Command {
+    let mut c = Command::new("run")
+        .about("Grow a colony from its initial condition, writing trajectory.gsd, lineage.csv and run.json")
+        .after_help(
+            "Units: lengths in l0 (division length), time in l0/g (g = mean growth rate), friction ζ = 1.\n\
+             Precedence: built-in defaults < --config FILE.toml < flags. Unknown keys, wrong types and\n\
+             out-of-range values are errors (exit code 2) and nothing is written.",
+        )
+        .arg(Arg::new("config").long("config").value_name("FILE.toml").value_parser(clap::value_parser!(PathBuf)).help("TOML file of parameters (same names as the flags, with underscores)"))
+        .arg(Arg::new("out").long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help(format!("output directory [default: {DEFAULT_OUT}]")))
+        .arg(Arg::new("force").long("force").action(ArgAction::SetTrue).help("replace the outputs of an existing run in --out"))
+        .arg(Arg::new("resume").long("resume").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).conflicts_with_all(["config", "out", "force"]).help("continue the killed run in DIR from its last checkpoint (bit-identical to an uninterrupted run)"))
+        .arg(Arg::new("quiet").long("quiet").short('q').action(ArgAction::SetTrue).help("no progress output"));
+    for f in FIELDS {
+        if f.name == "initial_csv" {
+            continue;
+        }
+        let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };
+        let mut help = format!("{}{unit}", f.help);
+        if f.name == "initial" {
+            help.push_str("; or a path to a CSV of rods (x, y, theta, length), which implies csv");
+        }
+        c = c.arg(Arg::new(f.name).long(Box::leak(flag(f.name).into_boxed_str()) as &str).value_name("VALUE").help(help).conflicts_with("resume"));
+    }
+    c
+}
+
+/// Interpret a flag value as TOML (number, bool), falling back to a string.
+fn toml_value(field: &str, text: &str) -> toml::Value {
+    let _ = field;
+    if let Ok(v) = text.parse::<i64>() {
+        return toml::Value::Integer(v);
+    }
+    if let Ok(v) = text.parse::<f64>() {
+        return toml::Value::Float(v);
+    }
+    match text {
+        "true" => toml::Value::Boolean(true),
+        "false" => toml::Value::Boolean(false),
+        _ => toml::Value::String(text.to_string()),
+    }
+}
+
+/// Defaults ← config ← flags, validated.
+pub fn params_from(m: &ArgMatches) -> Result<Params> {
+    let mut table = toml::Table::new();
+    if let Some(path) = m.get_one::<PathBuf>("config") {
+        let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read config {}: {e}", path.display())))?;
+        table = text.parse::<toml::Table>().map_err(|e| UsageError(format!("{}: {}", path.display(), e.to_string().trim_end())))?;
+    }
+    for f in FIELDS {
+        if let Some(v) = m.get_one::<String>(f.name) {
+            if f.name == "initial" && !["single", "plus-half-defect", "minus-half-defect", "csv"].contains(&v.as_str()) {
+                table.insert("initial".into(), toml::Value::String("csv".into()));
+                table.insert("initial_csv".into(), toml::Value::String(v.clone()));
+                continue;
+            }
+            let val = toml_value(f.name, v);
+            // integers are accepted for float fields (e.g. --aspect-ratio 5)
+            let val = match (&val, Params::default_is_float(f.name)) {
+                (toml::Value::Integer(i), true) => toml::Value::Float(*i as f64),
+                _ => val,
+            };
+            table.insert(f.name.to_string(), val);
+        }
+    }
+    // integer literals in the config file for float fields are fine too
+    for (k, v) in table.iter_mut() {
+        if let (toml::Value::Integer(i), true) = (&*v, Params::default_is_float(k)) {
+            *v = toml::Value::Float(*i as f64);
+        }
+    }
+    let params = Params::from_toml_table(table).map_err(|e| UsageError(e.to_string()))?;
+    Ok(params)
+}
+
+fn prepare_out(out: &Path, force: bool) -> Result<()> {
+    let outputs = [output::TRAJECTORY, output::LINEAGE, output::RUN_JSON, output::CHECKPOINT, output::FAILURE_GSD];
+    if out.exists() {
+        if !out.is_dir() {
+            return Err(UsageError(format!("--out {} exists and is not a directory", out.display())).into());
+        }
+        let nonempty = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false);
+        if nonempty && !force {
+            return Err(UsageError(format!("output directory {} is not empty (use --force to replace its run, or --resume to continue it)", out.display())).into());
+        }
+        for f in outputs {
+            let p = out.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+            }
+        }
+    } else {
+        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    }
+    Ok(())
+}
+
+pub fn execute(m: &ArgMatches) -> Result<()> {
+    let quiet = m.get_flag("quiet");
+    let mut reporter = Reporter::new();
+    let mut cb = |p: &run::Progress| {
+        if !quiet {
+            reporter.update(p)
+        }
+    };
+    let summary = if let Some(dir) = m.get_one::<PathBuf>("resume") {
+        if !dir.join(output::CHECKPOINT).exists() {
+            return Err(UsageError(format!("--resume {}: no {} there (not a colony run directory?)", dir.display(), output::CHECKPOINT)).into());
+        }
+        run::resume(dir, &mut cb)?
+    } else {
+        let params = params_from(m)?;
+        // build the initial condition before touching the file system: a bad CSV writes nothing
+        let state = colony_sim::initial::initial_state(&params).map_err(|e| UsageError(e.to_string()))?;
+        let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from(DEFAULT_OUT));
+        prepare_out(&out, m.get_flag("force"))?;
+        if !quiet {
+            eprintln!("colony run: aspect ratio {}, stiffness ratio {:e}, up to {} cells, seed {}, {} threads → {}", params.aspect_ratio, params.stiffness_ratio, params.max_cells, params.seed, rayon::current_num_threads(), out.display());
+        }
+        run::start(params, state, &out, &mut cb)?
+    };
+    if !quiet {
+        reporter.finish();
+        eprintln!(
+            "done: {} cells at t = {:.4} l0/g after {} steps, {} frames, {:.1} s wall ({})",
+            summary.cells, summary.time, summary.steps, summary.frames, summary.wall_time_s, summary.stop_reason
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,287 @@
+//! A run on disk: frames, lineage, checkpoints, run.json, and resuming.
+//!
+//! Loop: advance to the next frame time t_k = k·frame_interval (or to
+//! max_time, or until the colony reaches max_cells), rebuild the neighbour
+//! list, check the state, commit the frame, and every `checkpoint_every`
+//! frames write the lineage, a checkpoint and run.json (each atomically).
+//! The last frame always holds the final state. Killing the process at any
+//! moment leaves a valid trajectory (GSD frames are committed in the spec's
+//! safe order), a valid lineage and a checkpoint to resume from.
+
+pub mod checkpoint;
+pub mod output;
+
+use crate::colony::State;
+use crate::initial::InitialError;
+use crate::params::Params;
+use crate::simulation::{SimError, Simulation};
+use checkpoint::{Checkpoint, CheckpointError};
+use colony_gsd::hoomd;
+use colony_gsd::{GsdError, GsdWriter};
+use output::*;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::{Instant, SystemTime};
+
+/// What can stop a run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{path}: {source}")]
+    Io { path: String, source: std::io::Error },
+    #[error(transparent)]
+    Gsd(#[from] GsdError),
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+    #[error(transparent)]
+    Initial(#[from] InitialError),
+    #[error("numerical failure: {0} (the trajectory ends with the last good frame; the failing state is in failure.gsd)")]
+    Sim(#[from] SimError),
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Io { path: path.display().to_string(), source: e }
+}
+
+/// Progress, reported about twice a second and at every frame.
+#[derive(Clone, Debug)]
+pub struct Progress {
+    pub cells: usize,
+    pub max_cells: u64,
+    pub time: f64,
+    pub max_time: f64,
+    pub steps: u64,
+    pub frames: u64,
+    /// steps per wall second in this session
+    pub steps_per_second: f64,
+    pub last_dt: f64,
+}
+
+/// The end of a run, as written to run.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSummary {
+    pub colony_version: &'static str,
+    pub status: &'static str,
+    pub stop_reason: String,
+    pub params: Params,
+    pub seed: u64,
+    pub integrator: &'static str,
+    pub threads: usize,
+    pub start_time: String,
+    pub end_time: String,
+    pub wall_time_s: f64,
+    pub steps: u64,
+    pub cells: usize,
+    pub cells_ever: u64,
+    pub time: f64,
+    pub frames: u64,
+    pub divisions: u64,
+    pub neighbor_rebuilds: u64,
+    pub pair_evaluations: u64,
+    pub error: Option<String>,
+}
+
+struct Driver<'p> {
+    sim: Simulation,
+    out: PathBuf,
+    gsd: GsdWriter,
+    frames_written: u64,
+    frame_index: u64,
+    wall_before: f64,
+    session: Instant,
+    session_steps0: u64,
+    start_time: String,
+    progress: &'p mut dyn FnMut(&Progress),
+}
+
+/// Start a fresh run in `out` (which must exist and hold no run) from `state`
+/// (see [`crate::initial::initial_state`]; building it first lets a caller
+/// reject a bad initial condition before anything is written).
+pub fn start(params: Params, state: State, out: &Path, progress: &mut dyn FnMut(&Progress)) -> Result<RunSummary, RunError> {
+    let gsd_path = out.join(TRAJECTORY);
+    let gsd = GsdWriter::create(&gsd_path, &format!("colony {}", env!("CARGO_PKG_VERSION")), hoomd::SCHEMA, hoomd::SCHEMA_VERSION)?;
+    let sim = Simulation::new(params, state);
+    let d = Driver { sim, out: out.to_path_buf(), gsd, frames_written: 0, frame_index: 0, wall_before: 0.0, session: Instant::now(), session_steps0: 0, start_time: rfc3339(SystemTime::now()), progress };
+    d.run(true)
+}
+
+/// Continue the run in `out` from its checkpoint. A complete run is left as it is.
+pub fn resume(out: &Path, progress: &mut dyn FnMut(&Progress)) -> Result<RunSummary, RunError> {
+    let ck = checkpoint::load(&out.join(CHECKPOINT))?;
+    let gsd_path = out.join(TRAJECTORY);
+    colony_gsd::truncate_frames(&gsd_path, ck.frames_written)?;
+    let gsd = GsdWriter::open_append(&gsd_path)?;
+    let mut sim = Simulation::new(ck.params.clone(), ck.state.clone());
+    sim.stats = ck.stats();
+    let steps0 = sim.stats.steps;
+    let d = Driver {
+        sim,
+        out: out.to_path_buf(),
+        gsd,
+        frames_written: ck.frames_written,
+        frame_index: ck.frame_index,
+        wall_before: ck.wall_time,
+        session: Instant::now(),
+        session_steps0: steps0,
+        start_time: ck.start_time.clone(),
+        progress,
+    };
+    if ck.complete {
+        return Ok(d.summary("complete", "already complete".into(), None));
+    }
+    d.run(false)
+}
+
+impl Driver<'_> {
+    fn done(&self) -> Option<String> {
+        let p = &self.sim.params;
+        if self.sim.num_cells() as u64 >= p.max_cells {
+            Some(format!("reached max_cells = {}", p.max_cells))
+        } else if self.sim.state.time >= p.max_time {
+            Some(format!("reached max_time = {}", p.max_time))
+        } else {
+            None
+        }
+    }
+
+    fn wall(&self) -> f64 {
+        self.wall_before + self.session.elapsed().as_secs_f64()
+    }
+
+    fn report(&mut self) {
+        let secs = self.session.elapsed().as_secs_f64().max(1e-9);
+        let p = Progress {
+            cells: self.sim.num_cells(),
+            max_cells: self.sim.params.max_cells,
+            time: self.sim.state.time,
+            max_time: self.sim.params.max_time,
+            steps: self.sim.stats.steps,
+            frames: self.frames_written,
+            steps_per_second: (self.sim.stats.steps - self.session_steps0) as f64 / secs,
+            last_dt: self.sim.stats.last_dt,
+        };
+        (self.progress)(&p);
+    }
+
+    fn run(mut self, fresh: bool) -> Result<RunSummary, RunError> {
+        if fresh {
+            self.frame()?;
+            self.checkpoint(false)?;
+        }
+        let mut last_report = Instant::now();
+        while self.done().is_none() {
+            let p = &self.sim.params;
+            let t_frame = (self.frame_index + 1) as f64 * p.frame_interval;
+            let t_next = t_frame.min(p.max_time);
+            let max_cells = p.max_cells as usize;
+            while self.sim.state.time < t_next && self.sim.num_cells() < max_cells {
+                let remaining = t_next - self.sim.state.time;
+                match self.sim.step(remaining) {
+                    Ok(dt) => {
+                        if dt >= remaining {
+                            self.sim.state.time = t_next;
+                        }
+                    }
+                    Err(e) => return Err(self.fail(e)),
+                }
+                if self.sim.stats.steps % 64 == 0 && last_report.elapsed().as_secs_f64() > 0.5 {
+                    self.report();
+                    last_report = Instant::now();
+                }
+            }
+            if self.sim.state.time == t_frame {
+                self.frame_index += 1;
+            }
+            self.frame()?;
+            let finished = self.done().is_some();
+            if finished || self.frames_written % self.sim.params.checkpoint_every == 0 {
+                self.checkpoint(finished)?;
+            }
+            self.report();
+        }
+        let reason = self.done().unwrap_or_default();
+        Ok(self.summary("complete", reason, None))
+    }
+
+    /// Rebuild the list (canonical memory order), check the state, commit a frame.
+    fn frame(&mut self) -> Result<(), RunError> {
+        self.sim.rebuild_neighbors();
+        if let Err(e) = self.sim.refresh() {
+            return Err(self.fail(e));
+        }
+        let f = output::hoomd_frame(&self.sim.state, &self.sim.params);
+        hoomd::write_frame(&mut self.gsd, &f, self.frames_written == 0)?;
+        self.frames_written += 1;
+        Ok(())
+    }
+
+    fn checkpoint(&mut self, complete: bool) -> Result<(), RunError> {
+        let lin = self.out.join(LINEAGE);
+        write_atomic(&lin, |w| self.sim.state.lineage.write_csv(w)).map_err(io_err(&lin))?;
+        let st = &self.sim.stats;
+        let ck = Checkpoint {
+            params: self.sim.params.clone(),
+            state: self.sim.state.clone(),
+            frames_written: self.frames_written,
+            frame_index: self.frame_index,
+            steps: st.steps,
+            rebuilds: st.rebuilds,
+            divisions: st.divisions,
+            pair_evaluations: st.pair_evaluations,
+            wall_time: self.wall(),
+            start_time: self.start_time.clone(),
+            complete,
+        };
+        let ckp = self.out.join(CHECKPOINT);
+        checkpoint::save(&ckp, &ck).map_err(io_err(&ckp))?;
+        let (status, reason) = if complete { ("complete", self.done().unwrap_or_default()) } else { ("running", String::new()) };
+        self.write_run_json(&self.summary(status, reason, None))
+    }
+
+    fn write_run_json(&self, s: &RunSummary) -> Result<(), RunError> {
+        let p = self.out.join(RUN_JSON);
+        write_atomic(&p, |w| {
+            serde_json::to_writer_pretty(&mut *w, s).map_err(std::io::Error::other)?;
+            use std::io::Write;
+            writeln!(w)
+        })
+        .map_err(io_err(&p))
+    }
+
+    /// Record a numerical failure: failure.gsd holds the failing state, run.json the error.
+    fn fail(&mut self, e: SimError) -> RunError {
+        let fpath = self.out.join(FAILURE_GSD);
+        if let Ok(mut w) = GsdWriter::create(&fpath, "colony failure dump", hoomd::SCHEMA, hoomd::SCHEMA_VERSION) {
+            let _ = hoomd::write_frame(&mut w, &output::hoomd_frame(&self.sim.state, &self.sim.params), true);
+        }
+        let s = self.summary("failed", "numerical failure".into(), Some(e.to_string()));
+        let _ = self.write_run_json(&s);
+        RunError::Sim(e)
+    }
+
+    fn summary(&self, status: &'static str, stop_reason: String, error: Option<String>) -> RunSummary {
+        let st = &self.sim.stats;
+        RunSummary {
+            colony_version: env!("CARGO_PKG_VERSION"),
+            status,
+            stop_reason,
+            params: self.sim.params.clone(),
+            seed: self.sim.params.seed,
+            integrator: match self.sim.params.integrator {
+                crate::params::IntegratorKind::Explicit => "explicit",
+            },
+            threads: rayon::current_num_threads(),
+            start_time: self.start_time.clone(),
+            end_time: rfc3339(SystemTime::now()),
+            wall_time_s: self.wall(),
+            steps: st.steps,
+            cells: self.sim.num_cells(),
+            cells_ever: self.sim.state.lineage.next_id(),
+            time: self.sim.state.time,
+            frames: self.frames_written,
+            divisions: st.divisions,
+            neighbor_rebuilds: st.rebuilds,
+            pair_evaluations: st.pair_evaluations,
+            error,
+        }
+    }
+}
