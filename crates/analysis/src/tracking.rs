@@ -1,14 +1,16 @@
 //! Linking points (defects) between frames into trajectories, and the motion
 //! statistics of tracked defects.
 //!
-//! Linking follows the nearest-neighbour scheme of trackpy (Crocker & Grier
-//! 1996; Allan et al., trackpy): a point in frame f continues the trajectory
-//! whose last position is nearest, within `max_displacement`; a trajectory not
-//! seen for up to `memory` frames may still be continued (from its last
-//! position); unmatched points start new trajectories. Conflicts are resolved
-//! greedily by increasing distance (trackpy's default instead minimises the
-//! total squared displacement within each conflicting subnetwork; both agree
-//! whenever points are farther apart than they move).
+//! Linking follows the Crocker–Grier scheme as implemented by trackpy
+//! (Crocker & Grier 1996; Allan et al., trackpy `link`): a point in frame f
+//! may continue any trajectory whose last position is within
+//! `max_displacement`; a trajectory not seen for up to `memory` frames may still
+//! be continued (from its last position); trajectories and points that compete
+//! for each other form a subnetwork, in which the assignment minimising the
+//! summed squared displacement is chosen, a trajectory left unlinked costing
+//! `max_displacement²` (trackpy's null candidate); unmatched points start new
+//! trajectories. Subnetworks with more than `max_subnet` trajectories are
+//! resolved greedily by increasing distance (trackpy raises an error instead).
 
 use std::io::Write;
 
@@ -24,11 +26,13 @@ pub struct LinkParams {
     pub max_displacement: f64,
     /// A trajectory may be missing in up to this many consecutive frames. Default 2.
     pub memory: usize,
+    /// Largest subnetwork (number of competing trajectories) solved exactly. Default 30 (as trackpy).
+    pub max_subnet: usize,
 }
 
 impl Default for LinkParams {
     fn default() -> Self {
-        LinkParams { max_displacement: 0.5, memory: 2 }
+        LinkParams { max_displacement: 0.5, memory: 2, max_subnet: 30 }
     }
 }
 
@@ -79,15 +83,10 @@ pub fn link(frames: &[Vec<[f64; 2]>], params: &LinkParams) -> Vec<Track> {
                 }
             }
         }
-        pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let mut track_used = vec![false; tracks.len()];
         let mut point_used = vec![false; pts.len()];
-        for (_, t, p) in pairs {
-            if !track_used[t] && !point_used[p] {
-                track_used[t] = true;
-                point_used[p] = true;
-                tracks[t].points.push(TrackPoint { frame: f, index: p, x: pts[p][0], y: pts[p][1] });
-            }
+        for (t, p) in assign(&pairs, tracks.len(), pts.len(), max2, params.max_subnet) {
+            point_used[p] = true;
+            tracks[t].points.push(TrackPoint { frame: f, index: p, x: pts[p][0], y: pts[p][1] });
         }
         for (p, q) in pts.iter().enumerate() {
             if !point_used[p] {
@@ -97,6 +96,121 @@ pub fn link(frames: &[Vec<[f64; 2]>], params: &LinkParams) -> Vec<Track> {
         }
     }
     tracks
+}
+
+/// Choose links among candidate `(d², track, point)` pairs: per connected
+/// subnetwork, the assignment minimising Σ d² with `null_cost` per unlinked
+/// track (exhaustive branch and bound, as trackpy's `SubnetLinker`).
+fn assign(pairs: &[(f64, usize, usize)], ntracks: usize, npoints: usize, null_cost: f64, max_subnet: usize) -> Vec<(usize, usize)> {
+    // Union–find over nodes: tracks 0..ntracks, points ntracks...
+    let mut parent: Vec<usize> = (0..ntracks + npoints).collect();
+    fn root(p: &mut [usize], mut a: usize) -> usize {
+        while p[a] != a {
+            p[a] = p[p[a]];
+            a = p[a];
+        }
+        a
+    }
+    for &(_, t, p) in pairs {
+        let (a, b) = (root(&mut parent, t), root(&mut parent, ntracks + p));
+        if a != b {
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    // Candidates per track, sorted by distance then point.
+    let mut cands: Vec<Vec<(f64, usize)>> = vec![Vec::new(); ntracks];
+    for &(d2, t, p) in pairs {
+        cands[t].push((d2, p));
+    }
+    for c in &mut cands {
+        c.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    }
+    let mut comps: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for t in 0..ntracks {
+        if !cands[t].is_empty() {
+            let r = root(&mut parent, t);
+            comps.entry(r).or_default().push(t);
+        }
+    }
+    let mut links = Vec::new();
+    for (_, mut sources) in comps {
+        if sources.len() > max_subnet {
+            // Greedy by increasing distance.
+            let mut all: Vec<(f64, usize, usize)> =
+                sources.iter().flat_map(|&t| cands[t].iter().map(move |&(d2, p)| (d2, t, p))).collect();
+            all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+            let (mut ts, mut ps) = (std::collections::HashSet::new(), std::collections::HashSet::new());
+            for (_, t, p) in all {
+                if !ts.contains(&t) && !ps.contains(&p) {
+                    ts.insert(t);
+                    ps.insert(p);
+                    links.push((t, p));
+                }
+            }
+            continue;
+        }
+        // Fewest candidates first prunes best (trackpy's order); stable for determinism.
+        sources.sort_by_key(|&t| cands[t].len());
+        struct Search<'a> {
+            sources: &'a [usize],
+            cands: &'a [Vec<(f64, usize)>],
+            null_cost: f64,
+            taken: std::collections::HashSet<usize>,
+            cur: Vec<Option<usize>>,
+            cur_sum: f64,
+            best: Option<Vec<Option<usize>>>,
+            best_sum: f64,
+        }
+        fn recur(s: &mut Search, j: usize) {
+            let t = s.sources[j];
+            let opts: Vec<(Option<usize>, f64)> =
+                s.cands[t].iter().map(|&(d2, p)| (Some(p), d2)).chain(std::iter::once((None, s.null_cost))).collect();
+            for (p, cost) in opts {
+                let sum = s.cur_sum + cost;
+                if sum > s.best_sum {
+                    return; // options are sorted by cost: the rest are worse
+                }
+                if let Some(p) = p {
+                    if s.taken.contains(&p) {
+                        continue;
+                    }
+                    s.taken.insert(p);
+                }
+                s.cur.push(p);
+                s.cur_sum = sum;
+                if j + 1 == s.sources.len() {
+                    if sum < s.best_sum {
+                        s.best_sum = sum;
+                        s.best = Some(s.cur.clone());
+                    }
+                } else {
+                    recur(s, j + 1);
+                }
+                s.cur_sum -= cost;
+                s.cur.pop();
+                if let Some(p) = p {
+                    s.taken.remove(&p);
+                }
+            }
+        }
+        let mut search = Search {
+            sources: &sources,
+            cands: &cands,
+            null_cost,
+            taken: Default::default(),
+            cur: Vec::new(),
+            cur_sum: 0.0,
+            best: None,
+            best_sum: f64::INFINITY,
+        };
+        recur(&mut search, 0);
+        for (k, p) in search.best.unwrap_or_default().into_iter().enumerate() {
+            if let Some(p) = p {
+                links.push((sources[k], p));
+            }
+        }
+    }
+    links
 }
 
 /// A defect trajectory (one charge).
@@ -358,6 +472,21 @@ pub fn motion_distributions(rows: &[DefectMotion], charge: f64, bins: usize) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn subnetwork_minimises_total_squared_displacement() {
+        // Tracks at x = 0 and x = 1; points at 0.6 and 1.7 (max displacement 1).
+        // Greedy would give 1 → 0.6 (d² 0.16) and leave track 0 unlinked (cost 1):
+        // total 1.16. The optimum links 0 → 0.6, 1 → 1.7: 0.36 + 0.49 = 0.85.
+        let frames = vec![vec![[0.0, 0.0], [1.0, 0.0]], vec![[0.6, 0.0], [1.7, 0.0]]];
+        let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0, max_subnet: 30 });
+        assert_eq!(tracks.len(), 2);
+        assert_eq!(tracks[0].points[1].index, 0);
+        assert_eq!(tracks[1].points[1].index, 1);
+        // Forced to greedy (subnet limit 1), the same frames split into 3 tracks.
+        let greedy = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0, max_subnet: 1 });
+        assert_eq!(greedy.len(), 3);
+    }
 
     #[test]
     fn histogram_counts_and_density() {

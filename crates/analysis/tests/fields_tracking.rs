@@ -37,7 +37,7 @@ fn true_ids(tracks: &[colony_analysis::tracking::Track], truth: &[Vec<usize>]) -
 #[test]
 fn linking_recovers_ids_with_memory() {
     let (frames, truth) = synthetic(&mut Rng(3));
-    let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 1 });
+    let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 1, ..Default::default() });
     assert_eq!(tracks.len(), 5, "{tracks:?}");
     for ids in true_ids(&tracks, &truth) {
         assert!(ids.iter().all(|&i| i == ids[0]), "a track mixes points {ids:?}");
@@ -45,10 +45,10 @@ fn linking_recovers_ids_with_memory() {
     let gap = tracks.iter().find(|t| truth[t.points[0].frame][t.points[0].index] == 2).unwrap();
     assert_eq!(gap.points.iter().map(|p| p.frame).collect::<Vec<_>>(), vec![0, 1, 2, 4, 5, 6, 7]);
     // Without memory the point missing in frame 3 starts a new trajectory.
-    let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0 });
+    let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0, ..Default::default() });
     assert_eq!(tracks.len(), 6);
     // With too small a search radius nothing links.
-    assert_eq!(link(&frames, &LinkParams { max_displacement: 0.05, memory: 1 }).len(), frames.iter().map(Vec::len).sum::<usize>());
+    assert_eq!(link(&frames, &LinkParams { max_displacement: 0.05, memory: 1, ..Default::default() }).len(), frames.iter().map(Vec::len).sum::<usize>());
 }
 
 #[test]
