@@ -60,7 +60,7 @@ pub fn supervise(mut cmd: Command, program: &str, grace: Duration) -> Result<Chi
     let mut nap = Duration::from_millis(5);
     loop {
         if let Some(status) = child.try_wait().map_err(wait_err)? {
-            return Ok(ChildEnd::Exited(status));
+            return Ok(if killed_by_our_stop(&status) { ChildEnd::Stopped } else { ChildEnd::Exited(status) });
         }
         if stop_requested() {
             break;
@@ -82,6 +82,24 @@ pub fn supervise(mut cmd: Command, program: &str, grace: Duration) -> Result<Chi
     unsafe { libc::kill(-pgid, libc::SIGKILL) };
     child.wait().map_err(wait_err)?;
     Ok(ChildEnd::Stopped)
+}
+
+/// A child killed by a signal while a signal for us is on its way: `scancel` (and a terminal's Ctrl-C, for
+/// processes sharing our group) signals every process of the job, and the child may die before our own
+/// handler has run. Waiting briefly for our stop flag tells "interrupted" from a genuine crash.
+fn killed_by_our_stop(status: &ExitStatus) -> bool {
+    use std::os::unix::process::ExitStatusExt;
+    if !matches!(status.signal(), Some(libc::SIGTERM | libc::SIGINT | libc::SIGHUP | libc::SIGKILL)) {
+        return false;
+    }
+    let deadline = Instant::now() + Duration::from_millis(500);
+    while Instant::now() < deadline {
+        if stop_requested() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    stop_requested()
 }
 
 /// Human-readable description of an exit status ("exit code 2", "killed by signal 9").

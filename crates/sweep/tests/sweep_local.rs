@@ -277,3 +277,37 @@ fn presets_plan_with_the_documented_sizes() {
     assert_eq!(m.base["max_cells"].as_integer(), Some(400));
     assert_eq!(m.root, sb.path().canonicalize().unwrap().join("q"));
 }
+
+#[test]
+fn scancel_style_sigterm_to_every_process_is_an_interruption_not_a_failure() {
+    // scancel signals all processes of the job: the colony child may die before the sweep sees its signal.
+    let sb = Sandbox::new();
+    let m = sb.manifest("x", "[axes]\nseed = [1]\n");
+    let child = sb
+        .sweep()
+        .args(["task", m.to_str().unwrap(), "--index", "0"])
+        .env("FAKE_SLEEP", "20")
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let pids = loop {
+        let p = std::fs::read_to_string(&sb.pids).unwrap_or_default();
+        if p.split_whitespace().count() >= 2 {
+            break p;
+        }
+        assert!(Instant::now() < deadline, "fake colony never started");
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    for pid in pids.split_whitespace() {
+        std::process::Command::new("kill").args(["-TERM", pid]).status().unwrap();
+    }
+    std::thread::sleep(Duration::from_millis(50));
+    std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(143), "{}", text(&out));
+    let dir = sb.path().join("x-out/tasks/0000");
+    for f in ["done.json", "failed.json", "lock"] {
+        assert!(!dir.join(f).exists(), "{f} written by an interrupted task");
+    }
+}
