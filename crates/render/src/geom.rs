@@ -24,7 +24,12 @@ pub struct Rect {
 impl Rect {
     /// Rectangle from two corners in any order.
     pub fn new(xa: f64, ya: f64, xb: f64, yb: f64) -> Rect {
-        Rect { x0: xa.min(xb), y0: ya.min(yb), x1: xa.max(xb), y1: ya.max(yb) }
+        Rect {
+            x0: xa.min(xb),
+            y0: ya.min(yb),
+            x1: xa.max(xb),
+            y1: ya.max(yb),
+        }
     }
     /// Rectangle from its top-left corner and size.
     pub fn xywh(x: f64, y: f64, w: f64, h: f64) -> Rect {
@@ -43,7 +48,12 @@ impl Rect {
     pub fn inset(&self, l: f64, t: f64, r: f64, b: f64) -> Rect {
         let x0 = self.x0 + l;
         let y0 = self.y0 + t;
-        Rect { x0, y0, x1: (self.x1 - r).max(x0), y1: (self.y1 - b).max(y0) }
+        Rect {
+            x0,
+            y0,
+            x1: (self.x1 - r).max(x0),
+            y1: (self.y1 - b).max(y0),
+        }
     }
     pub fn contains(&self, p: Point) -> bool {
         p.x >= self.x0 && p.x <= self.x1 && p.y >= self.y0 && p.y <= self.y1
@@ -117,7 +127,12 @@ impl Path {
 
     /// Axis-aligned rectangle.
     pub fn rect(r: Rect) -> Path {
-        Path::polygon(&[pt(r.x0, r.y0), pt(r.x1, r.y0), pt(r.x1, r.y1), pt(r.x0, r.y1)])
+        Path::polygon(&[
+            pt(r.x0, r.y0),
+            pt(r.x1, r.y0),
+            pt(r.x1, r.y1),
+            pt(r.x0, r.y1),
+        ])
     }
 
     /// Circle of radius `r` about `c` from four cubic quarter arcs.
@@ -147,7 +162,8 @@ impl Path {
         let (nx, ny) = (-uy, ux);
         let k = KAPPA;
         let mut p = Path::new();
-        p.move_to(pt(a.x + nx, a.y + ny)).line_to(pt(b.x + nx, b.y + ny));
+        p.move_to(pt(a.x + nx, a.y + ny))
+            .line_to(pt(b.x + nx, b.y + ny));
         // cap at b: from b+n through b+u to b−n
         p.cubic_to(
             pt(b.x + nx + k * ux, b.y + ny + k * uy),

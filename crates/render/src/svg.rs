@@ -60,7 +60,16 @@ fn path_data(p: &Path) -> String {
             Seg::MoveTo(q) => write!(s, "M{} {}", n(q.x), n(q.y)),
             Seg::LineTo(q) => write!(s, "L{} {}", n(q.x), n(q.y)),
             Seg::CubicTo(a, b, q) => {
-                write!(s, "C{} {} {} {} {} {}", n(a.x), n(a.y), n(b.x), n(b.y), n(q.x), n(q.y))
+                write!(
+                    s,
+                    "C{} {} {} {} {} {}",
+                    n(a.x),
+                    n(a.y),
+                    n(b.x),
+                    n(b.y),
+                    n(q.x),
+                    n(q.y)
+                )
             }
             Seg::Close => write!(s, "Z"),
         }
@@ -73,12 +82,20 @@ fn fill_attr(c: Color) -> String {
     if c.a == 255 {
         format!("fill=\"{}\"", c.hex())
     } else {
-        format!("fill=\"{}\" fill-opacity=\"{}\"", c.hex(), n(c.alpha_f32() as f64))
+        format!(
+            "fill=\"{}\" fill-opacity=\"{}\"",
+            c.hex(),
+            n(c.alpha_f32() as f64)
+        )
     }
 }
 
 fn stroke_attr(st: &StrokeStyle) -> String {
-    let mut s = format!("fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"", st.color.hex(), n(st.width));
+    let mut s = format!(
+        "fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"",
+        st.color.hex(),
+        n(st.width)
+    );
     if st.color.a != 255 {
         write!(s, " stroke-opacity=\"{}\"", n(st.color.alpha_f32() as f64)).ok();
     }
@@ -115,7 +132,14 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
     .ok();
     // clip paths, one per distinct rectangle
     let mut clip_ids: HashMap<[u64; 4], usize> = HashMap::new();
-    let key = |r: &Rect| [r.x0.to_bits(), r.y0.to_bits(), r.x1.to_bits(), r.y1.to_bits()];
+    let key = |r: &Rect| {
+        [
+            r.x0.to_bits(),
+            r.y0.to_bits(),
+            r.x1.to_bits(),
+            r.y1.to_bits(),
+        ]
+    };
     let mut defs = String::new();
     for el in &d.elements {
         if let Some(r) = el.clip {
@@ -138,17 +162,37 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
         writeln!(s, "<defs>\n{defs}</defs>").ok();
     }
     if d.background.a > 0 {
-        writeln!(s, "<rect width=\"100%\" height=\"100%\" {}/>", fill_attr(d.background)).ok();
+        writeln!(
+            s,
+            "<rect width=\"100%\" height=\"100%\" {}/>",
+            fill_attr(d.background)
+        )
+        .ok();
     }
     writeln!(s, "<g font-family=\"{}\">", escape(FONT_FAMILY)).ok();
     for el in &d.elements {
-        let clip = el.clip.map(|r| format!(" clip-path=\"url(#c{})\"", clip_ids[&key(&r)])).unwrap_or_default();
+        let clip = el
+            .clip
+            .map(|r| format!(" clip-path=\"url(#c{})\"", clip_ids[&key(&r)]))
+            .unwrap_or_default();
         match &el.item {
             Item::Fill { path, color } => {
-                writeln!(s, "<path d=\"{}\" {}{clip}/>", path_data(path), fill_attr(*color)).ok();
+                writeln!(
+                    s,
+                    "<path d=\"{}\" {}{clip}/>",
+                    path_data(path),
+                    fill_attr(*color)
+                )
+                .ok();
             }
             Item::Stroke { path, style } => {
-                writeln!(s, "<path d=\"{}\" {}{clip}/>", path_data(path), stroke_attr(style)).ok();
+                writeln!(
+                    s,
+                    "<path d=\"{}\" {}{clip}/>",
+                    path_data(path),
+                    stroke_attr(style)
+                )
+                .ok();
             }
             Item::Text { pos, text, style } => {
                 // Baseline offset from our metrics; horizontal anchoring by text-anchor so
@@ -159,7 +203,11 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
                     HAlign::Center => "middle",
                     HAlign::Right => "end",
                 };
-                let rot = if style.rotation != 0.0 { format!(" rotate({})", n(-style.rotation)) } else { String::new() };
+                let rot = if style.rotation != 0.0 {
+                    format!(" rotate({})", n(-style.rotation))
+                } else {
+                    String::new()
+                };
                 writeln!(
                     s,
                     "<text transform=\"translate({} {}){rot}\" y=\"{}\" font-size=\"{}\" text-anchor=\"{anchor}\" {}{clip}>{}</text>",
@@ -174,10 +222,18 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
             }
             Item::Image { rect, image } => {
                 let png = encode_png(
-                    &RgbaImage { width: image.width, height: image.height, data: image.rgba.clone() },
+                    &RgbaImage {
+                        width: image.width,
+                        height: image.height,
+                        data: image.rgba.clone(),
+                    },
                     d.dpi,
                 )?;
-                let rendering = if image.smooth { "" } else { " image-rendering=\"optimizeSpeed\" style=\"image-rendering:pixelated\"" };
+                let rendering = if image.smooth {
+                    ""
+                } else {
+                    " image-rendering=\"optimizeSpeed\" style=\"image-rendering:pixelated\""
+                };
                 writeln!(
                     s,
                     "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\"{rendering}{clip} \
@@ -193,11 +249,18 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
             Item::Capsules(c) => {
                 // A spherocylinder is exactly a segment stroked with round caps, width 2r.
                 let layers: Vec<(f32, bool)> = match c.outline {
-                    Some((_, ow)) if ow < c.radius => vec![(c.radius, true), (c.radius - ow, false)],
+                    Some((_, ow)) if ow < c.radius => {
+                        vec![(c.radius, true), (c.radius - ow, false)]
+                    }
                     _ => vec![(c.radius, false)],
                 };
                 for (r, is_outline) in layers {
-                    writeln!(s, "<g stroke-linecap=\"round\" stroke-width=\"{}\"{clip}>", n(2.0 * r as f64)).ok();
+                    writeln!(
+                        s,
+                        "<g stroke-linecap=\"round\" stroke-width=\"{}\"{clip}>",
+                        n(2.0 * r as f64)
+                    )
+                    .ok();
                     for (i, a) in c.axes.iter().enumerate() {
                         let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];
                         let col = match c.outline {
@@ -231,7 +294,15 @@ mod tests {
     #[test]
     fn base64_matches_rfc4648_vectors() {
         // RFC 4648 §10 test vectors
-        for (i, o) in [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foob", "Zm9vYg=="), ("fooba", "Zm9vYmE="), ("foobar", "Zm9vYmFy")] {
+        for (i, o) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
             assert_eq!(base64(i.as_bytes()), o);
         }
     }

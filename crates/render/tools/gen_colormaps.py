@@ -42,4 +42,4 @@ for name in ("viridis", "cividis", "twilight", "phase", "balance"):
         out.append("    [" + ", ".join(f"{v:.6}" for v in r) + "],")
     out.append("];")
     out.append("")
-print("\n".join(out))
+sys.stdout.write("\n".join(out))

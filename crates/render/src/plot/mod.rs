@@ -48,21 +48,44 @@ pub struct HeatGrid {
 
 impl HeatGrid {
     /// Grid with validation: values.len() = nx·ny, non-empty extent.
-    pub fn new(nx: usize, ny: usize, extent: (f64, f64, f64, f64), values: Vec<f64>) -> Result<HeatGrid, RenderError> {
+    pub fn new(
+        nx: usize,
+        ny: usize,
+        extent: (f64, f64, f64, f64),
+        values: Vec<f64>,
+    ) -> Result<HeatGrid, RenderError> {
         if values.len() != nx * ny || nx == 0 || ny == 0 {
-            return Err(RenderError::LengthMismatch { what: "heat grid values (nx·ny)", expected: nx * ny, got: values.len() });
+            return Err(RenderError::LengthMismatch {
+                what: "heat grid values (nx·ny)",
+                expected: nx * ny,
+                got: values.len(),
+            });
         }
         let (x0, x1, y0, y1) = extent;
         if !(x1 > x0 && y1 > y0) {
-            return Err(RenderError::InvalidArgument { what: "heat grid extent", why: format!("{extent:?} is empty") });
+            return Err(RenderError::InvalidArgument {
+                what: "heat grid extent",
+                why: format!("{extent:?} is empty"),
+            });
         }
-        Ok(HeatGrid { nx, ny, x0, x1, y0, y1, values })
+        Ok(HeatGrid {
+            nx,
+            ny,
+            x0,
+            x1,
+            y0,
+            y1,
+            values,
+        })
     }
     /// Centre of cell (i, j).
     pub fn cell_center(&self, i: usize, j: usize) -> (f64, f64) {
         let dx = (self.x1 - self.x0) / self.nx as f64;
         let dy = (self.y1 - self.y0) / self.ny as f64;
-        (self.x0 + (i as f64 + 0.5) * dx, self.y0 + (j as f64 + 0.5) * dy)
+        (
+            self.x0 + (i as f64 + 0.5) * dx,
+            self.y0 + (j as f64 + 0.5) * dy,
+        )
     }
 }
 
@@ -77,22 +100,83 @@ pub enum SeriesRodColors {
 /// One thing drawn in data coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Series {
-    Line { xs: Vec<f64>, ys: Vec<f64>, spec: LineSpec },
-    Scatter { xs: Vec<f64>, ys: Vec<f64>, spec: MarkerSpec },
-    ErrorBars { xs: Vec<f64>, ys: Vec<f64>, yerr: Vec<f64>, spec: MarkerSpec },
-    Hist { edges: Vec<f64>, counts: Vec<f64>, spec: HistSpec },
-    VLine { x: f64, spec: LineSpec },
-    HLine { y: f64, spec: LineSpec },
-    Heatmap { grid: HeatGrid, map: ScalarMap },
+    Line {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        spec: LineSpec,
+    },
+    Scatter {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        spec: MarkerSpec,
+    },
+    ErrorBars {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        yerr: Vec<f64>,
+        spec: MarkerSpec,
+    },
+    Hist {
+        edges: Vec<f64>,
+        counts: Vec<f64>,
+        spec: HistSpec,
+    },
+    VLine {
+        x: f64,
+        spec: LineSpec,
+    },
+    HLine {
+        y: f64,
+        spec: LineSpec,
+    },
+    Heatmap {
+        grid: HeatGrid,
+        map: ScalarMap,
+    },
     /// Headless segments of length `length` (data units) centred on the points: director field.
-    Segments { xs: Vec<f64>, ys: Vec<f64>, angles: Vec<f64>, length: f64, spec: LineSpec },
+    Segments {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        angles: Vec<f64>,
+        length: f64,
+        spec: LineSpec,
+    },
     /// Arrows from (x, y) to (x + s·u, y + s·v).
-    Quiver { xs: Vec<f64>, ys: Vec<f64>, us: Vec<f64>, vs: Vec<f64>, scale: f64, spec: ArrowSpec },
+    Quiver {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        us: Vec<f64>,
+        vs: Vec<f64>,
+        scale: f64,
+        spec: ArrowSpec,
+    },
     /// Fixed-size arrows (length in pt) centred on the points along `angles`: e.g. +1/2 defects.
-    Headings { xs: Vec<f64>, ys: Vec<f64>, angles: Vec<f64>, length: f64, spec: ArrowSpec },
-    Rods { rods: Vec<RodShape>, diameter: f64, colors: SeriesRodColors },
-    Rect { x0: f64, y0: f64, x1: f64, y1: f64, spec: LineSpec },
-    Text { x: f64, y: f64, text: String, size: f64, color: Color },
+    Headings {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+        angles: Vec<f64>,
+        length: f64,
+        spec: ArrowSpec,
+    },
+    Rods {
+        rods: Vec<RodShape>,
+        diameter: f64,
+        colors: SeriesRodColors,
+    },
+    Rect {
+        x0: f64,
+        y0: f64,
+        x1: f64,
+        y1: f64,
+        spec: LineSpec,
+    },
+    Text {
+        x: f64,
+        y: f64,
+        text: String,
+        size: f64,
+        color: Color,
+    },
 }
 
 /// Optional axis limits and scale.
@@ -130,7 +214,11 @@ impl Default for Axes {
 
 fn check_len(what: &'static str, a: usize, b: usize) -> Result<(), RenderError> {
     if a != b {
-        return Err(RenderError::LengthMismatch { what, expected: a, got: b });
+        return Err(RenderError::LengthMismatch {
+            what,
+            expected: a,
+            got: b,
+        });
     }
     Ok(())
 }
@@ -142,8 +230,14 @@ impl Axes {
             title: String::new(),
             xlabel: String::new(),
             ylabel: String::new(),
-            x: AxisSpec { kind: ScaleKind::Linear, lim: None },
-            y: AxisSpec { kind: ScaleKind::Linear, lim: None },
+            x: AxisSpec {
+                kind: ScaleKind::Linear,
+                lim: None,
+            },
+            y: AxisSpec {
+                kind: ScaleKind::Linear,
+                lim: None,
+            },
             equal_aspect: false,
             legend: Some(Corner::UpperRight),
             font_pt: 10.0,
@@ -202,27 +296,69 @@ impl Axes {
     }
 
     /// Line (polyline, e.g. a trajectory) through the points; NaN values break the line.
-    pub fn line(&mut self, xs: &[f64], ys: &[f64], spec: LineSpec) -> Result<&mut Self, RenderError> {
+    pub fn line(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        spec: LineSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("line ys", xs.len(), ys.len())?;
-        self.series.push(Series::Line { xs: xs.to_vec(), ys: ys.to_vec(), spec });
+        self.series.push(Series::Line {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            spec,
+        });
         Ok(self)
     }
-    pub fn scatter(&mut self, xs: &[f64], ys: &[f64], spec: MarkerSpec) -> Result<&mut Self, RenderError> {
+    pub fn scatter(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        spec: MarkerSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("scatter ys", xs.len(), ys.len())?;
-        self.series.push(Series::Scatter { xs: xs.to_vec(), ys: ys.to_vec(), spec });
+        self.series.push(Series::Scatter {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            spec,
+        });
         Ok(self)
     }
     /// Markers with symmetric vertical error bars y ± yerr.
-    pub fn errorbar(&mut self, xs: &[f64], ys: &[f64], yerr: &[f64], spec: MarkerSpec) -> Result<&mut Self, RenderError> {
+    pub fn errorbar(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        yerr: &[f64],
+        spec: MarkerSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("errorbar ys", xs.len(), ys.len())?;
         check_len("errorbar yerr", xs.len(), yerr.len())?;
-        self.series.push(Series::ErrorBars { xs: xs.to_vec(), ys: ys.to_vec(), yerr: yerr.to_vec(), spec });
+        self.series.push(Series::ErrorBars {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            yerr: yerr.to_vec(),
+            spec,
+        });
         Ok(self)
     }
     /// Bars between consecutive `edges` (edges.len() = counts.len() + 1), see [`histogram`].
-    pub fn hist(&mut self, edges: &[f64], counts: &[f64], spec: HistSpec) -> Result<&mut Self, RenderError> {
-        check_len("histogram edges (counts + 1)", counts.len() + 1, edges.len())?;
-        self.series.push(Series::Hist { edges: edges.to_vec(), counts: counts.to_vec(), spec });
+    pub fn hist(
+        &mut self,
+        edges: &[f64],
+        counts: &[f64],
+        spec: HistSpec,
+    ) -> Result<&mut Self, RenderError> {
+        check_len(
+            "histogram edges (counts + 1)",
+            counts.len() + 1,
+            edges.len(),
+        )?;
+        self.series.push(Series::Hist {
+            edges: edges.to_vec(),
+            counts: counts.to_vec(),
+            spec,
+        });
         Ok(self)
     }
     /// Vertical line at x across the plot (e.g. a mean).
@@ -240,44 +376,106 @@ impl Axes {
         self
     }
     /// Director field: headless segments of `length` (data units) along `angles` (radians).
-    pub fn segments(&mut self, xs: &[f64], ys: &[f64], angles: &[f64], length: f64, spec: LineSpec) -> Result<&mut Self, RenderError> {
+    pub fn segments(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        angles: &[f64],
+        length: f64,
+        spec: LineSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("segment ys", xs.len(), ys.len())?;
         check_len("segment angles", xs.len(), angles.len())?;
-        self.series.push(Series::Segments { xs: xs.to_vec(), ys: ys.to_vec(), angles: angles.to_vec(), length, spec });
+        self.series.push(Series::Segments {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            angles: angles.to_vec(),
+            length,
+            spec,
+        });
         Ok(self)
     }
     /// Quiver arrows from (x, y) to (x + scale·u, y + scale·v) in data units.
-    pub fn quiver(&mut self, xs: &[f64], ys: &[f64], us: &[f64], vs: &[f64], scale: f64, spec: ArrowSpec) -> Result<&mut Self, RenderError> {
+    pub fn quiver(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        us: &[f64],
+        vs: &[f64],
+        scale: f64,
+        spec: ArrowSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("quiver ys", xs.len(), ys.len())?;
         check_len("quiver us", xs.len(), us.len())?;
         check_len("quiver vs", xs.len(), vs.len())?;
-        self.series.push(Series::Quiver { xs: xs.to_vec(), ys: ys.to_vec(), us: us.to_vec(), vs: vs.to_vec(), scale, spec });
+        self.series.push(Series::Quiver {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            us: us.to_vec(),
+            vs: vs.to_vec(),
+            scale,
+            spec,
+        });
         Ok(self)
     }
     /// Arrow markers of `length_pt` centred on the points, pointing along `angles`
     /// (radians, data frame): e.g. +1/2 defects along their heading.
-    pub fn headings(&mut self, xs: &[f64], ys: &[f64], angles: &[f64], length_pt: f64, spec: ArrowSpec) -> Result<&mut Self, RenderError> {
+    pub fn headings(
+        &mut self,
+        xs: &[f64],
+        ys: &[f64],
+        angles: &[f64],
+        length_pt: f64,
+        spec: ArrowSpec,
+    ) -> Result<&mut Self, RenderError> {
         check_len("heading ys", xs.len(), ys.len())?;
         check_len("heading angles", xs.len(), angles.len())?;
-        self.series.push(Series::Headings { xs: xs.to_vec(), ys: ys.to_vec(), angles: angles.to_vec(), length: length_pt, spec });
+        self.series.push(Series::Headings {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            angles: angles.to_vec(),
+            length: length_pt,
+            spec,
+        });
         Ok(self)
     }
     /// Rods as spherocylinders in data coordinates (use with [`Axes::equal`]).
-    pub fn rods(&mut self, rods: &[RodShape], diameter: f64, colors: SeriesRodColors) -> Result<&mut Self, RenderError> {
+    pub fn rods(
+        &mut self,
+        rods: &[RodShape],
+        diameter: f64,
+        colors: SeriesRodColors,
+    ) -> Result<&mut Self, RenderError> {
         if let SeriesRodColors::PerRod(c) = &colors {
             check_len("rod colours", rods.len(), c.len())?;
         }
-        self.series.push(Series::Rods { rods: rods.to_vec(), diameter, colors });
+        self.series.push(Series::Rods {
+            rods: rods.to_vec(),
+            diameter,
+            colors,
+        });
         Ok(self)
     }
     /// Rectangle outline in data coordinates (e.g. the zoom box of an inset).
     pub fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, spec: LineSpec) -> &mut Self {
-        self.series.push(Series::Rect { x0: x0.min(x1), y0: y0.min(y1), x1: x0.max(x1), y1: y0.max(y1), spec });
+        self.series.push(Series::Rect {
+            x0: x0.min(x1),
+            y0: y0.min(y1),
+            x1: x0.max(x1),
+            y1: y0.max(y1),
+            spec,
+        });
         self
     }
     /// Text at a data point (size in pt).
     pub fn text(&mut self, x: f64, y: f64, text: &str, size_pt: f64, color: Color) -> &mut Self {
-        self.series.push(Series::Text { x, y, text: text.to_string(), size: size_pt, color });
+        self.series.push(Series::Text {
+            x,
+            y,
+            text: text.to_string(),
+            size: size_pt,
+            color,
+        });
         self
     }
 }
