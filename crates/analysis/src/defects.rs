@@ -56,10 +56,17 @@ pub struct Defect {
     /// +0.5 or −0.5.
     pub charge: f64,
     /// Unit heading (p_x, p_y) for +1/2 defects, `None` for −1/2 (threefold symmetric)
-    /// or where ∂_ν Q_μν vanishes.
+    /// or where ∂_ν Q_μν vanishes (omitted from JSON when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub heading: Option<[f64; 2]>,
     /// Number of candidate grid points in the cluster.
     pub candidates: usize,
+}
+
+/// JSON shape of one frame's defects: `{"defects": [{"x", "y", "charge", "heading"?, "candidates"}, …]}`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DefectList {
+    pub defects: Vec<Defect>,
 }
 
 /// Wrap an angle difference into (−π/2, π/2] (the director is apolar).
@@ -338,6 +345,20 @@ pub fn write_defects_csv<W: Write>(mut w: W, frame: usize, time: f64, defects: &
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn json_shape() {
+        let l = DefectList {
+            defects: vec![
+                Defect { x: 1.0, y: 2.0, charge: 0.5, heading: Some([-1.0, 0.0]), candidates: 16 },
+                Defect { x: 0.0, y: 0.0, charge: -0.5, heading: None, candidates: 9 },
+            ],
+        };
+        let v = serde_json::to_value(&l).unwrap();
+        assert_eq!(v["defects"][0]["heading"], serde_json::json!([-1.0, 0.0]));
+        assert!(v["defects"][1].get("heading").is_none());
+        assert_eq!(v["defects"][1]["charge"], -0.5);
+    }
 
     #[test]
     fn wrap_and_erode() {

@@ -156,6 +156,9 @@ fn timing_25k_rods() {
                 cpu() - c,
                 pool.current_num_threads()
             );
+            let (t2, c2) = (std::time::Instant::now(), cpu());
+            let nd = pool.install(|| colony_analysis::defects::find_defects(&f, &Default::default()).len());
+            eprintln!("  defects: {nd} found, wall {:.3} s, cpu {:.2} s", t2.elapsed().as_secs_f64(), cpu() - c2);
         }
     }
 }
