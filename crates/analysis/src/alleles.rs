@@ -178,8 +178,9 @@ pub fn mixing_from_alleles(snap: &Snapshot, p: &MixingParams) -> Result<Mixing, 
 }
 
 fn check(p: &MixingParams) -> Result<(), MixingError> {
-    let ok = |v: f64| v.is_finite() && v > 0.0;
-    if !ok(p.spacing) || !(p.touch_tolerance.is_finite() && p.touch_tolerance >= 0.0) {
+    let spacing_ok = p.spacing.is_finite() && p.spacing > 0.0;
+    let tolerance_ok = p.touch_tolerance.is_finite() && p.touch_tolerance >= 0.0;
+    if !(spacing_ok && tolerance_ok) {
         return Err(MixingError::BadParams(format!(
             "spacing {} must be > 0 and touch_tolerance {} >= 0",
             p.spacing, p.touch_tolerance

@@ -32,15 +32,36 @@ pub enum NeighborError {
 /// assert_eq!(pairs, vec![(0, 1, 0.5)]);
 /// ```
 pub fn pairs_within(points: &[(f64, f64)], radius: f64) -> Result<Vec<(u32, u32, f64)>, NeighborError> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    let mut last_i = 0;
+    for_each_pair_within(points, radius, |i, j, d2| {
+        if i != last_i {
+            out[start..].sort_unstable_by_key(|p: &(u32, u32, f64)| p.1);
+            start = out.len();
+            last_i = i;
+        }
+        out.push((i, j, d2.sqrt()));
+    })?;
+    out[start..].sort_unstable_by_key(|p| p.1);
+    Ok(out)
+}
+
+/// Calls `visit(i, j, |r_i − r_j|²)` once for every pair i < j closer than
+/// `radius`, without storing them: i ascending, j in a fixed (cell-scan)
+/// order, so sums accumulated by `visit` are reproducible run to run.
+pub fn for_each_pair_within(
+    points: &[(f64, f64)],
+    radius: f64,
+    mut visit: impl FnMut(u32, u32, f64),
+) -> Result<(), NeighborError> {
     if !(radius.is_finite() && radius > 0.0) {
         return Err(NeighborError::BadRadius(radius));
     }
     let grid = Grid::new(points, radius)?;
     let r2 = radius * radius;
-    let mut out = Vec::new();
     for i in 0..points.len() {
         let (pi, (cx, cy)) = (points[i], grid.cell_of(points[i]));
-        let start = out.len();
         for gy in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
             for gx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
                 for &j in grid.members(gx, gy) {
@@ -50,14 +71,13 @@ pub fn pairs_within(points: &[(f64, f64)], radius: f64) -> Result<Vec<(u32, u32,
                     let pj = points[j as usize];
                     let d2 = (pi.0 - pj.0).powi(2) + (pi.1 - pj.1).powi(2);
                     if d2 < r2 {
-                        out.push((i as u32, j, d2.sqrt()));
+                        visit(i as u32, j, d2);
                     }
                 }
             }
         }
-        out[start..].sort_unstable_by_key(|p| p.1);
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Symmetric neighbour lists in compressed form: the neighbours of point i are

@@ -9,7 +9,7 @@
 //! uncorrelated rods give g_N = 1/4 (not 0 as in 3D); ⟨cos 2Δθ⟩ has baseline 0
 //! and is reported beside it.
 
-use crate::neighbors::{pairs_within, NeighborError};
+use crate::neighbors::{for_each_pair_within, NeighborError};
 use crate::snapshot::Snapshot;
 use serde::Serialize;
 use std::io::Write;
@@ -118,15 +118,20 @@ pub fn orientational_order(snap: &Snapshot, p: &OrderParams) -> Result<OrderResu
     let nb = edges.len() - 1;
     let (mut sum_p2, mut sum_c2, mut cnt) = (vec![0.0; nb], vec![0.0; nb], vec![0u64; nb]);
     let centres: Vec<(f64, f64)> = snap.rods.iter().map(|r| (r.x, r.y)).collect();
+    // cos 2(θi − θj) = c_i c_j + s_i s_j with (c, s) = (cos 2θ, sin 2θ), and in 2D
+    // P2(cos Δθ) = 1/4 + (3/4) cos 2Δθ exactly; the O(N²) reference
+    // [`pair_sums_brute_force`] evaluates P2 directly from e_i·e_j.
+    let cs: Vec<(f64, f64)> = snap.rods.iter().map(|r| ((2.0 * r.theta).cos(), (2.0 * r.theta).sin())).collect();
+    let inv_w = 1.0 / p.bin_width;
     if centres.len() >= 2 {
-        for (i, j, d) in pairs_within(&centres, p.r_max)? {
-            let k = ((d / p.bin_width) as usize).min(nb - 1);
-            let dth = snap.rods[i as usize].theta - snap.rods[j as usize].theta;
-            let c = dth.cos();
-            sum_p2[k] += 1.5 * c * c - 0.5;
-            sum_c2[k] += (2.0 * dth).cos();
+        for_each_pair_within(&centres, p.r_max, |i, j, d2| {
+            let k = ((d2.sqrt() * inv_w) as usize).min(nb - 1);
+            let (a, b) = (cs[i as usize], cs[j as usize]);
+            let c2 = a.0 * b.0 + a.1 * b.1;
+            sum_p2[k] += 0.25 + 0.75 * c2;
+            sum_c2[k] += c2;
             cnt[k] += 1;
-        }
+        })?;
     }
     let (g_n, cos2) = (curve(&edges, &sum_p2, &cnt), curve(&edges, &sum_c2, &cnt));
     let (s, director) = nematic_order(snap);
@@ -134,9 +139,12 @@ pub fn orientational_order(snap: &Snapshot, p: &OrderParams) -> Result<OrderResu
     Ok(OrderResult { g_n, cos2, s, director, correlation_length, n: snap.rods.len() })
 }
 
+/// Per bin: (Σ P2, Σ cos 2Δθ, number of pairs).
+pub type PairSums = (Vec<f64>, Vec<f64>, Vec<u64>);
+
 /// O(N²) reference for the binned sums: (Σ P2, Σ cos 2Δθ, count) per bin.
 /// Used by tests to check [`orientational_order`]; not for production sizes.
-pub fn pair_sums_brute_force(snap: &Snapshot, p: &OrderParams) -> Result<(Vec<f64>, Vec<f64>, Vec<u64>), OrderError> {
+pub fn pair_sums_brute_force(snap: &Snapshot, p: &OrderParams) -> Result<PairSums, OrderError> {
     let edges = bin_edges(p)?;
     let nb = edges.len() - 1;
     let (mut a, mut b, mut c) = (vec![0.0; nb], vec![0.0; nb], vec![0u64; nb]);

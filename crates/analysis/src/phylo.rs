@@ -16,7 +16,7 @@
 //! minima of (depth, node) (Bender & Farach-Colton 2000).
 
 use crate::lineage::Lineage;
-use crate::neighbors::{pairs_within, NeighborError};
+use crate::neighbors::{for_each_pair_within, NeighborError};
 use crate::snapshot::Snapshot;
 use serde::Serialize;
 use std::io::Write;
@@ -230,7 +230,7 @@ pub fn tau_map(snap: &Snapshot, lin: &Lineage, ph: &Phylo, p: &TauParams) -> Res
     let (mut sum, mut cnt, mut unrel) = (vec![0u64; n], vec![0u32; n], vec![0u32; n]);
     if n >= 2 {
         let centres: Vec<(f64, f64)> = snap.rods.iter().map(|r| (r.x, r.y)).collect();
-        for (i, j, _) in pairs_within(&centres, r_cut)? {
+        for_each_pair_within(&centres, r_cut, |i, j, _| {
             let (i, j) = (i as usize, j as usize);
             match ph.tau(nodes[i], nodes[j]) {
                 Some(t) => {
@@ -244,7 +244,7 @@ pub fn tau_map(snap: &Snapshot, lin: &Lineage, ph: &Phylo, p: &TauParams) -> Res
                     unrel[j] += 1;
                 }
             }
-        }
+        })?;
     }
     let cells: Vec<CellTau> = (0..n)
         .map(|i| CellTau {

@@ -168,8 +168,8 @@ fn inheritance_follows_the_lineage() {
     let given: Vec<(usize, u32)> = (0..120u64).map(|q| (lin.node(100 + q).unwrap(), (q % 3 == 0) as u32)).collect();
     let lab = inherit(&lin, &given);
     for q in 0..240u64 {
-        let mother = (q / 2) as u64;
-        assert_eq!(lab[lin.node(300 + q).unwrap()], Some((mother % 3 == 0) as u32));
+        let mother = q / 2;
+        assert_eq!(lab[lin.node(300 + q).unwrap()], Some(mother.is_multiple_of(3) as u32));
     }
     assert_eq!(lab[lin.node(5).unwrap()], None); // ancestors stay unlabelled
 }
@@ -221,4 +221,33 @@ fn ensemble_statistics() {
     let mut bad = frames.clone();
     bad[2].rods[7].id = Some(9999);
     assert!(matches!(heterozygosity_ensemble(&bad, &lin, &p), Err(MixingError::UnknownCell { id: 9999, .. })));
+}
+
+/// Timing for the report: `cargo test --release -p colony-analysis --test genetics_alleles -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn timing_25k_rods() {
+    use colony_analysis::alleles::{mixing_with_labels, unit_f64};
+    use colony_analysis::order::{orientational_order, OrderParams};
+    // 25,000 rods of length 0.5–1 (d0 = 0.1) at ~13 per unit area in a disk, random orientations.
+    let n = 25_000u64;
+    let radius = (n as f64 / 13.0 / PI).sqrt();
+    let rods: Vec<Rod> = (0..n)
+        .map(|i| {
+            let (r, a) = (radius * unit_f64(4 * i).sqrt(), 2.0 * PI * unit_f64(4 * i + 1));
+            Rod { id: Some(i), ..Rod::new(r * a.cos(), r * a.sin(), PI * unit_f64(4 * i + 2), 0.5 + 0.5 * unit_f64(4 * i + 3)) }
+        })
+        .collect();
+    let snap = Snapshot::new(rods, 0.1, 0.0);
+    let labels: Vec<u32> = (0..n).map(|i| allele_draw(1, 0, i)).collect();
+    let t = std::time::Instant::now();
+    let m = mixing_with_labels(&snap, &labels, &MixingParams::default()).unwrap();
+    let t_mix = t.elapsed();
+    let t = std::time::Instant::now();
+    let o = orientational_order(&snap, &OrderParams::default()).unwrap();
+    let t_order = t.elapsed();
+    eprintln!(
+        "25k rods: one H0 + H0_pairs (h = d0/5) {t_mix:?} (H0 {:?}, pairs {}), order r_max 5 {t_order:?} ({} pairs)",
+        m.h0, m.touching_pairs, o.g_n.pairs.iter().sum::<u64>()
+    );
 }

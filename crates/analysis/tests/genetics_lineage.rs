@@ -136,7 +136,7 @@ fn random_forest(n: usize, seed: u64, chain: bool) -> (Vec<LineageRecord>, Vec<O
     let parent: Vec<Option<usize>> = (0..n)
         .map(|k| {
             let r = splitmix64(seed ^ (k as u64) << 1);
-            if k == 0 || r % 23 == 0 {
+            if k == 0 || r.is_multiple_of(23) {
                 None
             } else if chain {
                 Some(k - 1 - (r >> 8) as usize % k.min(3))
