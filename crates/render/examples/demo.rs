@@ -4,8 +4,8 @@
 
 mod synth;
 use colony_render::plot::{
-    density, histogram, mean, ArrowSpec, Axes, Colorbar, Corner, HeatGrid, HistSpec, LineSpec,
-    Marker, MarkerSpec, SeriesRodColors,
+    density, grid, histogram, mean, panel_label, ArrowSpec, Axes, Colorbar, Corner, HeatGrid,
+    HistSpec, LineSpec, Marker, MarkerSpec, SeriesRodColors,
 };
 use colony_render::{color::palette, Color, ColorMap, Drawing, Norm, RenderError, ScalarMap};
 use std::f64::consts::PI;
@@ -22,6 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     msd(&out)?;
     director(&out)?;
     flow(&out)?;
+    panels(&out)?;
     println!("wrote demo pictures to {}", out.display());
     Ok(())
 }
@@ -256,4 +257,35 @@ fn flow(out: &Path) -> Result<(), RenderError> {
     let area = d.bounds();
     ax.render_with_colorbar(&mut d, area, &Colorbar::new(sm, "vorticity ω / g"))?;
     d.save_both(out.join("demo_flow"))
+}
+
+/// Three snapshots of a "growing" colony side by side (grid layout, panel letters); rods
+/// are wide enough in the first panel to show the automatic outline.
+fn panels(out: &Path) -> Result<(), RenderError> {
+    let d0 = 0.1;
+    let mut d = Drawing::inches(9.0, 3.2, 150.0)?;
+    let area = d.bounds().inset(d.pt(4.0), d.pt(4.0), d.pt(4.0), d.pt(4.0));
+    let cells = grid(area, 1, 3, d.pt(6.0));
+    for (k, (n, radius)) in [(60usize, 2.2f64), (400, 6.0), (2000, 14.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let rods = synth::colony(n, radius, d0, 10 + k as u64);
+        let lim = radius + 1.0;
+        let mut ax = Axes::new()
+            .equal()
+            .font(8.0)
+            .xlim(-lim, lim)
+            .ylim(-lim, lim)
+            .xlabel("x / l₀")
+            .title(&format!("t = {} (N = {})", ["1", "3", "5"][k], rods.len()));
+        if k == 0 {
+            ax = ax.ylabel("y / l₀");
+        }
+        ax.rods(&rods, d0, SeriesRodColors::Orientation(ColorMap::Phase))?;
+        ax.render(&mut d, cells[k])?;
+        panel_label(&mut d, cells[k], &format!("({})", ["a", "b", "c"][k]));
+    }
+    d.save(out.join("demo_panels.svg"))?;
+    d.save_png_compact(out.join("demo_panels.png"))
 }

@@ -248,38 +248,46 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
             }
             Item::Capsules(c) => {
                 // A spherocylinder is exactly a segment stroked with round caps, width 2r.
-                let layers: Vec<(f32, bool)> = match c.outline {
-                    Some((_, ow)) if ow < c.radius => {
-                        vec![(c.radius, true), (c.radius - ow, false)]
-                    }
-                    _ => vec![(c.radius, false)],
+                // With an outline each rod is a wide darker line under a narrower one, rod by
+                // rod, so overlaps stack as in the raster back end.
+                let inner = match c.outline {
+                    Some((oc, ow)) if ow < c.radius => Some((oc, c.radius - ow)),
+                    _ => None,
                 };
-                for (r, is_outline) in layers {
-                    writeln!(
-                        s,
-                        "<g stroke-linecap=\"round\" stroke-width=\"{}\"{clip}>",
-                        n(2.0 * r as f64)
-                    )
-                    .ok();
-                    for (i, a) in c.axes.iter().enumerate() {
-                        let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];
-                        let col = match c.outline {
-                            Some((oc, _)) if is_outline => outline_mix(fill, oc),
-                            _ => fill,
-                        };
-                        writeln!(
-                            s,
-                            "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\"/>",
-                            n(a[0] as f64),
-                            n(a[1] as f64),
-                            n(a[2] as f64),
-                            n(a[3] as f64),
-                            col.hex()
-                        )
-                        .ok();
+                let full = n(2.0 * c.radius as f64);
+                let w = if inner.is_some() {
+                    String::new()
+                } else {
+                    format!(" stroke-width=\"{full}\"")
+                };
+                writeln!(s, "<g stroke-linecap=\"round\"{w}{clip}>").ok();
+                for (i, a) in c.axes.iter().enumerate() {
+                    let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];
+                    let xy = format!(
+                        "x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"",
+                        n(a[0] as f64),
+                        n(a[1] as f64),
+                        n(a[2] as f64),
+                        n(a[3] as f64)
+                    );
+                    match inner {
+                        Some((oc, ri)) => {
+                            let o = outline_mix(fill, oc).hex();
+                            writeln!(s, "<line {xy} stroke=\"{o}\" stroke-width=\"{full}\"/>").ok();
+                            writeln!(
+                                s,
+                                "<line {xy} stroke=\"{}\" stroke-width=\"{}\"/>",
+                                fill.hex(),
+                                n(2.0 * ri as f64)
+                            )
+                            .ok();
+                        }
+                        None => {
+                            writeln!(s, "<line {xy} stroke=\"{}\"/>", fill.hex()).ok();
+                        }
                     }
-                    writeln!(s, "</g>").ok();
                 }
+                writeln!(s, "</g>").ok();
             }
         }
     }

@@ -208,3 +208,37 @@ fn save_writes_by_extension_and_rejects_unknown() {
     ));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn automatic_outline_darkens_the_rim_only() {
+    // same scene as one_rod() but with the automatic outline (rod is 20 px wide)
+    let mut d = Drawing::new(100, 40, 150.0).unwrap();
+    let view = View::fit(Rect::new(0.0, 0.0, 10.0, 4.0), d.bounds()).unwrap();
+    let rods = [RodShape {
+        x: 5.0,
+        y: 2.0,
+        theta: 0.0,
+        length: 6.0,
+    }];
+    let fill = Color::rgb(200, 100, 50);
+    draw_colony(&mut d, &rods, 2.0, &RodColors::PerRod(&[fill]), &view).unwrap();
+    let img = render_rgba(&d).unwrap();
+    // outline width = 0.16 r = 1.6 px: row 10 (distance 9.5 from the axis) is rim,
+    // row 15 (distance 4.5) is interior
+    let rim = img.pixel(50, 10).unwrap();
+    assert_eq!(img.pixel(50, 15).unwrap(), fill);
+    assert!(
+        rim.r < fill.r && rim.g < fill.g && rim.b < fill.b,
+        "rim {rim:?} not darker than {fill:?}"
+    );
+    assert_eq!(
+        rim,
+        colony_render::raster::outline_mix(fill, Color::rgba(0, 0, 0, 110))
+    );
+    let s = to_svg(&d).unwrap();
+    assert_eq!(
+        s.matches("<line").count(),
+        2,
+        "one outline and one fill line per rod"
+    );
+}
