@@ -4,8 +4,8 @@
 
 mod synth;
 use colony_render::plot::{
-    density, grid, histogram, mean, panel_label, ArrowSpec, Axes, Colorbar, Corner, HeatGrid,
-    HistSpec, LineSpec, Marker, MarkerSpec, SeriesRodColors,
+    density, grid, histogram, mean, panel_label, render_aligned, ArrowSpec, Axes, Colorbar, Corner,
+    HeatGrid, HistSpec, LineSpec, Marker, MarkerSpec, SeriesRodColors,
 };
 use colony_render::{color::palette, Color, ColorMap, Drawing, Norm, RenderError, ScalarMap};
 use std::f64::consts::PI;
@@ -40,8 +40,15 @@ fn colony(out: &Path) -> Result<(), RenderError> {
     ax.rods(&rods, d0, SeriesRodColors::Orientation(ColorMap::Phase))?;
     let bar = Colorbar::new(
         ScalarMap::new(ColorMap::Phase, Norm::new(0.0, PI)),
-        "θ mod π (rad)",
-    );
+        "rod orientation θ mod π",
+    )
+    .with_ticks(&[
+        (0.0, "0"),
+        (0.25 * PI, "π/4"),
+        (0.5 * PI, "π/2"),
+        (0.75 * PI, "3π/4"),
+        (PI, "π"),
+    ]);
     let area = d.bounds();
     let frame = ax.render_with_colorbar(&mut d, area, &bar)?;
     // zoom on the +1/2 defect at (0.3 R, 0)
@@ -266,6 +273,7 @@ fn panels(out: &Path) -> Result<(), RenderError> {
     let mut d = Drawing::inches(9.0, 3.2, 150.0)?;
     let area = d.bounds().inset(d.pt(4.0), d.pt(4.0), d.pt(4.0), d.pt(4.0));
     let cells = grid(area, 1, 3, d.pt(6.0));
+    let mut panels = Vec::new();
     for (k, (n, radius)) in [(60usize, 2.2f64), (400, 6.0), (2000, 14.0)]
         .into_iter()
         .enumerate()
@@ -278,13 +286,16 @@ fn panels(out: &Path) -> Result<(), RenderError> {
             .xlim(-lim, lim)
             .ylim(-lim, lim)
             .xlabel("x / l₀")
+            .ylabel("y / l₀")
             .title(&format!("t = {} (N = {})", ["1", "3", "5"][k], rods.len()));
-        if k == 0 {
-            ax = ax.ylabel("y / l₀");
-        }
         ax.rods(&rods, d0, SeriesRodColors::Orientation(ColorMap::Phase))?;
-        ax.render(&mut d, cells[k])?;
-        panel_label(&mut d, cells[k], &format!("({})", ["a", "b", "c"][k]));
+        panels.push(ax);
+    }
+    // same margins for all three so the plot areas line up
+    let refs: Vec<&Axes> = panels.iter().collect();
+    render_aligned(&mut d, &refs, &cells)?;
+    for (k, c) in cells.iter().enumerate() {
+        panel_label(&mut d, *c, &format!("({})", ["a", "b", "c"][k]));
     }
     d.save(out.join("demo_panels.svg"))?;
     d.save_png_compact(out.join("demo_panels.png"))

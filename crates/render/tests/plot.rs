@@ -345,3 +345,52 @@ fn plot_svg_is_well_formed_with_text_and_clipping() {
     assert!(names.iter().any(|n| n == "clipPath"));
     assert!(s.contains("stroke-dasharray") && s.contains("x &amp; y &lt; z"));
 }
+
+#[test]
+fn aligned_panels_share_plot_edges_and_custom_colorbar_ticks_show() {
+    let mut d = Drawing::inches(9.0, 3.0, 150.0).unwrap();
+    let cells = grid(d.bounds(), 1, 3, 10.0);
+    // very different tick label widths, same aspect
+    let a = Axes::new()
+        .equal()
+        .xlim(0.0, 1.0)
+        .ylim(0.0, 1.0)
+        .ylabel("y");
+    let b = Axes::new()
+        .equal()
+        .xlim(-1000.0, 1000.0)
+        .ylim(-1000.0, 1000.0)
+        .ylabel("y");
+    let c = Axes::new()
+        .equal()
+        .xlim(0.0, 2.0)
+        .ylim(0.0, 2.0)
+        .title("t = 5");
+    let f = render_aligned(&mut d, &[&a, &b, &c], &cells).unwrap();
+    for k in 1..3 {
+        assert!(
+            (f[k].plot.y0 - f[0].plot.y0).abs() < 1e-9
+                && (f[k].plot.y1 - f[0].plot.y1).abs() < 1e-9
+        );
+        assert!((f[k].plot.width() - f[0].plot.width()).abs() < 1e-9);
+        assert!(((f[k].plot.x0 - cells[k].x0) - (f[0].plot.x0 - cells[0].x0)).abs() < 1e-9);
+    }
+    assert!(render_aligned(&mut d, &[&a], &cells).is_err());
+    let bar = Colorbar::new(
+        ScalarMap::new(ColorMap::Phase, Norm::new(0.0, std::f64::consts::PI)),
+        "θ",
+    )
+    .with_ticks(&[
+        (0.0, "0"),
+        (std::f64::consts::FRAC_PI_2, "π/2"),
+        (std::f64::consts::PI, "π"),
+        (4.0, "out"),
+    ]);
+    let mut d = fig();
+    Axes::new()
+        .render_with_colorbar(&mut d, Rect::new(0.0, 0.0, 960.0, 720.0), &bar)
+        .unwrap();
+    let texts: Vec<String> = text_boxes(&d).into_iter().map(|(t, _)| t).collect();
+    assert!(texts.contains(&"π/2".to_string()) && texts.contains(&"π".to_string()));
+    assert!(!texts.contains(&"out".to_string()));
+}

@@ -17,6 +17,8 @@ pub struct Colorbar {
     pub font_pt: f64,
     /// Bar width (pt).
     pub width_pt: f64,
+    /// Explicit (value, label) ticks instead of automatic ones (e.g. 0, π/2, π).
+    pub ticks: Option<Vec<(f64, String)>>,
 }
 
 impl Colorbar {
@@ -26,6 +28,27 @@ impl Colorbar {
             label: label.to_string(),
             font_pt: 10.0,
             width_pt: 11.0,
+            ticks: None,
+        }
+    }
+
+    /// Use explicit ticks.
+    pub fn with_ticks(mut self, ticks: &[(f64, &str)]) -> Colorbar {
+        self.ticks = Some(ticks.iter().map(|(v, l)| (*v, l.to_string())).collect());
+        self
+    }
+
+    /// The ticks drawn: explicit ones inside the limits, or automatic ones.
+    fn tick_list(&self) -> Vec<(f64, Option<String>)> {
+        let sc = self.scale();
+        let eps = 1e-9 * (sc.hi - sc.lo);
+        match &self.ticks {
+            Some(t) => t
+                .iter()
+                .filter(|(v, _)| *v >= sc.lo - eps && *v <= sc.hi + eps)
+                .map(|(v, l)| (*v, Some(l.clone())))
+                .collect(),
+            None => sc.ticks().into_iter().map(|t| (t.value, t.label)).collect(),
         }
     }
 
@@ -48,10 +71,9 @@ impl Colorbar {
         let fs = d.pt(self.font_pt);
         let m = metrics();
         let widest = self
-            .scale()
-            .ticks()
+            .tick_list()
             .iter()
-            .filter_map(|t| t.label.as_ref())
+            .filter_map(|t| t.1.as_ref())
             .map(|l| text_width(l, fs))
             .fold(0.0, f64::max);
         let label = if self.label.is_empty() {
@@ -87,13 +109,13 @@ impl Colorbar {
         let axis = StrokeStyle::solid(Color::BLACK, d.pt(0.8));
         d.stroke(Path::rect(bar), axis.clone());
         let mut widest: f64 = 0.0;
-        for t in sc.ticks() {
-            let y = bar.y1 - sc.frac(t.value) * bar.height();
+        for (value, label) in self.tick_list() {
+            let y = bar.y1 - sc.frac(value) * bar.height();
             d.stroke(
                 Path::polyline(&[pt(bar.x1, y), pt(bar.x1 + tick, y)]),
                 axis.clone(),
             );
-            if let Some(l) = &t.label {
+            if let Some(l) = &label {
                 widest = widest.max(text_width(l, fs));
                 d.text(
                     pt(bar.x1 + tick + pad, y),

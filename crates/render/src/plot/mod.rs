@@ -26,7 +26,7 @@ mod spec;
 pub use colorbar::Colorbar;
 pub use hist::{density, histogram, mean};
 pub use layout::{grid, panel_label};
-pub use render::Frame;
+pub use render::{render_aligned, Frame, Margins};
 pub use scale::{Scale, ScaleKind};
 pub use spec::{ArrowSpec, Corner, HistSpec, LineSpec, Marker, MarkerSpec};
 

@@ -10,6 +10,50 @@ use crate::rods::{colony_bounds, draw_colony, RodColors, View};
 use crate::text::{metrics, text_width};
 use crate::{Color, RenderError};
 
+/// Space around a plot area, pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margins {
+    pub left: f64,
+    pub top: f64,
+    pub right: f64,
+    pub bottom: f64,
+}
+
+/// Draw several axes into `cells` with the same margins (the largest each side needs), so
+/// plot areas of a row or grid of panels line up.
+pub fn render_aligned(
+    d: &mut Drawing,
+    axes: &[&Axes],
+    cells: &[Rect],
+) -> Result<Vec<Frame>, RenderError> {
+    if axes.len() != cells.len() {
+        return Err(RenderError::LengthMismatch {
+            what: "panel cells",
+            expected: axes.len(),
+            got: cells.len(),
+        });
+    }
+    let mut m = Margins {
+        left: 0.0,
+        top: 0.0,
+        right: 0.0,
+        bottom: 0.0,
+    };
+    for a in axes {
+        let k = a.margins(d)?;
+        m = Margins {
+            left: m.left.max(k.left),
+            top: m.top.max(k.top),
+            right: m.right.max(k.right),
+            bottom: m.bottom.max(k.bottom),
+        };
+    }
+    axes.iter()
+        .zip(cells)
+        .map(|(a, c)| a.render_at(d, c.inset(m.left, m.top, m.right, m.bottom)))
+        .collect()
+}
+
 /// Where an [`Axes`] was drawn: the plot area in pixels and the two scales.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
@@ -295,10 +339,9 @@ impl Axes {
         self.render(d, area)
     }
 
-    /// Lay out and draw the axes into `outer` (which includes room for tick labels, axis
-    /// labels and title). Returns the [`Frame`] for placing insets, colour bars or extra
-    /// drawing in data coordinates.
-    pub fn render(&self, d: &mut Drawing, outer: Rect) -> Result<Frame, RenderError> {
+    /// Room (pixels) needed around the plot area for ticks, tick labels, axis labels and
+    /// title, measured with the embedded font.
+    pub fn margins(&self, d: &Drawing) -> Result<Margins, RenderError> {
         let (xs, ys) = self.scales()?;
         let fs = d.pt(self.font_pt);
         let ls = 1.1 * fs;
@@ -359,7 +402,30 @@ impl Axes {
             };
             (0.0, 0.0, top, 0.0)
         };
-        let mut plot = outer.inset(left, top, right, bottom);
+        Ok(Margins {
+            left,
+            top,
+            right,
+            bottom,
+        })
+    }
+
+    /// Lay out and draw the axes into `outer` (which includes room for tick labels, axis
+    /// labels and title). Returns the [`Frame`] for placing insets, colour bars or extra
+    /// drawing in data coordinates.
+    pub fn render(&self, d: &mut Drawing, outer: Rect) -> Result<Frame, RenderError> {
+        let m = self.margins(d)?;
+        self.render_at(d, outer.inset(m.left, m.top, m.right, m.bottom))
+    }
+
+    /// Draw with the plot area (inside the frame) at `plot`; labels go outside it. With
+    /// [`Axes::equal`] the area shrinks about its centre to keep one data unit square.
+    pub fn render_at(&self, d: &mut Drawing, plot: Rect) -> Result<Frame, RenderError> {
+        let (xs, ys) = self.scales()?;
+        let fs = d.pt(self.font_pt);
+        let tick = d.pt(3.5);
+        let pad = d.pt(3.5);
+        let mut plot = plot;
         if self.equal_aspect {
             // shrink the box (not the limits) so one data unit has the same length on x and y
             let (wx, wy) = (xs.hi - xs.lo, ys.hi - ys.lo);
