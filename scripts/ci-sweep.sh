@@ -6,10 +6,11 @@
 #   scripts/ci-sweep.sh
 #
 # Environment:
-#   COLONY_SWEEP_MODE  real | fake | auto (default auto). real: the `colony` binary (crates/cli) with
-#                      `colony sweep` mounted and a working `colony run`. fake: the `colony-sweep` driver with
-#                      crates/sweep/tests/fake-colony.sh standing in for `colony`. auto: real if the built
-#                      `colony` has both `sweep` and `run`, else fake (said loudly).
+#   COLONY_SWEEP_MODE  real | driver | fake | auto (default auto). real: the `colony` binary (crates/cli)
+#                      with `colony sweep` mounted. driver: the `colony-sweep` driver running the real
+#                      `colony run` (before the sweep is mounted). fake: the driver with
+#                      crates/sweep/tests/fake-colony.sh standing in for `colony`. auto: the first of
+#                      real, driver, fake that the built binary allows (fake is said loudly).
 #   CI_SWEEP_TIMEOUT   bound on waiting for the SLURM jobs, seconds (default 600)
 #   CI_SWEEP_KEEP=1    keep the work directory (printed) instead of deleting it
 #   CARGO_TARGET_DIR   as usual (default: target/ in the workspace)
@@ -43,32 +44,35 @@ trap cleanup EXIT
 
 # --- build -------------------------------------------------------------------------------------------
 t0=$(now)
-real_ok() {
-    [[ -x "$BIN/colony" ]] && "$BIN/colony" sweep --help >/dev/null 2>&1 && "$BIN/colony" run --help >/dev/null 2>&1
-}
-if [[ "$MODE" == real || "$MODE" == auto ]]; then
+has_sub() { [[ -x "$BIN/colony" ]] && "$BIN/colony" "$1" --help >/dev/null 2>&1; }
+if [[ "$MODE" != fake ]]; then
     say "building colony (release)"
     if ! (cd "$ROOT" && cargo build --release -q -p colony-cli); then
-        [[ "$MODE" == real ]] && { say "cargo build -p colony-cli failed"; exit 1; }
+        [[ "$MODE" == auto ]] || { say "cargo build -p colony-cli failed"; exit 1; }
     fi
-    if real_ok; then
-        MODE=real
-    elif [[ "$MODE" == real ]]; then
-        say "$BIN/colony lacks 'sweep' or 'run'"; exit 1
-    else
-        say "NOTE: $BIN/colony has no working 'sweep'/'run' yet: testing the SLURM path with the FAKE colony"
-        MODE=fake
+    if [[ "$MODE" == auto ]]; then
+        if has_sub run && has_sub sweep; then MODE=real
+        elif has_sub run; then MODE=driver
+        else say "NOTE: $BIN/colony has no working 'run' yet: testing the SLURM path with the FAKE colony"; MODE=fake
+        fi
     fi
+    has_sub run || { say "$BIN/colony has no 'run'"; exit 1; }
+    [[ "$MODE" != real ]] || has_sub sweep || { say "$BIN/colony has no 'sweep' mounted"; exit 1; }
 fi
+case "$MODE" in
+    real) DRIVER=("$BIN/colony" sweep) ;;
+    driver | fake)
+        (cd "$ROOT" && cargo build --release -q -p colony-sweep --bin colony-sweep)
+        if [[ "$MODE" == fake ]]; then COLONY="$ROOT/crates/sweep/tests/fake-colony.sh"; else COLONY="$BIN/colony"; fi
+        DRIVER=("$BIN/colony-sweep" --colony-exe "$COLONY") ;;
+    *) say "unknown COLONY_SWEEP_MODE=$MODE"; exit 2 ;;
+esac
 if [[ "$MODE" == fake ]]; then
-    (cd "$ROOT" && cargo build --release -q -p colony-sweep --bin colony-sweep)
-    FAKE="$ROOT/crates/sweep/tests/fake-colony.sh"
-    DRIVER=("$BIN/colony-sweep" --colony-exe "$FAKE")
     ANALYZE=true
+elif has_sub analyze; then
+    ANALYZE=true # analysis lands separately: included once `colony analyze` exists
 else
-    DRIVER=("$BIN/colony" sweep)
-    # Analysis lands separately: include it once `colony analyze` exists.
-    if "$BIN/colony" analyze --help >/dev/null 2>&1; then ANALYZE=true; else ANALYZE=false; fi
+    ANALYZE=false
 fi
 say "mode $MODE, analyze=$ANALYZE, build $(since "$t0") s"
 

@@ -125,7 +125,11 @@ pub fn execute_with(cmd: SweepCommand, ctx: &Context) -> Result<i32, SweepError>
             let tasks = expand(&m)?;
             freeze(&m)?;
             let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-            let report = run_pool(ctx, &m, &tasks, jobs);
+            // Share the cores among the parallel colonies.
+            let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+            let mut ctx = ctx.clone();
+            ctx.threads_per_task = ctx.threads_per_task.or(Some((cores / jobs.max(1)).max(1)));
+            let report = run_pool(&ctx, &m, &tasks, jobs);
             let (already, now, failed, busy, _) = report.counts();
             eprintln!(
                 "sweep {}: {} tasks: {now} run now, {already} already done, {failed} failed, {busy} held elsewhere{}",
@@ -143,7 +147,11 @@ pub fn execute_with(cmd: SweepCommand, ctx: &Context) -> Result<i32, SweepError>
             let t = task(&m, index)?;
             check_exe(ctx)?;
             install();
-            let outcome = run_task(ctx, &m, &t, &squeue_alive)?;
+            // Under SLURM, use the CPUs the job was given.
+            let mut ctx = ctx.clone();
+            let slurm_cpus = std::env::var("SLURM_CPUS_PER_TASK").ok().and_then(|v| v.parse().ok());
+            ctx.threads_per_task = ctx.threads_per_task.or(slurm_cpus);
+            let outcome = run_task(&ctx, &m, &t, &squeue_alive)?;
             Ok(match outcome {
                 TaskOutcome::AlreadyDone => {
                     eprintln!("task {index}: already done");
@@ -237,4 +245,27 @@ fn check_exe(ctx: &Context) -> Result<(), SweepError> {
 fn freeze(m: &Manifest) -> Result<(), SweepError> {
     create_dir_all(&m.root)?;
     write_atomic(&m.frozen_path(), m.to_toml_string().as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::{FromArgMatches, Subcommand};
+
+    /// The lead's `colony` binary uses clap's builder API: the derive enum must mount under it.
+    #[test]
+    fn mounts_as_a_builder_subcommand() {
+        let app = clap::Command::new("colony")
+            .subcommand(SweepCommand::augment_subcommands(clap::Command::new("sweep").subcommand_required(true)));
+        let m = app.try_get_matches_from(["colony", "sweep", "run", "m.toml", "-j", "3"]).unwrap();
+        let (name, sub) = m.subcommand().unwrap();
+        assert_eq!(name, "sweep");
+        match SweepCommand::from_arg_matches(sub).unwrap() {
+            SweepCommand::Run { source, jobs } => {
+                assert_eq!(source.manifest.as_deref(), Some(Path::new("m.toml")));
+                assert_eq!(jobs, Some(3));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 }

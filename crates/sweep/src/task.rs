@@ -52,6 +52,9 @@ pub struct Context {
     pub driver: Vec<OsString>,
     /// How long an interrupted child gets between SIGTERM and SIGKILL.
     pub grace: Duration,
+    /// Threads per colony, exported to children as `RAYON_NUM_THREADS` unless that is already set
+    /// (so N parallel colonies do not each start one thread per core). `None`: leave it to the child.
+    pub threads_per_task: Option<usize>,
 }
 
 impl Context {
@@ -61,6 +64,7 @@ impl Context {
             colony_exe: colony_exe.to_path_buf(),
             driver: vec![colony_exe.as_os_str().to_owned(), "sweep".into()],
             grace: Duration::from_secs(5),
+            threads_per_task: None,
         }
     }
 }
@@ -310,5 +314,10 @@ fn stage(ctx: &Context, log_path: &Path, args: &[OsString]) -> Result<ChildEnd, 
     let out = log.try_clone().map_err(|e| SweepError::io("opening log", log_path, e))?;
     let mut cmd = Command::new(&ctx.colony_exe);
     cmd.args(args).stdin(Stdio::null()).stdout(out).stderr(log);
+    if let Some(n) = ctx.threads_per_task {
+        if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+            cmd.env("RAYON_NUM_THREADS", n.max(1).to_string());
+        }
+    }
     supervise(cmd, &ctx.colony_exe.display().to_string(), ctx.grace)
 }

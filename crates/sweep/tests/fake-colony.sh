@@ -3,7 +3,7 @@
 #   fake-colony.sh run --config FILE --out DIR --force   -> DIR/{run.json,trajectory.gsd,lineage.csv}
 #   fake-colony.sh analyze DIR --out DIR/analysis         -> DIR/analysis/summary.json
 # Outputs are pure functions of the config. Knobs (environment): FAKE_CALLS, FAKE_PIDS, FAKE_SLEEP,
-# FAKE_FAIL_SEED, FAKE_NO_LINEAGE (see tests/common/mod.rs).
+# FAKE_ENV, FAKE_FAIL_SEED, FAKE_NO_LINEAGE (see tests/common/mod.rs).
 set -eu
 cmd="$1"; shift
 field() { sed -n "s/^$1 = //p" "$2" | head -1; }
@@ -14,6 +14,7 @@ run)
     seed=$(field seed "$cfg")
     [ -n "${FAKE_CALLS:-}" ] && echo "run $cfg" >> "$FAKE_CALLS"
     [ -n "${FAKE_PIDS:-}" ] && echo "$$" >> "$FAKE_PIDS"
+    [ -n "${FAKE_ENV:-}" ] && echo "RAYON_NUM_THREADS=${RAYON_NUM_THREADS:-unset}" >> "$FAKE_ENV"
     echo "fake colony running $cfg"
     if [ "${FAKE_FAIL_SEED:-}" = "$seed" ]; then echo "fake failure for seed $seed" >&2; exit 1; fi
     if [ -n "${FAKE_SLEEP:-}" ]; then

@@ -311,3 +311,27 @@ fn scancel_style_sigterm_to_every_process_is_an_interruption_not_a_failure() {
         assert!(!dir.join(f).exists(), "{f} written by an interrupted task");
     }
 }
+
+#[test]
+fn parallel_colonies_share_the_cores_through_rayon_num_threads() {
+    let sb = Sandbox::new();
+    let m = sb.manifest("r", "[axes]\nseed = [1, 2]\n");
+    let env = sb.path().join("env.txt");
+    let seen = |o: &std::process::Output| {
+        assert!(o.status.success(), "{}", text(o));
+        let v: Vec<String> = std::fs::read_to_string(&env).unwrap().lines().map(str::to_string).collect();
+        std::fs::remove_file(&env).unwrap();
+        v
+    };
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let o = sb.sweep().args(["run", m.to_str().unwrap(), "-j", "2"]).env("FAKE_ENV", &env).env_remove("RAYON_NUM_THREADS").output().unwrap();
+    let want = format!("RAYON_NUM_THREADS={}", (cores / 2).max(1));
+    assert_eq!(seen(&o), [want.clone(), want]);
+    // An explicit setting wins; a SLURM array task uses its allocation.
+    std::fs::remove_dir_all(sb.path().join("r-out")).unwrap();
+    let o = sb.sweep().args(["run", m.to_str().unwrap(), "-j", "1"]).env("FAKE_ENV", &env).env("RAYON_NUM_THREADS", "7").output().unwrap();
+    assert_eq!(seen(&o), ["RAYON_NUM_THREADS=7"; 2]);
+    std::fs::remove_dir_all(sb.path().join("r-out")).unwrap();
+    let o = sb.sweep().args(["task", m.to_str().unwrap(), "--index", "1"]).env("FAKE_ENV", &env).env_remove("RAYON_NUM_THREADS").env("SLURM_CPUS_PER_TASK", "3").output().unwrap();
+    assert_eq!(seen(&o), ["RAYON_NUM_THREADS=3"]);
+}

@@ -8,7 +8,7 @@ use std::process::{Command, Output};
 /// The fake colony (tests/fake-colony.sh, also used by scripts/ci-sweep.sh). `run` copies the config into the three outputs (so outputs are a pure function of the
 /// config, as real runs are of config + seed) and `analyze` derives a summary from `aspect_ratio` and `seed`.
 /// Knobs (environment): FAKE_CALLS (file: one line per invocation), FAKE_PIDS (file: pids of the script and
-/// of its `sleep` child), FAKE_SLEEP (seconds `run` sleeps in a child process), FAKE_FAIL_SEED (seed whose
+/// of its `sleep` child), FAKE_ENV (file: the RAYON_NUM_THREADS each run saw), FAKE_SLEEP (seconds `run` sleeps in a child process), FAKE_FAIL_SEED (seed whose
 /// run exits 1), FAKE_NO_LINEAGE (run exits 0 without writing lineage.csv).
 pub const FAKE_COLONY: &str = include_str!("../fake-colony.sh");
 
