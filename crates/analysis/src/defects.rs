@@ -126,7 +126,7 @@ fn erode(mask: &[bool], nx: usize, ny: usize, r: usize) -> Vec<bool> {
                 *slot = run;
             }
             for t in r..len.saturating_sub(r) {
-                out[at(line, t)] = runs[t + r] >= 2 * r + 1;
+                out[at(line, t)] = runs[t + r] > 2 * r;
             }
         }
         out
@@ -276,7 +276,7 @@ fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
             + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
     };
     let d = det3(m);
-    if !(d.abs() > 1e-12) {
+    if d.is_nan() || d.abs() <= 1e-12 {
         return None;
     }
     let mut out = [0.0; 3];

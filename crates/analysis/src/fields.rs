@@ -298,7 +298,7 @@ pub fn compute_fields(snap: &Snapshot, params: &FieldParams) -> Result<Fields, F
                 // x-range where both |u| ≤ au and |w| ≤ aw (u = c dx + s dy, w = −s dx + c dy).
                 let iv = strip(g.c, g.s * dy, g.au, (f64::NEG_INFINITY, f64::INFINITY));
                 let iv = strip(-g.s, g.c * dy, g.aw, iv);
-                if !(iv.0 <= iv.1) {
+                if iv.0.is_nan() || iv.1.is_nan() || iv.0 > iv.1 {
                     continue;
                 }
                 let i0 = ((g.x + iv.0 - spec.origin[0]) / h).ceil().max(0.0) as usize;
@@ -421,8 +421,8 @@ mod tests {
 
     #[test]
     fn slab_matches_tanh_form() {
-        for &(u, a, s) in &[(0.0, 0.5, 0.2), (0.3, 0.05, 0.2), (-1.7, 0.5, 0.2), (400.0, 300.0, 0.1), (-0.01, 1e-3, 0.5)] {
-            let want = ((u + a) / s as f64).tanh() - ((u - a) / s).tanh();
+        for &(u, a, s) in &[(0.0f64, 0.5f64, 0.2f64), (0.3, 0.05, 0.2), (-1.7, 0.5, 0.2), (400.0, 300.0, 0.1), (-0.01, 1e-3, 0.5)] {
+            let want = ((u + a) / s).tanh() - ((u - a) / s).tanh();
             assert!((slab(u, a, 1.0 / s) - want).abs() < 1e-13, "u={u} a={a} s={s}");
         }
     }

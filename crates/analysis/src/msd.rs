@@ -112,9 +112,15 @@ pub fn fit_line(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
     let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
     let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
     let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    if !(sxx > 0.0) {
+    if sxx.is_nan() || sxx <= 0.0 {
         return None;
     }
     let a = sxy / sxx;
     Some((a, my - a * mx))
+}
+
+/// MSD of the defect trajectories of one `charge` (±0.5); see [`msd`].
+pub fn defect_msd(tracks: &[crate::tracking::DefectTrack], times: &[f64], charge: f64, params: &MsdParams) -> MsdResult {
+    let sel: Vec<Vec<TrackPoint>> = tracks.iter().filter(|t| t.charge == charge).map(|t| t.points.clone()).collect();
+    msd(&sel, times, params)
 }

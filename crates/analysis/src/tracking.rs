@@ -126,8 +126,8 @@ fn assign(pairs: &[(f64, usize, usize)], ntracks: usize, npoints: usize, null_co
         c.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     }
     let mut comps: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-    for t in 0..ntracks {
-        if !cands[t].is_empty() {
+    for (t, c) in cands.iter().enumerate() {
+        if !c.is_empty() {
             let r = root(&mut parent, t);
             comps.entry(r).or_default().push(t);
         }

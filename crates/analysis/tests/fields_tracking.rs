@@ -2,7 +2,7 @@
 mod fields_common;
 
 use colony_analysis::defects::Defect;
-use colony_analysis::msd::{msd, MsdParams};
+use colony_analysis::msd::{defect_msd, msd, MsdParams};
 use colony_analysis::tracking::{defect_motion, link, link_defects, motion_distributions, FrameInfo, LinkParams, TrackPoint};
 use fields_common::Rng;
 
@@ -14,7 +14,7 @@ fn synthetic(rng: &mut Rng) -> (Vec<Vec<[f64; 2]>>, Vec<Vec<usize>>) {
     let mut frames = Vec::new();
     let mut truth = Vec::new();
     for f in 0..8 {
-        let mut ids: Vec<usize> = (0..5).filter(|&i| !(i == 2 && f == 3) && !(i == 4 && f < 2)).collect();
+        let mut ids: Vec<usize> = (0..5).filter(|&i| !(i == 2 && f == 3 || i == 4 && f < 2)).collect();
         // Fisher–Yates shuffle.
         for k in (1..ids.len()).rev() {
             ids.swap(k, (rng.uniform() * (k + 1) as f64) as usize);
@@ -74,6 +74,13 @@ fn defect_linking_keeps_charges_apart_and_velocities() {
     assert!((plus.radial_track.mean - 0.2).abs() < 1e-12);
     assert_eq!(plus.heading_angle.n, 6);
     assert!(plus.heading_angle.mean.abs() < 1e-12);
+    // Per-charge MSD: both move ballistically at 0.2 per unit time → MSD = 0.04 τ².
+    let times: Vec<f64> = info.iter().map(|i| i.time).collect();
+    for q in [0.5, -0.5] {
+        let m = defect_msd(&tracks, &times, q, &MsdParams { min_pairs: 1, ..Default::default() });
+        assert!((m.exponent.unwrap() - 2.0).abs() < 1e-9 && (m.prefactor.unwrap() - 0.04).abs() < 1e-9, "{m:?}");
+        assert_eq!(m.pairs[0], 5);
+    }
     let minus = motion_distributions(&rows, -0.5, 4);
     assert!((minus.speed_track.mean - 0.2).abs() < 1e-12);
     assert_eq!(minus.heading_track.n, 0);
