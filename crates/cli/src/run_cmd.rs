@@ -18,6 +18,7 @@ fn flag(name: &str) -> String {
 pub fn command() -> Command {
     let mut c = Command::new("run")
         .about("Grow a colony from its initial condition, writing trajectory.gsd, lineage.csv and run.json")
+        .args_override_self(true)
         .after_help(
             "Units: lengths in l0 (division length), time in l0/g (g = mean growth rate), friction ζ = 1.\n\
              Precedence: built-in defaults < --config FILE.toml < flags. Unknown keys, wrong types and\n\
@@ -37,7 +38,7 @@ pub fn command() -> Command {
         if f.name == "initial" {
             help.push_str("; or a path to a CSV of rods (x, y, theta, length), which implies csv");
         }
-        c = c.arg(Arg::new(f.name).long(Box::leak(flag(f.name).into_boxed_str()) as &str).value_name("VALUE").help(help).conflicts_with("resume"));
+        c = c.arg(Arg::new(f.name).allow_hyphen_values(true).long(Box::leak(flag(f.name).into_boxed_str()) as &str).value_name("VALUE").help(help).conflicts_with("resume"));
     }
     c
 }
@@ -63,10 +64,13 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     let mut table = toml::Table::new();
     if let Some(path) = m.get_one::<PathBuf>("config") {
         let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read config {}: {e}", path.display())))?;
-        table = text.parse::<toml::Table>().map_err(|e| UsageError(format!("{}: {}", path.display(), e.to_string().trim_end())))?;
+        table = text.parse::<toml::Table>().map_err(|e| {
+            let line = e.span().map(|s| text[..s.start].lines().count().max(1)).unwrap_or(1);
+            UsageError(format!("{}:{line}: {}", path.display(), e.message()))
+        })?;
     }
     for f in FIELDS {
-        if let Some(v) = m.get_one::<String>(f.name) {
+        if let Some(v) = m.try_get_one::<String>(f.name).ok().flatten() {
             if f.name == "initial" && !["single", "plus-half-defect", "minus-half-defect", "csv"].contains(&v.as_str()) {
                 table.insert("initial".into(), toml::Value::String("csv".into()));
                 table.insert("initial_csv".into(), toml::Value::String(v.clone()));

@@ -25,7 +25,11 @@ pub struct Forces {
     /// number of touching pairs
     pub contacts: usize,
     pairs: Vec<Contact>,
+    geom: Vec<RodGeom>,
 }
+
+/// Smallest chunk a parallel loop is split into: below this, thread hand-offs cost more than they save.
+pub const MIN_CHUNK: usize = 512;
 
 /// Physical constants the contact law needs.
 #[derive(Clone, Copy, Debug)]
@@ -36,21 +40,32 @@ pub struct ContactLaw {
 }
 
 impl Forces {
-    /// Evaluate all contacts of `list` on `c`.
+    /// Evaluate all contacts of `list` on `c`. Buffers are reused between calls;
+    /// parallel loops split only into chunks of at least [`MIN_CHUNK`] items, so a
+    /// small colony runs inline on the calling thread.
     pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
         let n = c.len();
-        let geom: Vec<RodGeom> = (0..n).into_par_iter().map(|i| RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0)).collect();
+        self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
+        self.geom.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), Contact::default());
-        self.pairs.par_iter_mut().with_min_len(1024).zip(list.pairs.par_iter()).for_each(|(out, p)| {
+        self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
             *out = hertz_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0);
         });
         let pairs = &self.pairs;
-        let mobility = |i: usize| 4.0 / c.length[i];
-        let per_cell: Vec<[f64; 4]> = (0..n)
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|i| {
+        for v in [&mut self.fx, &mut self.fy, &mut self.torque, &mut self.relax_rate] {
+            v.resize(n, 0.0);
+        }
+        self.fx
+            .par_iter_mut()
+            .zip(self.fy.par_iter_mut())
+            .zip(self.torque.par_iter_mut())
+            .zip(self.relax_rate.par_iter_mut())
+            .with_min_len(MIN_CHUNK)
+            .enumerate()
+            .for_each(|(i, (((fx_o, fy_o), t_o), k_o))| {
                 let (mut fx, mut fy, mut t, mut k) = (0.0, 0.0, 0.0, 0.0);
+                let mi = 4.0 / c.length[i];
                 for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
                     let pc = &pairs[(e >> 1) as usize];
                     if pc.overlap <= 0.0 {
@@ -66,32 +81,37 @@ impl Forces {
                         fy -= pc.force[1];
                         t += pc.torque_j;
                     }
-                    k += pc.stiffness * (mobility(i) + mobility(other));
+                    k += pc.stiffness * (mi + 4.0 / c.length[other]);
                 }
-                [fx, fy, t, k]
-            })
-            .collect();
-        self.fx = per_cell.iter().map(|v| v[0]).collect();
-        self.fy = per_cell.iter().map(|v| v[1]).collect();
-        self.torque = per_cell.iter().map(|v| v[2]).collect();
-        self.relax_rate = per_cell.iter().map(|v| v[3]).collect();
+                *fx_o = fx;
+                *fy_o = fy;
+                *t_o = t;
+                *k_o = k;
+            });
         // deterministic arg-max: largest overlap, ties to the lowest pair index
-        let best = pairs
+        let (best, contacts) = pairs
             .par_iter()
+            .with_min_len(MIN_CHUNK)
             .enumerate()
-            .filter(|(_, p)| p.overlap > 0.0)
-            .map(|(k, p)| (p.overlap, k))
-            .reduce_with(|a, b| if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a });
-        self.contacts = pairs.par_iter().filter(|p| p.overlap > 0.0).count();
-        match best {
-            Some((h, k)) => {
-                self.max_overlap = h;
-                self.max_overlap_pair = Some(list.pairs[k]);
-            }
-            None => {
-                self.max_overlap = 0.0;
-                self.max_overlap_pair = None;
-            }
+            .fold(|| ((f64::NEG_INFINITY, usize::MAX), 0usize), |(b, cnt), (k, p)| {
+                if p.overlap > 0.0 {
+                    let nb = if p.overlap > b.0 || (p.overlap == b.0 && k < b.1) { (p.overlap, k) } else { b };
+                    (nb, cnt + 1)
+                } else {
+                    (b, cnt)
+                }
+            })
+            .reduce(|| ((f64::NEG_INFINITY, usize::MAX), 0), |(a, ca), (b, cb)| {
+                let m = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a };
+                (m, ca + cb)
+            });
+        self.contacts = contacts;
+        if contacts > 0 {
+            self.max_overlap = best.0;
+            self.max_overlap_pair = Some(list.pairs[best.1]);
+        } else {
+            self.max_overlap = 0.0;
+            self.max_overlap_pair = None;
         }
     }
 

@@ -54,7 +54,7 @@ impl VerletList {
             return true;
         }
         let lim = 0.5 * self.skin;
-        (0..c.len()).into_par_iter().any(|i| {
+        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).any(|i| {
             let dx = c.x[i] - self.ref_x[i];
             let dy = c.y[i] - self.ref_y[i];
             let b = half_backbone(c.length[i], d0);
@@ -107,6 +107,7 @@ impl VerletList {
         let cut2 = cut * cut;
         let per_cell: Vec<Vec<u32>> = (0..n)
             .into_par_iter()
+            .with_min_len(64)
             .map(|i| {
                 let b = bins[i];
                 let (bx, by) = (b % nx, b / nx);

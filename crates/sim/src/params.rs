@@ -69,7 +69,7 @@ impl Default for Params {
             initial_csv: None,
             defect_radius: 3.0,
             dt_max: 1e-3,
-            stability_factor: 0.5,
+            stability_factor: 1.0,
             max_displacement: 0.01,
             skin: 0.5,
             max_overlap: 0.5,
@@ -99,10 +99,10 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "initial_csv", unit: "", help: "CSV of initial rods (x, y, theta, length), used with initial = csv" },
     FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range > 0. Default 3" },
     FieldDoc { name: "dt_max", unit: "l0/g", help: "largest time step. Range > 0. Default 1e-3" },
-    FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 0.5" },
+    FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 1" },
     FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
-    FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 0.5" },
+    FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 1" },
 ];
 
 /// A configuration problem, naming the field and what was expected.
@@ -117,6 +117,28 @@ pub enum ParamsError {
 impl Params {
     /// Parse a TOML table (unknown keys and wrong types are errors) and validate.
     pub fn from_toml_table(table: toml::Table) -> Result<Params, ParamsError> {
+        // check names and types first so that the error names the field
+        let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
+        for (key, value) in &table {
+            let Some(doc) = FIELDS.iter().find(|f| f.name == key) else {
+                let names: Vec<&str> = FIELDS.iter().map(|f| f.name).collect();
+                return Err(ParamsError::Parse(format!("unknown field `{key}` (expected one of: {})", names.join(", "))));
+            };
+            let expected = match defaults.get(key) {
+                Some(toml::Value::Float(_)) => "a number",
+                Some(toml::Value::Integer(_)) => "a non-negative integer",
+                _ => "a string",
+            };
+            let ok = match (expected, value) {
+                ("a number", toml::Value::Float(_)) => true,
+                ("a non-negative integer", toml::Value::Integer(i)) => *i >= 0,
+                ("a string", toml::Value::String(_)) => true,
+                _ => false,
+            };
+            if !ok {
+                return Err(ParamsError::Invalid { field: doc.name, value: value.to_string(), expected });
+            }
+        }
         let p: Params = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
         p.validate()?;
         Ok(p)
@@ -202,7 +224,7 @@ mod tests {
         let e = Params::from_toml_str("aspect_ratoi = 3.0").unwrap_err().to_string();
         assert!(e.contains("aspect_ratoi"), "{e}");
         let e = Params::from_toml_str("aspect_ratio = \"big\"").unwrap_err().to_string();
-        assert!(e.contains("invalid type"), "{e}");
+        assert!(e.contains("aspect_ratio") && e.contains("expected a number"), "{e}");
     }
 
     #[test]
@@ -221,6 +243,6 @@ mod tests {
             assert!(e.contains(field), "{text}: {e}");
         }
         let e = Params::from_toml_str("max_cells = -3").unwrap_err().to_string();
-        assert!(e.contains("max_cells") || e.contains("invalid value"), "{e}");
+        assert!(e.contains("max_cells"), "{e}");
     }
 }

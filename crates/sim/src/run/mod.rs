@@ -90,13 +90,13 @@ struct Driver<'p> {
     session: Instant,
     session_steps0: u64,
     start_time: String,
-    progress: &'p mut dyn FnMut(&Progress),
+    progress: &'p mut (dyn FnMut(&Progress) + Send),
 }
 
 /// Start a fresh run in `out` (which must exist and hold no run) from `state`
 /// (see [`crate::initial::initial_state`]; building it first lets a caller
 /// reject a bad initial condition before anything is written).
-pub fn start(params: Params, state: State, out: &Path, progress: &mut dyn FnMut(&Progress)) -> Result<RunSummary, RunError> {
+pub fn start(params: Params, state: State, out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
     let gsd_path = out.join(TRAJECTORY);
     let gsd = GsdWriter::create(&gsd_path, &format!("colony {}", env!("CARGO_PKG_VERSION")), hoomd::SCHEMA, hoomd::SCHEMA_VERSION)?;
     let sim = Simulation::new(params, state);
@@ -105,7 +105,7 @@ pub fn start(params: Params, state: State, out: &Path, progress: &mut dyn FnMut(
 }
 
 /// Continue the run in `out` from its checkpoint. A complete run is left as it is.
-pub fn resume(out: &Path, progress: &mut dyn FnMut(&Progress)) -> Result<RunSummary, RunError> {
+pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
     let ck = checkpoint::load(&out.join(CHECKPOINT))?;
     let gsd_path = out.join(TRAJECTORY);
     colony_gsd::truncate_frames(&gsd_path, ck.frames_written)?;
@@ -162,7 +162,17 @@ impl Driver<'_> {
         (self.progress)(&p);
     }
 
-    fn run(mut self, fresh: bool) -> Result<RunSummary, RunError> {
+    /// The loop runs on a worker thread of the current rayon pool, so parallel
+    /// loops that do not split (small colonies) run inline instead of waking a
+    /// worker and parking the caller on every call.
+    fn run(self, fresh: bool) -> Result<RunSummary, RunError> {
+        let mut slot = Some(self);
+        let mut out = None;
+        rayon::scope(|_| out = Some(slot.take().unwrap().run_loop(fresh)));
+        out.unwrap()
+    }
+
+    fn run_loop(mut self, fresh: bool) -> Result<RunSummary, RunError> {
         if fresh {
             self.frame()?;
             self.checkpoint(false)?;

@@ -1,0 +1,315 @@
+//! End-to-end tests of the `colony` binary, each in its own temporary directory.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn colony() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_colony"))
+}
+
+fn run_ok(args: &[&str]) -> Output {
+    let out = colony().args(args).output().expect("spawn colony");
+    assert!(out.status.success(), "colony {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+/// A small, fast colony: aspect ratio 5, 40 cells.
+const SMALL: &[&str] = &["run", "-q", "--aspect-ratio", "5", "--max-cells", "40", "--frame-interval", "0.1", "--seed", "3"];
+
+fn small_run(dir: &Path, extra: &[&str]) -> PathBuf {
+    let out = dir.join("run");
+    let mut args: Vec<&str> = SMALL.to_vec();
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    run_ok(&args);
+    out
+}
+
+/// Every chunk of every frame, as bytes: two trajectories with equal contents
+/// compare equal even if their index blocks sit at different file offsets
+/// (a resumed writer may relocate the index).
+fn gsd_contents(p: &Path) -> Vec<(u64, String, Vec<u8>)> {
+    let g = colony_gsd::GsdReader::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let mut out = Vec::new();
+    for f in 0..g.frame_count() {
+        for (name, _) in g.frame_chunks(f) {
+            let (_, bytes) = g.read_bytes(f, name).unwrap().unwrap();
+            out.push((f, name.to_string(), bytes));
+        }
+    }
+    out
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_slice(&read(p)).unwrap()
+}
+
+struct LineageRow {
+    id: u64,
+    parent: Option<u64>,
+    birth: f64,
+    division: Option<f64>,
+    generation: u32,
+    growth: f64,
+}
+
+fn lineage(p: &Path) -> Vec<LineageRow> {
+    let text = String::from_utf8(read(p)).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "cell_id,parent_id,birth_time,division_time,generation,growth_rate");
+    lines
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f.len(), 6, "{l}");
+            LineageRow {
+                id: f[0].parse().unwrap(),
+                parent: (!f[1].is_empty()).then(|| f[1].parse().unwrap()),
+                birth: f[2].parse().unwrap(),
+                division: (!f[3].is_empty()).then(|| f[3].parse().unwrap()),
+                generation: f[4].parse().unwrap(),
+                growth: f[5].parse().unwrap(),
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn a_run_writes_a_consistent_trajectory_lineage_and_run_json() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = small_run(tmp.path(), &[]);
+    let rj = json(&out.join("run.json"));
+    assert_eq!(rj["status"], "complete");
+    let cells = rj["cells"].as_u64().unwrap();
+    assert!(cells >= 40, "{rj}");
+    assert_eq!(rj["params"]["aspect_ratio"], 5.0);
+    // lineage: a consistent binary tree
+    let lin = lineage(&out.join("lineage.csv"));
+    assert_eq!(lin.len() as u64, rj["cells_ever"].as_u64().unwrap());
+    let alive: Vec<&LineageRow> = lin.iter().filter(|r| r.division.is_none()).collect();
+    assert_eq!(alive.len() as u64, cells);
+    let mut children = vec![0; lin.len()];
+    for (k, r) in lin.iter().enumerate() {
+        assert_eq!(r.id, k as u64);
+        assert!((0.5..1.5).contains(&r.growth));
+        match r.parent {
+            None => assert_eq!(r.generation, 0),
+            Some(p) => {
+                let pr = &lin[p as usize];
+                assert!(p < r.id, "parent born after child");
+                assert_eq!(pr.division, Some(r.birth), "child born when its parent divided");
+                assert_eq!(r.generation, pr.generation + 1);
+                children[p as usize] += 1;
+            }
+        }
+    }
+    for (k, r) in lin.iter().enumerate() {
+        assert_eq!(children[k], if r.division.is_some() { 2 } else { 0 }, "cell {k}");
+    }
+    // trajectory through our own reader: frame count, N and ids of the last frame
+    let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
+    assert_eq!(g.frame_count(), rj["frames"].as_u64().unwrap());
+    let last = g.frame_count() - 1;
+    let f = colony_gsd::hoomd::read_frame(&g, last).unwrap();
+    assert_eq!(f.n() as u64, cells);
+    assert_eq!(f.dimensions, 2);
+    let ids = g.read_chunk::<i64>(last, "log/particles/cell_id").unwrap().unwrap();
+    let mut ids: Vec<u64> = ids.into_iter().map(|v| v as u64).collect();
+    ids.sort();
+    let mut want: Vec<u64> = alive.iter().map(|r| r.id).collect();
+    want.sort();
+    assert_eq!(ids, want);
+    // every rod inside the box
+    let l = f.box_[0] / 2.0;
+    assert!(f.position.iter().all(|p| p[0].abs() < l && p[1].abs() < l && p[2] == 0.0));
+    // frame times: multiples of frame_interval, then the final time
+    let t1 = g.read_chunk::<f64>(1, "log/time").unwrap().unwrap()[0];
+    assert_eq!(t1, 0.1);
+}
+
+#[test]
+fn same_seed_same_colony_with_one_and_two_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    std::fs::create_dir(&a).unwrap();
+    std::fs::create_dir(&b).unwrap();
+    let ra = small_run(&a, &["--threads", "1"]);
+    let rb = small_run(&b, &["--threads", "2"]);
+    assert_eq!(json(&ra.join("run.json"))["threads"], 1);
+    assert_eq!(json(&rb.join("run.json"))["threads"], 2);
+    assert!(read(&ra.join("trajectory.gsd")) == read(&rb.join("trajectory.gsd")), "trajectories differ");
+    assert!(read(&ra.join("lineage.csv")) == read(&rb.join("lineage.csv")), "lineages differ");
+    // and a different seed gives a different colony
+    let c = tmp.path().join("c");
+    std::fs::create_dir(&c).unwrap();
+    let rc = small_run(&c, &["--seed", "4"]);
+    assert!(read(&ra.join("lineage.csv")) != read(&rc.join("lineage.csv")));
+}
+
+fn frames_in(run_json: &Path) -> u64 {
+    std::fs::read(run_json).ok().and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok()).and_then(|v| v["frames"].as_u64()).unwrap_or(0)
+}
+
+#[test]
+fn killed_runs_resume_bit_identically() {
+    let tmp = tempfile::tempdir().unwrap();
+    // reference: uninterrupted, a bit larger so that kills land mid-run
+    let reference = tmp.path().join("ref");
+    let args = ["run", "-q", "--aspect-ratio", "5", "--max-cells", "150", "--frame-interval", "0.05", "--seed", "8"];
+    run_ok(&[&args[..], &["--out", reference.to_str().unwrap()]].concat());
+    let killed = tmp.path().join("killed");
+    let mut child = colony().args(args).args(["--out", killed.to_str().unwrap()]).spawn().unwrap();
+    // kill (SIGKILL) at a few points, each time damaging the files the way a kill mid-write would
+    let mut resumes = 0;
+    for target in [12u64, 30, 55] {
+        let t0 = std::time::Instant::now();
+        while frames_in(&killed.join("run.json")) < target && t0.elapsed().as_secs() < 120 {
+            if child.try_wait().unwrap().is_some() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        if child.try_wait().unwrap().is_some() {
+            break; // finished before this kill point: nothing more to interrupt
+        }
+        child.kill().unwrap();
+        child.wait().unwrap();
+        // a frame's data appended but never indexed, and a half-written checkpoint temp file
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new().append(true).open(killed.join("trajectory.gsd")).unwrap();
+        f.write_all(&[0xAB; 3000]).unwrap();
+        std::fs::write(killed.join(".checkpoint.bin.tmp"), [1u8; 100]).unwrap();
+        child = colony().args(["run", "-q", "--resume", killed.to_str().unwrap()]).spawn().unwrap();
+        resumes += 1;
+    }
+    assert!(child.wait().unwrap().success());
+    assert!(resumes >= 1, "the run finished before the first kill");
+    assert!(gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")), "trajectory differs after {resumes} resumes");
+    assert!(read(&reference.join("lineage.csv")) == read(&killed.join("lineage.csv")), "lineage differs");
+    let a = json(&reference.join("run.json"));
+    let b = json(&killed.join("run.json"));
+    for k in ["steps", "cells", "frames", "time", "divisions"] {
+        assert_eq!(a[k], b[k], "{k}");
+    }
+    // resuming a complete run changes nothing
+    run_ok(&["run", "-q", "--resume", killed.to_str().unwrap()]);
+    assert!(gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")));
+}
+
+fn expect_usage_error(args: &[&str], needle: &str) {
+    let out = colony().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: expected {needle:?} in {err:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.lines().count() <= 2, "one-line error expected: {err}");
+}
+
+#[test]
+fn bad_input_is_exit_code_2_with_the_field_named_and_nothing_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = out.to_str().unwrap();
+    let cfg = tmp.path().join("c.toml");
+    std::fs::write(&cfg, "aspect_ratio = 5\nmax_cels = 10\n").unwrap();
+    expect_usage_error(&["run", "--config", cfg.to_str().unwrap(), "--out", o], "max_cels");
+    std::fs::write(&cfg, "aspect_ratio = \"five\"\n").unwrap();
+    expect_usage_error(&["run", "--config", cfg.to_str().unwrap(), "--out", o], "aspect_ratio");
+    expect_usage_error(&["run", "--aspect-ratio", "0.5", "--out", o], "aspect_ratio");
+    expect_usage_error(&["run", "--aspect-ratio", "nan", "--out", o], "aspect_ratio");
+    expect_usage_error(&["run", "--stiffness-ratio", "0", "--out", o], "stiffness_ratio");
+    expect_usage_error(&["run", "--stiffness-ratio", "-1e-7", "--out", o], "stiffness_ratio");
+    expect_usage_error(&["run", "--max-time", "-1", "--out", o], "max_time");
+    expect_usage_error(&["run", "--max-cells", "abc", "--out", o], "max_cells");
+    expect_usage_error(&["run", "--initial", tmp.path().join("missing.csv").to_str().unwrap(), "--out", o], "missing.csv");
+    let csv = tmp.path().join("rods.csv");
+    std::fs::write(&csv, "x,y,theta,length\n0,0,0,0.5\n1,oops,0,0.5\n").unwrap();
+    expect_usage_error(&["run", "--initial", csv.to_str().unwrap(), "--out", o], "rods.csv:3: column `y`");
+    expect_usage_error(&["run", "--resume", tmp.path().to_str().unwrap()], "checkpoint.bin");
+    expect_usage_error(&["run", "--threads", "0", "--out", o], "--threads");
+    assert!(!out.exists(), "bad input must write nothing");
+    // an existing run is not overwritten without --force
+    let r = small_run(tmp.path(), &[]);
+    let before = read(&r.join("trajectory.gsd"));
+    expect_usage_error(&[SMALL, &["--out", r.to_str().unwrap()]].concat(), "--force");
+    assert!(before == read(&r.join("trajectory.gsd")));
+    run_ok(&[SMALL, &["--out", r.to_str().unwrap(), "--force", "--seed", "5"]].concat());
+}
+
+#[test]
+fn initial_conditions_from_csv_and_defect_patches() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("rods.csv");
+    std::fs::write(&csv, "x,y,theta,length\n0,0,0,0.6\n0,0.6,1.5707963,0.7\n2,0,0.5,0.9\n").unwrap();
+    let out = tmp.path().join("csv");
+    run_ok(&["run", "-q", "--aspect-ratio", "5", "--initial", csv.to_str().unwrap(), "--max-time", "0.2", "--out", out.to_str().unwrap()]);
+    let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
+    let f0 = colony_gsd::hoomd::read_frame(&g, 0).unwrap();
+    assert_eq!(f0.n(), 3);
+    assert_eq!(f0.position[2], [2.0, 0.0, 0.0]);
+    let lin = lineage(&out.join("lineage.csv"));
+    assert_eq!(lin.iter().filter(|r| r.parent.is_none()).count(), 3);
+    for kind in ["plus-half-defect", "minus-half-defect"] {
+        let out = tmp.path().join(kind);
+        run_ok(&["run", "-q", "--initial", kind, "--defect-radius", "1.5", "--max-time", "0.05", "--out", out.to_str().unwrap()]);
+        let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
+        let f0 = colony_gsd::hoomd::read_frame(&g, 0).unwrap();
+        assert!(f0.n() > 50, "{kind}: {}", f0.n());
+        // orientation follows θ = ±φ/2 at every rod centre (mod π)
+        let k = if kind.starts_with("plus") { 0.5 } else { -0.5 };
+        for (p, q) in f0.position.iter().zip(&f0.orientation) {
+            let theta = 2.0 * (q[3] as f64).atan2(q[0] as f64);
+            let want = k * (p[1] as f64).atan2(p[0] as f64);
+            let d = (2.0 * (theta - want)).sin().abs();
+            assert!(d < 1e-4, "{kind}: θ {theta} want {want}");
+        }
+    }
+}
+
+/// Independent check with the Python `gsd` package (installed by scripts/setup-python.sh).
+#[test]
+fn python_gsd_reads_the_trajectory() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let py = std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    assert!(py.exists(), "Python interpreter {} not found: run scripts/setup-python.sh (or set COLONY_TEST_PYTHON)", py.display());
+    let tmp = tempfile::tempdir().unwrap();
+    let out = small_run(tmp.path(), &[]);
+    let rj = json(&out.join("run.json"));
+    let script = r#"
+import sys, json, gsd.hoomd, numpy as np, pandas as pd
+path, frames, cells = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+lin = pd.read_csv(sys.argv[4])
+with gsd.hoomd.open(path, 'r') as t:
+    assert len(t) == frames, (len(t), frames)
+    last = t[-1]
+    assert last.particles.N == cells, last.particles.N
+    assert last.configuration.dimensions == 2
+    ids = np.asarray(last.log['particles/cell_id'])
+    alive = lin[lin['division_time'].isna()]['cell_id'].to_numpy()
+    assert sorted(ids.tolist()) == sorted(alive.tolist())
+    q = last.particles.orientation
+    assert np.allclose(np.linalg.norm(q, axis=1), 1, atol=1e-6)
+    assert np.allclose(q[:, 1:3], 0)
+    v = np.asarray(last.log['particles/velocity'])
+    assert v.shape == (cells, 2), v.shape
+    L = np.asarray(last.log['particles/length'])
+    assert ((L > 0.2) & (L <= 1.01)).all()
+    for i, f in enumerate(t):
+        assert f.particles.N == len(f.log['particles/cell_id']) == len(f.particles.position)
+        assert np.all(f.particles.position[:, 2] == 0)
+    # parent ids agree with the lineage
+    par = np.asarray(last.log['particles/parent_id'])
+    lp = lin.set_index('cell_id').loc[ids, 'parent_id'].fillna(-1).astype(int).to_numpy()
+    assert (par == lp).all()
+print("ok")
+"#;
+    let o = Command::new(&py)
+        .args(["-c", script, out.join("trajectory.gsd").to_str().unwrap(), &rj["frames"].to_string(), &rj["cells"].to_string(), out.join("lineage.csv").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "python gsd check failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+}
