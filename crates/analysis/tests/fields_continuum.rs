@@ -117,6 +117,27 @@ fn vorticity_of_rotation_and_dilation() {
     assert!(vorticity(&spec, &vx, &vy).iter().all(|w| (w - 2.0 * omega).abs() < 1e-12));
 }
 
+/// Results do not depend on the number of threads (bitwise).
+#[test]
+fn deterministic_across_thread_counts() {
+    let mut rng = Rng(99);
+    let rods: Vec<Rod> = (0..400)
+        .map(|_| {
+            let mut r = Rod::new(6.0 * rng.uniform(), 6.0 * rng.uniform(), 6.3 * rng.uniform(), 0.5 + 0.5 * rng.uniform());
+            r.vx = rng.normal();
+            r
+        })
+        .collect();
+    let s = snap(rods, 0.1);
+    let run = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+        pool.install(|| compute_fields(&s, &FieldParams::default()).unwrap())
+    };
+    let (a, b) = (run(1), run(3));
+    assert_eq!(a.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(a.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+}
+
 /// Timing of a 25,000-rod frame (aspect ratio 10, d0 = 0.1, radius ≈ 25).
 /// Run with `cargo test --release -p colony-analysis --test fields_continuum -- --ignored --nocapture`.
 #[test]
