@@ -129,3 +129,61 @@ mod tests {
         assert!(k.iter().any(|v| *v > 0.045) && k.iter().any(|v| *v < -0.045));
     }
 }
+
+#[cfg(test)]
+mod growth_law_tests {
+    use super::*;
+    use crate::colony::State;
+
+    /// Root of the Euler–Lotka equation 2·E[exp(−λT)] = 1 for lifetimes T = (l0/2)/g,
+    /// g ~ U[1/2, 3/2]: ∫_{1/2}^{3/2} exp(−λ/(2g)) dg = 1/2 (Simpson, bisection).
+    fn euler_lotka_rate() -> f64 {
+        let f = |lam: f64| {
+            let n = 2000;
+            let h = 1.0 / n as f64;
+            let g = |k: usize| (-lam / (2.0 * (0.5 + k as f64 * h))).exp();
+            let s: f64 = (0..=n).map(|k| g(k) * if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 }).sum();
+            s * h / 3.0 - 0.5
+        };
+        let (mut a, mut b) = (0.1, 5.0);
+        for _ in 0..100 {
+            let m = 0.5 * (a + b);
+            if f(m) > 0.0 { a = m } else { b = m }
+        }
+        0.5 * (a + b)
+    }
+
+    #[test]
+    fn population_grows_at_the_euler_lotka_rate() {
+        let lam = euler_lotka_rate();
+        // Jensen: E[e^{−λT}] ≥ e^{−λE[T]} with E[T] = (1/2)·ln 3, so λ ≥ ln 2/E[T];
+        // and λ < ln 2/T_min with T_min = 1/3 (every cell at the fastest rate)
+        assert!(lam >= 2.0f64.ln() / (0.5 * 3.0f64.ln()) && lam < 2.0f64.ln() * 3.0, "{lam}");
+        // Growth and division alone (mechanics does not enter N(t) in this model).
+        let p = Params::default();
+        let mut s = crate::initial::state_from_rods(&[crate::initial::InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }], 21);
+        let p = Params { seed: 21, ..p };
+        let dt = 1e-3;
+        let mut samples = Vec::new();
+        let mut s_state: &mut State = &mut s;
+        while s_state.colony.len() < 200_000 {
+            grow(s_state, dt);
+            s_state.time += dt;
+            divide_ready(s_state, &p);
+            let n = s_state.colony.len();
+            if n > 2_000 {
+                samples.push((s_state.time, (n as f64).ln()));
+            }
+        }
+        // least-squares slope of ln N versus t once the age distribution has relaxed
+        let m = samples.len() as f64;
+        let (st, sy) = samples.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
+        let (tb, yb) = (st / m, sy / m);
+        let (sxy, sxx) = samples.iter().fold((0.0, 0.0), |a, s| (a.0 + (s.0 - tb) * (s.1 - yb), a.1 + (s.0 - tb).powi(2)));
+        let slope = sxy / sxx;
+        // finite-size noise at N ≥ 2000 is ≈ 1/√N per generation: 2 % is several sigma
+        assert!((slope - lam).abs() < 0.02 * lam, "measured {slope}, Euler–Lotka {lam}");
+        s_state = &mut s;
+        assert!(s_state.lineage.records.len() >= 2 * 200_000 - 1);
+    }
+}
