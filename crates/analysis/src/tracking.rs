@@ -247,13 +247,30 @@ pub fn link_defects(frames: &[Vec<Defect>], params: &LinkParams) -> Vec<DefectTr
     out
 }
 
-/// What is known about a frame for the motion statistics.
-pub struct FrameInfo<'a> {
+/// One frame's defects and what their motion statistics need; built while
+/// the frame's fields exist, so frames can be processed one at a time.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FrameDefects {
     pub time: f64,
-    /// Colony centre of mass (radial direction origin).
+    /// Colony centre of mass (origin of the radial direction).
     pub center: (f64, f64),
-    /// Fields of the frame, for the velocity field at the core (`None`: not sampled).
-    pub fields: Option<&'a Fields>,
+    pub defects: Vec<Defect>,
+    /// Density-normalised velocity field at each defect core (bilinear), same order as `defects`.
+    pub v_field: Vec<Option<[f64; 2]>>,
+}
+
+impl FrameDefects {
+    /// Record `defects` of a frame, sampling `fields` (if given) at each core.
+    pub fn new(time: f64, center: (f64, f64), defects: Vec<Defect>, fields: Option<&Fields>) -> Self {
+        let v_field = defects.iter().map(|d| fields.and_then(|f| f.velocity_at(d.x, d.y)).map(|(a, b)| [a, b])).collect();
+        FrameDefects { time, center, defects, v_field }
+    }
+}
+
+/// [`link_defects`] on the defects of `frames`.
+pub fn link_frames(frames: &[FrameDefects], params: &LinkParams) -> Vec<DefectTrack> {
+    let lists: Vec<Vec<Defect>> = frames.iter().map(|f| f.defects.clone()).collect();
+    link_defects(&lists, params)
 }
 
 /// Motion of one defect in one frame.
@@ -304,9 +321,8 @@ impl DefectMotion {
     }
 }
 
-/// Per-observation motion of tracked defects. `defects[f]` and `frames[f]`
-/// describe frame f (the lists [`link_defects`] was given).
-pub fn defect_motion(tracks: &[DefectTrack], defects: &[Vec<Defect>], frames: &[FrameInfo]) -> Vec<DefectMotion> {
+/// Per-observation motion of tracked defects; `frames` are those the tracks were linked on.
+pub fn defect_motion(tracks: &[DefectTrack], frames: &[FrameDefects]) -> Vec<DefectMotion> {
     let mut out = Vec::new();
     for tr in tracks {
         let n = tr.points.len();
@@ -320,11 +336,11 @@ pub fn defect_motion(tracks: &[DefectTrack], defects: &[Vec<Defect>], frames: &[
             });
             let v_track = v_track.filter(|v| v[0].is_finite() && v[1].is_finite());
             let fi = &frames[p.frame];
-            let v_field = fi.fields.and_then(|f| f.velocity_at(p.x, p.y)).map(|(a, b)| [a, b]);
+            let v_field = fi.v_field[p.index];
             let (rx, ry) = (p.x - fi.center.0, p.y - fi.center.1);
             let rn = rx.hypot(ry);
             let radial = (rn > 0.0).then(|| [rx / rn, ry / rn]);
-            let heading = defects[p.frame][p.index].heading;
+            let heading = fi.defects[p.index].heading;
             let heading_angle = match (radial, heading) {
                 (Some(r), Some(h)) => Some((r[0] * h[1] - r[1] * h[0]).atan2(dot(r, h))),
                 _ => None,
@@ -500,4 +516,55 @@ mod tests {
         assert_eq!(e.counts, vec![0, 0, 0]);
         assert!(e.mean.is_nan());
     }
+}
+
+/// Parameters of the whole defect pipeline ([`analyze_defects`]).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct DefectAnalysisParams {
+    pub fields: crate::fields::FieldParams,
+    pub defects: crate::defects::DefectParams,
+    pub link: LinkParams,
+    pub msd: crate::msd::MsdParams,
+    /// Histogram bins (0: 30).
+    pub bins: usize,
+}
+
+/// Everything measured on defects over a run.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct DefectAnalysis {
+    pub frames: Vec<FrameDefects>,
+    pub tracks: Vec<DefectTrack>,
+    pub motion: Vec<DefectMotion>,
+    pub plus: MotionDistributions,
+    pub minus: MotionDistributions,
+    pub msd_plus: crate::msd::MsdResult,
+    pub msd_minus: crate::msd::MsdResult,
+}
+
+/// Fields → defects → linking → motion, distributions and per-charge MSD for
+/// a sequence of frames (one frame's fields in memory at a time; frame times
+/// from `Snapshot::time`).
+pub fn analyze_defects<'a>(
+    snaps: impl IntoIterator<Item = &'a crate::Snapshot>,
+    params: &DefectAnalysisParams,
+) -> Result<DefectAnalysis, crate::fields::FieldsError> {
+    let mut frames = Vec::new();
+    for s in snaps {
+        let f = crate::fields::compute_fields(s, &params.fields)?;
+        let d = crate::defects::find_defects(&f, &params.defects);
+        frames.push(FrameDefects::new(s.time, s.center_of_mass(), d, Some(&f)));
+    }
+    let tracks = link_frames(&frames, &params.link);
+    let motion = defect_motion(&tracks, &frames);
+    let bins = if params.bins == 0 { 30 } else { params.bins };
+    let times: Vec<f64> = frames.iter().map(|f| f.time).collect();
+    Ok(DefectAnalysis {
+        plus: motion_distributions(&motion, 0.5, bins),
+        minus: motion_distributions(&motion, -0.5, bins),
+        msd_plus: crate::msd::defect_msd(&tracks, &times, 0.5, &params.msd),
+        msd_minus: crate::msd::defect_msd(&tracks, &times, -0.5, &params.msd),
+        frames,
+        tracks,
+        motion,
+    })
 }

@@ -79,3 +79,44 @@ fn no_defects_in_uniform_or_bent_colonies() {
     let d = find_defects(&f, &DefectParams::default());
     assert!(d.is_empty(), "{d:?}");
 }
+
+/// Whole pipeline on a translating +1/2 defect (rods on θ = φ/2 moving rigidly with u).
+#[test]
+fn pipeline_on_translating_defect() {
+    use colony_analysis::tracking::{analyze_defects, DefectAnalysisParams};
+    let u = [-0.23, 0.11];
+    let base = rsa_disk((0.0, 0.0), 4.0, 0.3, D0, |dx, dy| dy.atan2(dx) / 2.0, 21);
+    let snaps: Vec<colony_analysis::Snapshot> = (0..5)
+        .map(|k| {
+            let t = k as f64;
+            let rods = base
+                .iter()
+                .map(|r| {
+                    let mut q = colony_analysis::Rod::new(r.x + u[0] * t, r.y + u[1] * t, r.theta, r.length);
+                    (q.vx, q.vy) = (u[0], u[1]);
+                    q
+                })
+                .collect();
+            colony_analysis::Snapshot::new(rods, D0, t)
+        })
+        .collect();
+    let mut p = DefectAnalysisParams::default();
+    p.fields.mask_threshold = 0.25; // RSA packing, see defect_patch
+    p.msd.min_pairs = 1;
+    let a = analyze_defects(&snaps, &p).unwrap();
+    assert!(a.frames.iter().all(|f| f.defects.len() == 1), "{:?}", a.frames);
+    assert_eq!(a.tracks.len(), 1);
+    assert_eq!(a.tracks[0].points.len(), 5);
+    for m in &a.motion {
+        let (vt, vf) = (m.v_track.unwrap(), m.v_field.unwrap());
+        assert!((vt[0] - u[0]).hypot(vt[1] - u[1]) < 0.05, "trajectory velocity {vt:?}");
+        assert!((vf[0] - u[0]).hypot(vf[1] - u[1]) < 1e-9, "field velocity {vf:?}");
+        // Heading ≈ −x, so v·p ≈ −u_x = 0.23.
+        assert!((m.v_heading(true).unwrap() - 0.23).abs() < 0.05);
+    }
+    assert!((a.plus.heading_field.mean - 0.23).abs() < 0.05);
+    assert_eq!(a.minus.speed_track.n, 0);
+    assert!((a.msd_plus.exponent.unwrap() - 2.0).abs() < 0.1, "{:?}", a.msd_plus);
+    // The JSON of the whole analysis serialises.
+    assert!(serde_json::to_string(&a).unwrap().contains("\"msd_plus\""));
+}

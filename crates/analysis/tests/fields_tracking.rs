@@ -3,7 +3,7 @@ mod fields_common;
 
 use colony_analysis::defects::Defect;
 use colony_analysis::msd::{defect_msd, msd, MsdParams};
-use colony_analysis::tracking::{defect_motion, link, link_defects, motion_distributions, FrameInfo, LinkParams, TrackPoint};
+use colony_analysis::tracking::{defect_motion, link, link_defects, motion_distributions, FrameDefects, LinkParams, TrackPoint};
 use fields_common::Rng;
 
 /// Five points on straight lines; point 2 is missing in frame 3 and point 4
@@ -61,8 +61,8 @@ fn defect_linking_keeps_charges_apart_and_velocities() {
     assert_eq!(tracks.len(), 2);
     assert_eq!(tracks[0].charge, 0.5);
     assert!(tracks.iter().all(|t| t.points.len() == 6 && t.points.iter().all(|p| frames[p.frame][p.index].charge == t.charge)));
-    let info: Vec<FrameInfo> = (0..6).map(|f| FrameInfo { time: 0.5 * f as f64, center: (-1.0, 0.0), fields: None }).collect();
-    let rows = defect_motion(&tracks, &frames, &info);
+    let info: Vec<FrameDefects> = (0..6).map(|f| FrameDefects::new(0.5 * f as f64, (-1.0, 0.0), frames[f].clone(), None)).collect();
+    let rows = defect_motion(&tracks, &info);
     for r in &rows {
         let want = if r.charge > 0.0 { 0.2 } else { -0.2 };
         let v = r.v_track.unwrap();
