@@ -247,6 +247,21 @@ pub fn link_defects(frames: &[Vec<Defect>], params: &LinkParams) -> Vec<DefectTr
     out
 }
 
+/// CSV header of [`write_tracks_csv`].
+pub const TRACKS_CSV_HEADER: &str = "track,charge,frame,time,x,y";
+
+/// Write trajectories as CSV, one row per observation (`times[frame]` gives the time).
+pub fn write_tracks_csv<W: Write>(mut w: W, tracks: &[DefectTrack], times: &[f64]) -> std::io::Result<()> {
+    writeln!(w, "{TRACKS_CSV_HEADER}")?;
+    for t in tracks {
+        for p in &t.points {
+            let time = times.get(p.frame).copied().unwrap_or(f64::NAN);
+            writeln!(w, "{},{},{},{},{},{}", t.id, t.charge, p.frame, time, p.x, p.y)?;
+        }
+    }
+    Ok(())
+}
+
 /// One frame's defects and what their motion statistics need; built while
 /// the frame's fields exist, so frames can be processed one at a time.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -502,6 +517,14 @@ mod tests {
         // Forced to greedy (subnet limit 1), the same frames split into 3 tracks.
         let greedy = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0, max_subnet: 1 });
         assert_eq!(greedy.len(), 3);
+    }
+
+    #[test]
+    fn tracks_csv_rows() {
+        let t = DefectTrack { id: 3, charge: -0.5, points: vec![TrackPoint { frame: 1, index: 0, x: 0.25, y: -1.0 }] };
+        let mut buf = Vec::new();
+        write_tracks_csv(&mut buf, &[t], &[0.0, 0.5]).unwrap();
+        assert_eq!(String::from_utf8(buf).unwrap(), "track,charge,frame,time,x,y\n3,-0.5,1,0.5,0.25,-1\n");
     }
 
     #[test]
