@@ -5,6 +5,7 @@
 
 mod progress;
 mod run_cmd;
+mod sweep_cmd;
 
 use clap::{Arg, ArgAction, Command};
 use std::process::ExitCode;
@@ -29,6 +30,7 @@ fn cli() -> Command {
         .arg_required_else_help(true)
         .arg(Arg::new("threads").long("threads").global(true).value_parser(clap::value_parser!(usize)).help("worker threads (default: RAYON_NUM_THREADS, else all cores)").action(ArgAction::Set))
         .subcommand(run_cmd::command())
+        .subcommand(sweep_cmd::command())
 }
 
 fn main() -> ExitCode {
@@ -50,12 +52,13 @@ fn main() -> ExitCode {
             return ExitCode::from(1);
         }
     }
-    let result = match matches.subcommand() {
-        Some(("run", m)) => run_cmd::execute(m),
+    let result: anyhow::Result<u8> = match matches.subcommand() {
+        Some(("run", m)) => run_cmd::execute(m).map(|()| 0),
+        Some(("sweep", m)) => sweep_cmd::execute(m),
         _ => unreachable!("subcommand_required"),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         Err(e) => {
             if let Some(u) = e.downcast_ref::<UsageError>() {
                 eprintln!("error: {u}");

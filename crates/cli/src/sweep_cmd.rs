@@ -1,0 +1,23 @@
+//! `colony sweep`: mounts colony-sweep's subcommands; tasks run this same binary.
+
+use crate::UsageError;
+use anyhow::Result;
+use clap::{ArgMatches, Command, FromArgMatches, Subcommand};
+use colony_sweep::SweepCommand;
+
+pub fn command() -> Command {
+    SweepCommand::augment_subcommands(
+        Command::new("sweep")
+            .about("Sweeps of colonies (aspect ratios × seeds, any config field), locally or as SLURM job arrays; resumable; aggregated")
+            .subcommand_required(true),
+    )
+}
+
+pub fn execute(m: &ArgMatches) -> Result<u8> {
+    let cmd = SweepCommand::from_arg_matches(m).map_err(|e| UsageError(e.to_string()))?;
+    let exe = std::env::current_exe()?;
+    match colony_sweep::execute(cmd, &exe) {
+        Ok(code) => Ok(code.clamp(0, 255) as u8),
+        Err(e) => Err(UsageError(e.to_string()).into()),
+    }
+}
