@@ -1,0 +1,1 @@
+//! colony-figures (being written).
