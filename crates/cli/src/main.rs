@@ -3,6 +3,7 @@
 //! This binary only wires the library crates together: argument parsing,
 //! error reporting and exit codes (0 success, 1 failure during a run, 2 bad input).
 
+mod bench_cmd;
 mod progress;
 mod run_cmd;
 mod sweep_cmd;
@@ -31,6 +32,7 @@ fn cli() -> Command {
         .arg(Arg::new("threads").long("threads").global(true).value_parser(clap::value_parser!(usize)).help("worker threads (default: RAYON_NUM_THREADS, else all cores)").action(ArgAction::Set))
         .subcommand(run_cmd::command())
         .subcommand(sweep_cmd::command())
+        .subcommand(bench_cmd::command())
 }
 
 fn main() -> ExitCode {
@@ -55,6 +57,7 @@ fn main() -> ExitCode {
     let result: anyhow::Result<u8> = match matches.subcommand() {
         Some(("run", m)) => run_cmd::execute(m).map(|()| 0),
         Some(("sweep", m)) => sweep_cmd::execute(m),
+        Some(("bench", m)) => bench_cmd::execute(m).map(|()| 0),
         _ => unreachable!("subcommand_required"),
     };
     match result {

@@ -58,8 +58,18 @@ impl Simulation {
         self.state.colony.len()
     }
 
+    /// The current neighbour list (for benchmarks and diagnostics).
+    pub fn neighbor_list(&self) -> &VerletList {
+        &self.list
+    }
+
     pub fn law(&self) -> ContactLaw {
         self.law
+    }
+
+    /// The integrator in use (for its name and work counters).
+    pub fn integrator(&self) -> &dyn Integrator {
+        self.integrator.as_ref()
     }
 
     /// Rebuild the neighbour list now (spatial sort included). The runner does
@@ -109,7 +119,9 @@ impl Simulation {
         let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params };
         let dt = self.integrator.step(ctx, dt_limit);
         self.forces_fresh = false;
-        grow(&mut self.state, dt);
+        if !self.integrator.applies_growth() {
+            grow(&mut self.state, dt);
+        }
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;
         let nd = divide_ready(&mut self.state, &self.params);
