@@ -1,7 +1,7 @@
 //! `colony bench`: the engine's speed, measured side by side in one run.
 //!
 //! - contact evaluations per second on static colonies (a dense disordered
-//!   packing, compressed 3 % so that most listed pairs touch), 1 and 2 threads;
+//!   packing compressed to 80 % of its linear size, area fraction ≈ 0.86), 1 and 2 threads;
 //! - wall time to grow 1 → N rods at the seed's parameters with the explicit
 //!   integrator, 1 and 2 threads.
 //! Results go to stdout as a table and, with --json, as JSON.
@@ -35,7 +35,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// A static colony of about `n` rods: a dense disordered packing, compressed by 3 %.
+/// A static colony of about `n` rods: a dense disordered packing, compressed to 80 % of its size (area fraction ≈ 0.86, like a grown colony).
 fn static_colony(n: usize, p: &Params) -> colony_sim::State {
     let d0 = p.diameter();
     // packing fraction ≈ 0.55, mean rod area ≈ (0.75 − d0)·d0 + π d0²/4
@@ -45,8 +45,8 @@ fn static_colony(n: usize, p: &Params) -> colony_sim::State {
     let mut rods = defect_patch(&q, 0.5);
     rods.truncate(n);
     for r in &mut rods {
-        r.x *= 0.97;
-        r.y *= 0.97;
+        r.x *= 0.8;
+        r.y *= 0.8;
     }
     state_from_rods(&rods, p.seed)
 }
