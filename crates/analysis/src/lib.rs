@@ -6,6 +6,7 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `ftle` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `cli` — the `colony analyze` command.
 
 pub mod snapshot;
 
@@ -25,4 +26,14 @@ pub mod phylo;
 pub mod alleles;
 pub mod interface;
 
+// `colony analyze`: reading runs, the pipeline of all measures, outputs, command line.
+pub mod analyze_error;
+pub mod run_dir;
+pub mod input;
+pub mod pipeline;
+pub mod outputs;
+pub mod cli;
+
 pub use snapshot::{Rod, Snapshot};
+pub use analyze_error::AnalyzeError;
+pub use cli::{run_cli, AnalyzeArgs};

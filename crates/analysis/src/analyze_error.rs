@@ -1,0 +1,47 @@
+//! The error of `colony analyze`: bad input (exit code 2) versus failure (exit code 1).
+
+use crate::run_dir::RunDirError;
+use crate::table::TableError;
+use std::path::PathBuf;
+
+/// Why `colony analyze` stopped.
+///
+/// Bad input — a malformed CSV (missing column, non-numeric value, NaN, empty table), a
+/// missing or corrupt run directory, a frame selection or flag that does not fit the input,
+/// data a measure cannot use — has exit code 2; a failure while computing or writing the
+/// results has exit code 1. Messages name the file and, where there is one, the line and
+/// column (tables) or the frame, chunk and particle (trajectories).
+#[derive(Debug, thiserror::Error)]
+pub enum AnalyzeError {
+    #[error(transparent)]
+    Table(#[from] TableError),
+    #[error(transparent)]
+    Run(#[from] RunDirError),
+    /// Input a measure or flag cannot use; the message names the source.
+    #[error("{0}")]
+    Input(String),
+    /// Writing an output failed.
+    #[error("{}: cannot write: {source}", path.display())]
+    Write { path: PathBuf, #[source] source: std::io::Error },
+    /// Any other failure.
+    #[error("{0}")]
+    Failure(String),
+}
+
+impl AnalyzeError {
+    /// Process exit code: 2 for bad input, 1 for failures.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            AnalyzeError::Table(_) | AnalyzeError::Run(_) | AnalyzeError::Input(_) => 2,
+            AnalyzeError::Write { .. } | AnalyzeError::Failure(_) => 1,
+        }
+    }
+    /// True when the error is the user's input (exit code 2).
+    pub fn is_bad_input(&self) -> bool {
+        self.exit_code() == 2
+    }
+    pub(crate) fn write(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> AnalyzeError {
+        let path = path.into();
+        move |source| AnalyzeError::Write { path, source }
+    }
+}

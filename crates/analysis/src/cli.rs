@@ -1,0 +1,461 @@
+//! `colony analyze`: arguments (clap derive) and what each sub-command does.
+//!
+//! - `colony analyze INPUT [--out DIR] [--frames SEL]`: every measure, written as tables
+//!   (see docs/ANALYSIS.md, "Outputs").
+//! - `colony analyze {fields,defects,track,order,tau,mixing,ftle} INPUT [--json]`: one
+//!   measure; `--json` prints it to stdout, otherwise its files go to `--out`.
+//!
+//! INPUT is a `colony run` directory, a `.gsd` trajectory (lineage.csv beside it), or a
+//! CSV rod table (`--diameter` unless it has a `diameter` column).
+
+use crate::alleles::{heterozygosity_ensemble, mixing_from_alleles};
+use crate::analyze_error::AnalyzeError;
+use crate::defects::{find_defects, write_defects_csv, DefectList};
+use crate::fields::{compute_fields, Fields};
+use crate::input::{is_run, load_input, Input};
+use crate::outputs::write_outputs;
+use crate::pipeline::{analyze, AnalysisParams, GridOutput};
+use crate::tracking::FrameDefects;
+use serde_json::{json, Value};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Measure a run or a rod table: continuum fields, defects and their motion, orientational
+/// order, phylogenetic distance τ, two-allele mixing H0, FTLE. Without a sub-command every
+/// measure is computed and written to --out.
+#[derive(clap::Args, Clone, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct AnalyzeArgs {
+    #[command(subcommand)]
+    pub command: Option<Measure>,
+    #[command(flatten)]
+    pub all: AllArgs,
+}
+
+/// `colony analyze INPUT`: everything.
+#[derive(clap::Args, Clone, Debug)]
+pub struct AllArgs {
+    /// Run directory, .gsd trajectory or CSV rod table.
+    #[arg(required = true)]
+    pub input: Option<PathBuf>,
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Which frames' continuum fields to write as .npy grids.
+    #[arg(long, value_enum, default_value = "last")]
+    pub grids: GridOutput,
+    /// Also print summary.json to stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options shared by every form.
+#[derive(clap::Args, Clone, Debug)]
+pub struct CommonArgs {
+    /// Output directory [default: INPUT/analysis for a run, <name>_analysis beside a CSV].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Frames to analyse: `all`, `first`, `last`, indices and Python-style slices
+    /// `start:stop:step`, comma-separated; negative = from the end (e.g. `-1`, `::5`, `0,10:20`).
+    #[arg(long, default_value = "all")]
+    pub frames: String,
+    /// Rod diameter d0 (length unit of the table); for tables without a `diameter` column.
+    #[arg(long)]
+    pub diameter: Option<f64>,
+    /// Assignments in the two-allele ensemble.
+    #[arg(long, default_value_t = 10)]
+    pub ensemble: usize,
+    /// Seed of the allele assignments.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// FTLE window in frames (consecutive windows share a frame).
+    #[arg(long, default_value_t = 10)]
+    pub ftle_window: usize,
+    /// No progress display on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// One measure at a time.
+#[derive(clap::Subcommand, Clone, Debug)]
+pub enum Measure {
+    /// Continuum fields (density, Q, velocity, S, director, vorticity, mask) as .npy grids.
+    Fields(MeasureArgs),
+    /// Topological defects (±1/2) with positions and +1/2 headings.
+    Defects(MeasureArgs),
+    /// Defect trajectories, their motion, distributions and MSD.
+    Track(MeasureArgs),
+    /// Orientational correlation g_N(r), ⟨cos 2Δθ⟩, S and the correlation length.
+    Order(MeasureArgs),
+    /// Phylogenetic distance τ_i and τ̄ (needs a lineage).
+    Tau(MeasureArgs),
+    /// Heterozygosity H0 = C_BY/A_B and its pair form (allele column, or ensemble via the lineage).
+    Mixing(MeasureArgs),
+    /// Finite-time Lyapunov exponents of the flow, raw and relative to the dilation.
+    Ftle(MeasureArgs),
+}
+
+/// Arguments of a single measure.
+#[derive(clap::Args, Clone, Debug)]
+pub struct MeasureArgs {
+    /// Run directory, .gsd trajectory or CSV rod table.
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Print the result as JSON on stdout instead of writing files.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `colony analyze` with parsed arguments.
+pub fn run_cli(args: AnalyzeArgs) -> Result<(), AnalyzeError> {
+    match args.command {
+        None => {
+            let input = args.all.input.clone().ok_or_else(|| AnalyzeError::Input("no INPUT given".into()))?;
+            run_all(&input, &args.all)
+        }
+        Some(m) => run_measure(m),
+    }
+}
+
+fn params(c: &CommonArgs) -> Result<AnalysisParams, AnalyzeError> {
+    let mut p = AnalysisParams::default();
+    if c.ensemble == 0 {
+        return Err(AnalyzeError::Input("--ensemble must be at least 1".into()));
+    }
+    if c.ftle_window < 2 {
+        return Err(AnalyzeError::Input("--ftle-window must be at least 2 frames".into()));
+    }
+    if let Some(d) = c.diameter {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(AnalyzeError::Input(format!("--diameter {d} must be finite and > 0")));
+        }
+    }
+    p.mixing.ensemble = c.ensemble;
+    p.mixing.seed = c.seed;
+    p.ftle.window = c.ftle_window;
+    Ok(p)
+}
+
+/// Default output directory for `input`.
+pub fn default_out(input: &Path) -> PathBuf {
+    if input.is_dir() {
+        input.join("analysis")
+    } else if is_run(input) {
+        input.parent().unwrap_or(Path::new(".")).join("analysis")
+    } else {
+        let stem = input.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "rods".into());
+        input.parent().unwrap_or(Path::new(".")).join(format!("{stem}_analysis"))
+    }
+}
+
+fn run_all(path: &Path, a: &AllArgs) -> Result<(), AnalyzeError> {
+    let p = params(&a.common)?;
+    let input = load_input(path, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
+    let out = a.common.out.clone().unwrap_or_else(|| default_out(path));
+    let grids = out.join("grids");
+    let mut bar = Bar::new(a.common.quiet);
+    let started = Instant::now();
+    let res = analyze(&input, &p, Some((&grids, a.grids)), &mut |s, k, n| bar.update(s, k, n))?;
+    bar.finish();
+    write_outputs(&res, &out)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises"));
+    }
+    if !a.common.quiet {
+        for n in &res.notes {
+            eprintln!("note: {n}");
+        }
+        eprintln!("analysed {} frames in {:.1} s; results in {}", input.frames.len(), started.elapsed().as_secs_f64(), out.display());
+    }
+    Ok(())
+}
+
+/// One measure: compute, then print JSON or write files.
+fn run_measure(m: Measure) -> Result<(), AnalyzeError> {
+    let (name, a) = match &m {
+        Measure::Fields(a) => ("fields", a),
+        Measure::Defects(a) => ("defects", a),
+        Measure::Track(a) => ("track", a),
+        Measure::Order(a) => ("order", a),
+        Measure::Tau(a) => ("tau", a),
+        Measure::Mixing(a) => ("mixing", a),
+        Measure::Ftle(a) => ("ftle", a),
+    };
+    let mut p = params(&a.common)?;
+    let input = load_input(&a.input, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
+    let out = a.common.out.clone().unwrap_or_else(|| default_out(&a.input));
+    let mut bar = Bar::new(a.common.quiet);
+    let value = match name {
+        "fields" => fields_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
+        "defects" => defects_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
+        "order" => order_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+        "tau" => tau_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+        "mixing" => mixing_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+        // track and ftle: the pipeline without the genetic measures
+        _ => {
+            p.mixing.n_min = usize::MAX;
+            let mut lean = input.clone();
+            lean.lineage = None;
+            lean.assignment = None;
+            for f in &mut lean.frames {
+                f.rods.iter_mut().for_each(|r| r.allele = None);
+            }
+            let grids = (!a.json && name == "ftle").then(|| out.join("grids"));
+            let res = analyze(&lean, &p, grids.as_deref().map(|g| (g, GridOutput::Last)), &mut |s, k, n| bar.update(s, k, n))?;
+            if name == "track" {
+                track_value(&res, (!a.json).then_some(out.as_path()))?
+            } else {
+                ftle_value(&res, (!a.json).then_some(out.as_path()))?
+            }
+        }
+    };
+    bar.finish();
+    if a.json {
+        let text = serde_json::to_string(&value).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
+        let mut so = std::io::stdout().lock();
+        writeln!(so, "{text}").map_err(AnalyzeError::write("<stdout>"))?;
+    } else if !a.common.quiet {
+        eprintln!("{name}: results in {}", out.display());
+    }
+    Ok(())
+}
+
+/// One value per analysed frame: the value itself for a single frame, else
+/// `{"frames": [{"frame": index, "time": t, …value's keys…}, …]}`.
+fn per_frame(input: &Input, values: Vec<Value>) -> Value {
+    if values.len() == 1 {
+        return values.into_iter().next().expect("one value");
+    }
+    let frames = values
+        .into_iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let mut o = serde_json::Map::new();
+            o.insert("frame".into(), json!(input.indices[k]));
+            o.insert("time".into(), json!(input.frames[k].time));
+            match v {
+                Value::Object(m) => o.extend(m),
+                other => {
+                    o.insert("value".into(), other);
+                }
+            }
+            Value::Object(o)
+        })
+        .collect();
+    json!({ "frames": Value::Array(frames) })
+}
+
+fn to_value<T: serde::Serialize>(v: &T) -> Value {
+    serde_json::to_value(v).expect("results serialise")
+}
+
+fn make_dir(d: &Path) -> Result<(), AnalyzeError> {
+    std::fs::create_dir_all(d).map_err(AnalyzeError::write(d))
+}
+
+fn frame_fields(input: &Input, p: &AnalysisParams, k: usize) -> Result<Fields, AnalyzeError> {
+    compute_fields(&input.frames[k], &p.fields).map_err(|e| AnalyzeError::Input(format!("{}: fields: {e}", input.frame_name(k))))
+}
+
+fn fields_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>, bar: &mut Bar) -> Result<Value, AnalyzeError> {
+    let n = input.frames.len();
+    let mut values = Vec::new();
+    for k in 0..n {
+        bar.update("frames", k, n);
+        let f = frame_fields(input, p, k)?;
+        if let Some(o) = out {
+            let sub = o.join("grids").join(format!("frame_{}", input.indices[k]));
+            make_dir(&sub)?;
+            f.write_npy(&sub, "").map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
+        }
+        let inside = |v: &[f64]| {
+            let s: Vec<f64> = v.iter().zip(&f.mask).filter(|(x, m)| **m && x.is_finite()).map(|(x, _)| *x).collect();
+            if s.is_empty() { Value::Null } else { json!(s.iter().sum::<f64>() / s.len() as f64) }
+        };
+        values.push(json!({
+            "grid": {"origin": f.spec.origin, "spacing": f.spec.spacing, "shape": [f.spec.ny, f.spec.nx]},
+            "sigma": f.sigma,
+            "mask_area": f.mask_area(),
+            "S_mean": inside(&f.s),
+            "density_mean": inside(&f.density),
+            "vorticity_mean": inside(&f.vorticity),
+        }));
+    }
+    bar.update("frames", n, n);
+    Ok(per_frame(input, values))
+}
+
+fn defects_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>, bar: &mut Bar) -> Result<Value, AnalyzeError> {
+    let n = input.frames.len();
+    let mut lists = Vec::new();
+    for k in 0..n {
+        bar.update("frames", k, n);
+        lists.push(find_defects(&frame_fields(input, p, k)?, &p.defects));
+    }
+    bar.update("frames", n, n);
+    if let Some(o) = out {
+        make_dir(o)?;
+        let path = o.join("defects.csv");
+        let write = || -> std::io::Result<()> {
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
+            writeln!(w, "{}", crate::defects::DEFECT_CSV_HEADER)?;
+            for (k, d) in lists.iter().enumerate() {
+                write_defects_csv(&mut w, input.indices[k], input.frames[k].time, d, false)?;
+            }
+            w.flush()
+        };
+        write().map_err(AnalyzeError::write(&path))?;
+    }
+    Ok(per_frame(input, lists.into_iter().map(|defects| to_value(&DefectList { defects })).collect()))
+}
+
+fn order_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    let res = (0..input.frames.len())
+        .map(|k| {
+            crate::order::orientational_order(&input.frames[k], &p.order).map_err(|e| AnalyzeError::Input(format!("{}: order: {e}", input.frame_name(k))))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if let Some(o) = out {
+        make_dir(o)?;
+        let path = o.join("order.csv");
+        let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
+        crate::order::write_order_csv(res.last().expect("frames"), std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+        let path = o.join("order_frames.csv");
+        let mut text = String::from("frame,time,n,S,director,correlation_length\n");
+        for (k, r) in res.iter().enumerate() {
+            let xi = r.correlation_length.map(|v| v.to_string()).unwrap_or_default();
+            text += &format!("{},{},{},{},{},{xi}\n", input.indices[k], input.frames[k].time, r.n, r.s, r.director);
+        }
+        std::fs::write(&path, text).map_err(AnalyzeError::write(&path))?;
+    }
+    Ok(per_frame(input, res.iter().map(to_value).collect()))
+}
+
+fn tau_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    let lin = input.lineage.as_ref().ok_or_else(|| {
+        AnalyzeError::Input(format!("{}: tau needs a lineage (lineage.csv beside the trajectory, or `id` and `parent` columns)", input.path.display()))
+    })?;
+    let ph = crate::phylo::Phylo::new(lin);
+    let res = (0..input.frames.len())
+        .map(|k| crate::phylo::tau_map(&input.frames[k], lin, &ph, &p.tau).map_err(|e| AnalyzeError::Input(format!("{}: tau: {e}", input.frame_name(k)))))
+        .collect::<Result<Vec<_>, _>>()?;
+    if let Some(o) = out {
+        make_dir(o)?;
+        let path = o.join("tau_cells.csv");
+        let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
+        crate::phylo::write_tau_cells_csv(res.last().expect("frames"), std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+        let path = o.join("tau_time.csv");
+        let rows: Vec<_> = res.iter().map(|r| r.summary.clone()).collect();
+        let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
+        crate::phylo::write_tau_time_csv(&rows, std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+    }
+    Ok(per_frame(input, res.iter().map(to_value).collect()))
+}
+
+fn mixing_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    let bad = |e: crate::alleles::MixingError| AnalyzeError::Input(format!("{}: mixing: {e}", input.path.display()));
+    if input.has_alleles() {
+        let res = input.frames.iter().map(|f| mixing_from_alleles(f, &p.mixing)).collect::<Result<Vec<_>, _>>().map_err(bad)?;
+        if let Some(o) = out {
+            make_dir(o)?;
+            let path = o.join("mixing.csv");
+            let mut text = String::from("time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs\n");
+            let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+            for (f, m) in input.frames.iter().zip(&res) {
+                text += &format!("{},{},{},{},{},{},{},{},{}\n", f.time, f.rods.len(), opt(m.h0), opt(m.h0_pairs), m.c_by, m.a_b, m.a_y, m.touching_pairs, m.different_pairs);
+            }
+            std::fs::write(&path, text).map_err(AnalyzeError::write(&path))?;
+        }
+        return Ok(per_frame(input, res.iter().map(to_value).collect()));
+    }
+    let lin = input.lineage.as_ref().ok_or_else(|| {
+        AnalyzeError::Input(format!("{}: mixing needs an `allele` column, or a lineage for random assignments", input.path.display()))
+    })?;
+    let Some((a_index, a_snap)) = &input.assignment else {
+        return Err(AnalyzeError::Input(format!("{}: mixing: no frame has n_min = {} cells", input.path.display(), p.mixing.n_min)));
+    };
+    let mut list = vec![a_snap.clone()];
+    list.extend((0..input.frames.len()).filter(|&k| input.indices[k] > *a_index).map(|k| input.frames[k].clone()));
+    let mut res = heterozygosity_ensemble(&list, lin, &p.mixing).map_err(bad)?;
+    if !input.indices.contains(a_index) {
+        res.frames.remove(0);
+    }
+    res.assignment_frame = *a_index;
+    if let Some(o) = out {
+        make_dir(o)?;
+        let path = o.join("mixing.csv");
+        let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
+        crate::alleles::write_mixing_csv(&res, std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+    }
+    Ok(to_value(&res))
+}
+
+fn track_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    if let Some(o) = out {
+        write_outputs(res, o)?;
+    }
+    let frames: Vec<&FrameDefects> = res.defects.iter().collect();
+    Ok(json!({
+        "frames": frames.iter().enumerate().map(|(k, f)| json!({"frame": res.frames[k].index, "time": f.time, "defects": to_value(&f.defects)})).collect::<Vec<_>>(),
+        "tracks": to_value(&res.tracks),
+        "motion": to_value(&res.motion),
+        "distributions": {"plus": to_value(&res.plus), "minus": to_value(&res.minus)},
+        "msd_plus": to_value(&res.msd_plus),
+        "msd_minus": to_value(&res.msd_minus),
+    }))
+}
+
+fn ftle_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    if let Some(o) = out {
+        write_outputs(res, o)?;
+    }
+    let s = crate::outputs::summary(res);
+    let windows: Vec<Value> = res
+        .ftle
+        .iter()
+        .map(|(a, b, r)| {
+            json!({"frame_first": a, "frame_last": b, "t0": r.params.t0, "duration": r.params.duration, "n": r.n,
+                   "mean": r.mean, "median": r.median, "std": r.std, "max": r.max,
+                   "dilation_rate": r.dilation_rate, "mean_relative": r.mean_relative})
+        })
+        .collect();
+    Ok(json!({"windows": windows, "ftle_mean": s["ftle_mean"], "ftle_relative_mean": s["ftle_relative_mean"], "dilation_rate": s["dilation_rate"]}))
+}
+
+/// Progress over frames on stderr: a bar on a terminal, a line every 10 s otherwise.
+pub struct Bar {
+    on: bool,
+    tty: bool,
+    start: Instant,
+    last: Option<Instant>,
+    drawn: bool,
+}
+
+impl Bar {
+    pub fn new(quiet: bool) -> Self {
+        Bar { on: !quiet, tty: std::io::stderr().is_terminal(), start: Instant::now(), last: None, drawn: false }
+    }
+    pub fn update(&mut self, what: &str, done: usize, total: usize) {
+        if !self.on {
+            return;
+        }
+        let t = self.start.elapsed().as_secs_f64();
+        if self.tty {
+            let width = 24;
+            let filled = if total > 0 { done * width / total } else { width };
+            eprint!("\r{what:>7} [{}{}] {done}/{total}  {t:.1} s   ", "#".repeat(filled), "-".repeat(width - filled));
+            let _ = std::io::stderr().flush();
+            self.drawn = true;
+        } else if self.last.map_or(t >= 10.0, |l| l.elapsed().as_secs_f64() >= 10.0) {
+            eprintln!("[{t:>7.1} s] {what} {done}/{total}");
+            self.last = Some(Instant::now());
+        }
+    }
+    pub fn finish(&mut self) {
+        if self.drawn {
+            eprintln!();
+            self.drawn = false;
+        }
+    }
+}
