@@ -44,8 +44,7 @@ pub fn command() -> Command {
 }
 
 /// Interpret a flag value as TOML (number, bool), falling back to a string.
-fn toml_value(field: &str, text: &str) -> toml::Value {
-    let _ = field;
+fn toml_value(text: &str) -> toml::Value {
     if let Ok(v) = text.parse::<i64>() {
         return toml::Value::Integer(v);
     }
@@ -76,7 +75,7 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
                 table.insert("initial_csv".into(), toml::Value::String(v.clone()));
                 continue;
             }
-            let val = toml_value(f.name, v);
+            let val = toml_value(v);
             // integers are accepted for float fields (e.g. --aspect-ratio 5)
             let val = match (&val, Params::default_is_float(f.name)) {
                 (toml::Value::Integer(i), true) => toml::Value::Float(*i as f64),
