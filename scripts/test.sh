@@ -6,6 +6,6 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-bash scripts/setup-python.sh trackpy
+bash scripts/setup-python.sh trackpy freud-analysis
 export COLONY_TEST_PYTHON="${COLONY_TEST_PYTHON:-$ROOT/.venv-test/bin/python}"
 cargo test --workspace "$@"
