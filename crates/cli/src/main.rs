@@ -34,6 +34,9 @@ fn cli() -> Command {
         .subcommand(sweep_cmd::command())
         .subcommand(bench_cmd::command())
         .subcommand(<colony_analysis::AnalyzeArgs as clap::Args>::augment_args(Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE")))
+        .subcommand(colony_figures::figures_command())
+        .subcommand(colony_figures::report_command())
+        .subcommand(colony_figures::movie_command())
 }
 
 fn main() -> ExitCode {
@@ -62,6 +65,9 @@ fn main() -> ExitCode {
         Some(("analyze", m)) => <colony_analysis::AnalyzeArgs as clap::FromArgMatches>::from_arg_matches(m).map_err(anyhow::Error::from).and_then(|a| {
             colony_analysis::run_cli(a).map(|()| 0).map_err(|e| if e.is_bad_input() { UsageError(e.to_string()).into() } else { anyhow::Error::new(e) })
         }),
+        Some(("figures", m)) => Ok(colony_figures::run_figures(m)),
+        Some(("report", m)) => Ok(colony_figures::run_report(m)),
+        Some(("movie", m)) => Ok(colony_figures::run_movie(m)),
         _ => unreachable!("subcommand_required"),
     };
     match result {
