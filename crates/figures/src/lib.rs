@@ -1,1 +1,28 @@
-//! colony-figures (being written).
+//! colony-figures: every panel of Figs. 2–6 of the study (Schwarzendahl & Beller 2022)
+//! from a `colony run` directory or a sweep, an HTML report, and growth movies.
+//!
+//! * [`panels::PANELS`] names every panel; each output file is named after its panel
+//!   (`fig3d_director_defects.png` / `.svg`). docs/FIGURES.md says which command makes which.
+//! * [`figures::draw_panels`] draws them from a [`panels::RunSet`] (one run, several, a sweep).
+//! * [`report::write_report`] writes a self-contained `report/index.html`.
+//! * [`movie::write_movie`] renders the growth as an animated GIF (or MP4 through ffmpeg).
+//! * [`cli`] has the clap commands `figures`, `report`, `movie` that `colony` mounts.
+//!
+//! Analysis comes from colony-analysis (fields, defects, tracks, g_N, τ_i, H0), drawing
+//! from colony-render (spherocylinders, perceptually uniform maps, embedded font).
+
+pub mod base64;
+pub mod cli;
+pub mod context;
+mod error;
+pub mod figures;
+pub mod maps;
+pub mod movie;
+pub mod panels;
+pub mod plots;
+pub mod report;
+pub mod run_data;
+pub mod style;
+
+pub use cli::{execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, run_figures, run_movie, run_report};
+pub use error::FiguresError;

@@ -1,0 +1,360 @@
+//! The panels of Figs. 2–6: their names (each output file is named after its panel) and
+//! how each is drawn from one run ([`RunContext`]) or from several runs (aspect-ratio curves).
+
+use crate::context::RunContext;
+use crate::error::FiguresError;
+use crate::maps::{self, Coloring, DefectMarks, Region};
+use crate::plots;
+use crate::style::{self, BarFont, FONT, MINUS_HIST, PLUS_HIST};
+use colony_render::color::{ALLELE_BLUE, ALLELE_YELLOW};
+use colony_render::plot::{Colorbar, Corner, LineSpec, SeriesRodColors};
+use colony_render::{Color, ColorMap, Drawing, Norm, ScalarMap};
+
+/// One panel: file stem, what it shows, and whether it needs several runs.
+pub struct PanelInfo {
+    pub id: &'static str,
+    pub caption: &'static str,
+    pub multi_run: bool,
+}
+
+const fn p(id: &'static str, caption: &'static str, multi_run: bool) -> PanelInfo {
+    PanelInfo { id, caption, multi_run }
+}
+
+/// Every panel, in figure order.
+pub const PANELS: &[PanelInfo] = &[
+    p("fig2a_colony_orientation", "Colony, rods coloured by orientation θ mod π (cyclic map).", false),
+    p("fig2b_director_order", "Director field (black segments) over the scalar order S; black dot: defect core nearest the centre.", false),
+    p("fig2c_flow_vorticity", "Flow field (arrows) over the vorticity ω (diverging map, symmetric limits); black dot: defect core.", false),
+    p("fig3a_snapshot", "Colony at about a quarter of its final size, coloured by orientation.", false),
+    p("fig3b_snapshot", "Colony at about half of its final size, coloured by orientation.", false),
+    p("fig3c_snapshot", "Colony at the chosen (default: last) frame, coloured by orientation.", false),
+    p("fig3d_director_defects", "Director over S with +1/2 defects (magenta arrows along their heading) and −1/2 defects (red dots); black box: region of panel e.", false),
+    p("fig3e_director_zoom", "Zoom of the black box of panel d.", false),
+    p("fig3f_orientational_order", "Orientational correlation g_N(r) = ⟨P₂(e_i·e_j)⟩, one curve per aspect ratio (1/4 = uncorrelated in 2D).", false),
+    p("fig3g_trajectories_plus", "Trajectories of +1/2 defects over the final colony (grey), coloured by start time.", false),
+    p("fig3h_trajectories_minus", "Trajectories of −1/2 defects over the final colony (grey), coloured by start time.", false),
+    p("fig4a_defect_speed", "Distribution of defect speed |v| (from trajectories), +1/2 and −1/2, means as dashed lines.", false),
+    p("fig4b_radial_velocity", "Distribution of the radial velocity v·r̂ (from trajectories), both charges, means dashed.", false),
+    p("fig4c_heading_velocity", "Velocity of +1/2 defects projected on their heading, from trajectories (black) and from the flow field (red).", false),
+    p("fig4d_heading_angle", "Heading of +1/2 defects relative to the radially outward direction.", false),
+    p("fig4e_defect_msd", "Mean-square displacement of +1/2 (solid) and −1/2 (dashed) defects, log–log, with a Δt² guide.", false),
+    p("fig5b_tau_map", "Per-cell phylogenetic distance τ_i (smallest aspect ratio when several runs), inset: centre magnified.", false),
+    p("fig5c_tau_map", "Per-cell τ_i of the largest aspect ratio, inset: centre magnified.", true),
+    p("fig5d_tau_time", "Colony average τ̄ versus time, one curve per aspect ratio.", false),
+    p("fig5e_tau_vs_aspect_ratio", "τ̄ at the end of each run versus aspect ratio; error bars: standard deviation over seeds, or of τ_i within the colony for a single seed.", true),
+    p("fig6a_alleles", "Two alleles (blue/yellow) assigned at N = 100 and inherited (smallest aspect ratio when several runs).", false),
+    p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true),
+    p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true),
+];
+
+/// Panels selected by a comma-separated list of names or prefixes ("fig4", "fig3d"); all
+/// when `list` is None.
+pub fn select(list: Option<&str>) -> Result<Vec<&'static PanelInfo>, FiguresError> {
+    let Some(list) = list else { return Ok(PANELS.iter().collect()) };
+    let mut out: Vec<&'static PanelInfo> = Vec::new();
+    for want in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let hits: Vec<&PanelInfo> = PANELS.iter().filter(|p| p.id.starts_with(want)).collect();
+        if hits.is_empty() {
+            let names: Vec<&str> = PANELS.iter().map(|p| p.id).collect();
+            return Err(FiguresError::Usage(format!("--panels: no panel is named {want:?}; panels: {}", names.join(", "))));
+        }
+        for h in hits {
+            if !out.iter().any(|o| o.id == h.id) {
+                out.push(h);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Options of the single-run panels.
+#[derive(Clone, Debug, Default)]
+pub struct PanelOptions {
+    /// Zoom box of Fig. 3d/e (x0, x1, y0, y1); default: around the defect nearest the centre.
+    pub zoom: Option<Region>,
+}
+
+/// The runs a figure set is drawn from, ordered by aspect ratio.
+pub struct RunSet {
+    pub runs: Vec<RunContext>,
+}
+
+impl RunSet {
+    pub fn new(mut runs: Vec<RunContext>) -> RunSet {
+        runs.sort_by(|a, b| a.run.aspect_ratio().total_cmp(&b.run.aspect_ratio()));
+        RunSet { runs }
+    }
+    pub fn smallest(&self) -> &RunContext {
+        &self.runs[0]
+    }
+    pub fn largest(&self) -> &RunContext {
+        self.runs.last().expect("a run set is never empty")
+    }
+    /// The run of the per-run panels (Figs. 2–4): the largest aspect ratio.
+    pub fn reference(&self) -> &RunContext {
+        self.largest()
+    }
+    pub fn is_multi(&self) -> bool {
+        self.runs.len() > 1
+    }
+    /// One run per distinct aspect ratio (the first of each), for curves "per aspect ratio".
+    pub fn one_per_aspect_ratio(&self) -> Vec<&RunContext> {
+        let mut out: Vec<&RunContext> = Vec::new();
+        for r in &self.runs {
+            if out.last().map_or(true, |o| (o.run.aspect_ratio() - r.run.aspect_ratio()).abs() > 1e-9) {
+                out.push(r);
+            }
+        }
+        out
+    }
+    /// Runs grouped by aspect ratio (sorted).
+    pub fn groups(&self) -> Vec<(f64, Vec<&RunContext>)> {
+        let mut out: Vec<(f64, Vec<&RunContext>)> = Vec::new();
+        for r in &self.runs {
+            let a = r.run.aspect_ratio();
+            match out.last_mut() {
+                Some((b, v)) if (a - *b).abs() <= 1e-9 => v.push(r),
+                _ => out.push((a, vec![r])),
+            }
+        }
+        out
+    }
+}
+
+fn ar_label(c: &RunContext) -> String {
+    format!("l₀/d₀ = {}", fmt_num(c.run.aspect_ratio()))
+}
+
+/// A number without trailing zeros (10, 2.5, 0.25).
+pub fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+fn time_title(c: &RunContext, frame: usize, what: &str) -> String {
+    format!("{what}t = {:.3} l₀/g, N = {}", c.run.times[frame], c.run.counts[frame])
+}
+
+/// Draw panel `id` from `set`. `Ok(None)` when the panel needs several runs and there is one.
+pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing>, FiguresError> {
+    let r = set.reference();
+    let d = match id {
+        "fig2a_colony_orientation" => maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)?,
+        "fig2b_director_order" | "fig2c_flow_vorticity" => {
+            let s = r.snap()?;
+            let core = maps::nearest_defect(r.defects()?, s.center_of_mass());
+            let marks = core.map(DefectMarks::Core).unwrap_or(DefectMarks::None);
+            let lim = style::colony_limits(s);
+            let title = time_title(r, r.frame, "");
+            if id == "fig2b_director_order" {
+                maps::director_map(r.fields()?, lim, &marks, &title, None, 30.0)?
+            } else {
+                maps::flow_map(r.fields()?, lim, &marks, &title)?
+            }
+        }
+        "fig3a_snapshot" | "fig3b_snapshot" | "fig3c_snapshot" => {
+            let n = r.run.counts[r.frame];
+            let k = match id {
+                "fig3a_snapshot" => r.run.frame_with_at_least(n / 4).min(r.frame),
+                "fig3b_snapshot" => r.run.frame_with_at_least(n / 2).min(r.frame),
+                _ => r.frame,
+            };
+            let s = if k == r.frame { r.snap()?.clone() } else { r.run.snapshot(k)? };
+            maps::colony_map(&s, &Coloring::Orientation, &time_title(r, k, ""), None)?
+        }
+        "fig3d_director_defects" | "fig3e_director_zoom" => {
+            let s = r.snap()?;
+            let defs = r.defects()?;
+            let lim = style::colony_limits(s);
+            let zoom = opt.zoom.unwrap_or_else(|| default_zoom(s, defs));
+            let marks = DefectMarks::Charges(defs);
+            let title = time_title(r, r.frame, "");
+            if id == "fig3d_director_defects" {
+                maps::director_map(r.fields()?, lim, &marks, &title, Some(zoom), 45.0)?
+            } else {
+                maps::director_map(r.fields()?, zoom, &marks, "zoom of the box in panel d", None, 24.0)?
+            }
+        }
+        "fig3f_orientational_order" => {
+            let mut sets = Vec::new();
+            for c in set.one_per_aspect_ratio() {
+                let o = c.order()?;
+                let ys: Vec<f64> = o.g_n.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+                sets.push((ar_label(c), o.g_n.r.clone(), ys));
+            }
+            let mut ax = plots::axes("distance r / l₀", "g_N(r)", "orientational correlation").legend_at(Some(Corner::UpperRight));
+            let has = plots::curves(&mut ax, &sets)?;
+            ax.hline(0.25, LineSpec::new(Color::GREY).dotted().label("uncorrelated (1/4)"));
+            plots::finish(ax, has, "no rod pairs")?
+        }
+        "fig3g_trajectories_plus" => trajectories(r, 0.5)?,
+        "fig3h_trajectories_minus" => trajectories(r, -0.5)?,
+        "fig4a_defect_speed" | "fig4b_radial_velocity" | "fig4c_heading_velocity" | "fig4d_heading_angle" => {
+            let a = r.tracks()?;
+            let (mut ax, hists) = match id {
+                "fig4a_defect_speed" => (
+                    plots::axes("defect speed |v| / g", "probability density", "defect speed"),
+                    vec![(&a.plus.speed_track, "+1/2", PLUS_HIST), (&a.minus.speed_track, "−1/2", MINUS_HIST)],
+                ),
+                "fig4b_radial_velocity" => (
+                    plots::axes("radial velocity v·r̂ / g", "probability density", "radial defect velocity"),
+                    vec![(&a.plus.radial_track, "+1/2", PLUS_HIST), (&a.minus.radial_track, "−1/2", MINUS_HIST)],
+                ),
+                "fig4c_heading_velocity" => (
+                    plots::axes("velocity along heading v·p / g", "probability density", "+1/2 defects: v·p"),
+                    vec![
+                        (&a.plus.heading_track, "trajectory", Color::BLACK),
+                        (&a.plus.heading_field, "flow field", Color::rgb(220, 30, 30)),
+                    ],
+                ),
+                _ => (
+                    plots::axes("heading angle to radial direction / rad", "probability density", "+1/2 heading relative to r̂"),
+                    vec![(&a.plus.heading_angle, "+1/2", PLUS_HIST)],
+                ),
+            };
+            ax = ax.legend_at(Some(Corner::UpperRight));
+            let has = plots::histograms(&mut ax, &hists)?;
+            if id == "fig4d_heading_angle" && has {
+                let pi = std::f64::consts::PI;
+                ax = ax.xlim(-pi, pi);
+                // isotropic headings: uniform density 1/(2π)
+                ax.hline(1.0 / (2.0 * pi), LineSpec::new(Color::GREY).dotted().label("isotropic 1/(2π)"));
+            }
+            plots::finish(ax, has, "no defect tracked over two frames")?
+        }
+        "fig4e_defect_msd" => {
+            let a = r.tracks()?;
+            plots::msd_panel(&a.msd_plus, &a.msd_minus, "defect mean-square displacement")?
+        }
+        "fig5b_tau_map" => tau_panel(set.smallest())?,
+        "fig5c_tau_map" if set.is_multi() => tau_panel(set.largest())?,
+        "fig5d_tau_time" => {
+            let mut sets = Vec::new();
+            for c in set.one_per_aspect_ratio() {
+                let t = c.tau_time()?;
+                sets.push((ar_label(c), t.iter().map(|s| s.time).collect(), t.iter().map(|s| s.tau_mean.unwrap_or(f64::NAN)).collect()));
+            }
+            let mut ax = plots::axes("time t / (l₀/g)", "mean phylogenetic distance τ̄", "τ̄ versus time").legend_at(Some(Corner::UpperLeft));
+            let has = plots::curves(&mut ax, &sets)?;
+            plots::finish(ax, has, "no cell has a related neighbour")?
+        }
+        "fig5e_tau_vs_aspect_ratio" if set.is_multi() => {
+            let pts = per_group(set, |c| {
+                let t = &c.tau()?.summary;
+                Ok(t.tau_mean.map(|m| (m, t.tau_sd.unwrap_or(0.0))))
+            })?;
+            let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio").legend_at(Some(Corner::LowerRight));
+            let has = plots::error_curve(&mut ax, &pts, "τ̄ ± s.d.")?;
+            plots::finish(ax, has, "no τ̄")?
+        }
+        "fig6a_alleles" => allele_panel(set.smallest())?,
+        "fig6b_alleles" if set.is_multi() => allele_panel(set.largest())?,
+        "fig6c_h0_vs_aspect_ratio" if set.is_multi() => {
+            let pts = per_group(set, |c| c.h0())?;
+            let mut ax = plots::axes("aspect ratio l₀/d₀", "heterozygosity H₀ / l₀⁻¹", "H₀ versus aspect ratio").legend_at(Some(Corner::LowerRight));
+            let has = plots::error_curve(&mut ax, &pts, "H₀ ± s.d.")?;
+            plots::finish(ax, has, "no run reached 100 cells")?
+        }
+        "fig5c_tau_map" | "fig5e_tau_vs_aspect_ratio" | "fig6b_alleles" | "fig6c_h0_vs_aspect_ratio" => return Ok(None),
+        other => return Err(FiguresError::Usage(format!("unknown panel {other}"))),
+    };
+    Ok(Some(d))
+}
+
+/// (aspect ratio, mean, error) per group: with several runs in a group, the mean and
+/// sample standard deviation of the per-run values; with one, its value and its own
+/// spread (τ_i within the colony, H0 over the allele ensemble).
+fn per_group(set: &RunSet, f: impl Fn(&RunContext) -> Result<Option<(f64, f64)>, FiguresError>) -> Result<Vec<(f64, f64, f64)>, FiguresError> {
+    let mut out = Vec::new();
+    for (a, runs) in set.groups() {
+        let mut vals = Vec::new();
+        for c in runs {
+            if let Some(v) = f(c)? {
+                vals.push(v);
+            }
+        }
+        match vals.len() {
+            0 => {}
+            1 => out.push((a, vals[0].0, vals[0].1)),
+            n => {
+                let m = vals.iter().map(|v| v.0).sum::<f64>() / n as f64;
+                let sd = (vals.iter().map(|v| (v.0 - m).powi(2)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
+                out.push((a, m, sd));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Zoom region: a square of a quarter of the colony's width (at least 3 l0) around the
+/// defect nearest the centre of mass (the centre itself when there is none).
+fn default_zoom(s: &colony_analysis::Snapshot, defs: &[colony_analysis::defects::Defect]) -> Region {
+    let lim = style::colony_limits(s);
+    let com = s.center_of_mass();
+    let c = maps::nearest_defect(defs, com).map(|d| (d.x, d.y)).unwrap_or(com);
+    let h = 0.5 * (0.25 * (lim.1 - lim.0)).max(3.0).min(lim.1 - lim.0);
+    (c.0 - h, c.0 + h, c.1 - h, c.1 + h)
+}
+
+fn trajectories(r: &RunContext, charge: f64) -> Result<Drawing, FiguresError> {
+    let a = r.tracks()?;
+    let s = r.snap()?;
+    let lim = style::colony_limits(s);
+    let name = if charge > 0.0 { "+1/2" } else { "−1/2" };
+    let mut ax = style::map_axes(lim, &format!("{name} defect trajectories")).legend_at(None);
+    ax.rods(&style::shapes(s), s.diameter, SeriesRodColors::Uniform(Color::rgb(225, 225, 225)))?;
+    let times: Vec<f64> = a.frames.iter().map(|f| f.time).collect();
+    let (t0, t1) = (times.first().copied().unwrap_or(0.0), times.last().copied().unwrap_or(1.0));
+    let sm = ScalarMap::new(ColorMap::Viridis, Norm::new(t0, if t1 > t0 { t1 } else { t0 + 1.0 }));
+    let mut n = 0;
+    for tr in a.tracks.iter().filter(|t| t.charge == charge && t.points.len() >= 2) {
+        let xs: Vec<f64> = tr.points.iter().map(|p| p.x).collect();
+        let ys: Vec<f64> = tr.points.iter().map(|p| p.y).collect();
+        let c = sm.color(times[tr.points[0].frame]);
+        ax.line(&xs, &ys, LineSpec::new(c).width(1.3))?;
+        ax.scatter(&xs[xs.len() - 1..], &ys[ys.len() - 1..], colony_render::plot::MarkerSpec::new(c).size(3.0))?;
+        n += 1;
+    }
+    ax.title = format!("{name} defect trajectories ({n} tracks)");
+    let mut d = style::page(style::MAP_IN)?;
+    let area = d.bounds();
+    ax.render_with_colorbar(&mut d, area, &Colorbar::new(sm, "track start time t / (l₀/g)").font(FONT))?;
+    Ok(d)
+}
+
+fn tau_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
+    let t = c.tau()?;
+    let vals: Vec<f64> = t.cells.iter().filter_map(|x| x.tau).collect();
+    let lo = style::quantile(vals.iter().copied(), 0.0).unwrap_or(0.0);
+    let hi = style::quantile(vals.iter().copied(), 1.0).unwrap_or(1.0);
+    let sm = ScalarMap::new(ColorMap::Viridis, Norm::new(lo, if hi > lo { hi } else { lo + 1.0 }));
+    let colors: Vec<Color> = t.cells.iter().map(|x| x.tau.map(|v| sm.color(v)).unwrap_or(Color::GREY)).collect();
+    let bar = Colorbar::new(sm, "phylogenetic distance τ_i (generations)").font(FONT);
+    let s = c.snap()?;
+    let title = format!("{}, τ̄ = {:.2}", ar_label(c), t.summary.tau_mean.unwrap_or(f64::NAN));
+    let mut legend = Vec::new();
+    if t.cells.iter().any(|x| x.tau.is_none()) {
+        legend.push((Color::GREY, "τ_i undefined (no related neighbour)".to_string()));
+    }
+    maps::colony_map(s, &Coloring::PerRod(colors, bar, legend), &title, Some(maps::centre_box(s, 0.2)))
+}
+
+fn allele_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
+    let al = c.alleles(0)?;
+    let colors: Vec<Color> = al
+        .iter()
+        .map(|a| match a {
+            Some(0) => ALLELE_BLUE,
+            Some(_) => ALLELE_YELLOW,
+            None => Color::GREY,
+        })
+        .collect();
+    let mut legend = vec![(ALLELE_BLUE, "allele B".to_string()), (ALLELE_YELLOW, "allele Y".to_string())];
+    if al.iter().any(|a| a.is_none()) {
+        legend.push((Color::GREY, "unassigned (N < 100)".to_string()));
+    }
+    let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
+    let title = format!("{}{h0}", ar_label(c));
+    maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
+}
