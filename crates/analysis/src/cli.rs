@@ -57,7 +57,7 @@ pub struct CommonArgs {
     pub out: Option<PathBuf>,
     /// Frames to analyse: `all`, `first`, `last`, indices and Python-style slices
     /// `start:stop:step`, comma-separated; negative = from the end (e.g. `-1`, `::5`, `0,10:20`).
-    #[arg(long, default_value = "all")]
+    #[arg(long, default_value = "all", allow_hyphen_values = true)]
     pub frames: String,
     /// Rod diameter d0 (length unit of the table); for tables without a `diameter` column.
     #[arg(long)]
@@ -107,14 +107,19 @@ pub struct MeasureArgs {
     pub json: bool,
 }
 
-/// Runs `colony analyze` with parsed arguments.
+/// Runs `colony analyze` with parsed arguments (JSON goes to stdout).
 pub fn run_cli(args: AnalyzeArgs) -> Result<(), AnalyzeError> {
+    run_cli_with(args, &mut std::io::stdout().lock())
+}
+
+/// [`run_cli`] writing what would go to stdout into `stdout`.
+pub fn run_cli_with(args: AnalyzeArgs, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
     match args.command {
         None => {
             let input = args.all.input.clone().ok_or_else(|| AnalyzeError::Input("no INPUT given".into()))?;
-            run_all(&input, &args.all)
+            run_all(&input, &args.all, stdout)
         }
-        Some(m) => run_measure(m),
+        Some(m) => run_measure(m, stdout),
     }
 }
 
@@ -149,7 +154,7 @@ pub fn default_out(input: &Path) -> PathBuf {
     }
 }
 
-fn run_all(path: &Path, a: &AllArgs) -> Result<(), AnalyzeError> {
+fn run_all(path: &Path, a: &AllArgs, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
     let p = params(&a.common)?;
     let input = load_input(path, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
     let out = a.common.out.clone().unwrap_or_else(|| default_out(path));
@@ -160,7 +165,8 @@ fn run_all(path: &Path, a: &AllArgs) -> Result<(), AnalyzeError> {
     bar.finish();
     write_outputs(&res, &out)?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises"));
+        let text = serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises");
+        writeln!(stdout, "{text}").map_err(AnalyzeError::write("<stdout>"))?;
     }
     if !a.common.quiet {
         for n in &res.notes {
@@ -172,7 +178,7 @@ fn run_all(path: &Path, a: &AllArgs) -> Result<(), AnalyzeError> {
 }
 
 /// One measure: compute, then print JSON or write files.
-fn run_measure(m: Measure) -> Result<(), AnalyzeError> {
+fn run_measure(m: Measure, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
     let (name, a) = match &m {
         Measure::Fields(a) => ("fields", a),
         Measure::Defects(a) => ("defects", a),
@@ -213,8 +219,7 @@ fn run_measure(m: Measure) -> Result<(), AnalyzeError> {
     bar.finish();
     if a.json {
         let text = serde_json::to_string(&value).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
-        let mut so = std::io::stdout().lock();
-        writeln!(so, "{text}").map_err(AnalyzeError::write("<stdout>"))?;
+        writeln!(stdout, "{text}").map_err(AnalyzeError::write("<stdout>"))?;
     } else if !a.common.quiet {
         eprintln!("{name}: results in {}", out.display());
     }
@@ -407,6 +412,10 @@ fn track_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Va
 }
 
 fn ftle_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Value, AnalyzeError> {
+    if res.ftle.is_empty() {
+        let why: Vec<&str> = res.notes.iter().filter(|n| n.starts_with("ftle")).map(|n| n.as_str()).collect();
+        return Err(AnalyzeError::Input(format!("no FTLE computed ({}); it needs at least two frames with velocities", why.join("; "))));
+    }
     if let Some(o) = out {
         write_outputs(res, o)?;
     }

@@ -36,4 +36,4 @@ pub mod cli;
 
 pub use snapshot::{Rod, Snapshot};
 pub use analyze_error::AnalyzeError;
-pub use cli::{run_cli, AnalyzeArgs};
+pub use cli::{run_cli, run_cli_with, AnalyzeArgs};

@@ -35,7 +35,8 @@ pub enum GridOutput {
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct FtleOptions {
     /// Frames per window; consecutive windows share their boundary frame
-    /// (frames 0..w−1, w−1..2w−2, …); a last window shorter than 2 frames is dropped.
+    /// (frames 0..w−1, w−1..2w−2, …); frames after the last full window are left out,
+    /// unless there is no full window (then all frames, if at least 2, form one).
     /// Default 10 (T = 9 frame intervals, 0.45 at the default interval 0.05).
     pub window: usize,
     /// Tracers on every `seed_stride`-th grid point of the window's first mask. Default 2.
@@ -178,7 +179,8 @@ pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, Gri
                 win_first = input.indices[k];
             }
             win.push((snap.time, slim(f)));
-            if win.len() == window || (k + 1 == n && win.len() >= 2) {
+            // A shorter last window only when there is no full one: short T makes noisy FTLEs.
+            if win.len() == window || (k + 1 == n && win.len() >= 2 && ftle.is_empty()) {
                 let refs: Vec<(f64, &Fields)> = win.iter().map(|(t, f)| (*t, f)).collect();
                 let dt = (refs[1..].iter().zip(&refs).map(|(b, a)| b.0 - a.0).fold(f64::INFINITY, f64::min))
                     / params.ftle.steps_per_frame.max(1) as f64;
