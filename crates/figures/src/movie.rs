@@ -67,25 +67,32 @@ pub fn write_movie(req: &MovieRequest) -> Result<MovieReport, FiguresError> {
     for &k in &idx {
         let t0 = Instant::now();
         let snap = ctx.run.snapshot(k)?;
-        let mut d = Drawing::new(size, size, 100.0)?;
-        d.fill(GPath::rect(d.bounds()), Color::WHITE);
-        let margin = d.pt(14.0);
-        let view = View::fit(world, d.bounds().inset(4.0, margin, 4.0, 4.0))?;
-        let rods = style::shapes(&snap);
         let colors = colorer.colors(&ctx, k, &snap)?;
-        let rc = match &colors {
-            Some(c) => RodColors::PerRod(c),
-            None => RodColors::Orientation(ORIENTATION_MAP),
-        };
-        draw_colony(&mut d, &rods, snap.diameter, &rc, &view)?;
-        let label = format!("t = {:.2} l₀/g   N = {}", snap.time, snap.rods.len());
-        d.text(pt(d.pt(4.0), d.pt(3.0)), &label, TextStyle::new(d.pt(10.0)).align(HAlign::Left, VAlign::Top));
+        let d = movie_frame(&snap, world, size, colors.as_deref())?;
         let img = raster::render_rgba(&d)?;
         draw_s += t0.elapsed().as_secs_f64();
         encoder.push(img)?;
     }
     encoder.finish()?;
     Ok(MovieReport { path: req.out.clone(), frames: idx.len(), seconds_per_frame: draw_s / idx.len().max(1) as f64 })
+}
+
+/// One movie frame: white `size` × `size` pixels, the rods of `snap` in the fixed
+/// `world` view (below a 14 pt strip holding the time and cell count), coloured by
+/// `colors` or, when None, by orientation.
+pub fn movie_frame(snap: &colony_analysis::Snapshot, world: Rect, size: u32, colors: Option<&[Color]>) -> Result<Drawing, FiguresError> {
+    let mut d = Drawing::new(size, size, 100.0)?;
+    d.fill(GPath::rect(d.bounds()), Color::WHITE);
+    let margin = d.pt(14.0);
+    let view = View::fit(world, d.bounds().inset(4.0, margin, 4.0, 4.0))?;
+    let rc = match colors {
+        Some(c) => RodColors::PerRod(c),
+        None => RodColors::Orientation(ORIENTATION_MAP),
+    };
+    draw_colony(&mut d, &style::shapes(snap), snap.diameter, &rc, &view)?;
+    let label = format!("t = {:.2} l₀/g   N = {}", snap.time, snap.rods.len());
+    d.text(pt(d.pt(4.0), d.pt(3.0)), &label, TextStyle::new(d.pt(10.0)).align(HAlign::Left, VAlign::Top));
+    Ok(d)
 }
 
 /// Per-frame rod colours for the allele and τ movies.

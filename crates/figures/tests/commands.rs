@@ -1,0 +1,138 @@
+//! Each command on small synthetic runs: files exist, decode, and have the expected size.
+
+mod common;
+use colony_figures::{execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, FiguresError};
+use colony_figures::panels::PANELS;
+use std::path::Path;
+
+fn args(v: &[&str]) -> Vec<String> {
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+fn check_png(path: &Path, w: u32, h: u32) {
+    let (pw, ph, ppm) = common::png_info(path);
+    assert_eq!((pw, ph), (w, h), "{}", path.display());
+    // 200 dpi = 7874 pixels per metre
+    assert_eq!(ppm, Some(7874), "{}", path.display());
+}
+
+fn check_svg(path: &Path) {
+    let s = std::fs::read_to_string(path).unwrap();
+    assert!(s.starts_with("<?xml") || s.starts_with("<svg"), "{}", path.display());
+    assert!(s.trim_end().ends_with("</svg>"), "{}", path.display());
+    assert!(s.len() > 2000, "{} is only {} bytes", path.display(), s.len());
+}
+
+#[test]
+fn figures_of_one_run_and_of_several() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("ar4"), tmp.path().join("ar5"));
+    common::write_run(&a, 4.0);
+    common::write_run(&b, 5.0);
+
+    // one run: every single-run panel, PNG + SVG
+    let out = tmp.path().join("one");
+    let m = figures_command().try_get_matches_from(args(&["figures", a.to_str().unwrap(), "--out", out.to_str().unwrap()])).unwrap();
+    assert_eq!(execute_figures(&m).unwrap(), 0);
+    for p in PANELS {
+        let png = out.join(format!("{}.png", p.id));
+        assert_eq!(png.exists(), !p.multi_run, "{}", p.id);
+        if p.multi_run {
+            continue;
+        }
+        // colony/field maps are 5.4 × 4.6 in, plots 5.0 × 3.8 in, at 200 dpi
+        let is_map = ["fig2", "fig3a", "fig3b", "fig3c", "fig3d", "fig3e", "fig3g", "fig3h", "fig5b", "fig6a"].iter().any(|s| p.id.starts_with(s));
+        if is_map {
+            check_png(&png, 1080, 920);
+        } else {
+            check_png(&png, 1000, 760);
+        }
+        check_svg(&out.join(format!("{}.svg", p.id)));
+    }
+
+    // two runs: the aspect-ratio panels too, PNG only
+    let out2 = tmp.path().join("two");
+    let m = figures_command()
+        .try_get_matches_from(args(&["figures", a.to_str().unwrap(), b.to_str().unwrap(), "--out", out2.to_str().unwrap(), "--panels", "fig5,fig6,fig3f", "--no-svg"]))
+        .unwrap();
+    assert_eq!(execute_figures(&m).unwrap(), 0);
+    for id in ["fig3f_orientational_order", "fig5b_tau_map", "fig5c_tau_map", "fig5d_tau_time", "fig5e_tau_vs_aspect_ratio", "fig6a_alleles", "fig6b_alleles", "fig6c_h0_vs_aspect_ratio"] {
+        assert!(out2.join(format!("{id}.png")).exists(), "{id}");
+        assert!(!out2.join(format!("{id}.svg")).exists(), "{id}");
+    }
+    assert!(!out2.join("fig2a_colony_orientation.png").exists());
+}
+
+#[test]
+fn report_is_one_self_contained_page() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    common::write_run(&run, 5.0);
+    let m = report_command().try_get_matches_from(args(&["report", run.to_str().unwrap(), "--panels", "fig2a,fig4e,fig6a"])).unwrap();
+    assert_eq!(execute_report(&m).unwrap(), 0);
+    let html = std::fs::read_to_string(run.join("report/index.html")).unwrap();
+    assert_eq!(html.matches("<img").count(), 3);
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 3);
+    // links are relative (open from the file system), parameters from run.json are shown
+    assert!(html.contains("href=\"fig2a_colony_orientation.svg\""));
+    assert!(html.contains("params.aspect_ratio"));
+    assert!(html.contains("H₀"));
+    check_png(&run.join("report/fig4e_defect_msd.png"), 1000, 760);
+}
+
+#[test]
+fn movie_gif_has_one_frame_per_sampled_frame() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    common::write_run(&run, 5.0);
+    for (color, frames) in [("orientation", "20"), ("allele", "5"), ("tau", "3")] {
+        let out = tmp.path().join(format!("{color}.gif"));
+        let m = movie_command()
+            .try_get_matches_from(args(&["movie", run.to_str().unwrap(), "--color", color, "--out", out.to_str().unwrap(), "--frames", frames, "--size", "160"]))
+            .unwrap();
+        assert_eq!(execute_movie(&m).unwrap(), 0);
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut dec = opts.read_info(std::fs::File::open(&out).unwrap()).unwrap();
+        assert_eq!((dec.width(), dec.height()), (160, 160));
+        let mut n = 0;
+        while dec.read_next_frame().unwrap().is_some() {
+            n += 1;
+        }
+        let want = frames.parse::<usize>().unwrap().min(common::FRAMES as usize);
+        assert_eq!(n, want, "{color}");
+    }
+}
+
+#[test]
+fn bad_input_is_exit_code_2_with_the_reason() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = tmp.path().join("nope");
+    let m = figures_command().try_get_matches_from(args(&["figures", missing.to_str().unwrap()])).unwrap();
+    let e = execute_figures(&m).unwrap_err();
+    assert_eq!(e.exit_code(), 2);
+    assert!(e.to_string().contains("nope"), "{e}");
+
+    // a directory that is neither a run nor a sweep
+    let m = figures_command().try_get_matches_from(args(&["figures", tmp.path().to_str().unwrap()])).unwrap();
+    let e = execute_figures(&m).unwrap_err();
+    assert!(matches!(e, FiguresError::Usage(_)) && e.to_string().contains("trajectory.gsd"), "{e}");
+
+    let run = tmp.path().join("run");
+    common::write_run(&run, 5.0);
+    for bad in [vec!["--panels", "fig9"], vec!["--zoom", "1,0,0,1"], vec!["--frame", "99"]] {
+        let mut a = vec!["figures", run.to_str().unwrap()];
+        a.extend(bad.iter().copied());
+        let m = figures_command().try_get_matches_from(args(&a)).unwrap();
+        let e = execute_figures(&m).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{bad:?}: {e}");
+    }
+    // a corrupt trajectory is bad input too
+    std::fs::write(run.join("trajectory.gsd"), b"not a gsd file").unwrap();
+    let m = figures_command().try_get_matches_from(args(&["figures", run.to_str().unwrap()])).unwrap();
+    assert_eq!(execute_figures(&m).unwrap_err().exit_code(), 2);
+    // a movie must be .gif or .mp4
+    common::write_run(&tmp.path().join("run2"), 5.0);
+    let m = movie_command().try_get_matches_from(args(&["movie", tmp.path().join("run2").to_str().unwrap(), "--out", "x.avi"])).unwrap();
+    assert_eq!(execute_movie(&m).unwrap_err().exit_code(), 2);
+}

@@ -1,0 +1,93 @@
+//! A synthetic `colony run` directory: a colony that doubles every frame on a grid
+//! (frame k has 2^k rods; cell (i, j) of frame k descends from cell (i/2, j) or (i, j/2)
+//! of frame k − 1), rods arranged around a +1/2 defect (θ = φ/2), expanding radially.
+//! Written with colony-gsd exactly as `colony run` writes (hoomd schema, lineage.csv, run.json).
+
+use colony_gsd::hoomd::{write_frame, HoomdFrame, LogArray};
+use colony_gsd::GsdWriter;
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub const FRAMES: u32 = 8; // 1 … 128 rods
+
+fn dims(k: u32) -> (usize, usize) {
+    (1 << k.div_ceil(2), 1 << (k / 2))
+}
+
+fn id(k: u32, i: usize, j: usize) -> i64 {
+    let (w, _) = dims(k);
+    ((1i64 << k) - 1) + (j * w + i) as i64
+}
+
+fn parent(k: u32, i: usize, j: usize) -> i64 {
+    if k == 0 {
+        -1
+    } else if k % 2 == 1 {
+        id(k - 1, i / 2, j)
+    } else {
+        id(k - 1, i, j / 2)
+    }
+}
+
+/// Write the run into `dir` (created) with aspect ratio `ar`.
+pub fn write_run(dir: &Path, ar: f64) {
+    std::fs::create_dir_all(dir).unwrap();
+    let d0 = 1.0 / ar;
+    let (spacing, length) = (0.55, 0.5f64.max(d0));
+    let mut w = GsdWriter::create(dir.join("trajectory.gsd"), "test", "hoomd", (1, 4)).unwrap();
+    let mut lineage = String::from("cell_id,parent_id,birth_time,division_time,generation,growth_rate\n");
+    for k in 0..FRAMES {
+        let t = k as f64 * std::f64::consts::LN_2;
+        let (wd, ht) = dims(k);
+        let (mut pos, mut ori, mut ids, mut par, mut vel, mut len) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+        for j in 0..ht {
+            for i in 0..wd {
+                let x = (i as f64 - (wd as f64 - 1.0) / 2.0) * spacing;
+                let y = (j as f64 - (ht as f64 - 1.0) / 2.0) * spacing;
+                let theta = 0.5 * y.atan2(x);
+                pos.push([x as f32, y as f32, 0.0]);
+                ori.push([(0.5 * theta).cos() as f32, 0.0, 0.0, (0.5 * theta).sin() as f32]);
+                ids.push(id(k, i, j));
+                par.push(parent(k, i, j));
+                vel.extend([0.5 * x as f32, 0.5 * y as f32]);
+                len.push(length as f32);
+                let p = parent(k, i, j);
+                let division = if k + 1 < FRAMES { format!("{}", t + std::f64::consts::LN_2) } else { String::new() };
+                let _ = writeln!(lineage, "{},{},{},{},{},1", id(k, i, j), if p < 0 { String::new() } else { p.to_string() }, t, division, k);
+            }
+        }
+        let n = pos.len();
+        let f = HoomdFrame {
+            step: k as u64,
+            box_: [40.0, 40.0, 0.0, 0.0, 0.0, 0.0],
+            dimensions: 2,
+            types: vec!["rod".into()],
+            typeid: vec![0; n],
+            position: pos,
+            orientation: ori,
+            diameter: vec![d0 as f32; n],
+            log_particles: vec![
+                ("length".into(), LogArray::F32 { m: 1, data: len }),
+                ("cell_id".into(), LogArray::I64 { m: 1, data: ids }),
+                ("parent_id".into(), LogArray::I64 { m: 1, data: par }),
+                ("velocity".into(), LogArray::F32 { m: 2, data: vel }),
+            ],
+            log_scalars: vec![("time".into(), LogArray::F64 { m: 1, data: vec![t] })],
+        };
+        write_frame(&mut w, &f, k == 0).unwrap();
+    }
+    drop(w);
+    std::fs::write(dir.join("lineage.csv"), lineage).unwrap();
+    let json = format!("{{\"status\":\"complete\",\"seed\":1,\"params\":{{\"aspect_ratio\":{ar},\"seed\":1,\"initial\":\"single\"}}}}");
+    std::fs::write(dir.join("run.json"), json).unwrap();
+}
+
+/// Width, height and pixels per metre (pHYs) of a PNG, decoding every pixel.
+pub fn png_info(path: &Path) -> (u32, u32, Option<u32>) {
+    let dec = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    let phys = r.info().pixel_dims.map(|p| p.xppu);
+    (info.width, info.height, phys)
+}
