@@ -31,6 +31,7 @@ pub fn figures_command() -> Command {
         .arg(Arg::new("frame").long("frame").value_name("K").value_parser(value_parser!(usize)).help("frame of the single-frame panels of a single run [default: last]"))
         .arg(Arg::new("zoom").long("zoom").value_name("X0,X1,Y0,Y1").help("zoom box of fig3d/fig3e in l0 [default: around the defect nearest the centre]"))
         .arg(Arg::new("no-svg").long("no-svg").action(ArgAction::SetTrue).help("write PNG only"))
+        .arg(Arg::new("compact").long("compact").action(ArgAction::SetTrue).help("indexed ≤256-colour PNGs, several times smaller (for documentation)"))
 }
 
 fn parse_zoom(s: &str) -> Result<(f64, f64, f64, f64), FiguresError> {
@@ -52,6 +53,7 @@ fn request(m: &ArgMatches) -> Result<FigureRequest, FiguresError> {
         frame: m.get_one::<usize>("frame").copied(),
         options: PanelOptions { zoom },
         svg: !m.get_flag("no-svg"),
+        compact_png: m.get_flag("compact"),
     })
 }
 
@@ -90,7 +92,7 @@ pub fn report_command() -> Command {
 pub fn execute_report(m: &ArgMatches) -> Result<u8, FiguresError> {
     let dirs: Vec<PathBuf> = m.get_many::<PathBuf>("dirs").map(|v| v.cloned().collect()).unwrap_or_default();
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| dirs[0].join("report"));
-    let req = FigureRequest { dirs, panels: m.get_one::<String>("panels").cloned(), frame: None, options: PanelOptions::default(), svg: true };
+    let req = FigureRequest { dirs, panels: m.get_one::<String>("panels").cloned(), frame: None, options: PanelOptions::default(), svg: true, compact_png: false };
     crate::panels::select(req.panels.as_deref())?;
     let rep = write_report(&req, &out)?;
     println!("{}", rep.index.display());

@@ -20,6 +20,8 @@ pub struct FigureRequest {
     pub options: PanelOptions,
     /// Write SVG beside each PNG.
     pub svg: bool,
+    /// Indexed ≤ 256-colour PNGs (smaller; for documentation).
+    pub compact_png: bool,
 }
 
 /// One panel's outcome.
@@ -55,6 +57,7 @@ pub fn open_runs(dirs: &[PathBuf], frame: Option<usize>) -> Result<RunSet, Figur
 pub fn draw_panels(set: &RunSet, req: &FigureRequest, out_dir: &Path) -> Result<Vec<PanelOutcome>, FiguresError> {
     let selected = panels::select(req.panels.as_deref())?;
     let mut out = Output::new(out_dir, req.svg)?;
+    out.compact = req.compact_png;
     let mut results = Vec::new();
     for p in selected {
         let t0 = Instant::now();

@@ -102,7 +102,8 @@ impl RunSet {
     pub fn one_per_aspect_ratio(&self) -> Vec<&RunContext> {
         let mut out: Vec<&RunContext> = Vec::new();
         for r in &self.runs {
-            if out.last().map_or(true, |o| (o.run.aspect_ratio() - r.run.aspect_ratio()).abs() > 1e-9) {
+            let same = matches!(out.last(), Some(o) if (o.run.aspect_ratio() - r.run.aspect_ratio()).abs() <= 1e-9);
+            if !same {
                 out.push(r);
             }
         }
@@ -171,7 +172,7 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
             let marks = DefectMarks::Charges(defs);
             let title = time_title(r, r.frame, "");
             if id == "fig3d_director_defects" {
-                maps::director_map(r.fields()?, lim, &marks, &title, Some(zoom), 45.0)?
+                maps::director_map(r.fields()?, lim, &marks, &title, Some(zoom), 34.0)?
             } else {
                 maps::director_map(r.fields()?, zoom, &marks, "zoom of the box in panel d", None, 24.0)?
             }

@@ -36,19 +36,25 @@ pub struct Output {
     pub dir: PathBuf,
     /// Also write SVG (the figures command always does; movies and reports do not need it).
     pub svg: bool,
+    /// Indexed (≤ 256-colour) PNGs, several times smaller, for documentation.
+    pub compact: bool,
     pub written: Vec<PathBuf>,
 }
 
 impl Output {
     pub fn new(dir: &Path, svg: bool) -> Result<Output, FiguresError> {
         std::fs::create_dir_all(dir).map_err(FiguresError::io(dir))?;
-        Ok(Output { dir: dir.to_path_buf(), svg, written: Vec::new() })
+        Ok(Output { dir: dir.to_path_buf(), svg, compact: false, written: Vec::new() })
     }
     /// Write `<dir>/<name>.png` (and `.svg`).
     pub fn save(&mut self, d: &Drawing, name: &str) -> Result<(), FiguresError> {
         let stem = self.dir.join(name);
         let png = stem.with_extension("png");
-        d.save(&png)?;
+        if self.compact {
+            d.save_png_compact(&png)?;
+        } else {
+            d.save(&png)?;
+        }
         self.written.push(png);
         if self.svg {
             let svg = stem.with_extension("svg");
