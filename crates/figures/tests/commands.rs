@@ -136,3 +136,17 @@ fn bad_input_is_exit_code_2_with_the_reason() {
     let m = movie_command().try_get_matches_from(args(&["movie", tmp.path().join("run2").to_str().unwrap(), "--out", "x.avi"])).unwrap();
     assert_eq!(execute_movie(&m).unwrap_err().exit_code(), 2);
 }
+
+#[test]
+fn a_sweep_root_is_read_through_its_tasks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    common::write_run(&root.join("tasks/0000/run"), 4.0);
+    common::write_run(&root.join("tasks/0001/run"), 5.0);
+    std::fs::create_dir_all(root.join("tasks/0002")).unwrap(); // unfinished task: no run yet
+    let m = figures_command().try_get_matches_from(args(&["figures", root.to_str().unwrap(), "--panels", "fig6c,fig5e", "--no-svg"])).unwrap();
+    assert_eq!(execute_figures(&m).unwrap(), 0);
+    for id in ["fig5e_tau_vs_aspect_ratio", "fig6c_h0_vs_aspect_ratio"] {
+        check_png(&root.join(format!("figures/{id}.png")), 1000, 760);
+    }
+}
