@@ -31,6 +31,12 @@ pub trait Integrator: Send {
     /// Advance by at most `dt_limit`; store each cell's velocity and angular
     /// velocity of this step in the colony; return the step taken (> 0).
     fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64;
+    /// True when the integrator grows the cells itself (l += g·Δt inside its step,
+    /// so that it can relax the mechanics against the new lengths); the simulation
+    /// then skips its own growth stage.
+    fn applies_growth(&self) -> bool {
+        false
+    }
 }
 
 /// The integrator a run asks for.
