@@ -14,6 +14,9 @@ use std::path::PathBuf;
 pub enum IntegratorKind {
     /// Forward Euler with an adaptive, stability-bounded step (the reference).
     Explicit,
+    /// Backward Euler (L-stable), each step a minimisation solved by Newton–CG;
+    /// step bounded by accuracy (growth per step), not stability.
+    Implicit,
 }
 
 /// The initial condition.
@@ -51,6 +54,9 @@ pub struct Params {
     pub max_displacement: f64,
     pub skin: f64,
     pub max_overlap: f64,
+    pub implicit_growth_per_step: f64,
+    pub implicit_tolerance: f64,
+    pub implicit_max_iterations: u64,
 }
 
 impl Default for Params {
@@ -73,6 +79,9 @@ impl Default for Params {
             max_displacement: 0.01,
             skin: 0.5,
             max_overlap: 0.5,
+            implicit_growth_per_step: 0.1,
+            implicit_tolerance: 1e-3,
+            implicit_max_iterations: 30,
         }
     }
 }
@@ -94,15 +103,18 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "frame_interval", unit: "l0/g", help: "simulated time between trajectory frames. Range > 0. Default 0.05" },
     FieldDoc { name: "checkpoint_every", unit: "frames", help: "write a checkpoint every this many frames. Range ≥ 1. Default 1" },
     FieldDoc { name: "division_noise", unit: "rad", help: "each daughter's orientation is perturbed by a uniform angle in [−η, η]. Range [0, π/2]. Default 0.01" },
-    FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: explicit. Default explicit" },
+    FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: explicit (forward Euler, the reference) | implicit (backward Euler, Newton–CG, large steps). Default explicit" },
     FieldDoc { name: "initial", unit: "", help: "initial condition: single | plus-half-defect | minus-half-defect | csv. Default single" },
     FieldDoc { name: "initial_csv", unit: "", help: "CSV of initial rods (x, y, theta, length), used with initial = csv" },
     FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range > 0. Default 3" },
-    FieldDoc { name: "dt_max", unit: "l0/g", help: "largest time step. Range > 0. Default 1e-3" },
+    FieldDoc { name: "dt_max", unit: "l0/g", help: "largest explicit time step (the implicit step is set by implicit_growth_per_step). Range > 0. Default 1e-3" },
     FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 1" },
     FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
     FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 1" },
+    FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.1" },
+    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: largest per-cell force residual relative to the mean contact force. Range (0, 0.1]. Default 1e-3" },
+    FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
 ];
 
 /// A configuration problem, naming the field and what was expected.
@@ -190,6 +202,9 @@ impl Params {
         check(pos(self.max_displacement), "max_displacement", self.max_displacement, "a finite number > 0")?;
         check(pos(self.skin), "skin", self.skin, "a finite number > 0")?;
         check(pos(self.max_overlap) && self.max_overlap <= 1.0, "max_overlap", self.max_overlap, "a number in (0, 1]")?;
+        check(pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0, "implicit_growth_per_step", self.implicit_growth_per_step, "a number in (0, 10]")?;
+        check(pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1, "implicit_tolerance", self.implicit_tolerance, "a number in (0, 0.1]")?;
+        check(self.implicit_max_iterations >= 1, "implicit_max_iterations", self.implicit_max_iterations, "an integer ≥ 1")?;
         match (self.initial, &self.initial_csv) {
             (InitialKind::Csv, None) => {
                 return Err(ParamsError::Invalid { field: "initial_csv", value: "(none)".into(), expected: "a CSV path when initial = csv" })

@@ -4,7 +4,7 @@
 //! 1. neighbour list: rebuild (with spatial sort) if stale or a cell moved > skin/2;
 //! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
 //! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
-//! 4. growth l += g·dt, time += dt;
+//! 4. growth l += g·dt (skipped when the integrator grows the cells inside its step), time += dt;
 //! 5. division of every cell with l ≥ l0 (list marked stale if any divided).
 
 use crate::colony::State;

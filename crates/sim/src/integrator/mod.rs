@@ -7,8 +7,10 @@
 //! integrator shares one growth law and one division rule.
 
 pub mod explicit_euler;
+pub mod implicit;
 
 pub use explicit_euler::ExplicitEuler;
+pub use implicit::BackwardEuler;
 
 use crate::colony::Colony;
 use crate::forces::{ContactLaw, Forces};
@@ -37,11 +39,16 @@ pub trait Integrator: Send {
     fn applies_growth(&self) -> bool {
         false
     }
+    /// Work counters for diagnostics and benchmarks (name, cumulative count).
+    fn diagnostics(&self) -> Vec<(&'static str, u64)> {
+        Vec::new()
+    }
 }
 
 /// The integrator a run asks for.
 pub fn make_integrator(kind: IntegratorKind) -> Box<dyn Integrator> {
     match kind {
         IntegratorKind::Explicit => Box::new(ExplicitEuler),
+        IntegratorKind::Implicit => Box::new(BackwardEuler::default()),
     }
 }

@@ -278,6 +278,7 @@ impl Driver<'_> {
             seed: self.sim.params.seed,
             integrator: match self.sim.params.integrator {
                 crate::params::IntegratorKind::Explicit => "explicit",
+                crate::params::IntegratorKind::Implicit => "implicit",
             },
             threads: rayon::current_num_threads(),
             start_time: self.start_time.clone(),

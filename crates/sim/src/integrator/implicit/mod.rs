@@ -1,0 +1,381 @@
+//! Backward Euler for the overdamped mechanics — the large-step (L-stable) integrator.
+//!
+//! The equations of motion q̇ = M·F(q), with q = (x_i, y_i, θ_i), F = −∇U the Hertz
+//! contact forces and torques and M = diag(1/(ζl), 1/(ζl), 12/(ζl³)), discretised as
+//!
+//! q_{n+1} = q_n + Δt·M·F(q_{n+1}),
+//!
+//! which is the stationarity condition of
+//!
+//! Φ(q) = U(q) + (1/2Δt)·(q − q_n)ᵀ M⁻¹ (q − q_n).
+//!
+//! Each step minimises Φ by Newton's method with the Gauss–Newton Hessian
+//! A = M⁻¹/Δt + Σ_c k_c g_c g_cᵀ (see [`system`]), applied matrix-free and inverted
+//! by conjugate gradients with a block-Jacobi (3×3 per cell) preconditioner; an
+//! Armijo backtracking line search on Φ keeps every iteration a descent step. The
+//! start is the explicit predictor q_n + Δt·v_{n−1} (warm start from the last step's
+//! velocities). Converged when every cell's residual force
+//! |r_F| + 2|r_τ|/l (r = −∇Φ) is below `implicit_tolerance` times the mean contact force.
+//!
+//! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt) so that the
+//! configuration after the step is relaxed against the lengths it is reported
+//! with; divisions stay explicit, after the step (the simulation does them).
+//!
+//! Step size from accuracy alone: Δt = `implicit_growth_per_step`·d0 / max_i g_i
+//! (no cell grows more than that fraction of a diameter in one step), halved and
+//! retried when Newton does not converge within `implicit_max_iterations`.
+//! The step depends only on the state, so a resumed run continues bit for bit.
+
+pub mod linalg;
+pub mod system;
+
+use super::{Integrator, StepContext};
+use crate::colony::Colony;
+use crate::forces::{ContactLaw, MIN_CHUNK};
+use crate::neighbor::VerletList;
+use linalg::{det_max, dot, solve_spd3, V3};
+use rayon::prelude::*;
+use system::Evaluation;
+
+/// How often a step may be halved before its last result is accepted.
+const MAX_RETRIES: usize = 3;
+/// Armijo sufficient-decrease constant.
+const ARMIJO: f64 = 1e-4;
+/// CG stops when ‖residual‖ < CG_RELATIVE·‖r‖ (inexact Newton) or after CG_MAX iterations.
+const CG_RELATIVE: f64 = 1e-2;
+const CG_MAX: usize = 200;
+/// Reference-force floor: the Hertz force at overlap 1e-4·d0 (used when nothing touches).
+const FORCE_FLOOR_OVERLAP: f64 = 1e-4;
+
+/// Work counters (cumulative).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolverStats {
+    pub steps: u64,
+    pub newton_iterations: u64,
+    pub cg_iterations: u64,
+    pub evaluations: u64,
+    pub backtracks: u64,
+    pub retries: u64,
+    pub rebuilds: u64,
+    /// steps accepted without meeting the tolerance (after MAX_RETRIES halvings)
+    pub unconverged: u64,
+    /// solves ended because the update fell below the tolerance (a kink of U)
+    pub stalled: u64,
+}
+
+/// Backward Euler with a Newton–CG solve; see the module documentation.
+#[derive(Default)]
+pub struct BackwardEuler {
+    pub stats: SolverStats,
+    qn: Vec<V3>,
+    ln: Vec<f64>,
+    v0: Vec<V3>,
+    q: Vec<V3>,
+    qt: Vec<V3>,
+    p: Vec<V3>,
+    r: Vec<V3>,
+    m_inv_dt: Vec<V3>,
+    cur: Evaluation,
+    trial: Evaluation,
+    cg: CgBuffers,
+}
+
+#[derive(Default)]
+struct CgBuffers {
+    res: Vec<V3>,
+    z: Vec<V3>,
+    d: Vec<V3>,
+    ad: Vec<V3>,
+    blocks: Vec<[f64; 6]>,
+    scratch: Vec<[f64; 2]>,
+}
+
+fn read_q(c: &Colony, q: &mut Vec<V3>) {
+    q.resize(c.len(), [0.0; 3]);
+    q.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, v)| *v = [c.x[i], c.y[i], c.theta[i]]);
+}
+
+fn write_q(c: &mut Colony, q: &[V3]) {
+    c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((x, y), t))| {
+        *x = q[i][0];
+        *y = q[i][1];
+        *t = q[i][2];
+    });
+}
+
+/// Apply a permutation (new k holds old perm[k]) to a per-cell array.
+fn permute<T: Copy>(v: &mut Vec<T>, perm: &[u32]) {
+    if v.len() == perm.len() {
+        *v = perm.iter().map(|&k| v[k as usize]).collect();
+    }
+}
+
+/// Rebuild `list` at the configuration in `c` and return the permutation the
+/// spatial sort applied to the cells (recovered from the unique cell ids).
+fn rebuild(c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) -> Vec<u32> {
+    let old_ids = c.id.clone();
+    list.rebuild(c, law.d0, skin);
+    let max_id = old_ids.iter().cloned().max().unwrap_or(0) as usize;
+    let mut pos = vec![u32::MAX; max_id + 1];
+    for (k, &id) in old_ids.iter().enumerate() {
+        pos[id as usize] = k as u32;
+    }
+    c.id.iter().map(|&id| pos[id as usize]).collect()
+}
+
+impl BackwardEuler {
+    /// The permutation a rebuild applied, carried to every per-cell buffer of the step.
+    fn permute_all(&mut self, perm: &[u32]) {
+        permute(&mut self.qn, perm);
+        permute(&mut self.ln, perm);
+        permute(&mut self.v0, perm);
+        permute(&mut self.q, perm);
+        permute(&mut self.p, perm);
+        permute(&mut self.m_inv_dt, perm);
+    }
+
+    /// r = F(q) − M⁻¹(q − q_n)/Δt = −∇Φ(q).
+    fn residual(&mut self) {
+        let (f, q, qn, m) = (&self.cur.force, &self.q, &self.qn, &self.m_inv_dt);
+        self.r.resize(q.len(), [0.0; 3]);
+        self.r.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, r)| {
+            for k in 0..3 {
+                r[k] = f[i][k] - m[i][k] * (q[i][k] - qn[i][k]);
+            }
+        });
+    }
+
+    /// Preconditioned CG for A·p = r; returns the iterations used.
+    fn solve_direction(&mut self, list: &VerletList) -> usize {
+        let n = self.r.len();
+        let b = &mut self.cg;
+        self.cur.diagonal_blocks(list, &self.m_inv_dt, &mut b.blocks);
+        for v in [&mut b.res, &mut b.z, &mut b.d, &mut b.ad, &mut self.p] {
+            v.resize(n, [0.0; 3]);
+        }
+        b.res.copy_from_slice(&self.r);
+        self.p.par_iter_mut().with_min_len(MIN_CHUNK).for_each(|v| *v = [0.0; 3]);
+        let precondition = |blocks: &[[f64; 6]], res: &[V3], z: &mut [V3]| {
+            z.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, z)| *z = solve_spd3(&blocks[i], res[i]));
+        };
+        precondition(&b.blocks, &b.res, &mut b.z);
+        b.d.copy_from_slice(&b.z);
+        let mut rz = dot(&b.res, &b.z);
+        let stop = CG_RELATIVE * CG_RELATIVE * dot(&self.r, &self.r);
+        let mut it = 0;
+        while it < CG_MAX {
+            it += 1;
+            self.cur.apply(list, &self.m_inv_dt, &b.d, &mut b.scratch, &mut b.ad);
+            let dad = dot(&b.d, &b.ad);
+            if dad.is_nan() || dad <= 0.0 {
+                break;
+            }
+            let a = rz / dad;
+            let (d, ad) = (&b.d, &b.ad);
+            self.p.par_iter_mut().zip(b.res.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, (p, r))| {
+                for k in 0..3 {
+                    p[k] += a * d[i][k];
+                    r[k] -= a * ad[i][k];
+                }
+            });
+            if dot(&b.res, &b.res) <= stop {
+                break;
+            }
+            precondition(&b.blocks, &b.res, &mut b.z);
+            let rz_new = dot(&b.res, &b.z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            let z = &b.z;
+            b.d.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, d)| {
+                for k in 0..3 {
+                    d[k] = z[i][k] + beta * d[k];
+                }
+            });
+        }
+        it
+    }
+
+    /// Largest per-cell residual |r_F| + 2·max(|r_τ| − s_i, 0)/l, where s_i is the
+    /// torque a cell's pairs on the kink of U may still flip (the distance of the
+    /// residual from the subdifferential).
+    fn residual_norm(&self, c: &Colony) -> f64 {
+        let (r, s) = (&self.r, &self.cur.kink_slack);
+        det_max(r.len(), |i| (r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * (r[i][2].abs() - s[i]).max(0.0) / c.length[i])
+    }
+
+    /// Minimise Φ from the configuration in `c`; true when converged (see
+    /// [`BackwardEuler`]'s module documentation). On return `c` holds the last accepted iterate.
+    fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> bool {
+        if list.needs_rebuild(c, law.d0) {
+            let perm = rebuild(c, list, law, skin);
+            self.permute_all(&perm);
+            self.stats.rebuilds += 1;
+        }
+        read_q(c, &mut self.q);
+        self.cur.compute(c, list, law);
+        self.stats.evaluations += 1;
+        self.residual();
+        let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
+        for _ in 0..max_it {
+            let f_ref = self.cur.mean_force.max(floor);
+            if self.residual_norm(c) <= tol * f_ref {
+                return true;
+            }
+            // update tolerance: tol times the overlap that carries the reference force
+            let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
+            self.stats.newton_iterations += 1;
+            self.stats.cg_iterations += self.solve_direction(list) as u64;
+            let mut alpha = 1.0;
+            let mut rebuilt = false;
+            loop {
+                let (q, p) = (&self.q, &self.p);
+                self.qt.resize(q.len(), [0.0; 3]);
+                self.qt.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
+                write_q(c, &self.qt);
+                if list.needs_rebuild(c, law.d0) {
+                    if !rebuilt {
+                        // rebuild at the accepted iterate and re-evaluate there, so the
+                        // energy change below compares the same pair set
+                        write_q(c, &self.q);
+                        let perm = rebuild(c, list, law, skin);
+                        self.permute_all(&perm);
+                        read_q(c, &mut self.q);
+                        self.cur.compute(c, list, law);
+                        self.stats.evaluations += 1;
+                        self.stats.rebuilds += 1;
+                        self.residual();
+                        rebuilt = true;
+                    } else {
+                        alpha *= 0.5;
+                        self.stats.backtracks += 1;
+                    }
+                    continue;
+                }
+                self.trial.compute(c, list, law);
+                self.stats.evaluations += 1;
+                // ΔΦ = ΔU + (1/2Δt)[2α pᵀM⁻¹(q − q_n) + α² pᵀM⁻¹p], summed pair by pair / cell by cell
+                let (q, qn, m) = (&self.q, &self.qn, &self.m_inv_dt);
+                let d_inertia = linalg::det_sum(q.len(), |i| {
+                    let mut s = 0.0;
+                    for k in 0..3 {
+                        s += m[i][k] * p[i][k] * (2.0 * alpha * (q[i][k] - qn[i][k]) + alpha * alpha * p[i][k]);
+                    }
+                    0.5 * s
+                });
+                let d_phi = self.cur.energy_change_to(&self.trial) + d_inertia;
+                let slope = dot(&self.r, p);
+                // allowance for rounding in the sums (relative 1e-13 of the energy scale)
+                let noise = 1e-13 * (self.cur.energy() + d_inertia.abs());
+                let update = alpha * step_size(c, p);
+                if d_phi <= -ARMIJO * alpha * slope + noise {
+                    std::mem::swap(&mut self.cur, &mut self.trial);
+                    std::mem::swap(&mut self.q, &mut self.qt);
+                    self.residual();
+                    if update <= x_tol {
+                        // the iterates have stopped moving: a minimum of Φ at a kink of U
+                        // (nearly parallel rods switch contact point), where the residual
+                        // is a subgradient and need not vanish
+                        self.stats.stalled += 1;
+                        return true;
+                    }
+                    break;
+                }
+                // quadratic backtracking: the minimiser of the parabola through Φ(0), Φ'(0) = −slope
+                // and Φ(α), kept within [α/10, α/2] (Nocedal & Wright, §3.5)
+                let a_q = slope * alpha * alpha / (2.0 * (d_phi + slope * alpha));
+                alpha = if a_q.is_finite() { a_q.clamp(0.1 * alpha, 0.5 * alpha) } else { 0.5 * alpha };
+                self.stats.backtracks += 1;
+                if update <= x_tol {
+                    write_q(c, &self.q);
+                    self.stats.stalled += 1;
+                    return true;
+                }
+            }
+        }
+        let f_ref = self.cur.mean_force.max(floor);
+        self.residual_norm(c) <= tol * f_ref
+    }
+}
+
+/// Largest displacement of any backbone point under the update `p`: |p_r| + |p_θ|·l/2.
+fn step_size(c: &Colony, p: &[V3]) -> f64 {
+    det_max(p.len(), |i| (p[i][0] * p[i][0] + p[i][1] * p[i][1]).sqrt() + 0.5 * p[i][2].abs() * c.length[i])
+}
+
+impl Integrator for BackwardEuler {
+    fn name(&self) -> &'static str {
+        "implicit"
+    }
+
+    fn applies_growth(&self) -> bool {
+        true
+    }
+
+    fn diagnostics(&self) -> Vec<(&'static str, u64)> {
+        let s = &self.stats;
+        vec![
+            ("steps", s.steps),
+            ("newton_iterations", s.newton_iterations),
+            ("cg_iterations", s.cg_iterations),
+            ("evaluations", s.evaluations),
+            ("backtracks", s.backtracks),
+            ("retries", s.retries),
+            ("rebuilds", s.rebuilds),
+            ("unconverged", s.unconverged),
+            ("stalled", s.stalled),
+        ]
+    }
+
+    fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64 {
+        let c = ctx.colony;
+        let list = ctx.list;
+        let law = ctx.law;
+        let p = ctx.params;
+        let n = c.len();
+        let skin = p.skin * law.d0;
+        let g_max = det_max(n, |i| c.growth_rate[i]);
+        let mut dt = dt_limit;
+        if g_max > 0.0 {
+            dt = dt.min(p.implicit_growth_per_step * law.d0 / g_max);
+        }
+        read_q(c, &mut self.qn);
+        self.ln.clone_from(&c.length);
+        self.v0.resize(n, [0.0; 3]);
+        self.v0.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, v)| *v = [c.vx[i], c.vy[i], c.omega[i]]);
+        self.stats.steps += 1;
+        for attempt in 0..=MAX_RETRIES {
+            // growth (same arithmetic as division::grow), mobility and predictor
+            let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
+            self.m_inv_dt.resize(n, [0.0; 3]);
+            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, (l, m))| {
+                let mut li = ln[i];
+                li += c.growth_rate[i] * dt;
+                *l = li;
+                *m = [li / dt, li / dt, li * li * li / (12.0 * dt)];
+            });
+            let pred: Vec<V3> = (0..n).into_par_iter().with_min_len(MIN_CHUNK).map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]).collect();
+            write_q(c, &pred);
+            let ok = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
+            if ok || attempt == MAX_RETRIES {
+                if !ok {
+                    self.stats.unconverged += 1;
+                }
+                break;
+            }
+            self.stats.retries += 1;
+            write_q(c, &self.qn);
+            dt *= 0.5;
+        }
+        // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
+        let (q, qn) = (&self.q, &self.qn);
+        c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {
+            *vx = (q[i][0] - qn[i][0]) / dt;
+            *vy = (q[i][1] - qn[i][1]) / dt;
+            *om = (q[i][2] - qn[i][2]) / dt;
+        });
+        dt
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,133 @@
+//! Tests of the backward-Euler step against independent answers.
+
+use super::BackwardEuler;
+use crate::colony::Colony;
+use crate::forces::{ContactLaw, Forces};
+use crate::integrator::{ExplicitEuler, Integrator, StepContext};
+use crate::neighbor::VerletList;
+use crate::params::{IntegratorKind, Params};
+use crate::rng::{uniform, Purpose};
+
+fn setup(d0: f64) -> (Params, ContactLaw) {
+    let p = Params { aspect_ratio: 1.0 / d0, integrator: IntegratorKind::Implicit, ..Params::default() };
+    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt() };
+    (p, law)
+}
+
+/// Advance `c` by `t_end` with `integ` in steps of at most `dt` (growth rates must be 0).
+fn advance(integ: &mut dyn Integrator, c: &mut Colony, p: &Params, law: ContactLaw, t_end: f64, dt: f64) {
+    let mut list = VerletList::default();
+    let mut forces = Forces::default();
+    let mut t = 0.0;
+    while t < t_end {
+        if list.needs_rebuild(c, law.d0) {
+            list.rebuild(c, law.d0, p.skin * law.d0);
+        }
+        forces.compute(c, &list, law);
+        let limit = dt.min(t_end - t);
+        let ctx = StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p };
+        let taken = integ.step(ctx, limit);
+        t = if taken >= limit { t + limit } else { t + taken };
+    }
+}
+
+/// Two parallel rods side by side: the backward-Euler update of the gap δ solves
+/// δ1 = δ0 + (2Δt/l)·F0√d0·(d0 − δ1)^{3/2} (each rod moves by F·Δt/l). The root is
+/// found by bisection and compared with one implicit step of Δt = 0.01, about 10⁴
+/// times the explicit stability limit.
+#[test]
+fn one_step_matches_the_scalar_backward_euler_root() {
+    let d0 = 0.1;
+    let (p, law) = setup(d0);
+    let (l, gap0, dt) = (0.8, 0.09, 0.01);
+    let mut c = Colony::default();
+    c.push(0.0, 0.0, 0.0, l, 0.0, 0);
+    c.push(0.0, gap0, 0.0, l, 0.0, 1);
+    let mut be = BackwardEuler::default();
+    advance(&mut be, &mut c, &p, law, dt, dt);
+    let f = |g: f64| g - gap0 - 2.0 * dt / l * law.f0_sqrt_d0 * (d0 - g).max(0.0).powf(1.5);
+    let (mut lo, mut hi) = (gap0, d0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 { hi = mid } else { lo = mid }
+    }
+    let want = 0.5 * (lo + hi);
+    let (iy0, iy1) = if c.id[0] == 0 { (0, 1) } else { (1, 0) };
+    let got = c.y[iy1] - c.y[iy0];
+    // the solve stops at a force residual of 1e-3 of the contact force: overlap error ≲ 1e-3 relative
+    assert!(((d0 - got) - (d0 - want)).abs() < 2e-3 * (d0 - want), "gap {got} vs {want}");
+    assert!((c.y[iy0] + c.y[iy1] - gap0).abs() < 1e-12, "symmetric motion");
+    assert!(c.x.iter().chain(&c.theta).all(|v| v.abs() < 1e-12));
+    // stored velocity = displacement / Δt
+    assert!((c.vy[iy1] - (c.y[iy1] - gap0) / dt).abs() < 1e-9);
+}
+
+fn jammed(n: usize, seed: u64) -> Colony {
+    let mut c = Colony::default();
+    let side = (n as f64).sqrt().ceil() as usize;
+    for i in 0..n {
+        let u = |k| uniform(seed, i as u64, Purpose::Initial, k);
+        let (gx, gy) = ((i % side) as f64, (i / side) as f64);
+        c.push(gx * 0.75 + 0.05 * u(0), gy * 0.095 + 0.005 * u(1), 0.05 * (u(2) - 0.5), 0.7 + 0.1 * u(3), 0.0, i as u64);
+    }
+    c
+}
+
+fn by_id(c: &Colony) -> Vec<[f64; 3]> {
+    let mut v: Vec<(u64, [f64; 3])> = (0..c.len()).map(|i| (c.id[i], [c.x[i], c.y[i], c.theta[i]])).collect();
+    v.sort_by_key(|e| e.0);
+    v.into_iter().map(|e| e.1).collect()
+}
+
+/// Three rods in crossed contacts (relative angles ≥ 0.3 rad, so no pair reaches the
+/// kink at parallel alignment, where forward Euler chatters) relax over t = 1e-4:
+/// backward Euler approaches the explicit reference (forward Euler at its stability
+/// limit) as Δt shrinks, at first order.
+#[test]
+fn converges_to_the_explicit_reference_as_the_step_shrinks() {
+    let (p, law) = setup(0.1);
+    let t_end = 1e-4;
+    let crossed = || {
+        let mut c = Colony::default();
+        c.push(0.0, 0.0, 0.0, 0.9, 0.0, 0);
+        c.push(0.2, 0.33, 1.2, 0.7, 0.0, 1);
+        c.push(-0.25, -0.30, -0.9, 0.7, 0.0, 2);
+        c
+    };
+    let mut reference = crossed();
+    advance(&mut ExplicitEuler, &mut reference, &p, law, t_end, 1.0);
+    let r = by_id(&reference);
+    let moved = by_id(&crossed()).iter().zip(&r).map(|(a, b)| (a[1] - b[1]).abs()).fold(0.0, f64::max);
+    let err = |steps: usize| {
+        let mut c = crossed();
+        advance(&mut BackwardEuler::default(), &mut c, &p, law, t_end, t_end / steps as f64);
+        let e: Vec<[f64; 3]> = by_id(&c).iter().zip(&r).map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs(), (a[2] - b[2]).abs()]).collect();
+        e.iter().map(|v| v[0].max(v[1]).max(0.4 * v[2])).fold(0.0, f64::max)
+    };
+    let (e1, e4, e16) = (err(1), err(4), err(16));
+    eprintln!("errors {e1:.3e} {e4:.3e} {e16:.3e} moved {moved:.3e}");
+    assert!(moved > 1e-4, "the rods must move: {moved}");
+    assert!(e4 < 0.7 * e1 && e16 < 0.7 * e4, "errors {e1:.3e} {e4:.3e} {e16:.3e}");
+    assert!(e16 < 0.2 * moved, "{e16} vs {moved}");
+}
+
+/// The step is bit-identical with 1 and 3 threads (3000 rods: every parallel loop splits).
+#[test]
+fn same_step_with_one_and_many_threads() {
+    let (p, law) = setup(0.1);
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut c = jammed(3000, 5);
+            let mut be = BackwardEuler::default();
+            advance(&mut be, &mut c, &p, law, 2e-3, 1e-3);
+            (c, be.stats)
+        })
+    };
+    let (a, sa) = run(1);
+    let (b, sb) = run(3);
+    assert!(sa.newton_iterations > 0);
+    assert_eq!(sa, sb);
+    for (u, v) in [(&a.x, &b.x), (&a.y, &b.y), (&a.theta, &b.theta), (&a.vx, &b.vx)] {
+        assert!(u.iter().zip(v).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}
