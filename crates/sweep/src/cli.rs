@@ -93,6 +93,9 @@ pub enum SweepCommand {
         /// Do not run `colony analyze` for finished tasks without summary.json (leave them out).
         #[arg(long)]
         no_analyze: bool,
+        /// Do not draw the aspect-ratio figures (`colony figures <out>` into <out>/aggregate/figures).
+        #[arg(long)]
+        no_figures: bool,
     },
 }
 
@@ -203,7 +206,7 @@ pub fn execute_with(cmd: SweepCommand, ctx: &Context) -> Result<i32, SweepError>
             }
             Ok(r.exit_code())
         }
-        SweepCommand::Aggregate { source, no_analyze } => {
+        SweepCommand::Aggregate { source, no_analyze, no_figures } => {
             let m = source.load()?;
             if !no_analyze {
                 check_exe(ctx)?;
@@ -225,8 +228,30 @@ pub fn execute_with(cmd: SweepCommand, ctx: &Context) -> Result<i32, SweepError>
             for f in &r.files {
                 println!("wrote {}", f.display());
             }
+            if !no_figures {
+                aggregate_figures(ctx, &m);
+            }
             Ok(i32::from(!r.analysis_failures.is_empty()))
         }
+    }
+}
+
+/// The across-run figures (g_N, τ̄ and H0 versus aspect ratio, …) drawn by `colony figures` on the
+/// sweep root. A failure here is reported but does not fail the aggregation: the tables are the
+/// result, the figures a view of them.
+fn aggregate_figures(ctx: &Context, m: &Manifest) {
+    let out = crate::aggregate::aggregate_dir(m).join("figures");
+    let status = std::process::Command::new(&ctx.colony_exe)
+        .arg("figures")
+        .arg(&m.root)
+        .arg("--out")
+        .arg(&out)
+        .stdin(std::process::Stdio::null())
+        .status();
+    match status {
+        Ok(s) if s.success() => println!("wrote figures into {}", out.display()),
+        Ok(s) => eprintln!("warning: `{} figures {}` failed ({s}); tables are complete", ctx.colony_exe.display(), m.root.display()),
+        Err(e) => eprintln!("warning: cannot run `{} figures`: {e}; tables are complete", ctx.colony_exe.display()),
     }
 }
 
