@@ -127,7 +127,7 @@ mod tests {
     use crate::geometry::cross;
     use crate::rng::{uniform, Purpose};
 
-    fn dense_colony(n: usize, d0: f64) -> Colony {
+    fn dense_colony(n: usize) -> Colony {
         // rods on a jittered lattice denser than contact: many overlaps
         let mut c = Colony::default();
         let side = (n as f64).sqrt().ceil() as usize;
@@ -142,7 +142,7 @@ mod tests {
     #[test]
     fn total_force_and_angular_momentum_vanish() {
         let d0 = 0.1;
-        let mut c = dense_colony(400, d0);
+        let mut c = dense_colony(400);
         let mut vl = VerletList::default();
         vl.rebuild(&mut c, d0, 0.05);
         let mut f = Forces::default();
@@ -163,7 +163,7 @@ mod tests {
         let run = |threads| {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(|| {
-                let mut c = dense_colony(3000, d0);
+                let mut c = dense_colony(3000);
                 let mut vl = VerletList::default();
                 vl.rebuild(&mut c, d0, 0.05);
                 let mut f = Forces::default();

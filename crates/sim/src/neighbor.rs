@@ -172,7 +172,7 @@ mod tests {
     use super::*;
     use crate::rng::{uniform, Purpose};
 
-    fn random_colony(n: usize, box_: f64, d0: f64) -> Colony {
+    fn random_colony(n: usize, box_: f64) -> Colony {
         let mut c = Colony::default();
         for i in 0..n as u64 {
             let u = |k| uniform(11, i, Purpose::Initial, k);
@@ -185,7 +185,7 @@ mod tests {
     fn finds_exactly_the_brute_force_pairs() {
         let d0 = 0.1;
         let skin = 0.05;
-        let mut c = random_colony(600, 6.0, d0);
+        let mut c = random_colony(600, 6.0);
         let mut vl = VerletList::default();
         vl.rebuild(&mut c, d0, skin);
         let mut want = Vec::new();
@@ -215,7 +215,7 @@ mod tests {
     #[test]
     fn expires_after_half_skin_motion() {
         let d0 = 0.1;
-        let mut c = random_colony(50, 3.0, d0);
+        let mut c = random_colony(50, 3.0);
         let mut vl = VerletList::default();
         vl.rebuild(&mut c, d0, 0.04);
         assert!(!vl.needs_rebuild(&c, d0));
