@@ -29,7 +29,7 @@ pub struct Forces {
 }
 
 /// Smallest chunk a parallel loop is split into: below this, thread hand-offs cost more than they save.
-pub const MIN_CHUNK: usize = 512;
+pub const MIN_CHUNK: usize = 4096;
 
 /// Physical constants the contact law needs.
 #[derive(Clone, Copy, Debug)]
