@@ -6,11 +6,9 @@ use clap::{ArgMatches, Command, FromArgMatches, Subcommand};
 use colony_sweep::SweepCommand;
 
 pub fn command() -> Command {
-    SweepCommand::augment_subcommands(
-        Command::new("sweep")
-            .about("Sweeps of colonies (aspect ratios × seeds, any config field), locally or as SLURM job arrays; resumable; aggregated")
-            .subcommand_required(true),
-    )
+    // the about is set after augmenting: the derive would otherwise replace it
+    SweepCommand::augment_subcommands(Command::new("sweep").subcommand_required(true))
+        .about("Sweeps of colonies (aspect ratios × seeds, any config field), locally or as SLURM job arrays; resumable; aggregated")
 }
 
 pub fn execute(m: &ArgMatches) -> Result<u8> {
