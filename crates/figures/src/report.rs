@@ -15,21 +15,8 @@ pub struct ReportOutcome {
     pub failed_panels: usize,
 }
 
-/// HTML-escape text (& < > " ').
-pub fn escape(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            '\'' => o.push_str("&#39;"),
-            c => o.push(c),
-        }
-    }
-    o
-}
+// HTML escaping: the SVG writer's XML escaping is valid HTML5 as well.
+use colony_render::svg::escape;
 
 fn num(v: Option<f64>, digits: usize) -> String {
     match v {
@@ -207,6 +194,6 @@ mod tests {
 
     #[test]
     fn escapes_markup() {
-        assert_eq!(escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+        assert_eq!(escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;");
     }
 }
