@@ -137,6 +137,77 @@ fn time_title(c: &RunContext, frame: usize, what: &str) -> String {
     format!("{what}t = {:.3} l₀/g, N = {}", c.run.times[frame], c.run.counts[frame])
 }
 
+/// Defect statistics of Fig. 4 pooled over every run of the reference aspect ratio
+/// (the seed averages over 10 independent runs): motion rows are concatenated
+/// before binning; MSDs are averaged lag by lag, weighted by their pair counts.
+pub struct PooledDefects {
+    pub plus: colony_analysis::tracking::MotionDistributions,
+    pub minus: colony_analysis::tracking::MotionDistributions,
+    pub msd_plus: colony_analysis::msd::MsdResult,
+    pub msd_minus: colony_analysis::msd::MsdResult,
+    /// " (k runs)" when pooled over several runs, else empty.
+    pub pooled_note: String,
+}
+
+fn pooled_defects(set: &RunSet) -> Result<PooledDefects, FiguresError> {
+    let reference = set.reference().run.aspect_ratio();
+    let runs: Vec<&RunContext> = set.runs.iter().filter(|c| (c.run.aspect_ratio() - reference).abs() <= 1e-9).collect();
+    let mut rows = Vec::new();
+    let (mut plus, mut minus) = (Vec::new(), Vec::new());
+    for c in &runs {
+        let a = c.tracks()?;
+        rows.extend(a.motion.iter().cloned());
+        plus.push(&a.msd_plus);
+        minus.push(&a.msd_minus);
+    }
+    let bins = match colony_analysis::tracking::DefectAnalysisParams::default().bins {
+        0 => 30,
+        b => b,
+    };
+    Ok(PooledDefects {
+        plus: colony_analysis::tracking::motion_distributions(&rows, 0.5, bins),
+        minus: colony_analysis::tracking::motion_distributions(&rows, -0.5, bins),
+        msd_plus: pool_msd(&plus),
+        msd_minus: pool_msd(&minus),
+        pooled_note: if runs.len() > 1 { format!(" ({} runs)", runs.len()) } else { String::new() },
+    })
+}
+
+/// Pair-count-weighted average of MSD curves over runs with the same frame interval,
+/// lag by lag, and the log–log exponent refitted to the pooled curve.
+pub fn pool_msd(parts: &[&colony_analysis::msd::MsdResult]) -> colony_analysis::msd::MsdResult {
+    use std::collections::BTreeMap;
+    let mut acc: BTreeMap<usize, (f64, f64, usize)> = BTreeMap::new();
+    for m in parts {
+        for k in 0..m.lag_frames.len() {
+            let e = acc.entry(m.lag_frames[k]).or_insert((0.0, 0.0, 0));
+            let w = m.pairs[k] as f64;
+            e.0 += m.msd[k] * w;
+            e.1 += m.lag_time[k] * w;
+            e.2 += m.pairs[k];
+        }
+    }
+    let mut r = colony_analysis::msd::MsdResult { lag_frames: vec![], lag_time: vec![], msd: vec![], pairs: vec![], exponent: None, prefactor: None };
+    for (lag, (sm, st, n)) in acc {
+        if n > 0 {
+            r.lag_frames.push(lag);
+            r.msd.push(sm / n as f64);
+            r.lag_time.push(st / n as f64);
+            r.pairs.push(n);
+        }
+    }
+    let min_pairs = colony_analysis::msd::MsdParams::default().min_pairs;
+    let pts: Vec<(f64, f64)> = (0..r.msd.len())
+        .filter(|&k| r.pairs[k] >= min_pairs && r.msd[k] > 0.0 && r.lag_time[k] > 0.0)
+        .map(|k| (r.lag_time[k].ln(), r.msd[k].ln()))
+        .collect();
+    if let Some((a, b)) = colony_analysis::msd::fit_line(&pts) {
+        r.exponent = Some(a);
+        r.prefactor = Some(b.exp());
+    }
+    r
+}
+
 /// Draw panel `id` from `set`. `Ok(None)` when the panel needs several runs and there is one.
 pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing>, FiguresError> {
     let r = set.reference();
@@ -192,25 +263,25 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
         "fig3g_trajectories_plus" => trajectories(r, 0.5)?,
         "fig3h_trajectories_minus" => trajectories(r, -0.5)?,
         "fig4a_defect_speed" | "fig4b_radial_velocity" | "fig4c_heading_velocity" | "fig4d_heading_angle" => {
-            let a = r.tracks()?;
+            let a = &pooled_defects(set)?;
             let (mut ax, hists) = match id {
                 "fig4a_defect_speed" => (
-                    plots::axes("defect speed |v| / g", "probability density", "defect speed"),
+                    plots::axes("defect speed |v| / g", "probability density", &format!("{}{}", "defect speed", a.pooled_note)),
                     vec![(&a.plus.speed_track, "+1/2", PLUS_HIST), (&a.minus.speed_track, "−1/2", MINUS_HIST)],
                 ),
                 "fig4b_radial_velocity" => (
-                    plots::axes("radial velocity v·r̂ / g", "probability density", "radial defect velocity"),
+                    plots::axes("radial velocity v·r̂ / g", "probability density", &format!("{}{}", "radial defect velocity", a.pooled_note)),
                     vec![(&a.plus.radial_track, "+1/2", PLUS_HIST), (&a.minus.radial_track, "−1/2", MINUS_HIST)],
                 ),
                 "fig4c_heading_velocity" => (
-                    plots::axes("velocity along heading v·p / g", "probability density", "+1/2 defects: v·p"),
+                    plots::axes("velocity along heading v·p / g", "probability density", &format!("{}{}", "+1/2 defects: v·p", a.pooled_note)),
                     vec![
                         (&a.plus.heading_track, "trajectory", Color::BLACK),
                         (&a.plus.heading_field, "flow field", Color::rgb(220, 30, 30)),
                     ],
                 ),
                 _ => (
-                    plots::axes("heading angle to radial direction / rad", "probability density", "+1/2 heading relative to r̂"),
+                    plots::axes("heading angle to radial direction / rad", "probability density", &format!("{}{}", "+1/2 heading relative to r̂", a.pooled_note)),
                     vec![(&a.plus.heading_angle, "+1/2", PLUS_HIST)],
                 ),
             };
@@ -225,8 +296,8 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
             plots::finish(ax, has, "no defect tracked over two frames")?
         }
         "fig4e_defect_msd" => {
-            let a = r.tracks()?;
-            plots::msd_panel(&a.msd_plus, &a.msd_minus, "defect mean-square displacement")?
+            let a = pooled_defects(set)?;
+            plots::msd_panel(&a.msd_plus, &a.msd_minus, &format!("defect mean-square displacement{}", a.pooled_note))?
         }
         "fig5b_tau_map" => tau_panel(set.smallest())?,
         "fig5c_tau_map" if set.is_multi() => tau_panel(set.largest())?,
@@ -358,4 +429,32 @@ fn allele_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
     let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
     let title = format!("{}{h0}", ar_label(c));
     maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
+}
+
+#[cfg(test)]
+mod pool_tests {
+    use super::pool_msd;
+    use colony_analysis::msd::MsdResult;
+
+    fn curve(msd: Vec<f64>, pairs: Vec<usize>) -> MsdResult {
+        let n = msd.len();
+        MsdResult { lag_frames: (1..=n).collect(), lag_time: (1..=n).map(|k| 0.05 * k as f64).collect(), msd, pairs, exponent: None, prefactor: None }
+    }
+
+    #[test]
+    fn pooling_weights_by_pairs_and_refits_the_exponent() {
+        // ballistic curves MSD = c·t² from two runs with different pair counts
+        let a = curve((1..=6).map(|k| 4.0 * (0.05 * k as f64).powi(2)).collect(), vec![40; 6]);
+        let b = curve((1..=4).map(|k| 1.0 * (0.05 * k as f64).powi(2)).collect(), vec![10; 4]);
+        let p = pool_msd(&[&a, &b]);
+        assert_eq!(p.lag_frames, vec![1, 2, 3, 4, 5, 6]);
+        assert_eq!(p.pairs, vec![50, 50, 50, 50, 40, 40]);
+        // lag 1: (4·40 + 1·10)/50 · t² = 3.4 t²
+        assert!((p.msd[0] - 3.4 * 0.05f64.powi(2)).abs() < 1e-15);
+        assert!((p.msd[5] - a.msd[5]).abs() < 1e-15);
+        // pooling one run leaves it unchanged, and ballistic data refit to exponent 2
+        let one = pool_msd(&[&a]);
+        assert_eq!(one.msd, a.msd);
+        assert!((one.exponent.unwrap() - 2.0).abs() < 1e-9, "{:?}", one.exponent);
+    }
 }
