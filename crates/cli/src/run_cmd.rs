@@ -75,19 +75,8 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
                 table.insert("initial_csv".into(), toml::Value::String(v.clone()));
                 continue;
             }
-            let val = toml_value(v);
-            // integers are accepted for float fields (e.g. --aspect-ratio 5)
-            let val = match (&val, Params::default_is_float(f.name)) {
-                (toml::Value::Integer(i), true) => toml::Value::Float(*i as f64),
-                _ => val,
-            };
-            table.insert(f.name.to_string(), val);
-        }
-    }
-    // integer literals in the config file for float fields are fine too
-    for (k, v) in table.iter_mut() {
-        if let (toml::Value::Integer(i), true) = (&*v, Params::default_is_float(k)) {
-            *v = toml::Value::Float(*i as f64);
+            // integers for float fields (--aspect-ratio 5) are widened by Params::from_toml_table
+            table.insert(f.name.to_string(), toml_value(v));
         }
     }
     let params = Params::from_toml_table(table).map_err(|e| UsageError(e.to_string()))?;

@@ -29,8 +29,6 @@ pub struct VerletList {
     /// skin used at build (absolute length)
     pub skin: f64,
     valid: bool,
-    /// number of builds so far (diagnostics)
-    pub builds: u64,
 }
 
 #[inline]
@@ -67,7 +65,6 @@ impl VerletList {
     pub fn rebuild(&mut self, c: &mut Colony, d0: f64, skin: f64) {
         let n = c.len();
         self.skin = skin;
-        self.builds += 1;
         let max_len = c.length.iter().cloned().fold(0.0, f64::max);
         let reach = 2.0 * half_backbone(max_len, d0) + d0 + skin;
         let (mut xmin, mut ymin, mut xmax, mut ymax) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);

@@ -128,9 +128,15 @@ pub enum ParamsError {
 
 impl Params {
     /// Parse a TOML table (unknown keys and wrong types are errors) and validate.
-    pub fn from_toml_table(table: toml::Table) -> Result<Params, ParamsError> {
+    /// Integer literals are accepted for float fields (`aspect_ratio = 5`).
+    pub fn from_toml_table(mut table: toml::Table) -> Result<Params, ParamsError> {
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
+        for (key, value) in table.iter_mut() {
+            if let (toml::Value::Integer(i), Some(toml::Value::Float(_))) = (&*value, defaults.get(key)) {
+                *value = toml::Value::Float(*i as f64);
+            }
+        }
         for (key, value) in &table {
             let Some(doc) = FIELDS.iter().find(|f| f.name == key) else {
                 let names: Vec<&str> = FIELDS.iter().map(|f| f.name).collect();
@@ -160,11 +166,6 @@ impl Params {
     pub fn from_toml_str(text: &str) -> Result<Params, ParamsError> {
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamsError::Parse(e.to_string()))?;
         Params::from_toml_table(table)
-    }
-
-    /// True when the field named `name` holds a float (so an integer literal may be widened).
-    pub fn default_is_float(name: &str) -> bool {
-        matches!(toml::Value::try_from(Params::default()).ok().and_then(|t| t.get(name).cloned()), Some(toml::Value::Float(_)))
     }
 
     /// Rod diameter d0 = l0 / aspect ratio.
@@ -240,6 +241,14 @@ mod tests {
         assert!(e.contains("aspect_ratoi"), "{e}");
         let e = Params::from_toml_str("aspect_ratio = \"big\"").unwrap_err().to_string();
         assert!(e.contains("aspect_ratio") && e.contains("expected a number"), "{e}");
+    }
+
+    #[test]
+    fn integer_literals_widen_to_float_fields_only() {
+        let p = Params::from_toml_str("aspect_ratio = 5\nmax_cells = 7").unwrap();
+        assert_eq!((p.aspect_ratio, p.max_cells), (5.0, 7));
+        let e = Params::from_toml_str("max_cells = 7.5").unwrap_err().to_string();
+        assert!(e.contains("max_cells"), "{e}");
     }
 
     #[test]

@@ -134,14 +134,22 @@ impl Simulation {
         Ok(dt)
     }
 
+    /// One step towards `t_end`: at most `t_end − time`, and landing on `t_end`
+    /// exactly (not up to rounding) when the step reaches it, so frames sit on
+    /// t_k = k·frame_interval bit for bit.
+    pub fn step_toward(&mut self, t_end: f64) -> Result<f64, SimError> {
+        let remaining = t_end - self.state.time;
+        let dt = self.step(remaining)?;
+        if dt >= remaining {
+            self.state.time = t_end;
+        }
+        Ok(dt)
+    }
+
     /// Step until `time == t_end` exactly (the last step is shortened) or the colony reaches `max_cells`.
     pub fn advance_to(&mut self, t_end: f64, max_cells: usize) -> Result<(), SimError> {
         while self.state.time < t_end && self.num_cells() < max_cells {
-            let remaining = t_end - self.state.time;
-            let dt = self.step(remaining)?;
-            if dt >= remaining {
-                self.state.time = t_end;
-            }
+            self.step_toward(t_end)?;
         }
         Ok(())
     }

@@ -184,14 +184,8 @@ impl Driver<'_> {
             let t_next = t_frame.min(p.max_time);
             let max_cells = p.max_cells as usize;
             while self.sim.state.time < t_next && self.sim.num_cells() < max_cells {
-                let remaining = t_next - self.sim.state.time;
-                match self.sim.step(remaining) {
-                    Ok(dt) => {
-                        if dt >= remaining {
-                            self.sim.state.time = t_next;
-                        }
-                    }
-                    Err(e) => return Err(self.fail(e)),
+                if let Err(e) = self.sim.step_toward(t_next) {
+                    return Err(self.fail(e));
                 }
                 if self.sim.stats.steps % 64 == 0 && last_report.elapsed().as_secs_f64() > 0.5 {
                     self.report();
