@@ -7,6 +7,7 @@ mod bench_cmd;
 mod progress;
 mod run_cmd;
 mod sweep_cmd;
+mod validate_cmd;
 
 use clap::{Arg, ArgAction, Command};
 use std::process::ExitCode;
@@ -33,6 +34,7 @@ fn cli() -> Command {
         .subcommand(run_cmd::command())
         .subcommand(sweep_cmd::command())
         .subcommand(bench_cmd::command())
+        .subcommand(validate_cmd::command())
         .subcommand(<colony_analysis::AnalyzeArgs as clap::Args>::augment_args(Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE")))
         .subcommand(colony_figures::figures_command())
         .subcommand(colony_figures::report_command())
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Some(("run", m)) => run_cmd::execute(m).map(|()| 0),
         Some(("sweep", m)) => sweep_cmd::execute(m),
         Some(("bench", m)) => bench_cmd::execute(m).map(|()| 0),
+        Some(("validate-integrators", m)) => validate_cmd::execute(m).map(|()| 0),
         Some(("analyze", m)) => <colony_analysis::AnalyzeArgs as clap::FromArgMatches>::from_arg_matches(m).map_err(anyhow::Error::from).and_then(|a| {
             colony_analysis::run_cli(a).map(|()| 0).map_err(|e| if e.is_bad_input() { UsageError(e.to_string()).into() } else { anyhow::Error::new(e) })
         }),

@@ -313,3 +313,66 @@ print("ok")
         .unwrap();
     assert!(o.status.success(), "python gsd check failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn validate_integrators_writes_resumable_rows_and_the_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v");
+    let args = |out: &Path, threads: &str| -> Vec<String> {
+        ["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "-q", "--threads", threads, "--out", out.to_str().unwrap()].map(String::from).to_vec()
+    };
+    let rows = |dir: &Path| -> Vec<Vec<String>> {
+        let text = String::from_utf8(read(&dir.join("runs.csv"))).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        assert_eq!(&header[..4], ["aspect", "seed", "integrator", "gps"]);
+        lines.map(|l| l.split(',').map(String::from).collect::<Vec<_>>()).inspect(|r| assert_eq!(r.len(), header.len(), "{r:?}")).collect()
+    };
+    let o = colony().args(args(&out, "2")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let first = rows(&out);
+    assert_eq!(first.len(), 4, "2 seeds × (explicit + implicit)");
+    let text = String::from_utf8(read(&out.join("runs.csv"))).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for r in &first {
+        let (side, gps) = (r[2].as_str(), r[3].as_str());
+        assert!(side == "explicit" && gps.is_empty() || side == "implicit" && gps == "0.1", "{r:?}");
+        // every statistic and the wall time is a finite number (the correlation length may be undefined: empty)
+        for (name, v) in header.iter().zip(r).skip(4).take(header.len() - 5) {
+            if *name == "correlation_length" && v.is_empty() {
+                continue;
+            }
+            let x: f64 = v.parse().unwrap_or_else(|_| panic!("{name} = {v:?}"));
+            assert!(x.is_finite() && x >= 0.0, "{name} = {x}");
+        }
+        let col = |n: &str| r[header.iter().position(|h| *h == n).unwrap()].parse::<f64>().unwrap();
+        assert!(col("area_final") > col("area_quarter") && col("overlap_max") >= col("overlap_p95") && col("t_final") > 0.0, "{r:?}");
+    }
+    // the table: every statistic, both columns, printed to stdout too
+    let table = String::from_utf8(read(&out.join("table.md"))).unwrap();
+    assert_eq!(String::from_utf8_lossy(&o.stdout), table);
+    for label in ["colony area at N/4", "colony area at N/2", "colony area at N (", "overlap h/d0: mean", "median", "95th percentile", "overlap h/d0: max", "global nematic order S", "⟨cos 2Δθ⟩", "correlation length", "+1/2 defects", "−1/2 defects", "τ̄", "H0", "time to reach N", "wall time"] {
+        assert!(table.contains(label), "{label} missing from table.md:\n{table}");
+    }
+    assert!(table.contains("| statistic | explicit | implicit, gps 0.1 d0 | Δ/SE |"), "{table}");
+    // rerun into the same directory: every run is skipped, no row added
+    run_ok(&args(&out, "2").iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(rows(&out), first);
+    // one thread gives the same statistics (only the wall times differ)
+    let one = tmp.path().join("one");
+    run_ok(&args(&one, "1").iter().map(String::as_str).collect::<Vec<_>>());
+    let strip = |v: Vec<Vec<String>>| -> Vec<Vec<String>> {
+        let wall = header.iter().position(|h| *h == "wall_s").unwrap();
+        let mut v: Vec<Vec<String>> = v.into_iter().map(|mut r| { r.remove(wall); r }).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(strip(rows(&one)), strip(first.clone()));
+    // bad flags: exit 2, naming the flag and the field; a different N into the same --out is refused
+    let o = out.to_str().unwrap();
+    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "0.5", "--out", o], "aspect_ratio");
+    expect_usage_error(&["validate-integrators", "--cells", "0", "--seeds", "2", "--aspects", "5", "--out", o], "max_cells");
+    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--set", "max_ovrlap=0.1", "--out", o], "max_ovrlap");
+    expect_usage_error(&["validate-integrators", "--cells", "41", "--seeds", "2", "--aspects", "5", "--out", o], "other settings");
+    assert_eq!(rows(&out), first);
+}
