@@ -115,7 +115,10 @@ mod tests {
         // d0 = 0.1: rods 0 and 1 parallel, 0.09 apart (h = 0.01, h/d0 = 0.1);
         // rod 2 crosses rod 0 end-on with its tip 0.075 from rod 0's backbone end
         // (h = 0.025, h/d0 = 0.25); rod 3 is far away.
-        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 1.0, phi_c: 0.0 };
+        // the engine's own law at aspect ratio 10 (d0 = 0.1), whatever else it carries
+        let p = colony_sim::Params { aspect_ratio: 10.0, ..colony_sim::Params::default() };
+        let law = colony_sim::Simulation::new(p.clone(), colony_sim::initial::initial_state(&p).unwrap()).law();
+        assert_eq!(law.d0, 0.1);
         let mut c = Colony::default();
         c.push(0.0, 0.0, 0.0, 1.0, 1.0, 0);
         c.push(0.0, 0.09, 0.0, 1.0, 1.0, 1);
