@@ -5,8 +5,8 @@
 //! condition to N cells with the explicit integrator and one per implicit
 //! growth-per-step value (`--gps`), same parameters otherwise; each is measured
 //! in memory with the analysis library (see `validate/measure.rs`). Runs are
-//! independent and run in parallel on the `--threads` pool, each simulation on
-//! one thread (the engine is deterministic, so the results do not depend on T).
+//! independent: T = `--threads` of them run at a time, each simulation on one
+//! thread (the engine is deterministic, so the results do not depend on T).
 //!
 //! Outputs in `--out DIR`: `config.json` (the flags that define the colonies),
 //! `runs.csv` (one row per run, appended and fsynced as each run ends; a rerun
@@ -30,7 +30,6 @@ use anyhow::{anyhow, Context, Result};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_sim::Params;
 use plan::{Flags, Plan};
-use rayon::prelude::*;
 use record::{Appender, Row, RunKey};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -94,18 +93,40 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
     std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
-/// Grow and measure one colony on a one-thread pool of its own.
+/// Grow and measure one colony.
 fn run_one(key: RunKey, params: &Params, allele_cells: usize) -> Result<Row> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    pool.install(|| {
-        let mut g = grow::grow(params, allele_cells)?;
-        let stats = measure::measure(&mut g, allele_cells)?;
-        let s = &g.sim.stats;
-        // the simulation's counters (prefixed: the implicit integrator has its own `rebuilds`), then the integrator's
-        let mut diag = vec![format!("sim_rebuilds={}", s.rebuilds), format!("sim_pair_evaluations={}", s.pair_evaluations), format!("sim_divisions={}", s.divisions)];
-        diag.extend(g.sim.integrator().diagnostics().iter().map(|(k, v)| format!("{k}={v}")));
-        Ok(Row { key, stats, steps: s.steps, wall_s: g.wall_s, diagnostics: diag.join(";") })
-    })
+    let mut g = grow::grow(params, allele_cells)?;
+    let stats = measure::measure(&mut g, allele_cells)?;
+    let s = &g.sim.stats;
+    // the simulation's counters (prefixed: the implicit integrator has its own `rebuilds`), then the integrator's
+    let mut diag = vec![format!("sim_rebuilds={}", s.rebuilds), format!("sim_pair_evaluations={}", s.pair_evaluations), format!("sim_divisions={}", s.divisions)];
+    diag.extend(g.sim.integrator().diagnostics().iter().map(|(k, v)| format!("{k}={v}")));
+    Ok(Row { key, stats, steps: s.steps, wall_s: g.wall_s, diagnostics: diag.join(";") })
+}
+
+/// Runs `jobs` on `threads` worker threads, each with a one-thread rayon pool of its own
+/// (so a simulation and its analysis run single-threaded), at most `threads` runs at a time.
+/// Plain threads, not a rayon `par_iter`: a rayon worker that waits on another pool
+/// steals more jobs meanwhile, which would start runs beyond `threads` and inflate
+/// every wall time. `done(result)` is called as each run ends, from its worker thread.
+fn run_all(jobs: &[&(RunKey, Params)], threads: usize, allele_cells: usize, done: &(dyn Fn(RunKey, Result<Row>) + Sync)) {
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.clamp(1, jobs.len().max(1)) {
+            scope.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build();
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some((key, params)) = jobs.get(i) else { break };
+                    let result = match &pool {
+                        Ok(pool) => pool.install(|| run_one(*key, params, allele_cells)),
+                        Err(e) => Err(anyhow!("cannot start a worker thread pool: {e}")),
+                    };
+                    done(*key, result);
+                }
+            });
+        }
+    });
 }
 
 pub fn execute(m: &ArgMatches) -> Result<()> {
@@ -138,29 +159,24 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     }
     let appender = Mutex::new(Appender::open(&runs_path)?);
     let finished = AtomicUsize::new(0);
-    let allele_cells = plan.config.allele_cells as usize;
-    let failures: Vec<String> = pending
-        .par_iter()
-        .filter_map(|(key, params)| {
-            let result = run_one(*key, params, allele_cells).and_then(|row| {
-                appender.lock().expect("no writer panicked").append(&row).with_context(|| format!("appending to {}", runs_path.display()))?;
-                Ok(row)
-            });
-            let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
-            match result {
-                Ok(row) => {
-                    if !quiet {
-                        eprintln!("[{k}/{}] {key}: {:.2} s, {} steps", pending.len(), row.wall_s, row.steps);
-                    }
-                    None
-                }
-                Err(e) => {
-                    eprintln!("[{k}/{}] {key}: FAILED: {e:#}", pending.len());
-                    Some(format!("{key}: {e:#}"))
-                }
+    let failures = Mutex::new(Vec::new());
+    let done = |key: RunKey, result: Result<Row>| {
+        let result = result.and_then(|row| {
+            appender.lock().expect("no writer panicked").append(&row).with_context(|| format!("appending to {}", runs_path.display()))?;
+            Ok(row)
+        });
+        let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
+        match result {
+            Ok(row) if !quiet => eprintln!("[{k}/{}] {key}: {:.2} s, {} steps", pending.len(), row.wall_s, row.steps),
+            Ok(_) => {}
+            Err(e) => {
+                eprintln!("[{k}/{}] {key}: FAILED: {e:#}", pending.len());
+                failures.lock().expect("no writer panicked").push(format!("{key}: {e:#}"));
             }
-        })
-        .collect();
+        }
+    };
+    run_all(&pending, rayon::current_num_threads(), plan.config.allele_cells as usize, &done);
+    let failures = failures.into_inner().expect("no writer panicked");
     let rows = record::load(&runs_path)?;
     let text = table::render(&plan, &rows);
     write_atomically(&out.join(TABLE), &text)?;
