@@ -360,7 +360,13 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     assert_eq!(rows(&out), first);
     // one thread gives the same statistics (only the wall times differ)
     let one = tmp.path().join("one");
+    let t0 = std::time::Instant::now();
     run_ok(&args(&one, "1").iter().map(String::as_str).collect::<Vec<_>>());
+    let elapsed = t0.elapsed().as_secs_f64();
+    // one run at a time on one thread: the runs' wall times add up to less than the command's
+    let wall = header.iter().position(|h| *h == "wall_s").unwrap();
+    let total: f64 = rows(&one).iter().map(|r| r[wall].parse::<f64>().unwrap()).sum();
+    assert!(total <= elapsed, "runs overlapped: Σ wall_s = {total} s in {elapsed} s");
     let strip = |v: Vec<Vec<String>>| -> Vec<Vec<String>> {
         let wall = header.iter().position(|h| *h == "wall_s").unwrap();
         let mut v: Vec<Vec<String>> = v.into_iter().map(|mut r| { r.remove(wall); r }).collect();
