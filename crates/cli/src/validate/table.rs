@@ -100,7 +100,7 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
         }
         let done: Vec<String> = runs.iter().map(|col| format!("{}/{}", col.iter().flatten().count(), col.len())).collect();
         let steps: Vec<String> = runs.iter().map(|col| cell(&col.iter().flatten().map(|r| Some(r.steps as f64)).collect::<Vec<_>>()).0).collect();
-        let walls: Vec<f64> = runs.iter().map(|col| col.iter().flatten().map(|r| r.wall_s).sum()).collect();
+        let walls: Vec<f64> = runs.iter().map(|col| col.iter().flatten().fold(0.0, |a, r| a + r.wall_s)).collect();
         for (k, col) in runs.iter().enumerate() {
             totals[k].0 += walls[k];
             totals[k].1 += col.iter().flatten().count();
@@ -169,5 +169,8 @@ mod tests {
             assert!(t.contains(s.label), "{}", s.label);
         }
         assert!(t.contains("| explicit | 2 | 3.00 |") && t.contains("| implicit, gps 0.1 d0 | 2 | 3.00 |"), "{t}");
+        // no rows yet: nothing done, zero (not −0) wall time
+        let t = render(&plan, &[]);
+        assert!(t.contains("| runs done / planned | 0/2 | 0/2 | |") && t.contains("| growth wall time, all seeds (s) | 0.00 | 0.00 | |"), "{t}");
     }
 }
