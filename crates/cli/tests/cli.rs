@@ -374,6 +374,18 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
         v
     };
     assert_eq!(strip(rows(&one)), strip(first.clone()));
+    // killed after its first row, then rerun: the same rows, none twice
+    let killed = tmp.path().join("killed");
+    let mut child = colony().args(args(&killed, "1")).stdout(std::process::Stdio::null()).spawn().unwrap();
+    let csv = killed.join("runs.csv");
+    while std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0) < 2 && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(rows(&killed).len() < 4, "killed too late to test resuming");
+    run_ok(&args(&killed, "1").iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(strip(rows(&killed)), strip(first.clone()));
     // bad flags: exit 2, naming the flag and the field; a different N into the same --out is refused
     let o = out.to_str().unwrap();
     expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "0.5", "--out", o], "aspect_ratio");
