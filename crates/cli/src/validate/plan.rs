@@ -118,7 +118,9 @@ impl Plan {
             let mut t = common.clone();
             apply_sets(&mut t, flag, sets)?;
             t.insert("integrator".into(), toml::Value::String(side.name().into()));
-            params(&t, flag)?;
+            // a value valid for one integrator only is reported against the flag that gave it
+            let what = if sets.is_empty() { format!("--set (with integrator = {})", side.name()) } else { format!("--set/{flag}") };
+            params(&t, &what)?;
             sides.push((side, t));
         }
         let mut sized = common.clone();
