@@ -15,7 +15,20 @@ fn main() {
     let t0 = std::time::Instant::now();
     let mut next = 2;
     while sim.num_cells() < n {
-        sim.step(1.0).unwrap();
+        let before = sim.state.colony.clone();
+        if let Err(e) = sim.step(1.0) {
+            let c = &sim.state.colony;
+            if let colony_sim::SimError::Overlap { a, b, .. } = e {
+                for id in [a, b] {
+                    let i = c.id.iter().position(|&x| x == id).unwrap();
+                    println!("now  id {id}: x {:.5} y {:.5} th {:.5} l {:.5}", c.x[i], c.y[i], c.theta[i], c.length[i]);
+                    if let Some(k) = before.id.iter().position(|&x| x == id) {
+                        println!("prev id {id}: x {:.5} y {:.5} th {:.5} l {:.5}", before.x[k], before.y[k], before.theta[k], before.length[k]);
+                    }
+                }
+            }
+            panic!("{e}");
+        }
         if sim.num_cells() >= next {
             next *= 2;
             let f = sim.refresh().unwrap().clone();

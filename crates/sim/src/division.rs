@@ -45,7 +45,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> usize {
         let c = &mut state.colony;
         let parent = c.id[i];
         let (x, y, th, l) = (c.x[i], c.y[i], c.theta[i], c.length[i]);
-        let (vx, vy, om) = (c.vx[i], c.vy[i], c.omega[i]);
+        let (vx, vy, om, g_parent) = (c.vx[i], c.vy[i], c.omega[i], c.growth_rate[i]);
         let (s, co) = th.sin_cos();
         let generation = state.lineage.get(parent).generation + 1;
         state.lineage.records[parent as usize].division_time = Some(time);
@@ -56,7 +56,13 @@ pub fn divide_ready(state: &mut State, params: &Params) -> usize {
             let (dx, dy) = (sign * 0.25 * l * co, sign * 0.25 * l * s);
             state.lineage.push(LineageRecord { id, parent: Some(parent), birth_time: time, division_time: None, generation, growth_rate: g });
             let c = &mut state.colony;
+            // each daughter keeps the velocity the parent's material had at its centre:
+            // rigid motion v + ω × r plus the growth stretch, (dl/dt)/4 outwards along the axis
+            // (only a predictor for the implicit integrator; the explicit one recomputes velocities)
+            let (dvx, dvy) = (vx - om * dy + sign * 0.25 * g_parent * co, vy + om * dx + sign * 0.25 * g_parent * s);
             if k == 0 {
+                c.vx[i] = dvx;
+                c.vy[i] = dvy;
                 c.x[i] = x + dx;
                 c.y[i] = y + dy;
                 c.theta[i] = theta;
@@ -66,8 +72,8 @@ pub fn divide_ready(state: &mut State, params: &Params) -> usize {
             } else {
                 c.push(x + dx, y + dy, theta, 0.5 * l, g, id);
                 let j = c.len() - 1;
-                c.vx[j] = vx;
-                c.vy[j] = vy;
+                c.vx[j] = dvx;
+                c.vy[j] = dvy;
                 c.omega[j] = om;
             }
         }

@@ -6,7 +6,8 @@
 //! sum has a fixed order, so the result is bit-identical for any thread count.
 
 use crate::colony::Colony;
-use crate::contact::{hertz_contact, Contact, RodGeom};
+use crate::contact::{Contact, RodGeom};
+use crate::contact_smoothed::smoothed_contact;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
 
@@ -37,6 +38,8 @@ pub struct ContactLaw {
     pub d0: f64,
     /// F0·√d0
     pub f0_sqrt_d0: f64,
+    /// blend angle φ_c of the smoothed torque ([`crate::contact_smoothed`]); 0 = the seed's point law
+    pub phi_c: f64,
 }
 
 impl Forces {
@@ -50,7 +53,8 @@ impl Forces {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), Contact::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
-            *out = hertz_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0);
+            let pc = smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c);
+            *out = Contact { force: [pc.f[0], pc.f[1]], torque_i: pc.f[2], torque_j: pc.f[5], overlap: pc.overlap, stiffness: pc.stiffness };
         });
         let pairs = &self.pairs;
         for v in [&mut self.fx, &mut self.fy, &mut self.torque, &mut self.relax_rate] {
@@ -146,7 +150,7 @@ mod tests {
         let mut vl = VerletList::default();
         vl.rebuild(&mut c, d0, 0.05);
         let mut f = Forces::default();
-        let law = ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt() };
+        let law = ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt(), phi_c: 0.0 };
         f.compute(&c, &vl, law);
         assert!(f.contacts > 200, "{}", f.contacts);
         let scale: f64 = f.fx.iter().map(|v| v.abs()).sum::<f64>();
@@ -167,7 +171,7 @@ mod tests {
                 let mut vl = VerletList::default();
                 vl.rebuild(&mut c, d0, 0.05);
                 let mut f = Forces::default();
-                f.compute(&c, &vl, ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt() });
+                f.compute(&c, &vl, ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt(), phi_c: 0.0 });
                 (f.fx, f.fy, f.torque, f.max_overlap)
             })
         };

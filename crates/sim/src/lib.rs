@@ -10,6 +10,7 @@
 
 pub mod colony;
 pub mod contact;
+pub mod contact_smoothed;
 pub mod division;
 pub mod forces;
 pub mod geometry;

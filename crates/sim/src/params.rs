@@ -57,6 +57,7 @@ pub struct Params {
     pub implicit_growth_per_step: f64,
     pub implicit_tolerance: f64,
     pub implicit_max_iterations: u64,
+    pub contact_blend_angle: f64,
 }
 
 impl Default for Params {
@@ -79,9 +80,10 @@ impl Default for Params {
             max_displacement: 0.01,
             skin: 0.5,
             max_overlap: 0.5,
-            implicit_growth_per_step: 0.1,
-            implicit_tolerance: 1e-3,
+            implicit_growth_per_step: 0.05,
+            implicit_tolerance: 3e-2,
             implicit_max_iterations: 30,
+            contact_blend_angle: 0.02,
         }
     }
 }
@@ -112,9 +114,10 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
     FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 1" },
-    FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.1" },
-    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: largest per-cell force residual relative to the mean contact force. Range (0, 0.1]. Default 1e-3" },
+    FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.05" },
+    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 10×). Range (0, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
+    FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0.02" },
 ];
 
 /// A configuration problem, naming the field and what was expected.
@@ -206,6 +209,13 @@ impl Params {
         check(pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0, "implicit_growth_per_step", self.implicit_growth_per_step, "a number in (0, 10]")?;
         check(pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1, "implicit_tolerance", self.implicit_tolerance, "a number in (0, 0.1]")?;
         check(self.implicit_max_iterations >= 1, "implicit_max_iterations", self.implicit_max_iterations, "an integer ≥ 1")?;
+        check(self.contact_blend_angle.is_finite() && (0.0..=0.5).contains(&self.contact_blend_angle), "contact_blend_angle", self.contact_blend_angle, "a number in [0, 0.5]")?;
+        check(
+            self.integrator == IntegratorKind::Explicit || self.contact_blend_angle > 0.0,
+            "contact_blend_angle",
+            self.contact_blend_angle,
+            "> 0 with integrator = implicit (the closest-point torque flips sign at parallel alignment, where Newton's method cannot converge)",
+        )?;
         match (self.initial, &self.initial_csv) {
             (InitialKind::Csv, None) => {
                 return Err(ParamsError::Invalid { field: "initial_csv", value: "(none)".into(), expected: "a CSV path when initial = csv" })

@@ -1,7 +1,9 @@
 //! Geometric queries between rod backbones (2D segments).
 
+pub mod distance_point_segment;
 pub mod distance_segment_segment;
 
+pub use distance_point_segment::{closest_point_on_segment, PointSegmentClosest};
 pub use distance_segment_segment::{closest_points_segment_segment, SegmentClosest};
 
 /// A 2D vector as a plain pair; the hot loops stay free of abstractions.

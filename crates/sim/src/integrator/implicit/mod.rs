@@ -14,8 +14,13 @@
 //! by conjugate gradients with a block-Jacobi (3×3 per cell) preconditioner; an
 //! Armijo backtracking line search on Φ keeps every iteration a descent step. The
 //! start is the explicit predictor q_n + Δt·v_{n−1} (warm start from the last step's
-//! velocities). Converged when every cell's residual force
-//! |r_F| + 2|r_τ|/l (r = −∇Φ) is below `implicit_tolerance` times the mean contact force.
+//! velocities). Converged when the rms of the per-cell residual force
+//! |r_F| + 2|r_τ|/l (r = −∇Φ) is below `implicit_tolerance` times the mean contact
+//! force and no cell's is above 10× that. Each Newton update is capped so that no
+//! backbone point moves more than 0.25·d0 (no rod can pass through another), and
+//! extended (doubled while Φ keeps falling) when Φ drops by more than its quadratic
+//! model predicts (soft, buckling modes the Gauss–Newton matrix sees as stiff).
+//! A predictor that puts any pair deeper than 0.3·d0 is replaced by q_n.
 //!
 //! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt) so that the
 //! configuration after the step is relaxed against the lengths it is reported
@@ -44,6 +49,15 @@ const ARMIJO: f64 = 1e-4;
 /// CG stops when ‖residual‖ < CG_RELATIVE·‖r‖ (inexact Newton) or after CG_MAX iterations.
 const CG_RELATIVE: f64 = 1e-2;
 const CG_MAX: usize = 200;
+/// The largest single-cell residual allowed, in units of the rms tolerance.
+const MAX_FACTOR: f64 = 10.0;
+/// A predictor with an overlap above this (in d0) is replaced by the last configuration.
+const PREDICTOR_OVERLAP: f64 = 0.3;
+/// Largest displacement of a backbone point in one Newton iteration, in d0.
+const MAX_MOVE: f64 = 0.25;
+/// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
+const EXPAND: f64 = 0.75;
+const MAX_EXPANSIONS: usize = 4;
 /// Reference-force floor: the Hertz force at overlap 1e-4·d0 (used when nothing touches).
 const FORCE_FLOOR_OVERLAP: f64 = 1e-4;
 
@@ -59,8 +73,12 @@ pub struct SolverStats {
     pub rebuilds: u64,
     /// steps accepted without meeting the tolerance (after MAX_RETRIES halvings)
     pub unconverged: u64,
-    /// solves ended because the update fell below the tolerance (a kink of U)
+    /// solves ended because the update fell below the tolerance
     pub stalled: u64,
+    /// line-search steps extended beyond the Newton step
+    pub expansions: u64,
+    /// steps whose explicit predictor was replaced by the last configuration
+    pub predictor_rejected: u64,
 }
 
 /// Backward Euler with a Newton–CG solve; see the module documentation.
@@ -87,7 +105,6 @@ struct CgBuffers {
     d: Vec<V3>,
     ad: Vec<V3>,
     blocks: Vec<[f64; 6]>,
-    scratch: Vec<[f64; 2]>,
 }
 
 fn read_q(c: &Colony, q: &mut Vec<V3>) {
@@ -146,9 +163,10 @@ impl BackwardEuler {
     }
 
     /// Preconditioned CG for A·p = r; returns the iterations used.
-    fn solve_direction(&mut self, list: &VerletList) -> usize {
+    fn solve_direction(&mut self, list: &VerletList, law: ContactLaw) -> usize {
         let n = self.r.len();
         let b = &mut self.cg;
+        self.cur.compute_hessian(list, law);
         self.cur.diagonal_blocks(list, &self.m_inv_dt, &mut b.blocks);
         for v in [&mut b.res, &mut b.z, &mut b.d, &mut b.ad, &mut self.p] {
             v.resize(n, [0.0; 3]);
@@ -165,9 +183,10 @@ impl BackwardEuler {
         let mut it = 0;
         while it < CG_MAX {
             it += 1;
-            self.cur.apply(list, &self.m_inv_dt, &b.d, &mut b.scratch, &mut b.ad);
+            self.cur.apply(list, &b.blocks, &b.d, &mut b.ad);
             let dad = dot(&b.d, &b.ad);
             if dad.is_nan() || dad <= 0.0 {
+                // cannot happen for the PSD Gauss–Newton matrix but for rounding: stop here
                 break;
             }
             let a = rz / dad;
@@ -195,12 +214,67 @@ impl BackwardEuler {
         it
     }
 
-    /// Largest per-cell residual |r_F| + 2·max(|r_τ| − s_i, 0)/l, where s_i is the
-    /// torque a cell's pairs on the kink of U may still flip (the distance of the
-    /// residual from the subdifferential).
+    /// Largest per-cell residual |r_F| + 2|r_τ|/l (the torque as a force at the rod's tip).
     fn residual_norm(&self, c: &Colony) -> f64 {
-        let (r, s) = (&self.r, &self.cur.kink_slack);
-        det_max(r.len(), |i| (r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * (r[i][2].abs() - s[i]).max(0.0) / c.length[i])
+        let r = &self.r;
+        det_max(r.len(), |i| (r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * r[i][2].abs() / c.length[i])
+    }
+
+    /// Root-mean-square of the same per-cell residual.
+    fn residual_rms(&self, c: &Colony) -> f64 {
+        let r = &self.r;
+        let n = r.len().max(1) as f64;
+        (linalg::det_sum(r.len(), |i| ((r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * r[i][2].abs() / c.length[i]).powi(2)) / n).sqrt()
+    }
+
+    /// Converged: rms residual ≤ tol·f_ref and no cell's residual above MAX_FACTOR·tol·f_ref.
+    /// (A max-norm test alone lets one rod in a slow buckling mode hold the whole colony's
+    /// solve: Newton iterations per step then grow with N.)
+    fn converged(&self, c: &Colony, tol: f64, f_ref: f64) -> bool {
+        self.residual_norm(c) <= MAX_FACTOR * tol * f_ref && self.residual_rms(c) <= tol * f_ref
+    }
+
+    /// Φ(q + α·p) − Φ(q) with the trial evaluation left in `self.trial` and the trial
+    /// configuration in `c` and `self.qt`; None when the trial leaves the neighbour list.
+    fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Option<f64> {
+        let (q, p) = (&self.q, &self.p);
+        self.qt.resize(q.len(), [0.0; 3]);
+        self.qt.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
+        write_q(c, &self.qt);
+        if list.needs_rebuild(c, law.d0) {
+            return None;
+        }
+        self.trial.compute(c, list, law);
+        self.stats.evaluations += 1;
+        // ΔΦ = ΔU + (1/2Δt)[2α pᵀM⁻¹(q − q_n) + α² pᵀM⁻¹p], summed pair by pair / cell by cell
+        let (q, qn, m, p) = (&self.q, &self.qn, &self.m_inv_dt, &self.p);
+        let d_inertia = linalg::det_sum(q.len(), |i| {
+            let mut s = 0.0;
+            for k in 0..3 {
+                s += m[i][k] * p[i][k] * (2.0 * alpha * (q[i][k] - qn[i][k]) + alpha * alpha * p[i][k]);
+            }
+            0.5 * s
+        });
+        Some(self.cur.energy_change_to(&self.trial) + d_inertia)
+    }
+
+    /// Make the trial the current iterate.
+    fn accept(&mut self) {
+        std::mem::swap(&mut self.cur, &mut self.trial);
+        std::mem::swap(&mut self.q, &mut self.qt);
+        self.residual();
+    }
+
+    /// Rebuild the list at the current iterate and re-evaluate there.
+    fn rebuild_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
+        write_q(c, &self.q);
+        let perm = rebuild(c, list, law, skin);
+        self.permute_all(&perm);
+        read_q(c, &mut self.q);
+        self.cur.compute(c, list, law);
+        self.stats.evaluations += 1;
+        self.stats.rebuilds += 1;
+        self.residual();
     }
 
     /// Minimise Φ from the configuration in `c`; true when converged (see
@@ -214,70 +288,58 @@ impl BackwardEuler {
         read_q(c, &mut self.q);
         self.cur.compute(c, list, law);
         self.stats.evaluations += 1;
+        if self.cur.max_overlap() > PREDICTOR_OVERLAP * law.d0 {
+            // the explicit predictor pushed rods deep into each other (a rod that moved
+            // fast in the last step): start from the last configuration instead, since a
+            // deep enough overlap (crossed backbones) has no force left to undo it
+            self.stats.predictor_rejected += 1;
+            write_q(c, &self.qn);
+            if list.needs_rebuild(c, law.d0) {
+                let perm = rebuild(c, list, law, skin);
+                self.permute_all(&perm);
+                self.stats.rebuilds += 1;
+            }
+            read_q(c, &mut self.q);
+            self.cur.compute(c, list, law);
+            self.stats.evaluations += 1;
+        }
         self.residual();
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
+        let max_move = MAX_MOVE * law.d0;
         for _ in 0..max_it {
             let f_ref = self.cur.mean_force.max(floor);
-            if self.residual_norm(c) <= tol * f_ref {
+            if self.converged(c, tol, f_ref) {
+                write_q(c, &self.q);
                 return true;
             }
             // update tolerance: tol times the overlap that carries the reference force
             let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
             self.stats.newton_iterations += 1;
-            self.stats.cg_iterations += self.solve_direction(list) as u64;
-            let mut alpha = 1.0;
+            self.stats.cg_iterations += self.solve_direction(list, law) as u64;
+            let size = step_size(c, &self.p);
+            // a trust region in displacement: no backbone point moves more than MAX_MOVE·d0
+            // per iteration (a longer step could carry a rod through another)
+            let mut alpha = if size > max_move { max_move / size } else { 1.0 };
             let mut rebuilt = false;
-            loop {
-                let (q, p) = (&self.q, &self.p);
-                self.qt.resize(q.len(), [0.0; 3]);
-                self.qt.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
-                write_q(c, &self.qt);
-                if list.needs_rebuild(c, law.d0) {
+            let mut accepted = None;
+            while alpha * size > x_tol {
+                let slope = dot(&self.r, &self.p);
+                let Some(d_phi) = self.trial(c, list, law, alpha) else {
                     if !rebuilt {
-                        // rebuild at the accepted iterate and re-evaluate there, so the
-                        // energy change below compares the same pair set
-                        write_q(c, &self.q);
-                        let perm = rebuild(c, list, law, skin);
-                        self.permute_all(&perm);
-                        read_q(c, &mut self.q);
-                        self.cur.compute(c, list, law);
-                        self.stats.evaluations += 1;
-                        self.stats.rebuilds += 1;
-                        self.residual();
+                        // rebuild at the accepted iterate, so the energy change compares the same pair set
+                        self.rebuild_here(c, list, law, skin);
                         rebuilt = true;
                     } else {
                         alpha *= 0.5;
                         self.stats.backtracks += 1;
                     }
                     continue;
-                }
-                self.trial.compute(c, list, law);
-                self.stats.evaluations += 1;
-                // ΔΦ = ΔU + (1/2Δt)[2α pᵀM⁻¹(q − q_n) + α² pᵀM⁻¹p], summed pair by pair / cell by cell
-                let (q, qn, m) = (&self.q, &self.qn, &self.m_inv_dt);
-                let d_inertia = linalg::det_sum(q.len(), |i| {
-                    let mut s = 0.0;
-                    for k in 0..3 {
-                        s += m[i][k] * p[i][k] * (2.0 * alpha * (q[i][k] - qn[i][k]) + alpha * alpha * p[i][k]);
-                    }
-                    0.5 * s
-                });
-                let d_phi = self.cur.energy_change_to(&self.trial) + d_inertia;
-                let slope = dot(&self.r, p);
+                };
                 // allowance for rounding in the sums (relative 1e-13 of the energy scale)
-                let noise = 1e-13 * (self.cur.energy() + d_inertia.abs());
-                let update = alpha * step_size(c, p);
+                let noise = 1e-13 * (self.cur.energy() + self.trial.energy());
                 if d_phi <= -ARMIJO * alpha * slope + noise {
-                    std::mem::swap(&mut self.cur, &mut self.trial);
-                    std::mem::swap(&mut self.q, &mut self.qt);
-                    self.residual();
-                    if update <= x_tol {
-                        // the iterates have stopped moving: a minimum of Φ at a kink of U
-                        // (nearly parallel rods switch contact point), where the residual
-                        // is a subgradient and need not vanish
-                        self.stats.stalled += 1;
-                        return true;
-                    }
+                    self.accept();
+                    accepted = Some((alpha, d_phi <= -EXPAND * alpha * slope));
                     break;
                 }
                 // quadratic backtracking: the minimiser of the parabola through Φ(0), Φ'(0) = −slope
@@ -285,15 +347,36 @@ impl BackwardEuler {
                 let a_q = slope * alpha * alpha / (2.0 * (d_phi + slope * alpha));
                 alpha = if a_q.is_finite() { a_q.clamp(0.1 * alpha, 0.5 * alpha) } else { 0.5 * alpha };
                 self.stats.backtracks += 1;
-                if update <= x_tol {
-                    write_q(c, &self.q);
-                    self.stats.stalled += 1;
-                    return true;
+            }
+            let Some((mut total, better_than_model)) = accepted else {
+                // the iterates have stopped moving (a minimum within the update tolerance)
+                write_q(c, &self.q);
+                self.stats.stalled += 1;
+                return true;
+            };
+            if better_than_model {
+                // Φ fell by much more than its quadratic model predicted: the Hessian
+                // overestimates the curvature along p (a soft or buckling mode), so keep
+                // going along p, doubling the step while Φ keeps falling
+                for _ in 0..MAX_EXPANSIONS {
+                    let slope = dot(&self.r, &self.p);
+                    if slope <= 0.0 || 2.0 * total * size > max_move {
+                        break;
+                    }
+                    match self.trial(c, list, law, total) {
+                        Some(d_phi) if d_phi <= -ARMIJO * total * slope => {
+                            self.accept();
+                            self.stats.expansions += 1;
+                            total *= 2.0;
+                        }
+                        _ => break,
+                    }
                 }
             }
+            write_q(c, &self.q);
         }
         let f_ref = self.cur.mean_force.max(floor);
-        self.residual_norm(c) <= tol * f_ref
+        self.converged(c, tol, f_ref)
     }
 }
 
@@ -323,6 +406,8 @@ impl Integrator for BackwardEuler {
             ("rebuilds", s.rebuilds),
             ("unconverged", s.unconverged),
             ("stalled", s.stalled),
+            ("expansions", s.expansions),
+            ("predictor_rejected", s.predictor_rejected),
         ]
     }
 

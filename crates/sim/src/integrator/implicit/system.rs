@@ -1,15 +1,18 @@
 //! The contact energy, its gradient and its Gauss–Newton Hessian at one configuration.
 //!
-//! Energy (Hertz): U = Σ_c (2/5)·F0·√d0·h_c^{5/2}. Its negative gradient with respect
-//! to the generalised coordinates q = (x_i, y_i, θ_i) is the contact force and torque of
-//! [`crate::contact::hertz_contact`] (envelope theorem: the closest-point parameters are
-//! stationary, so ∂δ/∂q is taken at fixed contact points), i.e. f_c = E'(h_c)·∇h_c with
-//! E'(h) = F0√d0 h^{3/2} = |F_c|, and the 6-vector f_c = (F, τ_i, −F, τ_j) on the two rods.
+//! Energy: U = Σ_c U_c, the pair energies of [`crate::contact_smoothed`] (the Hertz
+//! law (2/5)·F0·√d0·h^{5/2}, with the torque blended to a line contact below the
+//! angle φ_c). The generalised force −∂U/∂q, q = (x_i, y_i, θ_i), comes with each
+//! pair (tested against finite differences there).
 //!
-//! Hessian: ∇²E_c = E''(h)·∇h∇hᵀ + E'(h)·∇²h. The first term is positive semidefinite
-//! (E'' = k = (3/2)F0√d0√h ≥ 0); the second carries the curvature of the distance and
-//! is indefinite, so it is dropped (Gauss–Newton). With ∇h = −f_c/|F_c| the kept term is
-//! H_c = k_c·g_c g_cᵀ, g_c = f_c/|F_c|, a rank-one 6×6 block per touching pair.
+//! Hessian: ∇²U_c = Σ_t u''(h_t)·∇h_t∇h_tᵀ + (terms with the curvature of the
+//! distance and of the blend weight). The first sum is positive semidefinite and is
+//! kept (Gauss–Newton); the distance curvature is indefinite and dropped; the blend
+//! curvature enters as a positive bound in the relative rotation. Each pair gives a
+//! 6×6 PSD block Σ_t k_t g_t g_tᵀ, stored as its three 3×3 blocks (ii, ij, jj); the
+//! matrix A = M⁻¹/Δt + H is applied cell by cell, A_ii·v_i + Σ_j A_ij·v_j, with the
+//! diagonal blocks A_ii summed once per Newton iteration (they are also the
+//! block-Jacobi preconditioner).
 //!
 //! Everything is evaluated in the fixed-order two-pass scheme of [`crate::forces`]
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
@@ -17,7 +20,8 @@
 
 use super::linalg::{det_sum, V3};
 use crate::colony::Colony;
-use crate::contact::{hertz_contact, RodGeom};
+use crate::contact::RodGeom;
+use crate::contact_smoothed::{smoothed_contact, PairContact};
 use crate::forces::{ContactLaw, MIN_CHUNK};
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
@@ -25,60 +29,59 @@ use rayon::prelude::*;
 /// One pair of the Verlet list at the current configuration.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PairTerm {
-    /// unit generalised direction g_c = f_c/|F_c|: (x_i, y_i, θ_i, x_j, y_j, θ_j)
-    pub g: [f64; 6],
-    /// contact stiffness k_c = dF/dh (0 when not touching)
-    pub k: f64,
-    /// Hertz energy (2/5)·|F|·h of the pair (0 when not touching)
-    pub energy: f64,
-    /// |F_c|
-    pub force: f64,
-    /// the generalised force f_c on i (first three) and j (last three)
+    /// the generalised force on i (first three) and j (last three)
     pub f: [f64; 6],
-    /// kink stiffness of the relative rotation θ_i − θ_j (see [`kink_stiffness`])
-    pub kr: f64,
-    /// |τ| on both rods when the pair sits on the kink (relative angle < [`KINK_CONVERGED`]),
-    /// else 0: there the torque is only defined up to a flip of sign
-    pub kink_torque: [f64; 2],
+    /// the pair energy (0 when not touching)
+    pub energy: f64,
+    /// |F| of the closest-point contact (0 when not touching)
+    pub force: f64,
+    /// closest-point overlap h (0 when not touching)
+    pub overlap: f64,
 }
 
-/// Relative angle (rad) within which a pair counts as sitting on the kink for the
-/// convergence test: its torque may flip sign (the subgradient of U spans ±|τ|).
-pub const KINK_CONVERGED: f64 = 1e-3;
-
-/// Relative angle below which a side-by-side pair counts as sitting on the kink of U.
-pub const KINK_ANGLE: f64 = 0.1;
-/// Floor of the relative angle in the secant (caps the kink stiffness).
-pub const KINK_FLOOR: f64 = 1e-4;
-
-/// Secant stiffness of the kink of U at parallel alignment.
-///
-/// For two nearly parallel rods side by side the closest backbone points sit at
-/// one end of the shared interval and jump to the other end as the relative angle
-/// φ changes sign, so U ≈ U0 + a·|φ| has a kink at φ = 0 (the torque flips sign).
-/// A Newton model built from the gradient on one side overshoots it and the line
-/// search then crawls. Adding the secant curvature a/|φ| of the kink to the model
-/// in the relative rotation (θ_i − θ_j) sends a Newton step to the kink instead,
-/// as iteratively reweighted least squares does for |φ|. Only the model (the search
-/// direction) changes; the energy, forces and the solution are those of the Hertz law.
-#[inline]
-/// Returns the stiffness and the relative angle φ ∈ [0, π/2].
-pub fn kink_stiffness(torque_i: f64, torque_j: f64, axis_i: [f64; 2], axis_j: [f64; 2]) -> (f64, f64) {
-    let sin = (axis_i[0] * axis_j[1] - axis_i[1] * axis_j[0]).abs();
-    let cos = (axis_i[0] * axis_j[0] + axis_i[1] * axis_j[1]).abs();
-    let phi = sin.atan2(cos);
-    let k = if phi < KINK_ANGLE { 0.5 * (torque_i.abs() + torque_j.abs()) / phi.max(KINK_FLOOR) } else { 0.0 };
-    (k, phi)
+/// The Gauss–Newton Hessian block of one pair: ii and jj packed symmetric
+/// [00, 01, 02, 11, 12, 22], ij row-major.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PairBlock {
+    pub ii: [f64; 6],
+    pub ij: [f64; 9],
+    pub jj: [f64; 6],
+    pub touching: bool,
 }
 
-/// Energy, forces and Hessian data of one configuration.
+impl PairBlock {
+    fn from_contact(pc: &PairContact) -> PairBlock {
+        let mut b = PairBlock { touching: pc.n_terms > 0, ..PairBlock::default() };
+        for t in &pc.terms[..pc.n_terms] {
+            let (g, k) = (&t.g, t.k);
+            let sym = |o: usize, out: &mut [f64; 6]| {
+                out[0] += k * g[o] * g[o];
+                out[1] += k * g[o] * g[o + 1];
+                out[2] += k * g[o] * g[o + 2];
+                out[3] += k * g[o + 1] * g[o + 1];
+                out[4] += k * g[o + 1] * g[o + 2];
+                out[5] += k * g[o + 2] * g[o + 2];
+            };
+            sym(0, &mut b.ii);
+            sym(3, &mut b.jj);
+            for r in 0..3 {
+                for c in 0..3 {
+                    b.ij[3 * r + c] += k * g[r] * g[3 + c];
+                }
+            }
+        }
+        b
+    }
+}
+
+/// Energy, forces and (optionally) Hessian blocks of one configuration.
 #[derive(Clone, Debug, Default)]
 pub struct Evaluation {
     pub pairs: Vec<PairTerm>,
+    /// per pair, filled by [`Evaluation::compute_hessian`]
+    pub blocks: Vec<PairBlock>,
     /// contact force and torque on each cell (−∂U/∂q_i)
     pub force: Vec<V3>,
-    /// per cell: twice the summed |τ| of its pairs on the kink (how far the torque may move)
-    pub kink_slack: Vec<f64>,
     /// number of touching pairs and their mean force magnitude (fixed-order sum)
     pub contacts: usize,
     pub mean_force: f64,
@@ -86,28 +89,41 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// Evaluate every pair of `list` on the configuration held by `c`.
-    pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
+    fn geometry(&mut self, c: &Colony, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
         self.geom.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+    }
+
+    /// Evaluate energies and forces of every pair of `list` on the configuration held by `c`.
+    pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
+        self.geometry(c, law);
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
-            let (ga, gb) = (&geom[p[0] as usize], &geom[p[1] as usize]);
-            let ct = hertz_contact(ga, gb, law.f0_sqrt_d0, law.d0);
-            let mag = (ct.force[0] * ct.force[0] + ct.force[1] * ct.force[1]).sqrt();
-            *out = if ct.overlap > 0.0 && mag > 0.0 {
-                let f = [ct.force[0], ct.force[1], ct.torque_i, -ct.force[0], -ct.force[1], ct.torque_j];
-                let inv = 1.0 / mag;
-                let (kr, phi) = kink_stiffness(ct.torque_i, ct.torque_j, ga.axis, gb.axis);
-                let kink_torque = if phi < KINK_CONVERGED { [ct.torque_i.abs(), ct.torque_j.abs()] } else { [0.0; 2] };
-                PairTerm { g: f.map(|v| v * inv), k: ct.stiffness, energy: 0.4 * mag * ct.overlap, force: mag, f, kr, kink_torque }
+            let pc = smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c);
+            *out = if pc.overlap > 0.0 { PairTerm { f: pc.f, energy: pc.energy, force: pc.f[0].hypot(pc.f[1]), overlap: pc.overlap } } else { PairTerm::default() };
+        });
+        self.gather_forces(list);
+    }
+
+    /// The Gauss–Newton blocks of every pair at the configuration of the last
+    /// [`Evaluation::compute`] (which `c` must still hold).
+    pub fn compute_hessian(&mut self, list: &VerletList, law: ContactLaw) {
+        let geom = &self.geom;
+        self.blocks.resize(list.pairs.len(), PairBlock::default());
+        self.blocks.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).zip(self.pairs.par_iter()).for_each(|((out, p), pt)| {
+            *out = if pt.force > 0.0 || pt.energy > 0.0 {
+                PairBlock::from_contact(&smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c))
             } else {
-                PairTerm::default()
+                PairBlock::default()
             };
         });
+    }
+
+    fn gather_forces(&mut self, list: &VerletList) {
         let pairs = &self.pairs;
+        let n = list.adj_start.len().saturating_sub(1);
         self.force.resize(n, [0.0; 3]);
         self.force.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| {
             let mut s = [0.0; 3];
@@ -120,15 +136,7 @@ impl Evaluation {
             }
             *out = s;
         });
-        self.kink_slack.resize(n, 0.0);
-        self.kink_slack.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| {
-            let mut s = 0.0;
-            for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                s += 2.0 * pairs[(e >> 1) as usize].kink_torque[(e & 1) as usize];
-            }
-            *out = s;
-        });
-        self.contacts = det_sum(pairs.len(), |k| if pairs[k].k > 0.0 { 1.0 } else { 0.0 }) as usize;
+        self.contacts = det_sum(pairs.len(), |k| if pairs[k].force > 0.0 { 1.0 } else { 0.0 }) as usize;
         let total = det_sum(pairs.len(), |k| pairs[k].force);
         self.mean_force = if self.contacts > 0 { total / self.contacts as f64 } else { 0.0 };
     }
@@ -141,64 +149,71 @@ impl Evaluation {
         det_sum(a.len(), |k| b[k].energy - a[k].energy)
     }
 
+    /// The largest overlap of any pair.
+    pub fn max_overlap(&self) -> f64 {
+        super::linalg::det_max(self.pairs.len(), |k| self.pairs[k].overlap)
+    }
+
     /// Σ_c E_c, the total contact energy.
     pub fn energy(&self) -> f64 {
         det_sum(self.pairs.len(), |k| self.pairs[k].energy)
     }
 
-    /// out = (diag(m_inv_dt) + H)·v, H the Gauss–Newton Hessian plus the kink terms
-    /// kr·(e_θi − e_θj)(e_θi − e_θj)ᵀ. `scratch` holds two values per pair.
-    pub fn apply(&self, list: &VerletList, m_inv_dt: &[V3], v: &[V3], scratch: &mut Vec<[f64; 2]>, out: &mut [V3]) {
-        scratch.resize(self.pairs.len(), [0.0; 2]);
-        scratch.par_iter_mut().with_min_len(MIN_CHUNK).zip(self.pairs.par_iter()).zip(list.pairs.par_iter()).for_each(|((s, pt), p)| {
-            *s = if pt.k > 0.0 {
-                let (vi, vj) = (&v[p[0] as usize], &v[p[1] as usize]);
-                let g = &pt.g;
-                [pt.k * (g[0] * vi[0] + g[1] * vi[1] + g[2] * vi[2] + g[3] * vj[0] + g[4] * vj[1] + g[5] * vj[2]), pt.kr * (vi[2] - vj[2])]
-            } else {
-                [0.0; 2]
-            };
-        });
-        let (pairs, scratch) = (&self.pairs, &*scratch);
+    /// The 3×3 diagonal blocks of diag(m_inv_dt) + H, packed [00, 01, 02, 11, 12, 22]
+    /// (also the block-Jacobi preconditioner). Needs [`Evaluation::compute_hessian`].
+    pub fn diagonal_blocks(&self, list: &VerletList, m_inv_dt: &[V3], out: &mut Vec<[f64; 6]>) {
+        out.resize(m_inv_dt.len(), [0.0; 6]);
+        let blocks = &self.blocks;
         out.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, o)| {
             let m = &m_inv_dt[i];
-            let mut s = [m[0] * v[i][0], m[1] * v[i][1], m[2] * v[i][2]];
+            let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
             for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                let k = (e >> 1) as usize;
-                let [w, wr] = scratch[k];
-                if w != 0.0 {
-                    let g = &pairs[k].g[3 * (e & 1) as usize..];
-                    s[0] += w * g[0];
-                    s[1] += w * g[1];
-                    s[2] += w * g[2];
-                    s[2] += if e & 1 == 0 { wr } else { -wr };
+                let b = &blocks[(e >> 1) as usize];
+                if b.touching {
+                    let s = if e & 1 == 0 { &b.ii } else { &b.jj };
+                    for k in 0..6 {
+                        d[k] += s[k];
+                    }
                 }
             }
-            *o = s;
+            *o = d;
         });
     }
 
-    /// The 3×3 diagonal blocks of diag(m_inv_dt) + H, packed [00, 01, 02, 11, 12, 22]
-    /// (the block-Jacobi preconditioner).
-    pub fn diagonal_blocks(&self, list: &VerletList, m_inv_dt: &[V3], out: &mut Vec<[f64; 6]>) {
-        out.resize(m_inv_dt.len(), [0.0; 6]);
-        let pairs = &self.pairs;
+    /// out = A·v with A = diag blocks `diag` (from [`Evaluation::diagonal_blocks`]) plus
+    /// the off-diagonal pair blocks: out_i = A_ii v_i + Σ_j A_ij v_j.
+    pub fn apply(&self, list: &VerletList, diag: &[[f64; 6]], v: &[V3], out: &mut [V3]) {
+        let blocks = &self.blocks;
         out.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, o)| {
-            let m = &m_inv_dt[i];
-            let mut b = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
+            let (d, x) = (&diag[i], &v[i]);
+            let mut s = [
+                d[0] * x[0] + d[1] * x[1] + d[2] * x[2],
+                d[1] * x[0] + d[3] * x[1] + d[4] * x[2],
+                d[2] * x[0] + d[4] * x[1] + d[5] * x[2],
+            ];
             for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                let pt = &pairs[(e >> 1) as usize];
-                if pt.k > 0.0 {
-                    let g = &pt.g[3 * (e & 1) as usize..];
-                    b[0] += pt.k * g[0] * g[0];
-                    b[1] += pt.k * g[0] * g[1];
-                    b[2] += pt.k * g[0] * g[2];
-                    b[3] += pt.k * g[1] * g[1];
-                    b[4] += pt.k * g[1] * g[2];
-                    b[5] += pt.k * g[2] * g[2] + pt.kr;
+                let k = (e >> 1) as usize;
+                let b = &blocks[k];
+                if !b.touching {
+                    continue;
+                }
+                let p = &list.pairs[k];
+                let m = &b.ij;
+                if e & 1 == 0 {
+                    // i is the pair's first cell: A_ij v_j
+                    let y = &v[p[1] as usize];
+                    s[0] += m[0] * y[0] + m[1] * y[1] + m[2] * y[2];
+                    s[1] += m[3] * y[0] + m[4] * y[1] + m[5] * y[2];
+                    s[2] += m[6] * y[0] + m[7] * y[1] + m[8] * y[2];
+                } else {
+                    // i is the second cell: A_ji = A_ijᵀ applied to v of the first
+                    let y = &v[p[0] as usize];
+                    s[0] += m[0] * y[0] + m[3] * y[1] + m[6] * y[2];
+                    s[1] += m[1] * y[0] + m[4] * y[1] + m[7] * y[2];
+                    s[2] += m[2] * y[0] + m[5] * y[1] + m[8] * y[2];
                 }
             }
-            *o = b;
+            *o = s;
         });
     }
 }
@@ -228,7 +243,7 @@ mod tests {
     /// central finite differences of the summed pair energies in x, y and θ.
     #[test]
     fn forces_are_minus_the_energy_gradient() {
-        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt() };
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.0 };
         let mut c = pair_colony();
         let (e0, vl) = eval(&mut c, law);
         assert!(e0.contacts >= 2, "{}", e0.contacts);
@@ -261,7 +276,7 @@ mod tests {
     /// under a small displacement v along the normal (two rods, one contact).
     #[test]
     fn gauss_newton_hessian_matches_the_normal_stiffness() {
-        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt() };
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.0 };
         let mut c = Colony::default();
         c.push(0.0, 0.0, 0.0, 1.0, 0.0, 0);
         c.push(0.0, 0.092, 0.0, 1.0, 0.0, 1);
@@ -271,9 +286,12 @@ mod tests {
         let eps = 1e-9;
         let v = vec![[0.0; 3], [0.0, eps, 0.0]];
         let zero = vec![[0.0; 3]; 2];
-        assert_eq!(e0.pairs[0].kr, 0.0, "parallel centred rods exert no torque, so no kink term");
         let mut hv = vec![[0.0; 3]; 2];
-        e0.apply(&vl, &zero, &v, &mut Vec::new(), &mut hv);
+        let mut e0 = e0;
+        e0.compute_hessian(&vl, law);
+        let mut diag = Vec::new();
+        e0.diagonal_blocks(&vl, &zero, &mut diag);
+        e0.apply(&vl, &diag, &v, &mut hv);
         let mut c2 = c.clone();
         c2.y[1] += eps;
         let mut e1 = Evaluation::default();
@@ -287,5 +305,53 @@ mod tests {
         // and the value is the Hertz stiffness (3/2) F0 √d0 √h times the displacement
         let h: f64 = 0.1 - 0.092;
         assert!((hv[1][1] - 1.5 * law.f0_sqrt_d0 * h.sqrt() * eps).abs() < 1e-9 * hv[1][1].abs());
+    }
+
+    /// A·v cell by cell from the packed blocks equals the dense sum over pairs and
+    /// Hessian terms Σ_t k_t g_t (g_t·v_pair) plus the mass term (a jammed patch of
+    /// rods, nearly parallel so the blended terms are exercised).
+    #[test]
+    fn block_apply_equals_the_dense_sum_of_rank_one_terms() {
+        use crate::rng::{uniform, Purpose};
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.05 };
+        let mut c = Colony::default();
+        for i in 0..60u64 {
+            let u = |k| uniform(3, i, Purpose::Initial, k);
+            c.push((i % 6) as f64 * 0.6 + 0.05 * u(0), (i / 6) as f64 * 0.093 + 0.004 * u(1), 0.06 * (u(2) - 0.5), 0.6 + 0.2 * u(3), 0.0, i);
+        }
+        let (mut e, vl) = eval(&mut c, law);
+        assert!(e.contacts > 60, "{}", e.contacts);
+        e.compute_hessian(&vl, law);
+        let n = c.len();
+        let m: Vec<V3> = (0..n).map(|i| [1.0 + i as f64, 2.0, 0.5]).collect();
+        let v: Vec<V3> = (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
+        let mut diag = Vec::new();
+        e.diagonal_blocks(&vl, &m, &mut diag);
+        let mut got = vec![[0.0; 3]; n];
+        e.apply(&vl, &diag, &v, &mut got);
+        let mut want: Vec<V3> = (0..n).map(|i| [m[i][0] * v[i][0], m[i][1] * v[i][1], m[i][2] * v[i][2]]).collect();
+        let mut blended = 0;
+        for p in &vl.pairs {
+            let (i, j) = (p[0] as usize, p[1] as usize);
+            let ga = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0);
+            let gb = RodGeom::new(c.x[j], c.y[j], c.theta[j], c.length[j], law.d0);
+            let pc = smoothed_contact(&ga, &gb, law.f0_sqrt_d0, law.d0, law.phi_c);
+            blended += (pc.n_terms > 1) as usize;
+            let vp = [v[i][0], v[i][1], v[i][2], v[j][0], v[j][1], v[j][2]];
+            for t in &pc.terms[..pc.n_terms] {
+                let s = t.k * (0..6).map(|k| t.g[k] * vp[k]).sum::<f64>();
+                for k in 0..3 {
+                    want[i][k] += s * t.g[k];
+                    want[j][k] += s * t.g[3 + k];
+                }
+            }
+        }
+        assert!(blended > 20, "{blended}");
+        let scale = want.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+        for i in 0..n {
+            for k in 0..3 {
+                assert!((got[i][k] - want[i][k]).abs() < 1e-12 * scale, "{i} {k}: {} vs {}", got[i][k], want[i][k]);
+            }
+        }
     }
 }

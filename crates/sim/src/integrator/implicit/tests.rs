@@ -9,8 +9,8 @@ use crate::params::{IntegratorKind, Params};
 use crate::rng::{uniform, Purpose};
 
 fn setup(d0: f64) -> (Params, ContactLaw) {
-    let p = Params { aspect_ratio: 1.0 / d0, integrator: IntegratorKind::Implicit, ..Params::default() };
-    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt() };
+    let p = Params { aspect_ratio: 1.0 / d0, integrator: IntegratorKind::Implicit, implicit_tolerance: 1e-4, ..Params::default() };
+    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt(), phi_c: p.contact_blend_angle };
     (p, law)
 }
 
@@ -54,7 +54,7 @@ fn one_step_matches_the_scalar_backward_euler_root() {
     let want = 0.5 * (lo + hi);
     let (iy0, iy1) = if c.id[0] == 0 { (0, 1) } else { (1, 0) };
     let got = c.y[iy1] - c.y[iy0];
-    // the solve stops at a force residual of 1e-3 of the contact force: overlap error ≲ 1e-3 relative
+    // the solve stops at a force residual of 1e-4 of the contact force: overlap error ≲ 1e-4 relative
     assert!(((d0 - got) - (d0 - want)).abs() < 2e-3 * (d0 - want), "gap {got} vs {want}");
     assert!((c.y[iy0] + c.y[iy1] - gap0).abs() < 1e-12, "symmetric motion");
     assert!(c.x.iter().chain(&c.theta).all(|v| v.abs() < 1e-12));
