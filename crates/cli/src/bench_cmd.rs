@@ -2,12 +2,13 @@
 //!
 //! - contact evaluations per second on static colonies (a dense disordered
 //!   packing compressed to 80 % of its linear size, area fraction ≈ 0.86), 1 and 2 threads;
-//! - wall time to grow 1 → N rods at the seed's parameters with the explicit
-//!   integrator, 1 and 2 threads.
+//! - wall time to grow 1 → N rods at the seed's parameters with each integrator
+//!   of `--integrators` (explicit, implicit), 1 and 2 threads, side by side.
 //! Results go to stdout as a table and, with --json, as JSON.
 
 use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches, Command};
+use colony_sim::params::IntegratorKind;
 use colony_sim::forces::Forces;
 use colony_sim::initial::{defect_patch, initial_state, state_from_rods};
 use colony_sim::params::Params;
@@ -16,9 +17,10 @@ use std::time::Instant;
 
 pub fn command() -> Command {
     Command::new("bench")
-        .about("Benchmarks: contact evaluations per second on static colonies, and wall time to grow colonies (explicit integrator)")
+        .about("Benchmarks: contact evaluations per second on static colonies, and wall time to grow colonies with each integrator")
         .arg(Arg::new("static").long("static").value_name("N,...").default_value("1000,10000,25000").help("sizes of the static colonies"))
         .arg(Arg::new("grow").long("grow").value_name("N,...").default_value("1000").help("grow 1 → N rods for each N (0 or empty: skip)"))
+        .arg(Arg::new("integrators").long("integrators").value_name("NAME,...").default_value("explicit").help("integrators to grow with: explicit, implicit (comma list; grown one after the other in this run)"))
         .arg(Arg::new("threads-list").long("threads-list").value_name("T,...").default_value("1,2").help("thread counts to compare"))
         .arg(Arg::new("aspect-ratio").long("aspect-ratio").value_name("A").default_value("10").value_parser(clap::value_parser!(f64)))
         .arg(Arg::new("repeats").long("repeats").value_name("K").default_value("20").value_parser(clap::value_parser!(usize)).help("force evaluations per static measurement (the median is reported)"))
@@ -61,6 +63,7 @@ struct StaticRow {
 }
 
 struct GrowRow {
+    integrator: &'static str,
     n: usize,
     threads: usize,
     wall_s: f64,
@@ -105,27 +108,37 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
             srows.push(row);
         }
     }
+    let mut kinds = Vec::new();
+    for name in m.get_one::<String>("integrators").unwrap().split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        kinds.push(match name {
+            "explicit" => IntegratorKind::Explicit,
+            "implicit" => IntegratorKind::Implicit,
+            _ => return Err(crate::UsageError(format!("--integrators: `{name}` is not explicit or implicit")).into()),
+        });
+    }
     let mut grows = Vec::new();
     for n in list(m, "grow")? {
+        for &kind in &kinds {
         for &t in &threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
-            let q = Params { max_cells: n as u64, ..p.clone() };
+            let q = Params { max_cells: n as u64, integrator: kind, ..p.clone() };
             let row = pool.install(|| -> Result<GrowRow> {
                 let mut sim = Simulation::new(q.clone(), initial_state(&q)?);
                 let t0 = Instant::now();
                 sim.advance_to(q.max_time, n)?;
-                Ok(GrowRow { n, threads: t, wall_s: t0.elapsed().as_secs_f64(), steps: sim.stats.steps, sim_time: sim.state.time, final_dt: sim.stats.last_dt, pair_evaluations: sim.stats.pair_evaluations })
+                Ok(GrowRow { integrator: sim.integrator().name(), n, threads: t, wall_s: t0.elapsed().as_secs_f64(), steps: sim.stats.steps, sim_time: sim.state.time, final_dt: sim.stats.last_dt, pair_evaluations: sim.stats.pair_evaluations })
             })?;
             println!(
-                "grow    1 → {:>6}  threads {}  wall {:>8.1} s  steps {:>9}  t = {:.3} l0/g  final dt {:.2e}  {:.0} steps/s  {:.1} M pair evaluations/s",
-                row.n, row.threads, row.wall_s, row.steps, row.sim_time, row.final_dt, row.steps as f64 / row.wall_s, row.pair_evaluations as f64 / row.wall_s / 1e6
+                "grow    {:<8}  1 → {:>6}  threads {}  wall {:>8.1} s  steps {:>9}  t = {:.3} l0/g  final dt {:.2e}  {:.0} steps/s  {:.1} M pair evaluations/s",
+                row.integrator, row.n, row.threads, row.wall_s, row.steps, row.sim_time, row.final_dt, row.steps as f64 / row.wall_s, row.pair_evaluations as f64 / row.wall_s / 1e6
             );
             grows.push(row);
+        }
         }
     }
     if m.get_flag("json") {
         let s: Vec<_> = srows.iter().map(|r| serde_json::json!({"n": r.n, "threads": r.threads, "pairs": r.pairs, "touching": r.contacts, "force_pass_s": r.force_s, "rebuild_s": r.rebuild_s, "pair_evaluations_per_s": r.pairs as f64 / r.force_s})).collect();
-        let g: Vec<_> = grows.iter().map(|r| serde_json::json!({"n": r.n, "threads": r.threads, "wall_s": r.wall_s, "steps": r.steps, "sim_time": r.sim_time, "final_dt": r.final_dt, "pair_evaluations": r.pair_evaluations})).collect();
+        let g: Vec<_> = grows.iter().map(|r| serde_json::json!({"integrator": r.integrator, "n": r.n, "threads": r.threads, "wall_s": r.wall_s, "steps": r.steps, "sim_time": r.sim_time, "final_dt": r.final_dt, "pair_evaluations": r.pair_evaluations})).collect();
         println!("{}", serde_json::to_string_pretty(&serde_json::json!({"static": s, "grow": g}))?);
     }
     Ok(())

@@ -47,7 +47,8 @@ const MAX_RETRIES: usize = 3;
 /// Armijo sufficient-decrease constant.
 const ARMIJO: f64 = 1e-4;
 /// CG stops when ‖residual‖ < CG_RELATIVE·‖r‖ (inexact Newton) or after CG_MAX iterations.
-const CG_RELATIVE: f64 = 1e-2;
+/// 0.1 rather than 10⁻²: to 2,000 rods it halves the CG iterations for 19 % more Newton iterations.
+const CG_RELATIVE: f64 = 0.1;
 const CG_MAX: usize = 200;
 /// The largest single-cell residual allowed, in units of the rms tolerance.
 const MAX_FACTOR: f64 = 10.0;
