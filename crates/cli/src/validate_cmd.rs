@@ -52,7 +52,7 @@ pub fn command() -> Command {
         .arg(Arg::new("cells").long("cells").value_name("N").required(true).value_parser(clap::value_parser!(u64)).help("grow each colony to N cells"))
         .arg(Arg::new("seeds").long("seeds").value_name("S").required(true).value_parser(clap::value_parser!(u64)).help("seeds 1..S for every aspect ratio"))
         .arg(Arg::new("aspects").long("aspects").value_name("A,...").required(true).allow_hyphen_values(true).help("aspect ratios l0/d0, comma separated (e.g. 2,5,10)"))
-        .arg(Arg::new("gps").long("gps").value_name("G,...").default_value("0.1").allow_hyphen_values(true).help("implicit_growth_per_step [d0]; a comma list gives one implicit column per value (convergence study)"))
+        .arg(Arg::new("gps").long("gps").value_name("G,...").default_value("0.05").allow_hyphen_values(true).help("implicit_growth_per_step [d0]; a comma list gives one implicit column per value (convergence study)"))
         .arg(Arg::new("allele-cells").long("allele-cells").value_name("M").value_parser(clap::value_parser!(u64)).help("assign the alleles at the first state with ≥ M cells [default: 100, or N/2 when N < 200]"))
         .arg(list("set").help("parameter for every run (repeatable), e.g. --set division_noise=0.02"))
         .arg(list("implicit-set").help("parameter for the implicit runs only (repeatable)"))
