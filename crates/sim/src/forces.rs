@@ -6,7 +6,7 @@
 //! sum has a fixed order, so the result is bit-identical for any thread count.
 
 use crate::colony::Colony;
-use crate::contact::{Contact, RodGeom};
+use crate::contact::{hertz_contact, Contact, RodGeom};
 use crate::contact_smoothed::smoothed_contact;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
@@ -53,8 +53,14 @@ impl Forces {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), Contact::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
-            let pc = smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c);
-            *out = Contact { force: [pc.f[0], pc.f[1]], torque_i: pc.f[2], torque_j: pc.f[5], overlap: pc.overlap, stiffness: pc.stiffness };
+            let (a, b) = (&geom[p[0] as usize], &geom[p[1] as usize]);
+            *out = if law.phi_c > 0.0 {
+                let pc = smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c);
+                Contact { force: [pc.f[0], pc.f[1]], torque_i: pc.f[2], torque_j: pc.f[5], overlap: pc.overlap, stiffness: pc.stiffness }
+            } else {
+                // the seed's law: the point contact alone (what smoothed_contact returns for φ_c = 0, without its Hessian terms)
+                hertz_contact(a, b, law.f0_sqrt_d0, law.d0)
+            };
         });
         let pairs = &self.pairs;
         for v in [&mut self.fx, &mut self.fy, &mut self.torque, &mut self.relax_rate] {

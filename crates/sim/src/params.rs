@@ -57,7 +57,9 @@ pub struct Params {
     pub implicit_growth_per_step: f64,
     pub implicit_tolerance: f64,
     pub implicit_max_iterations: u64,
-    pub contact_blend_angle: f64,
+    /// None: the integrator's default ([`Params::blend_angle`])
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_blend_angle: Option<f64>,
 }
 
 impl Default for Params {
@@ -83,10 +85,16 @@ impl Default for Params {
             implicit_growth_per_step: 0.05,
             implicit_tolerance: 3e-2,
             implicit_max_iterations: 30,
-            contact_blend_angle: 0.02,
+            contact_blend_angle: None,
         }
     }
 }
+
+/// Default `contact_blend_angle` with the implicit integrator (rad).
+pub const IMPLICIT_BLEND_ANGLE: f64 = 0.02;
+
+/// Optional float fields (absent from the serialised defaults).
+const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle"];
 
 /// Documentation of one parameter.
 pub struct FieldDoc {
@@ -117,7 +125,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.05" },
     FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 10×). Range (0, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
-    FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0.02" },
+    FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
 /// A configuration problem, naming the field and what was expected.
@@ -136,7 +144,8 @@ impl Params {
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
-            if let (toml::Value::Integer(i), Some(toml::Value::Float(_))) = (&*value, defaults.get(key)) {
+            let float_field = matches!(defaults.get(key), Some(toml::Value::Float(_))) || OPTIONAL_FLOATS.contains(&key.as_str());
+            if let (toml::Value::Integer(i), true) = (&*value, float_field) {
                 *value = toml::Value::Float(*i as f64);
             }
         }
@@ -146,6 +155,7 @@ impl Params {
                 return Err(ParamsError::Parse(format!("unknown field `{key}` (expected one of: {})", names.join(", "))));
             };
             let expected = match defaults.get(key) {
+                _ if OPTIONAL_FLOATS.contains(&key.as_str()) => "a number",
                 Some(toml::Value::Float(_)) => "a number",
                 Some(toml::Value::Integer(_)) => "a non-negative integer",
                 _ => "a string",
@@ -169,6 +179,16 @@ impl Params {
     pub fn from_toml_str(text: &str) -> Result<Params, ParamsError> {
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamsError::Parse(e.to_string()))?;
         Params::from_toml_table(table)
+    }
+
+    /// The blend angle in effect: `contact_blend_angle`, or by default 0 (the seed's
+    /// closest-point law) for the explicit integrator and [`IMPLICIT_BLEND_ANGLE`] for the
+    /// implicit one, which needs a continuous torque.
+    pub fn blend_angle(&self) -> f64 {
+        self.contact_blend_angle.unwrap_or(match self.integrator {
+            IntegratorKind::Explicit => 0.0,
+            IntegratorKind::Implicit => IMPLICIT_BLEND_ANGLE,
+        })
     }
 
     /// Rod diameter d0 = l0 / aspect ratio.
@@ -209,11 +229,12 @@ impl Params {
         check(pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0, "implicit_growth_per_step", self.implicit_growth_per_step, "a number in (0, 10]")?;
         check(pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1, "implicit_tolerance", self.implicit_tolerance, "a number in (0, 0.1]")?;
         check(self.implicit_max_iterations >= 1, "implicit_max_iterations", self.implicit_max_iterations, "an integer ≥ 1")?;
-        check(self.contact_blend_angle.is_finite() && (0.0..=0.5).contains(&self.contact_blend_angle), "contact_blend_angle", self.contact_blend_angle, "a number in [0, 0.5]")?;
+        let blend = self.blend_angle();
+        check(blend.is_finite() && (0.0..=0.5).contains(&blend), "contact_blend_angle", blend, "a number in [0, 0.5]")?;
         check(
-            self.integrator == IntegratorKind::Explicit || self.contact_blend_angle > 0.0,
+            self.integrator == IntegratorKind::Explicit || blend > 0.0,
             "contact_blend_angle",
-            self.contact_blend_angle,
+            blend,
             "> 0 with integrator = implicit (the closest-point torque flips sign at parallel alignment, where Newton's method cannot converge)",
         )?;
         match (self.initial, &self.initial_csv) {
@@ -241,8 +262,8 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv (None) is not serialised, every other field is
-        assert_eq!(keys.len() + 1, FIELDS.len());
+        // initial_csv and contact_blend_angle (None) are not serialised, every other field is
+        assert_eq!(keys.len() + 2, FIELDS.len());
     }
 
     #[test]
@@ -278,5 +299,22 @@ mod tests {
         }
         let e = Params::from_toml_str("max_cells = -3").unwrap_err().to_string();
         assert!(e.contains("max_cells"), "{e}");
+    }
+
+    #[test]
+    fn blend_angle_defaults_by_integrator_and_is_validated() {
+        assert_eq!(Params::default().blend_angle(), 0.0);
+        let p = Params::from_toml_str("integrator = \"implicit\"").unwrap();
+        assert_eq!(p.blend_angle(), IMPLICIT_BLEND_ANGLE);
+        let p = Params::from_toml_str("contact_blend_angle = 0.05").unwrap();
+        assert_eq!(p.blend_angle(), 0.05);
+        let p = Params::from_toml_str("contact_blend_angle = 0").unwrap();
+        assert_eq!(p.blend_angle(), 0.0);
+        let e = Params::from_toml_str("integrator = \"implicit\"\ncontact_blend_angle = 0.0").unwrap_err().to_string();
+        assert!(e.contains("contact_blend_angle") && e.contains("implicit"), "{e}");
+        let e = Params::from_toml_str("contact_blend_angle = \"x\"").unwrap_err().to_string();
+        assert!(e.contains("contact_blend_angle") && e.contains("a number"), "{e}");
+        let e = Params::from_toml_str("contact_blend_angle = 0.7").unwrap_err().to_string();
+        assert!(e.contains("[0, 0.5]"), "{e}");
     }
 }

@@ -49,7 +49,7 @@ pub struct Simulation {
 impl Simulation {
     pub fn new(params: Params, state: State) -> Simulation {
         let d0 = params.diameter();
-        let law = ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt(), phi_c: params.contact_blend_angle };
+        let law = ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt(), phi_c: params.blend_angle() };
         let integrator = make_integrator(params.integrator);
         Simulation { params, state, law, list: VerletList::default(), forces: Forces::default(), forces_fresh: false, integrator, stats: Stats::default() }
     }

@@ -10,7 +10,7 @@ use crate::rng::{uniform, Purpose};
 
 fn setup(d0: f64) -> (Params, ContactLaw) {
     let p = Params { aspect_ratio: 1.0 / d0, integrator: IntegratorKind::Implicit, implicit_tolerance: 1e-4, ..Params::default() };
-    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt(), phi_c: p.contact_blend_angle };
+    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt(), phi_c: p.blend_angle() };
     (p, law)
 }
 
