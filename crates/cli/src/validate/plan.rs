@@ -180,7 +180,7 @@ mod tests {
             assert_eq!((params.aspect_ratio, params.seed, params.max_cells), (k.aspect, k.seed, 40));
             assert_eq!(params.division_noise, 0.02);
             match k.side {
-                Side::Explicit => assert!(params.integrator == colony_sim::params::IntegratorKind::Explicit && params.implicit_tolerance == 1e-3),
+                Side::Explicit => assert!(params.integrator == colony_sim::params::IntegratorKind::Explicit && params.implicit_tolerance == colony_sim::Params::default().implicit_tolerance),
                 Side::Implicit => assert!(params.implicit_growth_per_step == k.gps.unwrap() && params.implicit_tolerance == 1e-4),
             }
         }
