@@ -336,7 +336,7 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     for r in &first {
         let (side, gps) = (r[2].as_str(), r[3].as_str());
-        assert!(side == "explicit" && gps.is_empty() || side == "implicit" && gps == "0.1", "{r:?}");
+        assert!(side == "explicit" && gps.is_empty() || side == "implicit" && gps == "0.05", "{r:?}");
         // every statistic and the wall time is a finite number (the correlation length may be undefined: empty)
         for (name, v) in header.iter().zip(r).skip(4).take(header.len() - 5) {
             if *name == "correlation_length" && v.is_empty() {
@@ -354,7 +354,7 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     for label in ["colony area at N/4", "colony area at N/2", "colony area at N (", "overlap h/d0: mean", "median", "95th percentile", "overlap h/d0: max", "global nematic order S", "⟨cos 2Δθ⟩", "correlation length", "+1/2 defects", "−1/2 defects", "τ̄", "H0", "time to reach N", "wall time"] {
         assert!(table.contains(label), "{label} missing from table.md:\n{table}");
     }
-    assert!(table.contains("| statistic | explicit | implicit, gps 0.1 d0 | Δ/SE |"), "{table}");
+    assert!(table.contains("| statistic | explicit | implicit, gps 0.05 d0 | Δ/SE |"), "{table}");
     // rerun into the same directory: every run is skipped, no row added
     run_ok(&args(&out, "2").iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(rows(&out), first);

@@ -57,8 +57,8 @@ pub struct Params {
     pub implicit_growth_per_step: f64,
     pub implicit_tolerance: f64,
     pub implicit_max_iterations: u64,
-    /// None: the integrator's default ([`Params::blend_angle`])
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// None: the integrator's default ([`Params::blend_angle`]). (No `skip_serializing_if`:
+    /// the checkpoint's bincode is not self-describing; TOML omits a None by itself.)
     pub contact_blend_angle: Option<f64>,
 }
 
