@@ -8,10 +8,9 @@
 
 use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches, Command};
-use colony_sim::params::IntegratorKind;
 use colony_sim::forces::Forces;
 use colony_sim::initial::{defect_patch, initial_state, state_from_rods};
-use colony_sim::params::Params;
+use colony_sim::params::{IntegratorKind, Params};
 use colony_sim::Simulation;
 use std::time::Instant;
 
@@ -117,24 +116,22 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         });
     }
     let mut grows = Vec::new();
-    for n in list(m, "grow")? {
-        for &kind in &kinds {
-        for &t in &threads {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
-            let q = Params { max_cells: n as u64, integrator: kind, ..p.clone() };
-            let row = pool.install(|| -> Result<GrowRow> {
-                let mut sim = Simulation::new(q.clone(), initial_state(&q)?);
-                let t0 = Instant::now();
-                sim.advance_to(q.max_time, n)?;
-                Ok(GrowRow { integrator: sim.integrator().name(), n, threads: t, wall_s: t0.elapsed().as_secs_f64(), steps: sim.stats.steps, sim_time: sim.state.time, final_dt: sim.stats.last_dt, pair_evaluations: sim.stats.pair_evaluations })
-            })?;
-            println!(
-                "grow    {:<8}  1 → {:>6}  threads {}  wall {:>8.1} s  steps {:>9}  t = {:.3} l0/g  final dt {:.2e}  {:.0} steps/s  {:.1} M pair evaluations/s",
-                row.integrator, row.n, row.threads, row.wall_s, row.steps, row.sim_time, row.final_dt, row.steps as f64 / row.wall_s, row.pair_evaluations as f64 / row.wall_s / 1e6
-            );
-            grows.push(row);
-        }
-        }
+    let (sizes, threads) = (list(m, "grow")?, &threads);
+    let runs: Vec<(usize, IntegratorKind, usize)> = sizes.iter().flat_map(|&n| kinds.iter().flat_map(move |&k| threads.iter().map(move |&t| (n, k, t)))).collect();
+    for (n, kind, t) in runs {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
+        let q = Params { max_cells: n as u64, integrator: kind, ..p.clone() };
+        let row = pool.install(|| -> Result<GrowRow> {
+            let mut sim = Simulation::new(q.clone(), initial_state(&q)?);
+            let t0 = Instant::now();
+            sim.advance_to(q.max_time, n)?;
+            Ok(GrowRow { integrator: sim.integrator().name(), n, threads: t, wall_s: t0.elapsed().as_secs_f64(), steps: sim.stats.steps, sim_time: sim.state.time, final_dt: sim.stats.last_dt, pair_evaluations: sim.stats.pair_evaluations })
+        })?;
+        println!(
+            "grow    {:<8}  1 → {:>6}  threads {}  wall {:>8.1} s  steps {:>9}  t = {:.3} l0/g  final dt {:.2e}  {:.0} steps/s  {:.1} M pair evaluations/s",
+            row.integrator, row.n, row.threads, row.wall_s, row.steps, row.sim_time, row.final_dt, row.steps as f64 / row.wall_s, row.pair_evaluations as f64 / row.wall_s / 1e6
+        );
+        grows.push(row);
     }
     if m.get_flag("json") {
         let s: Vec<_> = srows.iter().map(|r| serde_json::json!({"n": r.n, "threads": r.threads, "pairs": r.pairs, "touching": r.contacts, "force_pass_s": r.force_s, "rebuild_s": r.rebuild_s, "pair_evaluations_per_s": r.pairs as f64 / r.force_s})).collect();

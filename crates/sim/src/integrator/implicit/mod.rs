@@ -217,15 +217,31 @@ impl BackwardEuler {
 
     /// Largest per-cell residual |r_F| + 2|r_τ|/l (the torque as a force at the rod's tip).
     fn residual_norm(&self, c: &Colony) -> f64 {
-        let r = &self.r;
-        det_max(r.len(), |i| (r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * r[i][2].abs() / c.length[i])
+        det_max(self.r.len(), |i| self.cell_residual(c, i))
     }
 
     /// Root-mean-square of the same per-cell residual.
     fn residual_rms(&self, c: &Colony) -> f64 {
-        let r = &self.r;
-        let n = r.len().max(1) as f64;
-        (linalg::det_sum(r.len(), |i| ((r[i][0] * r[i][0] + r[i][1] * r[i][1]).sqrt() + 2.0 * r[i][2].abs() / c.length[i]).powi(2)) / n).sqrt()
+        let n = self.r.len().max(1) as f64;
+        (linalg::det_sum(self.r.len(), |i| self.cell_residual(c, i).powi(2)) / n).sqrt()
+    }
+
+    #[inline]
+    fn cell_residual(&self, c: &Colony, i: usize) -> f64 {
+        let r = &self.r[i];
+        (r[0] * r[0] + r[1] * r[1]).sqrt() + 2.0 * r[2].abs() / c.length[i]
+    }
+
+    /// Evaluate at the configuration held by `c` (rebuilding the list first if it is stale).
+    fn evaluate_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
+        if list.needs_rebuild(c, law.d0) {
+            let perm = rebuild(c, list, law, skin);
+            self.permute_all(&perm);
+            self.stats.rebuilds += 1;
+        }
+        read_q(c, &mut self.q);
+        self.cur.compute(c, list, law);
+        self.stats.evaluations += 1;
     }
 
     /// Converged: rms residual ≤ tol·f_ref and no cell's residual above MAX_FACTOR·tol·f_ref.
@@ -281,28 +297,14 @@ impl BackwardEuler {
     /// Minimise Φ from the configuration in `c`; true when converged (see
     /// [`BackwardEuler`]'s module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> bool {
-        if list.needs_rebuild(c, law.d0) {
-            let perm = rebuild(c, list, law, skin);
-            self.permute_all(&perm);
-            self.stats.rebuilds += 1;
-        }
-        read_q(c, &mut self.q);
-        self.cur.compute(c, list, law);
-        self.stats.evaluations += 1;
+        self.evaluate_here(c, list, law, skin);
         if self.cur.max_overlap() > PREDICTOR_OVERLAP * law.d0 {
             // the explicit predictor pushed rods deep into each other (a rod that moved
             // fast in the last step): start from the last configuration instead, since a
             // deep enough overlap (crossed backbones) has no force left to undo it
             self.stats.predictor_rejected += 1;
             write_q(c, &self.qn);
-            if list.needs_rebuild(c, law.d0) {
-                let perm = rebuild(c, list, law, skin);
-                self.permute_all(&perm);
-                self.stats.rebuilds += 1;
-            }
-            read_q(c, &mut self.q);
-            self.cur.compute(c, list, law);
-            self.stats.evaluations += 1;
+            self.evaluate_here(c, list, law, skin);
         }
         self.residual();
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);

@@ -108,12 +108,14 @@ impl Evaluation {
     }
 
     /// The Gauss–Newton blocks of every pair at the configuration of the last
-    /// [`Evaluation::compute`] (which `c` must still hold).
+    /// [`Evaluation::compute`] (which `c` must still hold). The touching pairs' contacts are
+    /// evaluated again here rather than kept from `compute`: only one evaluation per Newton
+    /// iteration needs the Hessian terms, the line-search trials do not.
     pub fn compute_hessian(&mut self, list: &VerletList, law: ContactLaw) {
         let geom = &self.geom;
         self.blocks.resize(list.pairs.len(), PairBlock::default());
         self.blocks.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).zip(self.pairs.par_iter()).for_each(|((out, p), pt)| {
-            *out = if pt.force > 0.0 || pt.energy > 0.0 {
+            *out = if pt.overlap > 0.0 {
                 PairBlock::from_contact(&smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c))
             } else {
                 PairBlock::default()
