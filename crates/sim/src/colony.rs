@@ -124,10 +124,20 @@ impl Lineage {
 }
 
 /// Everything that evolves: the live cells, the lineage, time and step count.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub colony: Colony,
     pub lineage: Lineage,
     pub time: f64,
     pub step: u64,
+    /// the implicit integrator's next step as a fraction (0, 1] of its accuracy bound,
+    /// adapted from the Newton iterations of the last step (kept here, in the
+    /// checkpoint, so a resumed run takes the same steps); 1 for the explicit one
+    pub step_scale: f64,
+}
+
+impl Default for State {
+    fn default() -> State {
+        State { colony: Colony::default(), lineage: Lineage::default(), time: 0.0, step: 0, step_scale: 1.0 }
+    }
 }

@@ -116,7 +116,7 @@ impl Simulation {
     /// One step of at most `dt_limit`; returns the step taken.
     pub fn step(&mut self, dt_limit: f64) -> Result<f64, SimError> {
         self.refresh()?;
-        let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params };
+        let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params, step_scale: &mut self.state.step_scale };
         let dt = self.integrator.step(ctx, dt_limit);
         self.forces_fresh = false;
         if !self.integrator.applies_growth() {

@@ -25,6 +25,8 @@ pub struct StepContext<'a> {
     pub forces: &'a mut Forces,
     pub law: ContactLaw,
     pub params: &'a Params,
+    /// the step control state carried between steps ([`crate::colony::State::step_scale`])
+    pub step_scale: &'a mut f64,
 }
 
 /// One mechanics step.

@@ -14,7 +14,8 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"COLONYCK";
-const FORMAT: u32 = 1;
+/// 2: State gained `step_scale` (the implicit step control).
+const FORMAT: u32 = 2;
 
 /// Everything a resumed run needs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -39,25 +39,6 @@ pub fn dot(a: &[V3], b: &[V3]) -> f64 {
     det_sum(a.len(), |i| a[i][0] * b[i][0] + a[i][1] * b[i][1] + a[i][2] * b[i][2])
 }
 
-/// Solve the symmetric positive definite 3×3 system `m·x = r` (Cholesky).
-/// `m` is stored as [m00, m01, m02, m11, m12, m22].
-#[inline]
-pub fn solve_spd3(m: &[f64; 6], r: V3) -> V3 {
-    let l00 = m[0].sqrt();
-    let l10 = m[1] / l00;
-    let l20 = m[2] / l00;
-    let l11 = (m[3] - l10 * l10).sqrt();
-    let l21 = (m[4] - l20 * l10) / l11;
-    let l22 = (m[5] - l20 * l20 - l21 * l21).sqrt();
-    let y0 = r[0] / l00;
-    let y1 = (r[1] - l10 * y0) / l11;
-    let y2 = (r[2] - l20 * y0 - l21 * y1) / l22;
-    let x2 = y2 / l22;
-    let x1 = (y1 - l21 * x2) / l11;
-    let x0 = (y0 - l10 * x1 - l20 * x2) / l00;
-    [x0, x1, x2]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -71,20 +52,5 @@ mod tests {
         let a = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| det_sum(n, f));
         let b = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap().install(|| det_sum(n, f));
         assert_eq!(a.to_bits(), b.to_bits());
-    }
-
-    #[test]
-    fn spd3_solve_inverts_the_matrix() {
-        let m = [4.0, 1.0, 0.5, 3.0, -0.2, 2.0];
-        let x = [0.3, -1.2, 2.5];
-        let r = [
-            m[0] * x[0] + m[1] * x[1] + m[2] * x[2],
-            m[1] * x[0] + m[3] * x[1] + m[4] * x[2],
-            m[2] * x[0] + m[4] * x[1] + m[5] * x[2],
-        ];
-        let y = solve_spd3(&m, r);
-        for k in 0..3 {
-            assert!((y[k] - x[k]).abs() < 1e-13, "{y:?}");
-        }
     }
 }

@@ -26,19 +26,23 @@
 //! configuration after the step is relaxed against the lengths it is reported
 //! with; divisions stay explicit, after the step (the simulation does them).
 //!
-//! Step size from accuracy alone: Δt = `implicit_growth_per_step`·d0 / max_i g_i
-//! (no cell grows more than that fraction of a diameter in one step), halved and
-//! retried when Newton does not converge within `implicit_max_iterations`.
-//! The step depends only on the state, so a resumed run continues bit for bit.
+//! Step size: Δt = s·`implicit_growth_per_step`·d0 / max_i g_i, the accuracy bound
+//! (no cell grows more than that fraction of a diameter in one step) times a fraction
+//! s ∈ [10⁻³, 1] adapted so that Newton converges in about 8 iterations
+//! ([`next_step_scale`]); halved and retried when Newton does not converge within
+//! `implicit_max_iterations`. s lives in the state (`State::step_scale`, checkpointed),
+//! so the step depends only on the state and a resumed run continues bit for bit.
 
 pub mod linalg;
+pub mod operator;
 pub mod system;
 
 use super::{Integrator, StepContext};
 use crate::colony::Colony;
 use crate::forces::{ContactLaw, MIN_CHUNK};
 use crate::neighbor::VerletList;
-use linalg::{det_max, dot, solve_spd3, V3};
+use linalg::{det_max, dot, V3};
+use operator::BlockMatrix;
 use rayon::prelude::*;
 use system::Evaluation;
 
@@ -59,6 +63,10 @@ const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
 const EXPAND: f64 = 0.75;
 const MAX_EXPANSIONS: usize = 4;
+/// Newton iterations per step the step control aims at (see [`next_step_scale`]).
+const TARGET_NEWTON: f64 = 8.0;
+/// The step never falls below this fraction of its accuracy bound.
+const MIN_STEP_SCALE: f64 = 1e-3;
 /// Reference-force floor: the Hertz force at overlap 1e-4·d0 (used when nothing touches).
 const FORCE_FLOOR_OVERLAP: f64 = 1e-4;
 
@@ -96,16 +104,8 @@ pub struct BackwardEuler {
     m_inv_dt: Vec<V3>,
     cur: Evaluation,
     trial: Evaluation,
-    cg: CgBuffers,
-}
-
-#[derive(Default)]
-struct CgBuffers {
-    res: Vec<V3>,
-    z: Vec<V3>,
-    d: Vec<V3>,
-    ad: Vec<V3>,
-    blocks: Vec<[f64; 6]>,
+    matrix: BlockMatrix,
+    work: [Vec<V3>; 4],
 }
 
 fn read_q(c: &Colony, q: &mut Vec<V3>) {
@@ -163,56 +163,11 @@ impl BackwardEuler {
         });
     }
 
-    /// Preconditioned CG for A·p = r; returns the iterations used.
+    /// Preconditioned CG for A·p = r (A assembled here, see [`operator`]); returns the iterations used.
     fn solve_direction(&mut self, list: &VerletList, law: ContactLaw) -> usize {
-        let n = self.r.len();
-        let b = &mut self.cg;
         self.cur.compute_hessian(list, law);
-        self.cur.diagonal_blocks(list, &self.m_inv_dt, &mut b.blocks);
-        for v in [&mut b.res, &mut b.z, &mut b.d, &mut b.ad, &mut self.p] {
-            v.resize(n, [0.0; 3]);
-        }
-        b.res.copy_from_slice(&self.r);
-        self.p.par_iter_mut().with_min_len(MIN_CHUNK).for_each(|v| *v = [0.0; 3]);
-        let precondition = |blocks: &[[f64; 6]], res: &[V3], z: &mut [V3]| {
-            z.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, z)| *z = solve_spd3(&blocks[i], res[i]));
-        };
-        precondition(&b.blocks, &b.res, &mut b.z);
-        b.d.copy_from_slice(&b.z);
-        let mut rz = dot(&b.res, &b.z);
-        let stop = CG_RELATIVE * CG_RELATIVE * dot(&self.r, &self.r);
-        let mut it = 0;
-        while it < CG_MAX {
-            it += 1;
-            self.cur.apply(list, &b.blocks, &b.d, &mut b.ad);
-            let dad = dot(&b.d, &b.ad);
-            if dad.is_nan() || dad <= 0.0 {
-                // cannot happen for the PSD Gauss–Newton matrix but for rounding: stop here
-                break;
-            }
-            let a = rz / dad;
-            let (d, ad) = (&b.d, &b.ad);
-            self.p.par_iter_mut().zip(b.res.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, (p, r))| {
-                for k in 0..3 {
-                    p[k] += a * d[i][k];
-                    r[k] -= a * ad[i][k];
-                }
-            });
-            if dot(&b.res, &b.res) <= stop {
-                break;
-            }
-            precondition(&b.blocks, &b.res, &mut b.z);
-            let rz_new = dot(&b.res, &b.z);
-            let beta = rz_new / rz;
-            rz = rz_new;
-            let z = &b.z;
-            b.d.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, d)| {
-                for k in 0..3 {
-                    d[k] = z[i][k] + beta * d[k];
-                }
-            });
-        }
-        it
+        self.matrix.assemble(list, &self.cur.blocks, &self.m_inv_dt);
+        self.matrix.solve(&self.r, &mut self.p, CG_RELATIVE, CG_MAX, &mut self.work)
     }
 
     /// Largest per-cell residual |r_F| + 2|r_τ|/l (the torque as a force at the rod's tip).
@@ -296,7 +251,7 @@ impl BackwardEuler {
 
     /// Minimise Φ from the configuration in `c`; true when converged (see
     /// [`BackwardEuler`]'s module documentation). On return `c` holds the last accepted iterate.
-    fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> bool {
+    fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
         self.evaluate_here(c, list, law, skin);
         if self.cur.max_overlap() > PREDICTOR_OVERLAP * law.d0 {
             // the explicit predictor pushed rods deep into each other (a rod that moved
@@ -309,11 +264,11 @@ impl BackwardEuler {
         self.residual();
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
         let max_move = MAX_MOVE * law.d0;
-        for _ in 0..max_it {
+        for it in 0..max_it {
             let f_ref = self.cur.mean_force.max(floor);
             if self.converged(c, tol, f_ref) {
                 write_q(c, &self.q);
-                return true;
+                return (true, it);
             }
             // update tolerance: tol times the overlap that carries the reference force
             let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
@@ -355,7 +310,7 @@ impl BackwardEuler {
                 // the iterates have stopped moving (a minimum within the update tolerance)
                 write_q(c, &self.q);
                 self.stats.stalled += 1;
-                return true;
+                return (true, it + 1);
             };
             if better_than_model {
                 // Φ fell by much more than its quadratic model predicted: the Hessian
@@ -379,8 +334,23 @@ impl BackwardEuler {
             write_q(c, &self.q);
         }
         let f_ref = self.cur.mean_force.max(floor);
-        self.converged(c, tol, f_ref)
+        (self.converged(c, tol, f_ref), max_it)
     }
+}
+
+/// The next step's fraction of the accuracy bound: aim at TARGET_NEWTON iterations.
+///
+/// Why: the Newton iterations needed per unit of simulated time are nearly the same
+/// for any step (measured from 2,048 rods: 908, 826 and 929 iterations over the same
+/// 0.12 l0/g at growth per step 0.0125, 0.025 and 0.05 d0), while the CG iterations,
+/// evaluations and list rebuilds per unit time grow with the step, and a step that
+/// fails wastes a whole solve. So the step is as long as accuracy allows only while
+/// Newton converges in about TARGET_NEWTON iterations; beyond that it shrinks
+/// (at most ×0.5 per step, ×0.5 per retry) and grows back by at most ×1.25 per step.
+fn next_step_scale(scale: f64, retried: u32, newton: u64) -> f64 {
+    let base = scale * 0.5f64.powi(retried as i32);
+    let factor = (TARGET_NEWTON / newton.max(1) as f64).clamp(0.5, 1.25);
+    (base * factor).clamp(MIN_STEP_SCALE, 1.0)
 }
 
 /// Largest displacement of any backbone point under the update `p`: |p_r| + |p_θ|·l/2.
@@ -422,15 +392,16 @@ impl Integrator for BackwardEuler {
         let n = c.len();
         let skin = p.skin * law.d0;
         let g_max = det_max(n, |i| c.growth_rate[i]);
-        let mut dt = dt_limit;
-        if g_max > 0.0 {
-            dt = dt.min(p.implicit_growth_per_step * law.d0 / g_max);
-        }
+        let bound = if g_max > 0.0 { p.implicit_growth_per_step * law.d0 / g_max } else { f64::INFINITY };
+        let scale = *ctx.step_scale;
+        let mut dt = dt_limit.min(scale * bound);
         read_q(c, &mut self.qn);
         self.ln.clone_from(&c.length);
         self.v0.resize(n, [0.0; 3]);
         self.v0.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, v)| *v = [c.vx[i], c.vy[i], c.omega[i]]);
         self.stats.steps += 1;
+        let mut newton = 0;
+        let mut retried = 0;
         for attempt in 0..=MAX_RETRIES {
             // growth (same arithmetic as division::grow), mobility and predictor
             let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
@@ -443,7 +414,8 @@ impl Integrator for BackwardEuler {
             });
             let pred: Vec<V3> = (0..n).into_par_iter().with_min_len(MIN_CHUNK).map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]).collect();
             write_q(c, &pred);
-            let ok = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
+            let (ok, its) = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
+            newton = its;
             if ok || attempt == MAX_RETRIES {
                 if !ok {
                     self.stats.unconverged += 1;
@@ -451,9 +423,11 @@ impl Integrator for BackwardEuler {
                 break;
             }
             self.stats.retries += 1;
+            retried += 1;
             write_q(c, &self.qn);
             dt *= 0.5;
         }
+        *ctx.step_scale = next_step_scale(scale, retried, newton);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
         c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {

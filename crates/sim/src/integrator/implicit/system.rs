@@ -9,10 +9,9 @@
 //! distance and of the blend weight). The first sum is positive semidefinite and is
 //! kept (Gauss–Newton); the distance curvature is indefinite and dropped; the blend
 //! curvature enters as a positive bound in the relative rotation. Each pair gives a
-//! 6×6 PSD block Σ_t k_t g_t g_tᵀ, stored as its three 3×3 blocks (ii, ij, jj); the
-//! matrix A = M⁻¹/Δt + H is applied cell by cell, A_ii·v_i + Σ_j A_ij·v_j, with the
-//! diagonal blocks A_ii summed once per Newton iteration (they are also the
-//! block-Jacobi preconditioner).
+//! 6×6 PSD block Σ_t k_t g_t g_tᵀ, stored as its three 3×3 blocks (ii, ij, jj), from
+//! which [`super::operator::BlockMatrix`] assembles A = M⁻¹/Δt + H once per Newton
+//! iteration.
 //!
 //! Everything is evaluated in the fixed-order two-pass scheme of [`crate::forces`]
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
@@ -160,69 +159,12 @@ impl Evaluation {
     pub fn energy(&self) -> f64 {
         det_sum(self.pairs.len(), |k| self.pairs[k].energy)
     }
-
-    /// The 3×3 diagonal blocks of diag(m_inv_dt) + H, packed [00, 01, 02, 11, 12, 22]
-    /// (also the block-Jacobi preconditioner). Needs [`Evaluation::compute_hessian`].
-    pub fn diagonal_blocks(&self, list: &VerletList, m_inv_dt: &[V3], out: &mut Vec<[f64; 6]>) {
-        out.resize(m_inv_dt.len(), [0.0; 6]);
-        let blocks = &self.blocks;
-        out.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, o)| {
-            let m = &m_inv_dt[i];
-            let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
-            for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                let b = &blocks[(e >> 1) as usize];
-                if b.touching {
-                    let s = if e & 1 == 0 { &b.ii } else { &b.jj };
-                    for k in 0..6 {
-                        d[k] += s[k];
-                    }
-                }
-            }
-            *o = d;
-        });
-    }
-
-    /// out = A·v with A = diag blocks `diag` (from [`Evaluation::diagonal_blocks`]) plus
-    /// the off-diagonal pair blocks: out_i = A_ii v_i + Σ_j A_ij v_j.
-    pub fn apply(&self, list: &VerletList, diag: &[[f64; 6]], v: &[V3], out: &mut [V3]) {
-        let blocks = &self.blocks;
-        out.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, o)| {
-            let (d, x) = (&diag[i], &v[i]);
-            let mut s = [
-                d[0] * x[0] + d[1] * x[1] + d[2] * x[2],
-                d[1] * x[0] + d[3] * x[1] + d[4] * x[2],
-                d[2] * x[0] + d[4] * x[1] + d[5] * x[2],
-            ];
-            for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                let k = (e >> 1) as usize;
-                let b = &blocks[k];
-                if !b.touching {
-                    continue;
-                }
-                let p = &list.pairs[k];
-                let m = &b.ij;
-                if e & 1 == 0 {
-                    // i is the pair's first cell: A_ij v_j
-                    let y = &v[p[1] as usize];
-                    s[0] += m[0] * y[0] + m[1] * y[1] + m[2] * y[2];
-                    s[1] += m[3] * y[0] + m[4] * y[1] + m[5] * y[2];
-                    s[2] += m[6] * y[0] + m[7] * y[1] + m[8] * y[2];
-                } else {
-                    // i is the second cell: A_ji = A_ijᵀ applied to v of the first
-                    let y = &v[p[0] as usize];
-                    s[0] += m[0] * y[0] + m[3] * y[1] + m[6] * y[2];
-                    s[1] += m[1] * y[0] + m[4] * y[1] + m[7] * y[2];
-                    s[2] += m[2] * y[0] + m[5] * y[1] + m[8] * y[2];
-                }
-            }
-            *o = s;
-        });
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrator::implicit::operator::BlockMatrix;
 
     fn pair_colony() -> Colony {
         let mut c = Colony::default();
@@ -291,9 +233,9 @@ mod tests {
         let mut hv = vec![[0.0; 3]; 2];
         let mut e0 = e0;
         e0.compute_hessian(&vl, law);
-        let mut diag = Vec::new();
-        e0.diagonal_blocks(&vl, &zero, &mut diag);
-        e0.apply(&vl, &diag, &v, &mut hv);
+        let mut a = BlockMatrix::default();
+        a.assemble(&vl, &e0.blocks, &zero);
+        a.apply(&v, &mut hv);
         let mut c2 = c.clone();
         c2.y[1] += eps;
         let mut e1 = Evaluation::default();
@@ -327,10 +269,10 @@ mod tests {
         let n = c.len();
         let m: Vec<V3> = (0..n).map(|i| [1.0 + i as f64, 2.0, 0.5]).collect();
         let v: Vec<V3> = (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
-        let mut diag = Vec::new();
-        e.diagonal_blocks(&vl, &m, &mut diag);
+        let mut a = BlockMatrix::default();
+        a.assemble(&vl, &e.blocks, &m);
         let mut got = vec![[0.0; 3]; n];
-        e.apply(&vl, &diag, &v, &mut got);
+        a.apply(&v, &mut got);
         let mut want: Vec<V3> = (0..n).map(|i| [m[i][0] * v[i][0], m[i][1] * v[i][1], m[i][2] * v[i][2]]).collect();
         let mut blended = 0;
         for p in &vl.pairs {

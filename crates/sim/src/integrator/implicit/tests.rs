@@ -1,7 +1,7 @@
 //! Tests of the backward-Euler step against independent answers.
 
 use super::BackwardEuler;
-use crate::colony::Colony;
+use crate::colony::{Colony, State};
 use crate::forces::{ContactLaw, Forces};
 use crate::integrator::{ExplicitEuler, Integrator, StepContext};
 use crate::neighbor::VerletList;
@@ -19,13 +19,14 @@ fn advance(integ: &mut dyn Integrator, c: &mut Colony, p: &Params, law: ContactL
     let mut list = VerletList::default();
     let mut forces = Forces::default();
     let mut t = 0.0;
+    let mut scale = 1.0;
     while t < t_end {
         if list.needs_rebuild(c, law.d0) {
             list.rebuild(c, law.d0, p.skin * law.d0);
         }
         forces.compute(c, &list, law);
         let limit = dt.min(t_end - t);
-        let ctx = StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p };
+        let ctx = StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p, step_scale: &mut scale };
         let taken = integ.step(ctx, limit);
         t = if taken >= limit { t + limit } else { t + taken };
     }
@@ -130,4 +131,47 @@ fn same_step_with_one_and_many_threads() {
     for (u, v) in [(&a.x, &b.x), (&a.y, &b.y), (&a.theta, &b.theta), (&a.vx, &b.vx)] {
         assert!(u.iter().zip(v).all(|(x, y)| x.to_bits() == y.to_bits()));
     }
+}
+
+/// The step control: fewer Newton iterations than the target lengthen the next step
+/// (by at most ×1.25, never beyond the accuracy bound), more shorten it (by at most
+/// ×0.5), and each retry halves it.
+#[test]
+fn step_control_aims_at_the_target_iterations() {
+    use super::{next_step_scale, MIN_STEP_SCALE, TARGET_NEWTON};
+    let t = TARGET_NEWTON as u64;
+    assert_eq!(next_step_scale(0.5, 0, t), 0.5);
+    assert_eq!(next_step_scale(0.5, 0, t / 2), 0.625);
+    assert_eq!(next_step_scale(0.9, 0, 1), 1.0);
+    assert_eq!(next_step_scale(0.5, 0, 2 * t), 0.25);
+    assert_eq!(next_step_scale(0.5, 0, 100 * t), 0.25);
+    assert_eq!(next_step_scale(0.5, 2, t), 0.125);
+    assert_eq!(next_step_scale(MIN_STEP_SCALE, 3, 1000), MIN_STEP_SCALE);
+}
+
+/// The step control lives in the state: a simulation rebuilt from a copy of the state
+/// (what a resume from a checkpoint does) takes the same steps as the one that went on,
+/// and would not if the control were reset.
+#[test]
+fn step_control_is_carried_by_the_state() {
+    use crate::initial::initial_state;
+    use crate::Simulation;
+    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 4, ..Params::default() };
+    let mut a = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    while !(a.num_cells() >= 150 && a.state.step_scale < 0.9) {
+        assert!(a.num_cells() < 600, "the step control never shortened the step");
+        a.step(1.0).unwrap();
+    }
+    a.rebuild_neighbors();
+    let mut b = Simulation::new(p.clone(), a.state.clone());
+    b.rebuild_neighbors();
+    let mut reset = Simulation::new(p.clone(), State { step_scale: 1.0, ..a.state.clone() });
+    reset.rebuild_neighbors();
+    for _ in 0..10 {
+        a.step(1.0).unwrap();
+        b.step(1.0).unwrap();
+        reset.step(1.0).unwrap();
+    }
+    assert!(a.state == b.state, "resumed state differs");
+    assert!(a.state.time != reset.state.time, "a reset control should take other steps");
 }

@@ -1,0 +1,253 @@
+//! The Newton matrix A = M⁻¹/Δt + H as compressed rows of 3×3 blocks, and the
+//! preconditioned conjugate-gradient solve on it.
+//!
+//! Why a separate assembled form: CG applies A ten or more times per Newton
+//! iteration. The pair blocks of [`super::system`] are stored per pair of the Verlet
+//! list, touching or not; applying A from them reads every list entry of every cell.
+//! Here each row holds only its touching neighbours, with the block already
+//! oriented for that row, and the diagonal blocks are inverted once per assembly,
+//! so one CG iteration is three passes over the cells (product with its dot
+//! product; update with the preconditioner and both dot products; new direction).
+//!
+//! Every reduction is summed in blocks of [`BLOCK`] cells added in block order, so
+//! the solve is bit-identical for any thread count.
+
+use super::linalg::{V3, BLOCK};
+use super::system::PairBlock;
+use crate::neighbor::VerletList;
+use rayon::prelude::*;
+
+/// A in block-CSR form. Row i: diagonal block `diag[i]` (packed symmetric
+/// [00, 01, 02, 11, 12, 22]) and the off-diagonal blocks `blocks[k]` (row-major,
+/// A_ij for column `col[k]`) for k in `row_start[i]..row_start[i+1]`.
+#[derive(Clone, Debug, Default)]
+pub struct BlockMatrix {
+    pub diag: Vec<[f64; 6]>,
+    /// the inverse of each diagonal block (packed symmetric): the block-Jacobi preconditioner
+    pub inv_diag: Vec<[f64; 6]>,
+    pub row_start: Vec<u32>,
+    pub col: Vec<u32>,
+    pub blocks: Vec<[f64; 9]>,
+}
+
+/// The inverse of a symmetric 3×3 matrix, packed [00, 01, 02, 11, 12, 22] (adjugate / determinant).
+#[inline]
+pub fn inverse_sym3(m: &[f64; 6]) -> [f64; 6] {
+    let (a, b, c, d, e, f) = (m[0], m[1], m[2], m[3], m[4], m[5]);
+    // cofactors of [[a b c] [b d e] [c e f]]
+    let c00 = d * f - e * e;
+    let c01 = c * e - b * f;
+    let c02 = b * e - c * d;
+    let c11 = a * f - c * c;
+    let c12 = b * c - a * e;
+    let c22 = a * d - b * b;
+    let inv_det = 1.0 / (a * c00 + b * c01 + c * c02);
+    [c00 * inv_det, c01 * inv_det, c02 * inv_det, c11 * inv_det, c12 * inv_det, c22 * inv_det]
+}
+
+#[inline]
+fn sym_mul(m: &[f64; 6], x: &V3) -> V3 {
+    [m[0] * x[0] + m[1] * x[1] + m[2] * x[2], m[1] * x[0] + m[3] * x[1] + m[4] * x[2], m[2] * x[0] + m[4] * x[1] + m[5] * x[2]]
+}
+
+/// Sum of per-block partial results in block order.
+fn ordered_sum<const K: usize>(parts: Vec<[f64; K]>) -> [f64; K] {
+    let mut s = [0.0; K];
+    for p in parts {
+        for k in 0..K {
+            s[k] += p[k];
+        }
+    }
+    s
+}
+
+impl BlockMatrix {
+    /// Assemble A from the pair blocks of the touching pairs of `list` and the diagonal
+    /// friction `m_inv_dt` (M⁻¹/Δt per coordinate), reusing this matrix's storage.
+    pub fn assemble(&mut self, list: &VerletList, pairs: &[PairBlock], m_inv_dt: &[V3]) {
+        let n = m_inv_dt.len();
+        // rows in chunks of BLOCK cells: each chunk lists its rows' entries in order
+        let chunks: Vec<(Vec<[f64; 6]>, Vec<u32>, Vec<u32>, Vec<[f64; 9]>)> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| {
+                let rows = b * BLOCK..((b + 1) * BLOCK).min(n);
+                let mut diag = Vec::with_capacity(rows.len());
+                let mut len = Vec::with_capacity(rows.len());
+                let mut col = Vec::new();
+                let mut blk = Vec::new();
+                for i in rows {
+                    let m = &m_inv_dt[i];
+                    let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
+                    let before = col.len();
+                    for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
+                        let k = (e >> 1) as usize;
+                        let pb = &pairs[k];
+                        if !pb.touching {
+                            continue;
+                        }
+                        let (own, other, ij) = if e & 1 == 0 {
+                            (&pb.ii, list.pairs[k][1], pb.ij)
+                        } else {
+                            let t = pb.ij;
+                            (&pb.jj, list.pairs[k][0], [t[0], t[3], t[6], t[1], t[4], t[7], t[2], t[5], t[8]])
+                        };
+                        for q in 0..6 {
+                            d[q] += own[q];
+                        }
+                        col.push(other);
+                        blk.push(ij);
+                    }
+                    diag.push(d);
+                    len.push((col.len() - before) as u32);
+                }
+                (diag, len, col, blk)
+            })
+            .collect();
+        self.diag.clear();
+        self.col.clear();
+        self.blocks.clear();
+        self.row_start.clear();
+        self.row_start.push(0);
+        let mut at = 0u32;
+        for (diag, len, col, blk) in chunks {
+            self.diag.extend_from_slice(&diag);
+            for l in len {
+                at += l;
+                self.row_start.push(at);
+            }
+            self.col.extend_from_slice(&col);
+            self.blocks.extend_from_slice(&blk);
+        }
+        let diag = &self.diag;
+        self.inv_diag.resize(n, [0.0; 6]);
+        self.inv_diag.par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, o)| *o = inverse_sym3(&diag[i]));
+    }
+
+    /// (A·v)_i for one row.
+    #[inline]
+    fn row_product(&self, i: usize, v: &[V3]) -> V3 {
+        let mut s = sym_mul(&self.diag[i], &v[i]);
+        for k in self.row_start[i] as usize..self.row_start[i + 1] as usize {
+            let (m, y) = (&self.blocks[k], &v[self.col[k] as usize]);
+            s[0] += m[0] * y[0] + m[1] * y[1] + m[2] * y[2];
+            s[1] += m[3] * y[0] + m[4] * y[1] + m[5] * y[2];
+            s[2] += m[6] * y[0] + m[7] * y[1] + m[8] * y[2];
+        }
+        s
+    }
+
+    /// out = A·v.
+    pub fn apply(&self, v: &[V3], out: &mut [V3]) {
+        out.par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, o)| *o = self.row_product(i, v));
+    }
+
+    /// Preconditioned CG for A·x = b from x = 0, stopped when ‖residual‖ ≤ `relative`·‖b‖,
+    /// after `max_iterations`, or at a direction of non-positive curvature (rounding only,
+    /// for a positive definite A). `work` holds the four scratch vectors. Returns the iterations.
+    pub fn solve(&self, b: &[V3], x: &mut Vec<V3>, relative: f64, max_iterations: usize, work: &mut [Vec<V3>; 4]) -> usize {
+        let n = b.len();
+        x.clear();
+        x.resize(n, [0.0; 3]);
+        let [res, z, d, ad] = work;
+        for v in [&mut *res, &mut *z, &mut *d, &mut *ad] {
+            v.resize(n, [0.0; 3]);
+        }
+        // res = b, z = P·res, d = z; ‖b‖² and res·z
+        let [bb, mut rz] = ordered_sum(
+            res.par_chunks_mut(BLOCK)
+                .zip(z.par_chunks_mut(BLOCK))
+                .zip(d.par_chunks_mut(BLOCK))
+                .enumerate()
+                .map(|(c, ((res, z), d))| {
+                    let mut s = [0.0; 2];
+                    for k in 0..res.len() {
+                        let i = c * BLOCK + k;
+                        res[k] = b[i];
+                        z[k] = sym_mul(&self.inv_diag[i], &res[k]);
+                        d[k] = z[k];
+                        s[0] += res[k][0] * res[k][0] + res[k][1] * res[k][1] + res[k][2] * res[k][2];
+                        s[1] += res[k][0] * z[k][0] + res[k][1] * z[k][1] + res[k][2] * z[k][2];
+                    }
+                    s
+                })
+                .collect(),
+        );
+        let stop = relative * relative * bb;
+        let mut it = 0;
+        while it < max_iterations {
+            it += 1;
+            // ad = A·d and d·ad
+            let dv: &[V3] = d;
+            let [dad] = ordered_sum(
+                ad.par_chunks_mut(BLOCK)
+                    .enumerate()
+                    .map(|(c, ad)| {
+                        let mut s = 0.0;
+                        for k in 0..ad.len() {
+                            let i = c * BLOCK + k;
+                            ad[k] = self.row_product(i, dv);
+                            s += dv[i][0] * ad[k][0] + dv[i][1] * ad[k][1] + dv[i][2] * ad[k][2];
+                        }
+                        [s]
+                    })
+                    .collect(),
+            );
+            if dad.is_nan() || dad <= 0.0 {
+                break;
+            }
+            let alpha = rz / dad;
+            // x += α·d, res −= α·ad, z = P·res; res·res and res·z
+            let (dv, adv): (&[V3], &[V3]) = (d, ad);
+            let [rr, rz_new] = ordered_sum(
+                x.par_chunks_mut(BLOCK)
+                    .zip(res.par_chunks_mut(BLOCK))
+                    .zip(z.par_chunks_mut(BLOCK))
+                    .enumerate()
+                    .map(|(c, ((x, res), z))| {
+                        let mut s = [0.0; 2];
+                        for k in 0..x.len() {
+                            let i = c * BLOCK + k;
+                            for q in 0..3 {
+                                x[k][q] += alpha * dv[i][q];
+                                res[k][q] -= alpha * adv[i][q];
+                            }
+                            z[k] = sym_mul(&self.inv_diag[i], &res[k]);
+                            s[0] += res[k][0] * res[k][0] + res[k][1] * res[k][1] + res[k][2] * res[k][2];
+                            s[1] += res[k][0] * z[k][0] + res[k][1] * z[k][1] + res[k][2] * z[k][2];
+                        }
+                        s
+                    })
+                    .collect(),
+            );
+            if rr <= stop {
+                break;
+            }
+            let beta = rz_new / rz;
+            rz = rz_new;
+            let zv: &[V3] = z;
+            d.par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, d)| {
+                for q in 0..3 {
+                    d[q] = zv[i][q] + beta * d[q];
+                }
+            });
+        }
+        it
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_of_a_symmetric_block() {
+        let m = [4.0, 1.0, 0.5, 3.0, -0.2, 2.0];
+        let inv = inverse_sym3(&m);
+        for (k, e) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].iter().enumerate() {
+            let y = sym_mul(&m, &sym_mul(&inv, e));
+            for q in 0..3 {
+                assert!((y[q] - if q == k { 1.0 } else { 0.0 }).abs() < 1e-14, "{y:?}");
+            }
+        }
+    }
+}
