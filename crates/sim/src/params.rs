@@ -123,7 +123,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
     FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 1" },
     FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.05" },
-    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 10×). Range (0, 0.1]. Default 3e-2" },
+    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range (0, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];

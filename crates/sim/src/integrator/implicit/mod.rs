@@ -16,7 +16,7 @@
 //! start is the explicit predictor q_n + Δt·v_{n−1} (warm start from the last step's
 //! velocities). Converged when the rms of the per-cell residual force
 //! |r_F| + 2|r_τ|/l (r = −∇Φ) is below `implicit_tolerance` times the mean contact
-//! force and no cell's is above 10× that. Each Newton update is capped so that no
+//! force and no cell's is above 30× that. Each Newton update is capped so that no
 //! backbone point moves more than 0.25·d0 (no rod can pass through another), and
 //! extended (doubled while Φ keeps falling) when Φ drops by more than its quadratic
 //! model predicts (soft, buckling modes the Gauss–Newton matrix sees as stiff).
@@ -54,8 +54,12 @@ const ARMIJO: f64 = 1e-4;
 /// 0.1 rather than 10⁻²: to 2,000 rods it halves the CG iterations for 19 % more Newton iterations.
 const CG_RELATIVE: f64 = 0.1;
 const CG_MAX: usize = 200;
-/// The largest single-cell residual allowed, in units of the rms tolerance.
-const MAX_FACTOR: f64 = 10.0;
+/// The largest single-cell residual allowed, in units of the rms tolerance. 30 rather
+/// than 10: the largest of N residuals grows with N, and at 10 this bound decided the
+/// solve more and more often as the colony grew (from a 4,096-rod state to 4,800 rods:
+/// 1,310 Newton iterations at 10, 818 at 30, 783 without a bound; at 2,048 rods the
+/// bound cost 24 %, at 4,096 40 %). 30× still catches a rod left far from balance.
+const MAX_FACTOR: f64 = 30.0;
 /// A predictor with an overlap above this (in d0) is replaced by the last configuration.
 const PREDICTOR_OVERLAP: f64 = 0.3;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
