@@ -175,3 +175,24 @@ fn step_control_is_carried_by_the_state() {
     assert!(a.state == b.state, "resumed state differs");
     assert!(a.state.time != reset.state.time, "a reset control should take other steps");
 }
+
+/// Regression: with the fixed step and before the trust cap and the predictor check,
+/// implicit runs at aspect ratio 10 stopped between 1,000 and 2,000 rods with crossed
+/// backbones (overlap h = d0, which has no restoring force). Grow 1 → 2,000 rods with
+/// the defaults and check that no step fails and no pair ends deeper than the predictor
+/// limit. (With the step control, disabling the trust cap or the predictor check alone
+/// does not make this test fail — checked — so it guards the solver as a whole, not
+/// either safeguard.)
+#[test]
+fn grows_two_thousand_rods_without_crossing() {
+    use crate::initial::initial_state;
+    use crate::Simulation;
+    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 30, max_time: 1e9, ..Params::default() };
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    let mut deepest: f64 = 0.0;
+    while sim.num_cells() < 2000 {
+        sim.step(1.0).expect("implicit growth failed");
+        deepest = deepest.max(sim.refresh().unwrap().max_overlap);
+    }
+    assert!(deepest < super::PREDICTOR_OVERLAP * p.diameter(), "deepest overlap {} d0", deepest / p.diameter());
+}
