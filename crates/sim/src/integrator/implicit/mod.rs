@@ -253,8 +253,8 @@ impl BackwardEuler {
         self.residual();
     }
 
-    /// Minimise Φ from the configuration in `c`; true when converged (see
-    /// [`BackwardEuler`]'s module documentation). On return `c` holds the last accepted iterate.
+    /// Minimise Φ from the configuration in `c`; returns (converged, Newton iterations used)
+    /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
         self.evaluate_here(c, list, law, skin);
         if self.cur.max_overlap() > PREDICTOR_OVERLAP * law.d0 {
