@@ -34,9 +34,15 @@ pub fn det_max(n: usize, f: impl Fn(usize) -> f64 + Sync + Send) -> f64 {
     (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(f).reduce(|| 0.0, f64::max)
 }
 
+/// a · b of one cell's triples.
+#[inline]
+pub fn dot3(a: &V3, b: &V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
 /// Σ_i a_i · b_i over cells.
 pub fn dot(a: &[V3], b: &[V3]) -> f64 {
-    det_sum(a.len(), |i| a[i][0] * b[i][0] + a[i][1] * b[i][1] + a[i][2] * b[i][2])
+    det_sum(a.len(), |i| dot3(&a[i], &b[i]))
 }
 
 #[cfg(test)]

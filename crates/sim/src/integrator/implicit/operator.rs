@@ -12,7 +12,7 @@
 //! Every reduction is summed in blocks of [`BLOCK`] cells added in block order, so
 //! the solve is bit-identical for any thread count.
 
-use super::linalg::{V3, BLOCK};
+use super::linalg::{dot3, V3, BLOCK};
 use super::system::PairBlock;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
@@ -136,6 +136,14 @@ impl BlockMatrix {
         s
     }
 
+    /// z = P·res for row i (the inverted diagonal block), adding res·res and res·z to `s`.
+    #[inline]
+    fn precondition_row(&self, i: usize, res: &V3, z: &mut V3, s: &mut [f64; 2]) {
+        *z = sym_mul(&self.inv_diag[i], res);
+        s[0] += dot3(res, res);
+        s[1] += dot3(res, z);
+    }
+
     /// out = A·v.
     pub fn apply(&self, v: &[V3], out: &mut [V3]) {
         out.par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, o)| *o = self.row_product(i, v));
@@ -163,10 +171,8 @@ impl BlockMatrix {
                     for k in 0..res.len() {
                         let i = c * BLOCK + k;
                         res[k] = b[i];
-                        z[k] = sym_mul(&self.inv_diag[i], &res[k]);
+                        self.precondition_row(i, &res[k], &mut z[k], &mut s);
                         d[k] = z[k];
-                        s[0] += res[k][0] * res[k][0] + res[k][1] * res[k][1] + res[k][2] * res[k][2];
-                        s[1] += res[k][0] * z[k][0] + res[k][1] * z[k][1] + res[k][2] * z[k][2];
                     }
                     s
                 })
@@ -186,7 +192,7 @@ impl BlockMatrix {
                         for k in 0..ad.len() {
                             let i = c * BLOCK + k;
                             ad[k] = self.row_product(i, dv);
-                            s += dv[i][0] * ad[k][0] + dv[i][1] * ad[k][1] + dv[i][2] * ad[k][2];
+                            s += dot3(&dv[i], &ad[k]);
                         }
                         [s]
                     })
@@ -211,9 +217,7 @@ impl BlockMatrix {
                                 x[k][q] += alpha * dv[i][q];
                                 res[k][q] -= alpha * adv[i][q];
                             }
-                            z[k] = sym_mul(&self.inv_diag[i], &res[k]);
-                            s[0] += res[k][0] * res[k][0] + res[k][1] * res[k][1] + res[k][2] * res[k][2];
-                            s[1] += res[k][0] * z[k][0] + res[k][1] * z[k][1] + res[k][2] * z[k][2];
+                            self.precondition_row(i, &res[k], &mut z[k], &mut s);
                         }
                         s
                     })
