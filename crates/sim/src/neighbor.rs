@@ -46,6 +46,12 @@ impl VerletList {
         self.valid
     }
 
+    /// Cell i's entries of `adj` (pair index × 2 + which side of the pair i is).
+    #[inline]
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        &self.adj[self.adj_start[i] as usize..self.adj_start[i + 1] as usize]
+    }
+
     /// True when the list may miss a contact: stale, or some cell moved more than skin/2.
     pub fn needs_rebuild(&self, c: &Colony, d0: f64) -> bool {
         if !self.valid || self.ref_x.len() != c.len() {

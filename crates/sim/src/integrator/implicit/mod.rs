@@ -35,6 +35,7 @@
 
 pub mod linalg;
 pub mod operator;
+pub mod relax;
 pub mod system;
 
 use super::{Integrator, StepContext};
@@ -61,7 +62,14 @@ const CG_MAX: usize = 200;
 /// bound cost 24 %, at 4,096 40 %). 30× still catches a rod left far from balance.
 const MAX_FACTOR: f64 = 30.0;
 /// A predictor with an overlap above this (in d0) is replaced by the last configuration.
-const PREDICTOR_OVERLAP: f64 = 0.3;
+/// 0.45 rather than 0.3: converged states of large colonies reach 0.2 d0 (0.43 at 65k
+/// rods), and at 16k rods 0.3 replaced 56 of 81 predictors; 0.45 stays below the
+/// simulation's 0.5 d0 failure check.
+const PREDICTOR_OVERLAP: f64 = 0.45;
+/// Cells whose residual exceeds this many times the rms target are relaxed one at a
+/// time before each Newton iteration ([`relax`]). From a 16,384-rod state to 17,500:
+/// 604 Newton iterations without, 263 with a factor 10 (256 with 3, at 4× the local work).
+const HOT_FACTOR: f64 = 10.0;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
@@ -92,6 +100,9 @@ pub struct SolverStats {
     pub expansions: u64,
     /// steps whose explicit predictor was replaced by the last configuration
     pub predictor_rejected: u64,
+    /// cells relaxed one at a time ([`relax`]) and the local moves accepted
+    pub hot_cells: u64,
+    pub local_moves: u64,
 }
 
 /// Backward Euler with a Newton–CG solve; see the module documentation.
@@ -253,6 +264,25 @@ impl BackwardEuler {
         self.residual();
     }
 
+    /// Relax, one at a time ([`relax`]), the cells whose residual is above HOT_FACTOR × `target`
+    /// (the rms target tol·f_ref), each down to `target`; then gather the forces and the residual again.
+    fn relax_hot_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
+        let hot: Vec<usize> = (0..self.r.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&i| self.cell_residual(c, i) > HOT_FACTOR * target).collect();
+        if hot.is_empty() {
+            return;
+        }
+        let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
+        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, target, MAX_MOVE * law.d0) as u64;
+        self.stats.hot_cells += hot.len() as u64;
+        self.cur.gather_forces(list);
+        write_q(c, &self.q);
+        if list.needs_rebuild(c, law.d0) {
+            self.rebuild_here(c, list, law, skin);
+        } else {
+            self.residual();
+        }
+    }
+
     /// Minimise Φ from the configuration in `c`; returns (converged, Newton iterations used)
     /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
@@ -269,6 +299,7 @@ impl BackwardEuler {
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
         let max_move = MAX_MOVE * law.d0;
         for it in 0..max_it {
+            self.relax_hot_cells(c, list, law, skin, tol * self.cur.mean_force.max(floor));
             let f_ref = self.cur.mean_force.max(floor);
             if self.converged(c, tol, f_ref) {
                 write_q(c, &self.q);
@@ -385,6 +416,8 @@ impl Integrator for BackwardEuler {
             ("stalled", s.stalled),
             ("expansions", s.expansions),
             ("predictor_rejected", s.predictor_rejected),
+            ("hot_cells", s.hot_cells),
+            ("local_moves", s.local_moves),
         ]
     }
 

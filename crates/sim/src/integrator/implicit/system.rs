@@ -48,8 +48,38 @@ pub struct PairBlock {
     pub touching: bool,
 }
 
+/// Whether two rods can touch: their centres are closer than the sum of their half
+/// backbones plus d0 (a bound on the backbone distance that costs one product).
+#[inline]
+pub fn may_touch(a: &RodGeom, b: &RodGeom, d0: f64) -> bool {
+    let (dx, dy) = (a.center[0] - b.center[0], a.center[1] - b.center[1]);
+    let r = a.half_backbone + b.half_backbone + d0;
+    dx * dx + dy * dy < r * r
+}
+
+/// The terms of the pair (a, b): the smoothed contact, skipped when the rods cannot touch.
+#[inline]
+pub fn pair_term(a: &RodGeom, b: &RodGeom, law: ContactLaw) -> PairTerm {
+    if may_touch(a, b, law.d0) {
+        PairTerm::from_contact(&smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c))
+    } else {
+        PairTerm::default()
+    }
+}
+
+impl PairTerm {
+    /// The terms of one pair's contact (all zero when not touching).
+    pub fn from_contact(pc: &PairContact) -> PairTerm {
+        if pc.overlap > 0.0 {
+            PairTerm { f: pc.f, energy: pc.energy, force: pc.f[0].hypot(pc.f[1]), overlap: pc.overlap }
+        } else {
+            PairTerm::default()
+        }
+    }
+}
+
 impl PairBlock {
-    fn from_contact(pc: &PairContact) -> PairBlock {
+    pub fn from_contact(pc: &PairContact) -> PairBlock {
         let mut b = PairBlock { touching: pc.n_terms > 0, ..PairBlock::default() };
         for t in &pc.terms[..pc.n_terms] {
             let (g, k) = (&t.g, t.k);
@@ -84,7 +114,8 @@ pub struct Evaluation {
     /// number of touching pairs and their mean force magnitude (fixed-order sum)
     pub contacts: usize,
     pub mean_force: f64,
-    geom: Vec<RodGeom>,
+    /// the rods as the contact law sees them, at the configuration evaluated
+    pub geom: Vec<RodGeom>,
 }
 
 impl Evaluation {
@@ -100,8 +131,7 @@ impl Evaluation {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
-            let pc = smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c);
-            *out = if pc.overlap > 0.0 { PairTerm { f: pc.f, energy: pc.energy, force: pc.f[0].hypot(pc.f[1]), overlap: pc.overlap } } else { PairTerm::default() };
+            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law);
         });
         self.gather_forces(list);
     }
@@ -122,21 +152,37 @@ impl Evaluation {
         });
     }
 
-    fn gather_forces(&mut self, list: &VerletList) {
-        let pairs = &self.pairs;
+    /// The contact force and torque on cell i: its pairs' terms summed in list order.
+    pub fn cell_force(&self, list: &VerletList, i: usize) -> V3 {
+        let mut s = [0.0; 3];
+        for &e in list.neighbours(i) {
+            let pt = &self.pairs[(e >> 1) as usize];
+            let o = 3 * (e & 1) as usize;
+            s[0] += pt.f[o];
+            s[1] += pt.f[o + 1];
+            s[2] += pt.f[o + 2];
+        }
+        s
+    }
+
+    /// Σ of the energies of cell i's pairs.
+    pub fn cell_energy(&self, list: &VerletList, i: usize) -> f64 {
+        list.neighbours(i).iter().map(|&e| self.pairs[(e >> 1) as usize].energy).sum()
+    }
+
+    /// The touching pairs of cell i: (pair index, whether i is the pair's first cell).
+    pub fn touching_pairs<'a>(&'a self, list: &'a VerletList, i: usize) -> impl Iterator<Item = (usize, bool)> + 'a {
+        list.neighbours(i).iter().map(|&e| ((e >> 1) as usize, e & 1 == 0)).filter(|&(k, _)| self.pairs[k].overlap > 0.0)
+    }
+
+    /// Sum every cell's force from the pair terms, and the contact count and mean force.
+    pub fn gather_forces(&mut self, list: &VerletList) {
         let n = list.adj_start.len().saturating_sub(1);
-        self.force.resize(n, [0.0; 3]);
-        self.force.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| {
-            let mut s = [0.0; 3];
-            for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                let pt = &pairs[(e >> 1) as usize];
-                let o = 3 * (e & 1) as usize;
-                s[0] += pt.f[o];
-                s[1] += pt.f[o + 1];
-                s[2] += pt.f[o + 2];
-            }
-            *out = s;
-        });
+        let mut force = std::mem::take(&mut self.force);
+        force.resize(n, [0.0; 3]);
+        force.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| *out = self.cell_force(list, i));
+        self.force = force;
+        let pairs = &self.pairs;
         self.contacts = det_sum(pairs.len(), |k| if pairs[k].force > 0.0 { 1.0 } else { 0.0 }) as usize;
         let total = det_sum(pairs.len(), |k| pairs[k].force);
         self.mean_force = if self.contacts > 0 { total / self.contacts as f64 } else { 0.0 };

@@ -179,8 +179,8 @@ fn step_control_is_carried_by_the_state() {
 /// Regression: with the fixed step and before the trust cap and the predictor check,
 /// implicit runs at aspect ratio 10 stopped between 1,000 and 2,000 rods with crossed
 /// backbones (overlap h = d0, which has no restoring force). Grow 1 → 2,000 rods with
-/// the defaults and check that no step fails and no pair ends deeper than the predictor
-/// limit. (With the step control, disabling the trust cap or the predictor check alone
+/// the defaults and check that no step fails and no pair ends deeper than 0.3 d0
+/// (the predictor limit until it was raised to 0.45). (With the step control, disabling the trust cap or the predictor check alone
 /// does not make this test fail — checked — so it guards the solver as a whole, not
 /// either safeguard.)
 #[test]
@@ -194,5 +194,8 @@ fn grows_two_thousand_rods_without_crossing() {
         sim.step(1.0).expect("implicit growth failed");
         deepest = deepest.max(sim.refresh().unwrap().max_overlap);
     }
-    assert!(deepest < super::PREDICTOR_OVERLAP * p.diameter(), "deepest overlap {} d0", deepest / p.diameter());
+    assert!(deepest < 0.3 * p.diameter(), "deepest overlap {} d0", deepest / p.diameter());
+    // the run exercised the one-at-a-time relaxation of the hottest cells
+    let hot = sim.integrator().diagnostics().into_iter().find(|(k, _)| *k == "hot_cells").unwrap().1;
+    assert!(hot > 1000, "hot cells relaxed: {hot}");
 }
