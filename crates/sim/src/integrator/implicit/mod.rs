@@ -20,7 +20,9 @@
 //! backbone point moves more than 0.25·d0 (no rod can pass through another), and
 //! extended (doubled while Φ keeps falling) when Φ drops by more than its quadratic
 //! model predicts (soft, buckling modes the Gauss–Newton matrix sees as stiff).
-//! A predictor that puts any pair deeper than 0.3·d0 is replaced by q_n.
+//! A predictor that puts any pair deeper than 0.45·d0 is replaced by q_n. Before
+//! each Newton iteration the few cells that hold most of the residual are relaxed
+//! one at a time ([`relax`]), so the global iterations are left the collective modes.
 //!
 //! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt) so that the
 //! configuration after the step is relaxed against the lengths it is reported
