@@ -7,6 +7,11 @@
 //! At each build the cells are sorted by bin (row-major), so neighbours sit
 //! close in memory. Everything here is deterministic: bins are filled in cell
 //! order and pairs are emitted in (i, j) order whatever the thread count.
+//!
+//! When only a few cells have left their budget (the implicit solver's Newton
+//! iterates: typically 1–20 of 16,000 rods), [`VerletList::refresh_cells`] adds
+//! their new pairs and resets just their references, without the sort and the
+//! full search (measured from a 16,384-rod state: one rebuild ≈ 8 ms on 2 threads).
 
 use crate::colony::Colony;
 use crate::geometry::closest_points_segment_segment;
@@ -29,6 +34,23 @@ pub struct VerletList {
     /// skin used at build (absolute length)
     pub skin: f64,
     valid: bool,
+    /// the bins of the last full build (cells sorted by bin): origin, width, columns, rows, CSR starts
+    grid: Grid,
+}
+
+/// The cell bins of the last full build, kept for [`VerletList::refresh_cells`]:
+/// origin, width, columns, rows, the CSR starts over the sorted cells, and each
+/// cell's centre when it was binned.
+#[derive(Clone, Debug, Default)]
+struct Grid {
+    x0: f64,
+    y0: f64,
+    w: f64,
+    nx: usize,
+    ny: usize,
+    bin_start: Vec<u32>,
+    x: Vec<f64>,
+    y: Vec<f64>,
 }
 
 #[inline]
@@ -58,13 +80,141 @@ impl VerletList {
             return true;
         }
         let lim = 0.5 * self.skin;
-        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).any(|i| {
-            let dx = c.x[i] - self.ref_x[i];
-            let dy = c.y[i] - self.ref_y[i];
-            let b = half_backbone(c.length[i], d0);
-            let disp = (dx * dx + dy * dy).sqrt() + (c.theta[i] - self.ref_theta[i]).abs() * b + (b - self.ref_half[i]).abs();
-            disp > lim
-        })
+        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).any(|i| self.displacement(c, i, d0) > lim)
+    }
+
+    /// How far cell i has moved since its reference: |Δr| + |Δθ|·b + |Δb|, which bounds
+    /// the displacement of every backbone point.
+    #[inline]
+    fn displacement(&self, c: &Colony, i: usize, d0: f64) -> f64 {
+        let dx = c.x[i] - self.ref_x[i];
+        let dy = c.y[i] - self.ref_y[i];
+        let b = half_backbone(c.length[i], d0);
+        (dx * dx + dy * dy).sqrt() + (c.theta[i] - self.ref_theta[i]).abs() * b + (b - self.ref_half[i]).abs()
+    }
+
+    /// The cells that moved more than skin/2 since their reference, in index order
+    /// (empty when the list is stale: call [`VerletList::rebuild`] then).
+    pub fn moved_cells(&self, c: &Colony, d0: f64) -> Vec<usize> {
+        if !self.valid || self.ref_x.len() != c.len() {
+            return Vec::new();
+        }
+        let lim = 0.5 * self.skin;
+        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).filter(|&i| self.displacement(c, i, d0) > lim).collect()
+    }
+
+    /// Bring a valid list up to date after the cells `moved` (sorted, from
+    /// [`VerletList::moved_cells`]) left their budget, without a full rebuild: the cell
+    /// order is kept, so nothing else has to be permuted.
+    ///
+    /// Behaviour: every pair of a moved cell i with another cell j whose backbones are now
+    /// closer than d0 + skin + s_j is added (s_j: j's own displacement since its reference,
+    /// 0 when j moved too, since its reference is reset as well), and the moved cells'
+    /// current positions become their references. Then every pair that can touch before
+    /// one of its cells moves skin/2 from its (new or old) reference is in the list: for a
+    /// missing pair the distance now is ≥ d0 + skin + s_j, i moves at most skin/2 and j at
+    /// most s_j + skin/2 from here. Pairs already listed stay (the list may hold more
+    /// than needed; the next full build drops them). New pairs are merged in sorted order.
+    /// Candidates come from the bins of the last full build, searched as much wider as
+    /// the farthest any centre has drifted from where it was binned; pairs among the
+    /// moved cells are tested directly.
+    ///
+    /// Returns false, changing nothing, when that drift exceeds a bin width (the search
+    /// would no longer be local): rebuild then.
+    pub fn refresh_cells(&mut self, c: &Colony, d0: f64, moved: &[usize]) -> bool {
+        let cut = d0 + self.skin;
+        let n = c.len();
+        let g = &self.grid;
+        let drift = (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(|j| (c.x[j] - g.x[j]).hypot(c.y[j] - g.y[j])).reduce(|| 0.0, f64::max);
+        if !(drift <= g.w) {
+            return false;
+        }
+        let half_max = c.length.iter().map(|&l| half_backbone(l, d0)).fold(0.0, f64::max);
+        let is_moved = |j: usize| moved.binary_search(&j).is_ok();
+        let bin = |v: f64, o: f64, m: usize| -> usize { (((v - o) / g.w).max(0.0) as usize).min(m - 1) };
+        let geom = |i: usize| ([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], half_backbone(c.length[i], d0));
+        let mut added: Vec<[u32; 2]> = Vec::new();
+        for (a, &i) in moved.iter().enumerate() {
+            let (ci, ui, hi) = geom(i);
+            let mut pair_if = |j: usize, reach: f64| {
+                let (cj, uj, hj) = geom(j);
+                let (dx, dy) = (ci[0] - cj[0], ci[1] - cj[1]);
+                let r = hi + hj + reach;
+                if dx * dx + dy * dy >= r * r {
+                    return;
+                }
+                if closest_points_segment_segment(ci, ui, hi, cj, uj, hj).dist2 < reach * reach {
+                    added.push([i.min(j) as u32, i.max(j) as u32]);
+                }
+            };
+            // other moved cells: both references are reset
+            for &j in &moved[a + 1..] {
+                pair_if(j, cut);
+            }
+            // the rest, found in the bins of the full build, each centre within `drift` of its
+            // bin and the pair's reach at most cut + skin/2 (its displacement margin)
+            let r = hi + half_max + cut + 0.5 * self.skin + drift;
+            let (x0, x1) = (bin(ci[0] - r, g.x0, g.nx), bin(ci[0] + r, g.x0, g.nx));
+            let (y0, y1) = (bin(ci[1] - r, g.y0, g.ny), bin(ci[1] + r, g.y0, g.ny));
+            for by in y0..=y1 {
+                for bx in x0..=x1 {
+                    let b = by * g.nx + bx;
+                    for j in g.bin_start[b] as usize..g.bin_start[b + 1] as usize {
+                        if j != i && !is_moved(j) {
+                            pair_if(j, cut + self.displacement(c, j, d0));
+                        }
+                    }
+                }
+            }
+        }
+        added.sort_unstable();
+        added.dedup();
+        let mut merged = Vec::with_capacity(self.pairs.len() + added.len());
+        let (mut p, mut q) = (0, 0);
+        while p < self.pairs.len() || q < added.len() {
+            if q == added.len() || (p < self.pairs.len() && self.pairs[p] < added[q]) {
+                merged.push(self.pairs[p]);
+                p += 1;
+            } else {
+                if p < self.pairs.len() && self.pairs[p] == added[q] {
+                    p += 1;
+                }
+                merged.push(added[q]);
+                q += 1;
+            }
+        }
+        self.pairs = merged;
+        self.build_adjacency(n);
+        for &i in moved {
+            self.ref_x[i] = c.x[i];
+            self.ref_y[i] = c.y[i];
+            self.ref_theta[i] = c.theta[i];
+            self.ref_half[i] = half_backbone(c.length[i], d0);
+        }
+        true
+    }
+
+    /// The CSR adjacency of `pairs` over n cells.
+    fn build_adjacency(&mut self, n: usize) {
+        let mut deg = vec![0u32; n + 1];
+        for p in &self.pairs {
+            deg[p[0] as usize + 1] += 1;
+            deg[p[1] as usize + 1] += 1;
+        }
+        for i in 0..n {
+            deg[i + 1] += deg[i];
+        }
+        let mut fill = deg.clone();
+        self.adj.clear();
+        self.adj.resize(2 * self.pairs.len(), 0);
+        for (k, p) in self.pairs.iter().enumerate() {
+            for side in 0..2 {
+                let cell = p[side] as usize;
+                self.adj[fill[cell] as usize] = (k as u32) << 1 | side as u32;
+                fill[cell] += 1;
+            }
+        }
+        self.adj_start = deg;
     }
 
     /// Sort the colony spatially and rebuild the list. `skin` is an absolute length.
@@ -143,25 +293,8 @@ impl VerletList {
         for (i, js) in per_cell.iter().enumerate() {
             self.pairs.extend(js.iter().map(|&j| [i as u32, j]));
         }
-        // CSR adjacency
-        let mut deg = vec![0u32; n + 1];
-        for p in &self.pairs {
-            deg[p[0] as usize + 1] += 1;
-            deg[p[1] as usize + 1] += 1;
-        }
-        for i in 0..n {
-            deg[i + 1] += deg[i];
-        }
-        let mut fill = deg.clone();
-        self.adj = vec![0; 2 * self.pairs.len()];
-        for (k, p) in self.pairs.iter().enumerate() {
-            for side in 0..2 {
-                let cell = p[side] as usize;
-                self.adj[fill[cell] as usize] = (k as u32) << 1 | side as u32;
-                fill[cell] += 1;
-            }
-        }
-        self.adj_start = deg;
+        self.build_adjacency(n);
+        self.grid = Grid { x0: xmin, y0: ymin, w, nx, ny, bin_start, x: c.x.clone(), y: c.y.clone() };
         self.ref_x = c.x.clone();
         self.ref_y = c.y.clone();
         self.ref_theta = c.theta.clone();
@@ -213,6 +346,130 @@ mod tests {
                 assert_eq!(vl.pairs[(e >> 1) as usize][(e & 1) as usize], i as u32);
             }
         }
+    }
+
+    fn touching_pairs(c: &Colony, d0: f64) -> Vec<[u32; 2]> {
+        let mut out = Vec::new();
+        for i in 0..c.len() {
+            for j in i + 1..c.len() {
+                let (hi, hj) = (half_backbone(c.length[i], d0), half_backbone(c.length[j], d0));
+                let cp = closest_points_segment_segment(
+                    [c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], hi,
+                    [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], hj,
+                );
+                if cp.dist2 < d0 * d0 {
+                    out.push([i as u32, j as u32]);
+                }
+            }
+        }
+        out
+    }
+
+    /// After a refresh for a few cells that left their budget, the list holds every
+    /// pair that can touch until some cell leaves its (new or old) budget again: move
+    /// every cell anywhere within its budget and compare with brute force.
+    #[test]
+    fn refresh_keeps_every_pair_that_can_touch() {
+        let (d0, skin) = (0.1, 0.05);
+        let lim = 0.5 * skin;
+        let mut c = random_colony(900, 6.0);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, d0, skin);
+        let u = |i: usize, k: u64| uniform(12, i as u64, Purpose::Initial, k);
+        // five cells jump well beyond their budget; every other cell drifts within 90 % of
+        // its budget, directly away from the nearest jumper (so that the pairs a refresh
+        // must add are the ones its margin is there for)
+        let jumpers = [17, 230, 231, 512, 877];
+        let nearest = |c: &Colony, i: usize| -> [f64; 2] {
+            let k = *jumpers.iter().min_by(|&&a, &&b| (c.x[a] - c.x[i]).hypot(c.y[a] - c.y[i]).total_cmp(&(c.x[b] - c.x[i]).hypot(c.y[b] - c.y[i]))).unwrap();
+            let (dx, dy) = (c.x[k] - c.x[i], c.y[k] - c.y[i]);
+            let d = dx.hypot(dy).max(1e-12);
+            [dx / d, dy / d]
+        };
+        let towards: Vec<[f64; 2]> = (0..c.len()).map(|i| nearest(&c, i)).collect();
+        for i in 0..c.len() {
+            if jumpers.contains(&i) {
+                let a = 6.3 * u(i, 0);
+                c.x[i] += 2.5 * lim * a.cos();
+                c.y[i] += 2.5 * lim * a.sin();
+            } else {
+                c.x[i] -= 0.9 * lim * towards[i][0];
+                c.y[i] -= 0.9 * lim * towards[i][1];
+            }
+        }
+        assert_eq!(vl.moved_cells(&c, d0), jumpers.to_vec());
+        assert!(vl.refresh_cells(&c, d0, &jumpers));
+        assert!(!vl.needs_rebuild(&c, d0));
+        // sorted, unique, adjacency consistent
+        assert!(vl.pairs.windows(2).all(|w| w[0] < w[1]));
+        for i in 0..c.len() {
+            for &e in vl.neighbours(i) {
+                assert_eq!(vl.pairs[(e >> 1) as usize][(e & 1) as usize], i as u32);
+            }
+        }
+        // then every cell moves again within its budget: first straight back towards the
+        // nearest jumper, then anywhere (translations and rotations)
+        let mut m = c.clone();
+        let dist = |c: &Colony, i: usize, j: usize| {
+            let g = |k: usize| ([c.x[k], c.y[k]], [c.theta[k].cos(), c.theta[k].sin()], half_backbone(c.length[k], d0));
+            let ((ci, ui, hi), (cj, uj, hj)) = (g(i), g(j));
+            closest_points_segment_segment(ci, ui, hi, cj, uj, hj).dist2.sqrt()
+        };
+        let mut critical = 0;
+        for &i in &jumpers {
+            // each jumper heads for a cell just outside the cut that drifted away from it
+            let near = (0..c.len()).filter(|j| !jumpers.contains(j)).map(|j| (dist(&c, i, j), j)).filter(|&(d, _)| d >= d0 + skin && d < d0 + skin + 0.9 * lim).min_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((_, j)) = near {
+                critical += 1;
+                let (dx, dy) = (c.x[j] - c.x[i], c.y[j] - c.y[i]);
+                let d = dx.hypot(dy);
+                m.x[i] += 0.99 * lim * dx / d;
+                m.y[i] += 0.99 * lim * dy / d;
+            }
+        }
+        assert!(critical >= 3, "only {critical} jumpers have a cell in the margin");
+        for i in 0..m.len() {
+            if !jumpers.contains(&i) {
+                m.x[i] = vl.ref_x[i] + 0.99 * lim * towards[i][0];
+                m.y[i] = vl.ref_y[i] + 0.99 * lim * towards[i][1];
+            }
+        }
+        assert!(!vl.needs_rebuild(&m, d0));
+        for p in &touching_pairs(&m, d0) {
+            assert!(vl.pairs.binary_search(p).is_ok(), "touching pair {p:?} missing after the move back");
+        }
+        for trial in 0..4u64 {
+            let mut m = c.clone();
+            for i in 0..m.len() {
+                let b = half_backbone(m.length[i], d0);
+                let v = |k| uniform(13 + trial, i as u64, Purpose::Initial, k);
+                let (share, a) = (0.99 * v(0), 6.3 * v(1));
+                let (rot, tr) = (share * v(2) * lim, share * lim);
+                let tr = tr - rot;
+                m.x[i] = vl.ref_x[i] + tr * a.cos();
+                m.y[i] = vl.ref_y[i] + tr * a.sin();
+                m.theta[i] = vl.ref_theta[i] + if b > 0.0 { rot / b } else { 0.0 } * if v(3) < 0.5 { -1.0 } else { 1.0 };
+            }
+            assert!(!vl.needs_rebuild(&m, d0));
+            let want = touching_pairs(&m, d0);
+            assert!(want.len() > 100, "{}", want.len());
+            for p in &want {
+                assert!(vl.pairs.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
+            }
+        }
+    }
+
+    /// A cell that jumped farther than a bin width is not refreshed: the caller rebuilds.
+    #[test]
+    fn refresh_declines_a_far_jump() {
+        let d0 = 0.1;
+        let mut c = random_colony(200, 4.0);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, d0, 0.05);
+        let before = vl.pairs.clone();
+        c.x[7] += 5.0;
+        assert!(!vl.refresh_cells(&c, d0, &[7]));
+        assert_eq!(vl.pairs, before);
     }
 
     #[test]

@@ -77,6 +77,8 @@ const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
 const EXPAND: f64 = 0.75;
 const MAX_EXPANSIONS: usize = 4;
+/// The list is refreshed for the moved cells (not rebuilt) while they are at most 1/REFRESH_SHARE of all.
+const REFRESH_SHARE: usize = 64;
 /// Newton iterations per step the step control aims at (see [`next_step_scale`]).
 const TARGET_NEWTON: f64 = 8.0;
 /// The step never falls below this fraction of its accuracy bound.
@@ -94,6 +96,8 @@ pub struct SolverStats {
     pub backtracks: u64,
     pub retries: u64,
     pub rebuilds: u64,
+    /// list updates for a few moved cells instead of a rebuild ([`VerletList::refresh_cells`])
+    pub refreshes: u64,
     /// steps accepted without meeting the tolerance (after MAX_RETRIES halvings)
     pub unconverged: u64,
     /// solves ended because the update fell below the tolerance
@@ -204,12 +208,25 @@ impl BackwardEuler {
         (r[0] * r[0] + r[1] * r[1]).sqrt() + 2.0 * r[2].abs() / c.length[i]
     }
 
-    /// Evaluate at the configuration held by `c` (rebuilding the list first if it is stale).
-    fn evaluate_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
-        if list.needs_rebuild(c, law.d0) {
+    /// Bring the list up to date at the configuration in `c` after the cells `moved` left
+    /// their budget: refresh just those when they are few (no re-sort, so no permutation),
+    /// otherwise — or when the list is stale — rebuild it and permute the solver's buffers.
+    fn update_list(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
+        let few = !moved.is_empty() && moved.len() <= c.len() / REFRESH_SHARE;
+        if list.is_valid() && few && list.refresh_cells(c, law.d0, moved) {
+            self.stats.refreshes += 1;
+        } else {
             let perm = rebuild(c, list, law, skin);
             self.permute_all(&perm);
             self.stats.rebuilds += 1;
+        }
+    }
+
+    /// Evaluate at the configuration held by `c` (updating the list first if it has expired).
+    fn evaluate_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
+        if list.needs_rebuild(c, law.d0) {
+            let moved = list.moved_cells(c, law.d0);
+            self.update_list(c, list, law, skin, &moved);
         }
         read_q(c, &mut self.q);
         self.cur.compute(c, list, law);
@@ -224,14 +241,15 @@ impl BackwardEuler {
     }
 
     /// Φ(q + α·p) − Φ(q) with the trial evaluation left in `self.trial` and the trial
-    /// configuration in `c` and `self.qt`; None when the trial leaves the neighbour list.
-    fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Option<f64> {
+    /// configuration in `c` and `self.qt`; Err(the cells that left their budget) when the
+    /// trial leaves the neighbour list.
+    fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Result<f64, Vec<usize>> {
         let (q, p) = (&self.q, &self.p);
         self.qt.resize(q.len(), [0.0; 3]);
         self.qt.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
         write_q(c, &self.qt);
         if list.needs_rebuild(c, law.d0) {
-            return None;
+            return Err(list.moved_cells(c, law.d0));
         }
         self.trial.compute(c, list, law);
         self.stats.evaluations += 1;
@@ -244,7 +262,7 @@ impl BackwardEuler {
             }
             0.5 * s
         });
-        Some(self.cur.energy_change_to(&self.trial) + d_inertia)
+        Ok(self.cur.energy_change_to(&self.trial) + d_inertia)
     }
 
     /// Make the trial the current iterate.
@@ -254,15 +272,14 @@ impl BackwardEuler {
         self.residual();
     }
 
-    /// Rebuild the list at the current iterate and re-evaluate there.
-    fn rebuild_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
+    /// Update the list at the current iterate for the cells `moved` (see
+    /// [`BackwardEuler::update_list`]) and re-evaluate there.
+    fn rebuild_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
         write_q(c, &self.q);
-        let perm = rebuild(c, list, law, skin);
-        self.permute_all(&perm);
+        self.update_list(c, list, law, skin, moved);
         read_q(c, &mut self.q);
         self.cur.compute(c, list, law);
         self.stats.evaluations += 1;
-        self.stats.rebuilds += 1;
         self.residual();
     }
 
@@ -279,7 +296,8 @@ impl BackwardEuler {
         self.cur.gather_forces(list);
         write_q(c, &self.q);
         if list.needs_rebuild(c, law.d0) {
-            self.rebuild_here(c, list, law, skin);
+            let moved = list.moved_cells(c, law.d0);
+            self.rebuild_here(c, list, law, skin, &moved);
         } else {
             self.residual();
         }
@@ -319,16 +337,19 @@ impl BackwardEuler {
             let mut accepted = None;
             while alpha * size > x_tol {
                 let slope = dot(&self.r, &self.p);
-                let Some(d_phi) = self.trial(c, list, law, alpha) else {
-                    if !rebuilt {
-                        // rebuild at the accepted iterate, so the energy change compares the same pair set
-                        self.rebuild_here(c, list, law, skin);
+                let d_phi = match self.trial(c, list, law, alpha) {
+                    Ok(d_phi) => d_phi,
+                    Err(moved) if !rebuilt => {
+                        // update the list at the accepted iterate, so the energy change compares the same pair set
+                        self.rebuild_here(c, list, law, skin, &moved);
                         rebuilt = true;
-                    } else {
+                        continue;
+                    }
+                    Err(_) => {
                         alpha *= 0.5;
                         self.stats.backtracks += 1;
+                        continue;
                     }
-                    continue;
                 };
                 // allowance for rounding in the sums (relative 1e-13 of the energy scale)
                 let noise = 1e-13 * (self.cur.energy() + self.trial.energy());
@@ -359,7 +380,7 @@ impl BackwardEuler {
                         break;
                     }
                     match self.trial(c, list, law, total) {
-                        Some(d_phi) if d_phi <= -ARMIJO * total * slope => {
+                        Ok(d_phi) if d_phi <= -ARMIJO * total * slope => {
                             self.accept();
                             self.stats.expansions += 1;
                             total *= 2.0;
@@ -414,6 +435,7 @@ impl Integrator for BackwardEuler {
             ("backtracks", s.backtracks),
             ("retries", s.retries),
             ("rebuilds", s.rebuilds),
+            ("refreshes", s.refreshes),
             ("unconverged", s.unconverged),
             ("stalled", s.stalled),
             ("expansions", s.expansions),
