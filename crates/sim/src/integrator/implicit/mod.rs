@@ -30,7 +30,7 @@
 //!
 //! Step size: Δt = s·`implicit_growth_per_step`·d0 / max_i g_i, the accuracy bound
 //! (no cell grows more than that fraction of a diameter in one step) times a fraction
-//! s ∈ [10⁻³, 1] adapted so that Newton converges in about 8 iterations
+//! s ∈ [10⁻³, 1] adapted so that Newton converges in about 3.5 iterations
 //! ([`next_step_scale`]); halved and retried when Newton does not converge within
 //! `implicit_max_iterations`. s lives in the state (`State::step_scale`, checkpointed),
 //! so the step depends only on the state and a resumed run continues bit for bit.
@@ -80,7 +80,12 @@ const MAX_EXPANSIONS: usize = 4;
 /// The list is refreshed for the moved cells (not rebuilt) while they are at most 1/REFRESH_SHARE of all.
 const REFRESH_SHARE: usize = 64;
 /// Newton iterations per step the step control aims at (see [`next_step_scale`]).
-const TARGET_NEWTON: f64 = 8.0;
+/// 3.5 rather than 8 since the hot-cell relaxation: the Newton iterations per unit of
+/// simulated time stay the same for shorter steps, the CG iterations per Newton fall
+/// (from a 16,384-rod state to 17,500: Newton 290 / 293 / 288 / 342, CG 8.8k / 6.0k /
+/// 4.8k / 4.2k at targets 8 / 5 / 3.5 / 2.5; from 4,096 to 4,800 Newton 480 / 478 /
+/// 503 / 576 and CG 10.4k / 7.8k / 6.5k / 6.3k).
+const TARGET_NEWTON: f64 = 3.5;
 /// The step never falls below this fraction of its accuracy bound.
 const MIN_STEP_SCALE: f64 = 1e-3;
 /// Reference-force floor: the Hertz force at overlap 1e-4·d0 (used when nothing touches).

@@ -139,13 +139,14 @@ fn same_step_with_one_and_many_threads() {
 #[test]
 fn step_control_aims_at_the_target_iterations() {
     use super::{next_step_scale, MIN_STEP_SCALE, TARGET_NEWTON};
-    let t = TARGET_NEWTON as u64;
-    assert_eq!(next_step_scale(0.5, 0, t), 0.5);
-    assert_eq!(next_step_scale(0.5, 0, t / 2), 0.625);
-    assert_eq!(next_step_scale(0.9, 0, 1), 1.0);
-    assert_eq!(next_step_scale(0.5, 0, 2 * t), 0.25);
-    assert_eq!(next_step_scale(0.5, 0, 100 * t), 0.25);
-    assert_eq!(next_step_scale(0.5, 2, t), 0.125);
+    assert_eq!(TARGET_NEWTON, 3.5);
+    assert_eq!(next_step_scale(0.5, 0, 4), 0.5 * 3.5 / 4.0); // 4 iterations: shorten by 3.5/4
+    assert_eq!(next_step_scale(0.5, 0, 3), 0.5 * 3.5 / 3.0); // 3: lengthen by 3.5/3
+    assert_eq!(next_step_scale(0.5, 0, 2), 0.625); // at most ×1.25 per step
+    assert_eq!(next_step_scale(0.9, 0, 1), 1.0); // never beyond the accuracy bound
+    assert_eq!(next_step_scale(0.5, 0, 7), 0.25);
+    assert_eq!(next_step_scale(0.5, 0, 100), 0.25); // at most ×0.5 per step
+    assert_eq!(next_step_scale(0.5, 2, 7), 0.0625); // and ×0.5 per retry
     assert_eq!(next_step_scale(MIN_STEP_SCALE, 3, 1000), MIN_STEP_SCALE);
 }
 
