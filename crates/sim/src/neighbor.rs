@@ -20,7 +20,8 @@ use rayon::prelude::*;
 /// The pair list and what is needed to know when it expires.
 #[derive(Clone, Debug, Default)]
 pub struct VerletList {
-    /// pairs (i, j), i < j, in memory-index space, sorted
+    /// pairs (i, j), i < j, in memory-index space: sorted after a full build, with the
+    /// pairs a refresh added appended after them
     pub pairs: Vec<[u32; 2]>,
     /// CSR adjacency for the per-cell gather: entries of cell i are
     /// `adj[adj_start[i]..adj_start[i+1]]`, each `pair_index << 1 | side`
@@ -114,7 +115,8 @@ impl VerletList {
     /// one of its cells moves skin/2 from its (new or old) reference is in the list: for a
     /// missing pair the distance now is ≥ d0 + skin + s_j, i moves at most skin/2 and j at
     /// most s_j + skin/2 from here. Pairs already listed stay (the list may hold more
-    /// than needed; the next full build drops them). New pairs are merged in sorted order.
+    /// than needed; the next full build drops them). New pairs are appended (in sorted
+    /// order among themselves), so every pair already listed keeps its index.
     /// Candidates come from the bins of the last full build, searched as much wider as
     /// the farthest any centre has drifted from where it was binned; pairs among the
     /// moved cells are tested directly.
@@ -169,21 +171,14 @@ impl VerletList {
         }
         added.sort_unstable();
         added.dedup();
-        let mut merged = Vec::with_capacity(self.pairs.len() + added.len());
-        let (mut p, mut q) = (0, 0);
-        while p < self.pairs.len() || q < added.len() {
-            if q == added.len() || (p < self.pairs.len() && self.pairs[p] < added[q]) {
-                merged.push(self.pairs[p]);
-                p += 1;
-            } else {
-                if p < self.pairs.len() && self.pairs[p] == added[q] {
-                    p += 1;
-                }
-                merged.push(added[q]);
-                q += 1;
+        // appended, so the pairs listed so far keep their index (their terms stay valid)
+        for p in added {
+            let (a, b) = (p[0] as usize, p[1] as usize);
+            let listed = self.neighbours(a).iter().any(|&e| self.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize == b);
+            if !listed {
+                self.pairs.push(p);
             }
         }
-        self.pairs = merged;
         self.build_adjacency(n);
         for &i in moved {
             self.ref_x[i] = c.x[i];
@@ -398,10 +393,15 @@ mod tests {
             }
         }
         assert_eq!(vl.moved_cells(&c, d0), jumpers.to_vec());
+        let before = vl.pairs.clone();
         assert!(vl.refresh_cells(&c, d0, &jumpers));
+        assert!(vl.pairs.len() > before.len());
         assert!(!vl.needs_rebuild(&c, d0));
-        // sorted, unique, adjacency consistent
-        assert!(vl.pairs.windows(2).all(|w| w[0] < w[1]));
+        // the pairs listed before keep their index; no pair twice; adjacency consistent
+        assert_eq!(vl.pairs[..before.len()], before[..]);
+        let mut sorted = vl.pairs.clone();
+        sorted.sort_unstable();
+        assert!(sorted.windows(2).all(|w| w[0] < w[1]));
         for i in 0..c.len() {
             for &e in vl.neighbours(i) {
                 assert_eq!(vl.pairs[(e >> 1) as usize][(e & 1) as usize], i as u32);
@@ -436,7 +436,7 @@ mod tests {
         }
         assert!(!vl.needs_rebuild(&m, d0));
         for p in &touching_pairs(&m, d0) {
-            assert!(vl.pairs.binary_search(p).is_ok(), "touching pair {p:?} missing after the move back");
+            assert!(sorted.binary_search(p).is_ok(), "touching pair {p:?} missing after the move back");
         }
         for trial in 0..4u64 {
             let mut m = c.clone();
@@ -454,7 +454,7 @@ mod tests {
             let want = touching_pairs(&m, d0);
             assert!(want.len() > 100, "{}", want.len());
             for p in &want {
-                assert!(vl.pairs.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
+                assert!(sorted.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
             }
         }
     }

@@ -216,14 +216,17 @@ impl BackwardEuler {
     /// Bring the list up to date at the configuration in `c` after the cells `moved` left
     /// their budget: refresh just those when they are few (no re-sort, so no permutation),
     /// otherwise — or when the list is stale — rebuild it and permute the solver's buffers.
-    fn update_list(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
+    /// Returns whether it was a refresh (the pairs listed before kept their index).
+    fn update_list(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) -> bool {
         let few = !moved.is_empty() && moved.len() <= c.len() / REFRESH_SHARE;
         if list.is_valid() && few && list.refresh_cells(c, law.d0, moved) {
             self.stats.refreshes += 1;
+            true
         } else {
             let perm = rebuild(c, list, law, skin);
             self.permute_all(&perm);
             self.stats.rebuilds += 1;
+            false
         }
     }
 
@@ -281,10 +284,15 @@ impl BackwardEuler {
     /// [`BackwardEuler::update_list`]) and re-evaluate there.
     fn rebuild_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
         write_q(c, &self.q);
-        self.update_list(c, list, law, skin, moved);
-        read_q(c, &mut self.q);
-        self.cur.compute(c, list, law);
-        self.stats.evaluations += 1;
+        let listed = list.pairs.len();
+        if self.update_list(c, list, law, skin, moved) {
+            // same configuration, more pairs: evaluate only the new ones
+            self.cur.extend(list, law, listed);
+        } else {
+            read_q(c, &mut self.q);
+            self.cur.compute(c, list, law);
+            self.stats.evaluations += 1;
+        }
         self.residual();
     }
 

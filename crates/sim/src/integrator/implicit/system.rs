@@ -136,6 +136,18 @@ impl Evaluation {
         self.gather_forces(list);
     }
 
+    /// After a list refresh appended pairs (from index `from` on) at the configuration
+    /// of the last [`Evaluation::compute`]: evaluate just the new pairs and gather the
+    /// forces again. The same terms as a full evaluation (the old pairs keep their index).
+    pub fn extend(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
+        let geom = &self.geom;
+        self.pairs.resize(list.pairs.len(), PairTerm::default());
+        self.pairs[from..].par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs[from..].par_iter()).for_each(|(out, p)| {
+            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law);
+        });
+        self.gather_forces(list);
+    }
+
     /// The Gauss–Newton blocks of every pair at the configuration of the last
     /// [`Evaluation::compute`] (which `c` must still hold). The touching pairs' contacts are
     /// evaluated again here rather than kept from `compute`: only one evaluation per Newton
@@ -259,6 +271,39 @@ mod tests {
                 assert!((fd - f).abs() < 1e-5 * f.abs().max(1.0), "cell {i} coord {k}: fd {fd} vs {f}");
             }
         }
+    }
+
+    /// Extending an evaluation by the pairs a list refresh appended gives exactly the
+    /// evaluation of the refreshed list from scratch (terms and gathered forces).
+    #[test]
+    fn extending_after_a_refresh_equals_a_fresh_evaluation() {
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
+        let mut c = Colony::default();
+        for i in 0..60u64 {
+            c.push((i % 6) as f64 * 0.65, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
+        }
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, law.d0, 0.02);
+        // two rods move sideways into the next row: new contacts the list does not hold
+        for k in [13, 40] {
+            c.y[k] += 0.035;
+        }
+        let moved = vl.moved_cells(&c, law.d0);
+        assert_eq!(moved.len(), 2);
+        let mut e = Evaluation::default();
+        e.compute(&c, &vl, law);
+        let listed = vl.pairs.len();
+        assert!(vl.refresh_cells(&c, law.d0, &moved));
+        assert!(vl.pairs.len() > listed);
+        e.extend(&vl, law, listed);
+        let mut fresh = Evaluation::default();
+        fresh.compute(&c, &vl, law);
+        assert!(fresh.pairs[listed..].iter().any(|p| p.overlap > 0.0), "the new pairs touch");
+        for k in 0..vl.pairs.len() {
+            assert_eq!((e.pairs[k].energy, e.pairs[k].f), (fresh.pairs[k].energy, fresh.pairs[k].f));
+        }
+        assert_eq!(e.force, fresh.force);
+        assert_eq!((e.contacts, e.mean_force), (fresh.contacts, fresh.mean_force));
     }
 
     /// Along the contact normal the curvature term vanishes, so the Gauss–Newton
