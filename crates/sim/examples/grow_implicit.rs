@@ -1,6 +1,6 @@
 //! Grow one colony and print progress and solver counters (development aid).
 //! Usage: cargo run --release -p colony-sim --example grow_implicit -- N [explicit|implicit] [aspect] [growth_per_step]
-//! (env TOL overrides implicit_tolerance)
+//! (env TOL overrides implicit_tolerance, MAX_OVERLAP the failure check max_overlap)
 use colony_sim::initial::initial_state;
 use colony_sim::params::IntegratorKind;
 use colony_sim::{Params, Simulation};
@@ -11,7 +11,7 @@ fn main() {
     let kind = if a.get(2).map(|s| s.as_str()) == Some("explicit") { IntegratorKind::Explicit } else { IntegratorKind::Implicit };
     let aspect: f64 = a.get(3).map(|s| s.parse().unwrap()).unwrap_or(10.0);
     let gps: f64 = a.get(4).map(|s| s.parse().unwrap()).unwrap_or(Params::default().implicit_growth_per_step);
-    let p = Params { integrator: kind, aspect_ratio: aspect, implicit_growth_per_step: gps, implicit_tolerance: std::env::var("TOL").map(|s| s.parse().unwrap()).unwrap_or(Params::default().implicit_tolerance), max_cells: n as u64, max_time: 1e9, ..Params::default() };
+    let p = Params { integrator: kind, aspect_ratio: aspect, implicit_growth_per_step: gps, implicit_tolerance: std::env::var("TOL").map(|s| s.parse().unwrap()).unwrap_or(Params::default().implicit_tolerance), max_cells: n as u64, max_time: 1e9, max_overlap: std::env::var("MAX_OVERLAP").map(|s| s.parse().unwrap()).unwrap_or(Params::default().max_overlap), ..Params::default() };
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     let t0 = std::time::Instant::now();
     let mut next = 2;

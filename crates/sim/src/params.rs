@@ -121,7 +121,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 1" },
     FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
-    FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 1" },
+    FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 0.5" },
     FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.05" },
     FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range (0, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
@@ -252,6 +252,29 @@ impl Params {
 
 #[cfg(test)]
 mod tests {
+
+    /// Every numeric "Default X" in the field help is the value `Params::default()` has
+    /// (regression: max_overlap's help said 1 while the default was 0.5).
+    #[test]
+    fn help_defaults_match_the_defaults() {
+        let table: toml::Table = toml::from_str(&toml::to_string(&Params::default()).unwrap()).unwrap();
+        let mut checked = 0;
+        for f in FIELDS {
+            let Some(rest) = f.help.split("Default ").nth(1) else { continue };
+            let word = rest.split([' ', ',', ';', ')']).next().unwrap();
+            let Ok(said) = word.parse::<f64>() else { continue };
+            let value = match table.get(f.name) {
+                Some(toml::Value::Float(x)) => *x,
+                Some(toml::Value::Integer(k)) => *k as f64,
+                // unset: a default that depends on another field (contact_blend_angle)
+                None => continue,
+                other => panic!("{}: help says Default {word}, default is {other:?}", f.name),
+            };
+            assert_eq!(said, value, "{}: help says Default {word}", f.name);
+            checked += 1;
+        }
+        assert!(checked >= 10, "{checked}");
+    }
     use super::*;
 
     #[test]
