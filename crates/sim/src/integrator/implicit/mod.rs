@@ -282,7 +282,7 @@ impl BackwardEuler {
 
     /// Update the list at the current iterate for the cells `moved` (see
     /// [`BackwardEuler::update_list`]) and re-evaluate there.
-    fn rebuild_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
+    fn relist_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
         write_q(c, &self.q);
         let listed = list.pairs.len();
         if self.update_list(c, list, law, skin, moved) {
@@ -310,7 +310,7 @@ impl BackwardEuler {
         write_q(c, &self.q);
         if list.needs_rebuild(c, law.d0) {
             let moved = list.moved_cells(c, law.d0);
-            self.rebuild_here(c, list, law, skin, &moved);
+            self.relist_here(c, list, law, skin, &moved);
         } else {
             self.residual();
         }
@@ -354,7 +354,7 @@ impl BackwardEuler {
                     Ok(d_phi) => d_phi,
                     Err(moved) if !rebuilt => {
                         // update the list at the accepted iterate, so the energy change compares the same pair set
-                        self.rebuild_here(c, list, law, skin, &moved);
+                        self.relist_here(c, list, law, skin, &moved);
                         rebuilt = true;
                         continue;
                     }
