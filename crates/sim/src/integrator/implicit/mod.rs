@@ -189,9 +189,9 @@ impl BackwardEuler {
         });
     }
 
-    /// Preconditioned CG for A·p = r (A assembled here, see [`operator`]); returns the iterations used.
-    fn solve_direction(&mut self, list: &VerletList, law: ContactLaw) -> usize {
-        self.cur.compute_hessian(list, law);
+    /// Preconditioned CG for A·p = r (A assembled here from the current evaluation's
+    /// blocks, see [`operator`]); returns the iterations used.
+    fn solve_direction(&mut self, list: &VerletList) -> usize {
         self.matrix.assemble(list, &self.cur.blocks, &self.m_inv_dt);
         self.matrix.solve(&self.r, &mut self.p, CG_RELATIVE, CG_MAX, &mut self.work)
     }
@@ -341,7 +341,7 @@ impl BackwardEuler {
             // update tolerance: tol times the overlap that carries the reference force
             let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
             self.stats.newton_iterations += 1;
-            self.stats.cg_iterations += self.solve_direction(list, law) as u64;
+            self.stats.cg_iterations += self.solve_direction(list) as u64;
             let size = step_size(c, &self.p);
             // a trust region in displacement: no backbone point moves more than MAX_MOVE·d0
             // per iteration (a longer step could carry a rod through another)

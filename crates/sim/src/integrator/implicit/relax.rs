@@ -26,7 +26,6 @@ use super::linalg::{dot3, V3};
 use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
 use crate::contact::RodGeom;
-use crate::contact_smoothed::smoothed_contact;
 use crate::forces::ContactLaw;
 use crate::neighbor::VerletList;
 
@@ -71,7 +70,7 @@ pub fn cell_measure(r: &V3, length: f64) -> f64 {
 /// number of accepted local moves.
 pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, max_move: f64) -> usize {
     let mut moves = 0;
-    let mut trial: Vec<(usize, PairTerm)> = Vec::new();
+    let mut trial: Vec<(usize, PairTerm, PairBlock)> = Vec::new();
     for &i in hot {
         let l = p.length[i];
         for _ in 0..LOCAL_ITERATIONS {
@@ -82,9 +81,7 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
             let m = &p.m_inv_dt[i];
             let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
             for (k, own_first) in ev.touching_pairs(list, i) {
-                let [a, b] = list.pairs[k];
-                let pc = smoothed_contact(&ev.geom[a as usize], &ev.geom[b as usize], law.f0_sqrt_d0, law.d0, law.phi_c);
-                let blk = PairBlock::from_contact(&pc);
+                let blk = &ev.blocks[k];
                 let own = if own_first { &blk.ii } else { &blk.jj };
                 for t in 0..6 {
                     d[t] += own[t];
@@ -114,16 +111,18 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
                     let k = (e >> 1) as usize;
                     let [a, b] = list.pairs[k];
                     let (ga, gb) = if a as usize == i { (&g, &ev.geom[b as usize]) } else { (&ev.geom[a as usize], &g) };
-                    let t = pair_term(ga, gb, law);
+                    let mut blk = PairBlock::default();
+                    let t = pair_term(ga, gb, law, &mut blk);
                     e1 += t.energy;
-                    trial.push((k, t));
+                    trial.push((k, t, blk));
                 }
                 let noise = 1e-13 * (e0.abs() + e1.abs());
                 if e1 - e0 <= -ARMIJO * alpha * slope + noise {
                     p.q[i] = qi;
                     ev.geom[i] = g;
-                    for &(k, t) in &trial {
+                    for &(k, t, blk) in &trial {
                         ev.pairs[k] = t;
+                        ev.blocks[k] = blk;
                     }
                     accepted = true;
                     moves += 1;

@@ -57,14 +57,20 @@ pub fn may_touch(a: &RodGeom, b: &RodGeom, d0: f64) -> bool {
     dx * dx + dy * dy < r * r
 }
 
-/// The terms of the pair (a, b): the smoothed contact, skipped when the rods cannot touch.
+/// The terms of the pair (a, b) and, when they touch, its Gauss–Newton block: one
+/// smoothed contact, skipped when the rods cannot touch. A block left as it was is
+/// marked not touching.
 #[inline]
-pub fn pair_term(a: &RodGeom, b: &RodGeom, law: ContactLaw) -> PairTerm {
+pub fn pair_term(a: &RodGeom, b: &RodGeom, law: ContactLaw, block: &mut PairBlock) -> PairTerm {
     if may_touch(a, b, law.d0) {
-        PairTerm::from_contact(&smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c))
-    } else {
-        PairTerm::default()
+        let pc = smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c);
+        if pc.overlap > 0.0 {
+            *block = PairBlock::from_contact(&pc);
+            return PairTerm::from_contact(&pc);
+        }
     }
+    block.touching = false;
+    PairTerm::default()
 }
 
 impl PairTerm {
@@ -103,11 +109,11 @@ impl PairBlock {
     }
 }
 
-/// Energy, forces and (optionally) Hessian blocks of one configuration.
+/// Energy, forces and Gauss–Newton blocks of one configuration.
 #[derive(Clone, Debug, Default)]
 pub struct Evaluation {
     pub pairs: Vec<PairTerm>,
-    /// per pair, filled by [`Evaluation::compute_hessian`]
+    /// per pair, its Gauss–Newton block (valid where `touching`)
     pub blocks: Vec<PairBlock>,
     /// contact force and torque on each cell (−∂U/∂q_i)
     pub force: Vec<V3>,
@@ -125,13 +131,22 @@ impl Evaluation {
         self.geom.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
     }
 
-    /// Evaluate energies and forces of every pair of `list` on the configuration held by `c`.
+    /// Evaluate energies, forces and Gauss–Newton blocks of every pair of `list` on the
+    /// configuration held by `c`. (The blocks come with every evaluation, line-search
+    /// trials included: most trials are accepted and then need them, and computing them
+    /// from the same contact costs less than evaluating the contacts again.)
     pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
         self.geometry(c, law);
+        self.evaluate_pairs(list, law, 0);
+    }
+
+    /// Pairs `from..` of `list` at the geometry held, then the per-cell forces.
+    fn evaluate_pairs(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
-        self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
-            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law);
+        self.blocks.resize(list.pairs.len(), PairBlock::default());
+        self.pairs[from..].par_iter_mut().with_min_len(MIN_CHUNK).zip(self.blocks[from..].par_iter_mut()).zip(list.pairs[from..].par_iter()).for_each(|((out, blk), p)| {
+            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law, blk);
         });
         self.gather_forces(list);
     }
@@ -140,28 +155,7 @@ impl Evaluation {
     /// of the last [`Evaluation::compute`]: evaluate just the new pairs and gather the
     /// forces again. The same terms as a full evaluation (the old pairs keep their index).
     pub fn extend(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
-        let geom = &self.geom;
-        self.pairs.resize(list.pairs.len(), PairTerm::default());
-        self.pairs[from..].par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs[from..].par_iter()).for_each(|(out, p)| {
-            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law);
-        });
-        self.gather_forces(list);
-    }
-
-    /// The Gauss–Newton blocks of every pair at the configuration of the last
-    /// [`Evaluation::compute`] (which `c` must still hold). The touching pairs' contacts are
-    /// evaluated again here rather than kept from `compute`: only one evaluation per Newton
-    /// iteration needs the Hessian terms, the line-search trials do not.
-    pub fn compute_hessian(&mut self, list: &VerletList, law: ContactLaw) {
-        let geom = &self.geom;
-        self.blocks.resize(list.pairs.len(), PairBlock::default());
-        self.blocks.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).zip(self.pairs.par_iter()).for_each(|((out, p), pt)| {
-            *out = if pt.overlap > 0.0 {
-                PairBlock::from_contact(&smoothed_contact(&geom[p[0] as usize], &geom[p[1] as usize], law.f0_sqrt_d0, law.d0, law.phi_c))
-            } else {
-                PairBlock::default()
-            };
-        });
+        self.evaluate_pairs(list, law, from);
     }
 
     /// The contact force and torque on cell i: its pairs' terms summed in list order.
@@ -322,8 +316,6 @@ mod tests {
         let v = vec![[0.0; 3], [0.0, eps, 0.0]];
         let zero = vec![[0.0; 3]; 2];
         let mut hv = vec![[0.0; 3]; 2];
-        let mut e0 = e0;
-        e0.compute_hessian(&vl, law);
         let mut a = BlockMatrix::default();
         a.assemble(&vl, &e0.blocks, &zero);
         a.apply(&v, &mut hv);
@@ -354,9 +346,8 @@ mod tests {
             let u = |k| uniform(3, i, Purpose::Initial, k);
             c.push((i % 6) as f64 * 0.6 + 0.05 * u(0), (i / 6) as f64 * 0.093 + 0.004 * u(1), 0.06 * (u(2) - 0.5), 0.6 + 0.2 * u(3), 0.0, i);
         }
-        let (mut e, vl) = eval(&mut c, law);
+        let (e, vl) = eval(&mut c, law);
         assert!(e.contacts > 60, "{}", e.contacts);
-        e.compute_hessian(&vl, law);
         let n = c.len();
         let m: Vec<V3> = (0..n).map(|i| [1.0 + i as f64, 2.0, 0.5]).collect();
         let v: Vec<V3> = (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
