@@ -32,12 +32,13 @@ pub fn grow(state: &mut State, dt: f64) {
     }
 }
 
-/// Divide every cell with l ≥ l0. Returns the number of divisions.
-pub fn divide_ready(state: &mut State, params: &Params) -> usize {
+/// Divide every cell with l ≥ l0. Returns the indices of the cells that divided (each
+/// now holds its first daughter; the second daughters are appended), in id order.
+pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
     let c = &state.colony;
     let mut ready: Vec<usize> = (0..c.len()).filter(|&i| c.length[i] >= L0).collect();
     if ready.is_empty() {
-        return 0;
+        return ready;
     }
     ready.sort_unstable_by_key(|&i| c.id[i]);
     let time = state.time;
@@ -78,7 +79,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> usize {
             }
         }
     }
-    ready.len()
+    ready
 }
 
 #[cfg(test)]
@@ -102,7 +103,7 @@ mod tests {
         s.colony.length[3] = 1.1;
         let before = s.colony.total_length();
         let p = Params { division_noise: 0.0, ..Params::default() };
-        assert_eq!(divide_ready(&mut s, &p), 2);
+        assert_eq!(divide_ready(&mut s, &p).len(), 2);
         assert_eq!(s.colony.len(), 6);
         assert!((s.colony.total_length() - before).abs() < 1e-15);
         // daughters of cell 2 (ids 4, 5): at ±l/4 along θ = 0.4, halves of 1.003

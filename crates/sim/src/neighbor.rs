@@ -37,7 +37,14 @@ pub struct VerletList {
     valid: bool,
     /// the bins of the last full build (cells sorted by bin): origin, width, columns, rows, CSR starts
     grid: Grid,
+    /// cells and pairs at the last full build (a refresh declines once the list has grown
+    /// far beyond them: the memory order and the stale pairs then cost more than a build)
+    built_cells: usize,
+    built_pairs: usize,
 }
+
+/// A refresh handles at most 1/REFRESH_SHARE of the cells; more, and a full build is cheaper.
+const REFRESH_SHARE: usize = 64;
 
 /// The cell bins of the last full build, kept for [`VerletList::refresh_cells`]:
 /// origin, width, columns, rows, the CSR starts over the sorted cells, and each
@@ -121,11 +128,18 @@ impl VerletList {
     /// the farthest any centre has drifted from where it was binned; pairs among the
     /// moved cells are tested directly.
     ///
-    /// Returns false, changing nothing, when that drift exceeds a bin width (the search
-    /// would no longer be local): rebuild then.
+    /// Returns false, changing nothing, when the refresh would not be local — more than
+    /// 1/64 of the cells moved, a centre drifted more than a bin width from where it was
+    /// binned, the colony grew by 1/16 (cells added by [`VerletList::add_divided`] are in
+    /// no bin and are tested directly) or the list doubled since the last full build — or
+    /// the list is stale: rebuild then.
     pub fn refresh_cells(&mut self, c: &Colony, d0: f64, moved: &[usize]) -> bool {
         let cut = d0 + self.skin;
         let n = c.len();
+        let local = moved.len() <= n / REFRESH_SHARE && 16 * n <= 17 * self.built_cells && self.pairs.len() <= 2 * self.built_pairs;
+        if !self.valid || self.ref_x.len() != n || !local {
+            return false;
+        }
         let g = &self.grid;
         let drift = (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(|j| (c.x[j] - g.x[j]).hypot(c.y[j] - g.y[j])).reduce(|| 0.0, f64::max);
         if !(drift <= g.w) {
@@ -133,6 +147,7 @@ impl VerletList {
         }
         let half_max = c.length.iter().map(|&l| half_backbone(l, d0)).fold(0.0, f64::max);
         let is_moved = |j: usize| moved.binary_search(&j).is_ok();
+        let binned = *g.bin_start.last().unwrap_or(&0) as usize;
         let bin = |v: f64, o: f64, m: usize| -> usize { (((v - o) / g.w).max(0.0) as usize).min(m - 1) };
         let geom = |i: usize| ([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], half_backbone(c.length[i], d0));
         let mut added: Vec<[u32; 2]> = Vec::new();
@@ -152,6 +167,12 @@ impl VerletList {
             // other moved cells: both references are reset
             for &j in &moved[a + 1..] {
                 pair_if(j, cut);
+            }
+            // cells added since the last full build are in no bin
+            for j in binned..n {
+                if j != i && !is_moved(j) {
+                    pair_if(j, cut + self.displacement(c, j, d0));
+                }
             }
             // the rest, found in the bins of the full build, each centre within `drift` of its
             // bin and the pair's reach at most cut + skin/2 (its displacement margin)
@@ -174,7 +195,8 @@ impl VerletList {
         // appended, so the pairs listed so far keep their index (their terms stay valid)
         for p in added {
             let (a, b) = (p[0] as usize, p[1] as usize);
-            let listed = self.neighbours(a).iter().any(|&e| self.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize == b);
+            // (cells added by add_divided have no adjacency yet, hence no pairs)
+            let listed = a + 1 < self.adj_start.len() && self.neighbours(a).iter().any(|&e| self.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize == b);
             if !listed {
                 self.pairs.push(p);
             }
@@ -187,6 +209,39 @@ impl VerletList {
             self.ref_half[i] = half_backbone(c.length[i], d0);
         }
         true
+    }
+
+    /// Bring a valid list up to date after divisions, without a full build: `mothers`
+    /// (sorted) are the cells that became a daughter in place, the cells from the
+    /// list's old count on are the new daughters. Both are treated as moved cells of
+    /// [`VerletList::refresh_cells`] (a daughter's backbone lies within its mother's, so
+    /// this only adds pairs). Returns false, changing nothing, where that declines.
+    pub fn add_divided(&mut self, c: &Colony, d0: f64, mothers: &[usize]) -> bool {
+        let (old, n) = (self.ref_x.len(), c.len());
+        if !self.valid || n < old || self.grid.x.len() != old {
+            return false;
+        }
+        let mut moved: Vec<usize> = mothers.to_vec();
+        moved.extend(old..n);
+        let (rx, ry, rt, rh, gx, gy) = (self.ref_x.len(), self.ref_y.len(), self.ref_theta.len(), self.ref_half.len(), self.grid.x.len(), self.grid.y.len());
+        for i in old..n {
+            self.ref_x.push(c.x[i]);
+            self.ref_y.push(c.y[i]);
+            self.ref_theta.push(c.theta[i]);
+            self.ref_half.push(half_backbone(c.length[i], d0));
+            self.grid.x.push(c.x[i]);
+            self.grid.y.push(c.y[i]);
+        }
+        if self.refresh_cells(c, d0, &moved) {
+            return true;
+        }
+        self.ref_x.truncate(rx);
+        self.ref_y.truncate(ry);
+        self.ref_theta.truncate(rt);
+        self.ref_half.truncate(rh);
+        self.grid.x.truncate(gx);
+        self.grid.y.truncate(gy);
+        false
     }
 
     /// The CSR adjacency of `pairs` over n cells.
@@ -290,6 +345,8 @@ impl VerletList {
         }
         self.build_adjacency(n);
         self.grid = Grid { x0: xmin, y0: ymin, w, nx, ny, bin_start, x: c.x.clone(), y: c.y.clone() };
+        self.built_cells = n;
+        self.built_pairs = self.pairs.len();
         self.ref_x = c.x.clone();
         self.ref_y = c.y.clone();
         self.ref_theta = c.theta.clone();
@@ -454,6 +511,77 @@ mod tests {
             let want = touching_pairs(&m, d0);
             assert!(want.len() > 100, "{}", want.len());
             for p in &want {
+                assert!(sorted.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
+            }
+        }
+    }
+
+    /// Divisions handled without a build: the daughters' pairs are all listed, and a later
+    /// refresh finds pairs with the daughters appended since the build (they are in no bin).
+    #[test]
+    fn divided_cells_are_added_and_found_again() {
+        let (d0, skin) = (0.1, 0.05);
+        let lim = 0.5 * skin;
+        let mut c = random_colony(900, 6.0);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, d0, skin);
+        // five cells divide as division::divide_ready does: the first daughter in place, the second appended
+        let mothers: Vec<usize> = (0..5).map(|k| 40 + 170 * k).collect();
+        for &i in &mothers {
+            let (l, u) = (c.length[i], [c.theta[i].cos(), c.theta[i].sin()]);
+            let (x, y) = (c.x[i], c.y[i]);
+            c.x[i] = x - 0.25 * l * u[0];
+            c.y[i] = y - 0.25 * l * u[1];
+            c.length[i] = 0.5 * l;
+            c.push(x + 0.25 * l * u[0], y + 0.25 * l * u[1], c.theta[i], 0.5 * l, 1.0, 10_000 + i as u64);
+        }
+        assert!(vl.add_divided(&c, d0, &mothers));
+        assert!(!vl.needs_rebuild(&c, d0));
+        let listed = |vl: &VerletList| {
+            let mut p = vl.pairs.clone();
+            p.sort_unstable();
+            assert!(p.windows(2).all(|w| w[0] < w[1]), "a pair twice");
+            p
+        };
+        let sorted = listed(&vl);
+        for p in &touching_pairs(&c, d0) {
+            assert!(sorted.binary_search(p).is_ok(), "touching pair {p:?} missing after the divisions");
+        }
+        // for three daughters, the nearest old cell not yet paired with it jumps to lie
+        // alongside, 0.08 apart (touching); the refresh must find those pairs although the
+        // daughters are in no bin
+        let daughters = [900usize, 902, 904];
+        let jumpers: Vec<usize> = daughters
+            .iter()
+            .map(|&j| (0..900).filter(|&i| !mothers.contains(&i) && sorted.binary_search(&[i as u32, j as u32]).is_err()).min_by(|&a, &b| (c.x[a] - c.x[j]).hypot(c.y[a] - c.y[j]).total_cmp(&(c.x[b] - c.x[j]).hypot(c.y[b] - c.y[j]))).unwrap())
+            .collect();
+        for (&i, &j) in jumpers.iter().zip(&daughters) {
+            let u = [c.theta[j].cos(), c.theta[j].sin()];
+            c.x[i] = c.x[j] - 0.08 * u[1];
+            c.y[i] = c.y[j] + 0.08 * u[0];
+            c.theta[i] = c.theta[j];
+        }
+        let mut sorted_jumpers = jumpers.clone();
+        sorted_jumpers.sort_unstable();
+        let moved = vl.moved_cells(&c, d0);
+        assert_eq!(moved, sorted_jumpers);
+        assert!(vl.refresh_cells(&c, d0, &moved));
+        let sorted = listed(&vl);
+        for (&i, &j) in jumpers.iter().zip(&daughters) {
+            assert!(sorted.binary_search(&[i as u32, j as u32]).is_ok(), "jumper {i} and daughter {j}");
+        }
+        for trial in 0..4u64 {
+            let mut m = c.clone();
+            for i in 0..m.len() {
+                let v = |k| uniform(20 + trial, i as u64, Purpose::Initial, k);
+                let (r, a) = (0.99 * lim * v(0), 6.3 * v(1));
+                m.x[i] = vl.ref_x[i] + r * a.cos();
+                m.y[i] = vl.ref_y[i] + r * a.sin();
+                m.theta[i] = vl.ref_theta[i];
+            }
+            assert!(!vl.needs_rebuild(&m, d0));
+            let sorted = listed(&vl);
+            for p in &touching_pairs(&m, d0) {
                 assert!(sorted.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
             }
         }

@@ -28,6 +28,8 @@ pub enum SimError {
 pub struct Stats {
     pub steps: u64,
     pub rebuilds: u64,
+    /// list updates for a few moved or divided cells instead of a rebuild (implicit integrator)
+    pub refreshes: u64,
     pub divisions: u64,
     /// pair evaluations (list entries evaluated, touching or not)
     pub pair_evaluations: u64,
@@ -85,7 +87,13 @@ impl Simulation {
     /// Make list and forces current and check the state; the forces are reused by the next step.
     pub fn refresh(&mut self) -> Result<&Forces, SimError> {
         if self.list.needs_rebuild(&self.state.colony, self.law.d0) {
-            self.rebuild_neighbors();
+            let moved = if self.integrator.refreshes_list() { self.list.moved_cells(&self.state.colony, self.law.d0) } else { Vec::new() };
+            if !moved.is_empty() && self.list.refresh_cells(&self.state.colony, self.law.d0, &moved) {
+                self.stats.refreshes += 1;
+                self.forces_fresh = false;
+            } else {
+                self.rebuild_neighbors();
+            }
         }
         if !self.forces_fresh {
             self.forces.compute(&self.state.colony, &self.list, self.law);
@@ -124,10 +132,15 @@ impl Simulation {
         }
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;
-        let nd = divide_ready(&mut self.state, &self.params);
-        if nd > 0 {
-            self.list.invalidate();
-            self.stats.divisions += nd as u64;
+        let mut mothers = divide_ready(&mut self.state, &self.params);
+        if !mothers.is_empty() {
+            mothers.sort_unstable();
+            if self.integrator.refreshes_list() && self.list.add_divided(&self.state.colony, self.law.d0, &mothers) {
+                self.stats.refreshes += 1;
+            } else {
+                self.list.invalidate();
+            }
+            self.stats.divisions += mothers.len() as u64;
         }
         self.stats.steps += 1;
         self.stats.last_dt = dt;

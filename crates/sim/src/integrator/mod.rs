@@ -41,6 +41,12 @@ pub trait Integrator: Send {
     fn applies_growth(&self) -> bool {
         false
     }
+    /// Whether the simulation may refresh the neighbour list for a few moved or divided
+    /// cells instead of rebuilding it (`VerletList::refresh_cells`). The explicit
+    /// reference keeps the full rebuilds its validated trajectories were made with.
+    fn refreshes_list(&self) -> bool {
+        false
+    }
     /// Work counters for diagnostics and benchmarks (name, cumulative count).
     fn diagnostics(&self) -> Vec<(&'static str, u64)> {
         Vec::new()

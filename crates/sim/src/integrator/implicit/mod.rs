@@ -77,8 +77,6 @@ const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
 const EXPAND: f64 = 0.75;
 const MAX_EXPANSIONS: usize = 4;
-/// The list is refreshed for the moved cells (not rebuilt) while they are at most 1/REFRESH_SHARE of all.
-const REFRESH_SHARE: usize = 64;
 /// Newton iterations per step the step control aims at (see [`next_step_scale`]).
 /// 3.5 rather than 8 since the hot-cell relaxation: the Newton iterations per unit of
 /// simulated time stay the same for shorter steps, the CG iterations per Newton fall
@@ -218,8 +216,7 @@ impl BackwardEuler {
     /// otherwise — or when the list is stale — rebuild it and permute the solver's buffers.
     /// Returns whether it was a refresh (the pairs listed before kept their index).
     fn update_list(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) -> bool {
-        let few = !moved.is_empty() && moved.len() <= c.len() / REFRESH_SHARE;
-        if list.is_valid() && few && list.refresh_cells(c, law.d0, moved) {
+        if !moved.is_empty() && list.refresh_cells(c, law.d0, moved) {
             self.stats.refreshes += 1;
             true
         } else {
@@ -435,6 +432,10 @@ impl Integrator for BackwardEuler {
     }
 
     fn applies_growth(&self) -> bool {
+        true
+    }
+
+    fn refreshes_list(&self) -> bool {
         true
     }
 

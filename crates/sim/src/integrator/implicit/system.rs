@@ -273,7 +273,8 @@ mod tests {
     fn extending_after_a_refresh_equals_a_fresh_evaluation() {
         let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
         let mut c = Colony::default();
-        for i in 0..60u64 {
+        // (192 rods: a refresh handles at most 1/64 of the cells)
+        for i in 0..192u64 {
             c.push((i % 6) as f64 * 0.65, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
         }
         let mut vl = VerletList::default();

@@ -200,3 +200,44 @@ fn grows_two_thousand_rods_without_crossing() {
     let hot = sim.integrator().diagnostics().into_iter().find(|(k, _)| *k == "hot_cells").unwrap().1;
     assert!(hot > 1000, "hot cells relaxed: {hot}");
 }
+
+/// The refreshed neighbour list (moved cells, divisions) never misses a contact: while an
+/// implicit run grows to 800 rods, after every step every pair whose backbones are closer
+/// than d0 (brute force over all pairs) is in the list, and the list was refreshed rather
+/// than rebuilt most of the time.
+#[test]
+fn refreshed_list_holds_every_contact_while_growing() {
+    use crate::geometry::closest_points_segment_segment;
+    use crate::initial::initial_state;
+    use crate::Simulation;
+    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 6, ..Params::default() };
+    let d0 = p.diameter();
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    let mut checked = 0;
+    while sim.num_cells() < 800 {
+        sim.step(1.0).expect("implicit growth failed");
+        // what the next step does first (after divisions a declined update leaves the list stale)
+        sim.refresh().unwrap();
+        let c = &sim.state.colony;
+        let list = sim.neighbor_list();
+        let mut listed = list.pairs.clone();
+        listed.sort_unstable();
+        let half = |i: usize| 0.5 * (c.length[i] - d0).max(0.0);
+        for i in 0..c.len() {
+            for j in i + 1..c.len() {
+                let (dx, dy) = (c.x[i] - c.x[j], c.y[i] - c.y[j]);
+                let r = half(i) + half(j) + d0;
+                if dx * dx + dy * dy >= r * r {
+                    continue;
+                }
+                let cp = closest_points_segment_segment([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], half(i), [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], half(j));
+                if cp.dist2 < d0 * d0 {
+                    assert!(listed.binary_search(&[i as u32, j as u32]).is_ok(), "step {}: touching pair ({i}, {j}) not in the list", sim.state.step);
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 100_000, "{checked}");
+    assert!(sim.stats.refreshes > 2 * sim.stats.rebuilds, "refreshes {} rebuilds {}", sim.stats.refreshes, sim.stats.rebuilds);
+}
