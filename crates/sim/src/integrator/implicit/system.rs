@@ -11,7 +11,9 @@
 //! curvature enters as a positive bound in the relative rotation. Each pair gives a
 //! 6×6 PSD block Σ_t k_t g_t g_tᵀ, stored as its three 3×3 blocks (ii, ij, jj), from
 //! which [`super::operator::BlockMatrix`] assembles A = M⁻¹/Δt + H once per Newton
-//! iteration.
+//! iteration. The blocks are computed with every evaluation from the same contact
+//! (line-search trials included: most are accepted, and a second contact pass per
+//! Newton iteration cost 12 % of the time at 16k rods).
 //!
 //! Everything is evaluated in the fixed-order two-pass scheme of [`crate::forces`]
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
