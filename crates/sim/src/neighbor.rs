@@ -223,7 +223,6 @@ impl VerletList {
         }
         let mut moved: Vec<usize> = mothers.to_vec();
         moved.extend(old..n);
-        let (rx, ry, rt, rh, gx, gy) = (self.ref_x.len(), self.ref_y.len(), self.ref_theta.len(), self.ref_half.len(), self.grid.x.len(), self.grid.y.len());
         for i in old..n {
             self.ref_x.push(c.x[i]);
             self.ref_y.push(c.y[i]);
@@ -235,12 +234,9 @@ impl VerletList {
         if self.refresh_cells(c, d0, &moved) {
             return true;
         }
-        self.ref_x.truncate(rx);
-        self.ref_y.truncate(ry);
-        self.ref_theta.truncate(rt);
-        self.ref_half.truncate(rh);
-        self.grid.x.truncate(gx);
-        self.grid.y.truncate(gy);
+        for v in [&mut self.ref_x, &mut self.ref_y, &mut self.ref_theta, &mut self.ref_half, &mut self.grid.x, &mut self.grid.y] {
+            v.truncate(old);
+        }
         false
     }
 
@@ -376,19 +372,7 @@ mod tests {
         let mut c = random_colony(600, 6.0);
         let mut vl = VerletList::default();
         vl.rebuild(&mut c, d0, skin);
-        let mut want = Vec::new();
-        for i in 0..c.len() {
-            for j in i + 1..c.len() {
-                let (hi, hj) = (half_backbone(c.length[i], d0), half_backbone(c.length[j], d0));
-                let cp = closest_points_segment_segment(
-                    [c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], hi,
-                    [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], hj,
-                );
-                if cp.dist2 < (d0 + skin).powi(2) {
-                    want.push([i as u32, j as u32]);
-                }
-            }
-        }
+        let want = pairs_within(&c, d0, d0 + skin);
         assert!(!want.is_empty());
         assert_eq!(vl.pairs, want);
         // adjacency lists every pair twice, once per side
@@ -400,21 +384,28 @@ mod tests {
         }
     }
 
-    fn touching_pairs(c: &Colony, d0: f64) -> Vec<[u32; 2]> {
+    /// The backbone distance of cells i and j, by the exact segment–segment routine.
+    fn backbone_distance(c: &Colony, i: usize, j: usize, d0: f64) -> f64 {
+        let g = |k: usize| ([c.x[k], c.y[k]], [c.theta[k].cos(), c.theta[k].sin()], half_backbone(c.length[k], d0));
+        let ((ci, ui, hi), (cj, uj, hj)) = (g(i), g(j));
+        closest_points_segment_segment(ci, ui, hi, cj, uj, hj).dist2.sqrt()
+    }
+
+    /// Brute force: every pair (i < j) whose backbones are closer than `cut`.
+    fn pairs_within(c: &Colony, d0: f64, cut: f64) -> Vec<[u32; 2]> {
         let mut out = Vec::new();
         for i in 0..c.len() {
             for j in i + 1..c.len() {
-                let (hi, hj) = (half_backbone(c.length[i], d0), half_backbone(c.length[j], d0));
-                let cp = closest_points_segment_segment(
-                    [c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], hi,
-                    [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], hj,
-                );
-                if cp.dist2 < d0 * d0 {
+                if backbone_distance(c, i, j, d0) < cut {
                     out.push([i as u32, j as u32]);
                 }
             }
         }
         out
+    }
+
+    fn touching_pairs(c: &Colony, d0: f64) -> Vec<[u32; 2]> {
+        pairs_within(c, d0, d0)
     }
 
     /// After a refresh for a few cells that left their budget, the list holds every
@@ -467,11 +458,7 @@ mod tests {
         // then every cell moves again within its budget: first straight back towards the
         // nearest jumper, then anywhere (translations and rotations)
         let mut m = c.clone();
-        let dist = |c: &Colony, i: usize, j: usize| {
-            let g = |k: usize| ([c.x[k], c.y[k]], [c.theta[k].cos(), c.theta[k].sin()], half_backbone(c.length[k], d0));
-            let ((ci, ui, hi), (cj, uj, hj)) = (g(i), g(j));
-            closest_points_segment_segment(ci, ui, hi, cj, uj, hj).dist2.sqrt()
-        };
+        let dist = |c: &Colony, i: usize, j: usize| backbone_distance(c, i, j, d0);
         let mut critical = 0;
         for &i in &jumpers {
             // each jumper heads for a cell just outside the cut that drifted away from it

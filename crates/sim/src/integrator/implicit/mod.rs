@@ -70,7 +70,8 @@ const MAX_FACTOR: f64 = 30.0;
 const PREDICTOR_OVERLAP: f64 = 0.45;
 /// Cells whose residual exceeds this many times the rms target are relaxed one at a
 /// time before each Newton iteration ([`relax`]). From a 16,384-rod state to 17,500:
-/// 604 Newton iterations without, 263 with a factor 10 (256 with 3, at 4× the local work).
+/// 604 Newton iterations without, 281 with a factor 10 (and the predictor limit 0.45);
+/// a factor 3 gave about the same (264) at 4× the local work.
 const HOT_FACTOR: f64 = 10.0;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
@@ -207,8 +208,7 @@ impl BackwardEuler {
 
     #[inline]
     fn cell_residual(&self, c: &Colony, i: usize) -> f64 {
-        let r = &self.r[i];
-        (r[0] * r[0] + r[1] * r[1]).sqrt() + 2.0 * r[2].abs() / c.length[i]
+        relax::cell_measure(&self.r[i], c.length[i])
     }
 
     /// Bring the list up to date at the configuration in `c` after the cells `moved` left

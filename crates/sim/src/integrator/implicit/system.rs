@@ -139,11 +139,13 @@ impl Evaluation {
     /// from the same contact costs less than evaluating the contacts again.)
     pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
         self.geometry(c, law);
-        self.evaluate_pairs(list, law, 0);
+        self.extend(list, law, 0);
     }
 
-    /// Pairs `from..` of `list` at the geometry held, then the per-cell forces.
-    fn evaluate_pairs(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
+    /// After a list refresh appended pairs (from index `from` on) at the configuration
+    /// of the last [`Evaluation::compute`]: evaluate just the new pairs and gather the
+    /// forces again. The same terms as a full evaluation (the old pairs keep their index).
+    pub fn extend(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
         self.blocks.resize(list.pairs.len(), PairBlock::default());
@@ -151,13 +153,6 @@ impl Evaluation {
             *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law, blk);
         });
         self.gather_forces(list);
-    }
-
-    /// After a list refresh appended pairs (from index `from` on) at the configuration
-    /// of the last [`Evaluation::compute`]: evaluate just the new pairs and gather the
-    /// forces again. The same terms as a full evaluation (the old pairs keep their index).
-    pub fn extend(&mut self, list: &VerletList, law: ContactLaw, from: usize) {
-        self.evaluate_pairs(list, law, from);
     }
 
     /// The contact force and torque on cell i: its pairs' terms summed in list order.
