@@ -54,8 +54,12 @@ const MAX_RETRIES: usize = 3;
 /// Armijo sufficient-decrease constant.
 const ARMIJO: f64 = 1e-4;
 /// CG stops when ‖residual‖ < CG_RELATIVE·‖r‖ (inexact Newton) or after CG_MAX iterations.
-/// 0.1 rather than 10⁻²: to 2,000 rods it halves the CG iterations for 19 % more Newton iterations.
-const CG_RELATIVE: f64 = 0.1;
+/// 0.1 rather than 10⁻²: to 2,000 rods it halves the CG iterations for 19 % more Newton
+/// iterations. 0.3 rather than 0.1 since the relaxation queue ([`relax`]): from a
+/// 16,384-rod state to 17,500, CG iterations 3,240 / 1,726 / 1,123 at 0.1 / 0.3 / 0.5
+/// for Newton iterations 151 / 157 / 173 (the local and nonlinear error, not the linear
+/// solve, decides how many Newton iterations a step needs).
+const CG_RELATIVE: f64 = 0.3;
 const CG_MAX: usize = 200;
 /// The largest single-cell residual allowed, in units of the rms tolerance. 30 rather
 /// than 10: the largest of N residuals grows with N, and at 10 this bound decided the
@@ -63,11 +67,16 @@ const CG_MAX: usize = 200;
 /// 1,310 Newton iterations at 10, 818 at 30, 783 without a bound; at 2,048 rods the
 /// bound cost 24 %, at 4,096 40 %). 30× still catches a rod left far from balance.
 const MAX_FACTOR: f64 = 30.0;
-/// A predictor with an overlap above this (in d0) is replaced by the last configuration.
-/// 0.45 rather than 0.3: converged states of large colonies reach 0.2 d0 (0.43 at 65k
-/// rods), and at 16k rods 0.3 replaced 56 of 81 predictors; 0.45 stays below the
-/// simulation's 0.5 d0 failure check.
+/// The cells of a predicted pair with an overlap above this (in d0) start from their last
+/// position instead. 0.45 rather than 0.3: converged states of large colonies reach
+/// 0.2 d0 (0.43 at 65k rods), and at 16k rods 0.3 rejected 56 of 81 predictors; 0.45
+/// stays below the simulation's 0.5 d0 failure check.
 const PREDICTOR_OVERLAP: f64 = 0.45;
+/// Rounds of putting cells back before the whole predictor is replaced by q_n. Cell by
+/// cell rather than the whole colony: from a 16,384-rod state to 17,500 rods, CG
+/// iterations 4,978 → 3,240 and Newton iterations 169 → 151 (thresholds 0.25–0.45 d0
+/// gave the same within 10 %).
+const PREDICTOR_ROUNDS: usize = 3;
 /// Cells whose residual exceeds this many times the rms target are relaxed one at a
 /// time before each Newton iteration ([`relax`]). From a 16,384-rod state to 17,500:
 /// 604 Newton iterations without, 281 with a factor 10 (and the predictor limit 0.45);
@@ -301,7 +310,7 @@ impl BackwardEuler {
             return;
         }
         let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
-        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, target, MAX_MOVE * law.d0) as u64;
+        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, target, HOT_FACTOR * target, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
         self.cur.gather_forces(list);
         write_q(c, &self.q);
@@ -317,12 +326,24 @@ impl BackwardEuler {
     /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
         self.evaluate_here(c, list, law, skin);
-        if self.cur.max_overlap() > PREDICTOR_OVERLAP * law.d0 {
-            // the explicit predictor pushed rods deep into each other (a rod that moved
-            // fast in the last step): start from the last configuration instead, since a
-            // deep enough overlap (crossed backbones) has no force left to undo it
+        // the explicit predictor pushed rods deep into each other (a rod that moved fast
+        // in the last step, often one a local relaxation moved): put the cells of those
+        // pairs back where they were, since a deep enough overlap (crossed backbones) has
+        // no force left to undo it; after PREDICTOR_ROUNDS, all of them
+        let limit = PREDICTOR_OVERLAP * law.d0;
+        for round in 0..=PREDICTOR_ROUNDS {
+            if self.cur.max_overlap() <= limit {
+                break;
+            }
             self.stats.predictor_rejected += 1;
-            write_q(c, &self.qn);
+            if round == PREDICTOR_ROUNDS {
+                write_q(c, &self.qn);
+            } else {
+                let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
+                for i in deep.into_iter().flatten().map(|i| i as usize) {
+                    (c.x[i], c.y[i], c.theta[i]) = (self.qn[i][0], self.qn[i][1], self.qn[i][2]);
+                }
+            }
             self.evaluate_here(c, list, law, skin);
         }
         self.residual();

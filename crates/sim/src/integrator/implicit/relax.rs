@@ -18,9 +18,18 @@
 //! and backtrack (halving) until the cell's part of Φ — the energies of its pairs
 //! plus its own mobility term, the only terms of Φ that depend on q_i — satisfies
 //! the Armijo condition. Every accepted move therefore lowers Φ, as a Newton
-//! iteration does. (If the moves carry a cell out of the neighbour list's
-//! displacement budget, the caller rebuilds the list before going on.) The sweep is sequential, so its result does not depend on the
-//! thread count.
+//! iteration does. A cell that moved passes its push on: each touching neighbour
+//! whose residual is now above `spread` joins the end of the queue (once at a time),
+//! until the queue is empty or [`QUEUE_BUDGET`] times as many cells as were given
+//! have been relaxed. (If the moves carry a cell out of the neighbour list's
+//! displacement budget, the caller rebuilds the list before going on.) The sweep is
+//! sequential, so its result does not depend on the thread count.
+//!
+//! Why the queue: a rod relaxed alone pushes its neighbour, which then holds the
+//! residual the rod had. Without passing it on, the neighbour waits for the next global
+//! Newton iteration. From a 16,384-rod state to 17,500 rods, the queue took the Newton
+//! iterations from 304 to 169 and the steps from 92 to 51 (the step control lengthens
+//! the steps when Newton converges sooner), for 3.6× the local moves.
 
 use super::linalg::{dot3, V3};
 use super::operator::inverse_sym3;
@@ -31,6 +40,9 @@ use crate::neighbor::VerletList;
 
 /// Local Newton iterations per cell and sweep.
 pub const LOCAL_ITERATIONS: usize = 4;
+/// A sweep relaxes at most this many times as many cells as it was given (plus a few),
+/// so a push that travels through a jammed region cannot run on without end.
+pub const QUEUE_BUDGET: usize = 4;
 /// Halvings of a local step before the cell is left as it is.
 const LOCAL_BACKTRACKS: usize = 8;
 const ARMIJO: f64 = 1e-4;
@@ -65,13 +77,27 @@ pub fn cell_measure(r: &V3, length: f64) -> f64 {
 }
 
 /// Relax the cells `hot` one after another (see the module documentation) until each
-/// one's residual measure is below `target`. Updates `p.q`, the evaluation's geometry and
-/// pair terms; the per-cell forces are left for the caller to gather again. Returns the
-/// number of accepted local moves.
-pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, max_move: f64) -> usize {
+/// one's residual measure is below `target`, queueing the touching neighbours of every
+/// moved cell whose residual measure then exceeds `spread`. Updates `p.q`, the
+/// evaluation's geometry and pair terms; the per-cell forces are left for the caller to
+/// gather again. Returns the number of accepted local moves.
+pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, spread: f64, max_move: f64) -> usize {
     let mut moves = 0;
     let mut trial: Vec<(usize, PairTerm, PairBlock)> = Vec::new();
+    let mut queue: std::collections::VecDeque<usize> = hot.iter().copied().collect();
+    let mut queued = vec![false; p.q.len()];
     for &i in hot {
+        queued[i] = true;
+    }
+    let budget = QUEUE_BUDGET * hot.len() + 16;
+    let mut relaxed = 0;
+    while let Some(i) = queue.pop_front() {
+        queued[i] = false;
+        relaxed += 1;
+        if relaxed > budget {
+            break;
+        }
+        let moves_before = moves;
         let l = p.length[i];
         for _ in 0..LOCAL_ITERATIONS {
             let r = p.residual(ev, list, i);
@@ -134,6 +160,15 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
                 break;
             }
         }
+        if moves > moves_before {
+            for (k, own_first) in ev.touching_pairs(list, i) {
+                let j = list.pairs[k][own_first as usize] as usize;
+                if !queued[j] && cell_measure(&p.residual(ev, list, j), p.length[j]) > spread {
+                    queued[j] = true;
+                    queue.push_back(j);
+                }
+            }
+        }
     }
     moves
 }
@@ -183,7 +218,7 @@ mod tests {
         let k = law().f0_sqrt_d0;
         let target = 1e-9 * k * (0.01f64).powf(1.5);
         for _ in 0..20 {
-            relax_cells(&mut ev, &list, law(), &mut p, &[i], target, 0.25 * D0);
+            relax_cells(&mut ev, &list, law(), &mut p, &[i], target, f64::INFINITY, 0.25 * D0);
         }
         assert!(local_phi(&ev, &list, &p, i) < phi0);
         let residual = |y: f64| {
@@ -209,6 +244,32 @@ mod tests {
         }
     }
 
+    /// The queue: relaxing the squeezed middle rod pushes it into the bottom one and lets
+    /// the top one go; both are then relaxed too, every move lowering the total Φ. With
+    /// nothing passed on (spread = ∞) only the middle rod moves.
+    #[test]
+    fn a_moved_cell_passes_its_push_to_its_neighbours() {
+        let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..3).map(|i| p.inertia(i, &p.q[i])).sum::<f64>();
+        let k = law().f0_sqrt_d0;
+        let target = 1e-6 * k * (0.01f64).powf(1.5);
+        for (spread, others_move) in [(f64::INFINITY, false), (target, true)] {
+            let (c, list, mut ev) = sandwich(0.02);
+            let i = c.id.iter().position(|&id| id == 1).unwrap();
+            let mut q: Vec<V3> = (0..3).map(|k| [c.x[k], c.y[k], c.theta[k]]).collect();
+            let (qn, start) = (q.clone(), q.clone());
+            let m_inv_dt = vec![[2.0e3, 2.0e3, 2.0e3 / 12.0]; 3];
+            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+            let phi0 = phi(&ev, &p);
+            let moves = relax_cells(&mut ev, &list, law(), &mut p, &[i], target, spread, 0.25 * D0);
+            assert!(moves > 0 && phi(&ev, &p) < phi0);
+            let moved: Vec<bool> = (0..3).map(|k| p.q[k] != start[k]).collect();
+            assert!(moved[i]);
+            for k in (0..3).filter(|&k| k != i) {
+                assert_eq!(moved[k], others_move, "cell {k}, spread {spread}: {:?}", p.q);
+            }
+        }
+    }
+
     /// A cell already below the target is not moved.
     #[test]
     fn a_balanced_cell_is_left_alone() {
@@ -220,7 +281,7 @@ mod tests {
         let before = q[i];
         let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
         // symmetric overlaps (0.0075 each side): the residual is zero up to rounding
-        let moves = relax_cells(&mut ev, &list, law(), &mut p, &[i], 1e-6, 0.25 * D0);
+        let moves = relax_cells(&mut ev, &list, law(), &mut p, &[i], 1e-6, 1e-6, 0.25 * D0);
         assert_eq!(moves, 0);
         assert_eq!(p.q[i], before);
     }
