@@ -64,63 +64,64 @@ fn ordered_sum<const K: usize>(parts: Vec<[f64; K]>) -> [f64; K] {
 impl BlockMatrix {
     /// Assemble A from the pair blocks of the touching pairs of `list` and the diagonal
     /// friction `m_inv_dt` (M⁻¹/Δt per coordinate), reusing this matrix's storage.
+    ///
+    /// Two passes over the rows, both in parallel: count each row's touching pairs (their
+    /// prefix sums are the row starts), then fill every row in place. (Filling per-chunk
+    /// vectors and concatenating them cost a sequential copy of every block.)
     pub fn assemble(&mut self, list: &VerletList, pairs: &[PairBlock], m_inv_dt: &[V3]) {
         let n = m_inv_dt.len();
-        // rows in chunks of BLOCK cells: each chunk lists its rows' entries in order
-        let chunks: Vec<(Vec<[f64; 6]>, Vec<u32>, Vec<u32>, Vec<[f64; 9]>)> = (0..n.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|b| {
-                let rows = b * BLOCK..((b + 1) * BLOCK).min(n);
-                let mut diag = Vec::with_capacity(rows.len());
-                let mut len = Vec::with_capacity(rows.len());
-                let mut col = Vec::new();
-                let mut blk = Vec::new();
-                for i in rows {
-                    let m = &m_inv_dt[i];
-                    let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
-                    let before = col.len();
-                    for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
-                        let k = (e >> 1) as usize;
-                        let pb = &pairs[k];
-                        if !pb.touching {
-                            continue;
-                        }
-                        let (own, other, ij) = if e & 1 == 0 {
-                            (&pb.ii, list.pairs[k][1], pb.ij)
-                        } else {
-                            let t = pb.ij;
-                            (&pb.jj, list.pairs[k][0], [t[0], t[3], t[6], t[1], t[4], t[7], t[2], t[5], t[8]])
-                        };
-                        for q in 0..6 {
-                            d[q] += own[q];
-                        }
-                        col.push(other);
-                        blk.push(ij);
-                    }
-                    diag.push(d);
-                    len.push((col.len() - before) as u32);
-                }
-                (diag, len, col, blk)
-            })
-            .collect();
-        self.diag.clear();
-        self.col.clear();
-        self.blocks.clear();
-        self.row_start.clear();
-        self.row_start.push(0);
-        let mut at = 0u32;
-        for (diag, len, col, blk) in chunks {
-            self.diag.extend_from_slice(&diag);
-            for l in len {
-                at += l;
-                self.row_start.push(at);
-            }
-            self.col.extend_from_slice(&col);
-            self.blocks.extend_from_slice(&blk);
+        let entries = |i: usize| list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize].iter();
+        self.row_start.resize(n + 1, 0);
+        self.row_start[0] = 0;
+        self.row_start[1..].par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, len)| *len = entries(i).filter(|&&e| pairs[(e >> 1) as usize].touching).count() as u32);
+        for i in 0..n {
+            self.row_start[i + 1] += self.row_start[i];
         }
-        let diag = &self.diag;
+        let nnz = self.row_start[n] as usize;
+        self.col.resize(nnz, 0);
+        self.blocks.resize(nnz, [0.0; 9]);
+        self.diag.resize(n, [0.0; 6]);
         self.inv_diag.resize(n, [0.0; 6]);
-        self.inv_diag.par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, o)| *o = inverse_sym3(&diag[i]));
+        // split the entry arrays at the row starts of every BLOCK-th row, one piece per chunk of rows
+        let starts = &self.row_start;
+        let mut pieces = Vec::with_capacity(n.div_ceil(BLOCK));
+        let (mut col, mut blocks): (&mut [u32], &mut [[f64; 9]]) = (&mut self.col, &mut self.blocks);
+        for (b, (diag, inv)) in self.diag.chunks_mut(BLOCK).zip(self.inv_diag.chunks_mut(BLOCK)).enumerate() {
+            let len = (starts[((b + 1) * BLOCK).min(n)] - starts[b * BLOCK]) as usize;
+            let (c, rest_c) = std::mem::take(&mut col).split_at_mut(len);
+            let (k, rest_k) = std::mem::take(&mut blocks).split_at_mut(len);
+            (col, blocks) = (rest_c, rest_k);
+            pieces.push((b * BLOCK, diag, inv, c, k));
+        }
+        pieces.into_par_iter().for_each(|(first, diag, inv, col, blk)| {
+            let mut at = 0;
+            for (r, (d_out, inv_out)) in diag.iter_mut().zip(inv.iter_mut()).enumerate() {
+                let i = first + r;
+                let m = &m_inv_dt[i];
+                let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
+                for &e in entries(i) {
+                    let k = (e >> 1) as usize;
+                    let pb = &pairs[k];
+                    if !pb.touching {
+                        continue;
+                    }
+                    let own = if e & 1 == 0 {
+                        (col[at], blk[at]) = (list.pairs[k][1], pb.ij);
+                        &pb.ii
+                    } else {
+                        let t = pb.ij;
+                        (col[at], blk[at]) = (list.pairs[k][0], [t[0], t[3], t[6], t[1], t[4], t[7], t[2], t[5], t[8]]);
+                        &pb.jj
+                    };
+                    for q in 0..6 {
+                        d[q] += own[q];
+                    }
+                    at += 1;
+                }
+                *d_out = d;
+                *inv_out = inverse_sym3(&d);
+            }
+        });
     }
 
     /// (A·v)_i for one row.

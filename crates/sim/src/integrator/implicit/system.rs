@@ -79,7 +79,7 @@ impl PairTerm {
     /// The terms of one pair's contact (all zero when not touching).
     pub fn from_contact(pc: &PairContact) -> PairTerm {
         if pc.overlap > 0.0 {
-            PairTerm { f: pc.f, energy: pc.energy, force: pc.f[0].hypot(pc.f[1]), overlap: pc.overlap }
+            PairTerm { f: pc.f, energy: pc.energy, force: (pc.f[0] * pc.f[0] + pc.f[1] * pc.f[1]).sqrt(), overlap: pc.overlap }
         } else {
             PairTerm::default()
         }
