@@ -10,7 +10,7 @@
 use crate::colony::State;
 use crate::division::{divide_ready, grow};
 use crate::forces::{ContactLaw, Forces};
-use crate::integrator::{make_integrator, Integrator, StepContext};
+use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::VerletList;
 use crate::params::Params;
 
@@ -86,6 +86,19 @@ impl Simulation {
 
     /// Make list and forces current and check the state; the forces are reused by the next step.
     pub fn refresh(&mut self) -> Result<&Forces, SimError> {
+        self.refresh_list();
+        if !self.forces_fresh {
+            self.forces.compute(&self.state.colony, &self.list, self.law);
+            self.stats.pair_evaluations += self.list.pairs.len() as u64;
+            self.forces_fresh = true;
+        }
+        self.check()?;
+        Ok(&self.forces)
+    }
+
+    /// Make the neighbour list current: refreshed for a few moved cells where the
+    /// integrator allows it, rebuilt otherwise.
+    fn refresh_list(&mut self) {
         if self.list.needs_rebuild(&self.state.colony, self.law.d0) {
             let moved = if self.integrator.refreshes_list() { self.list.moved_cells(&self.state.colony, self.law.d0) } else { Vec::new() };
             if !moved.is_empty() && self.list.refresh_cells(&self.state.colony, self.law.d0, &moved) {
@@ -95,13 +108,6 @@ impl Simulation {
                 self.rebuild_neighbors();
             }
         }
-        if !self.forces_fresh {
-            self.forces.compute(&self.state.colony, &self.list, self.law);
-            self.stats.pair_evaluations += self.list.pairs.len() as u64;
-            self.forces_fresh = true;
-        }
-        self.check()?;
-        Ok(&self.forces)
     }
 
     fn check(&self) -> Result<(), SimError> {
@@ -121,9 +127,32 @@ impl Simulation {
         Ok(())
     }
 
+    /// The failure check on an integrator's report of the configuration it ended on.
+    fn check_final(&self, check: ContactCheck) -> Result<(), SimError> {
+        let (time, step) = (self.state.time, self.state.step);
+        if let Some(id) = check.non_finite {
+            return Err(SimError::NonFinite { time, step, id });
+        }
+        let limit = self.params.max_overlap * self.law.d0;
+        match check.pair {
+            Some([a, b]) if check.max_overlap > limit => Err(SimError::Overlap { time, step, a, b, overlap: check.max_overlap, limit }),
+            _ => Ok(()),
+        }
+    }
+
     /// One step of at most `dt_limit`; returns the step taken.
+    ///
+    /// The failure check runs on the state before the step, with the forces evaluated
+    /// there; or, for an integrator that reports its final contacts (the implicit one,
+    /// which evaluates them anyway), on the configuration the step ended on, before the
+    /// divisions.
     pub fn step(&mut self, dt_limit: f64) -> Result<f64, SimError> {
-        self.refresh()?;
+        if self.integrator.final_contacts().is_none() {
+            self.refresh()?;
+        } else {
+            // the list as `refresh` leaves it, so the trajectory is the same either way
+            self.refresh_list();
+        }
         let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params, step_scale: &mut self.state.step_scale };
         let dt = self.integrator.step(ctx, dt_limit);
         self.forces_fresh = false;
@@ -132,6 +161,9 @@ impl Simulation {
         }
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;
+        if let Some(check) = self.integrator.final_contacts() {
+            self.check_final(check)?;
+        }
         let mut mothers = divide_ready(&mut self.state, &self.params);
         if !mothers.is_empty() {
             mothers.sort_unstable();

@@ -51,6 +51,24 @@ pub trait Integrator: Send {
     fn diagnostics(&self) -> Vec<(&'static str, u64)> {
         Vec::new()
     }
+    /// The contacts of the configuration the last step ended on, from the integrator's
+    /// own final evaluation. An integrator that gives them does not need the forces on
+    /// the state before its step: the simulation then skips that evaluation and checks
+    /// these after the step instead (`None`: the simulation evaluates and checks the
+    /// forces before every step).
+    fn final_contacts(&self) -> Option<ContactCheck> {
+        None
+    }
+}
+
+/// What the simulation's failure check needs of one configuration (cells by id).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactCheck {
+    /// the deepest overlap h and the cells of that pair (None when nothing touches)
+    pub max_overlap: f64,
+    pub pair: Option<[u64; 2]>,
+    /// a cell with a non-finite force or position
+    pub non_finite: Option<u64>,
 }
 
 /// The integrator a run asks for.

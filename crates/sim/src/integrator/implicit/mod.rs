@@ -40,7 +40,7 @@ pub mod operator;
 pub mod relax;
 pub mod system;
 
-use super::{Integrator, StepContext};
+use super::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
 use crate::forces::{ContactLaw, MIN_CHUNK};
 use crate::neighbor::VerletList;
@@ -138,6 +138,8 @@ pub struct BackwardEuler {
     m_inv_dt: Vec<V3>,
     cur: Evaluation,
     trial: Evaluation,
+    /// the contacts of the configuration the last step ended on ([`Integrator::final_contacts`])
+    last_check: ContactCheck,
     matrix: BlockMatrix,
     work: [Vec<V3>; 4],
 }
@@ -322,6 +324,17 @@ impl BackwardEuler {
         }
     }
 
+    /// The failure check's view of the current evaluation (at the iterate in `self.q`).
+    fn contact_check(&self, c: &Colony, list: &VerletList) -> ContactCheck {
+        let (ev, q) = (&self.cur, &self.q);
+        let bad = |i: usize| !(q[i].iter().chain(ev.force[i].iter()).all(|v| v.is_finite()));
+        let non_finite = (0..q.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
+        let max_overlap = ev.max_overlap();
+        let deepest = (0..ev.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
+        let pair = deepest.map(|k| list.pairs[k].map(|i| c.id[i as usize]));
+        ContactCheck { max_overlap, pair, non_finite }
+    }
+
     /// Minimise Φ from the configuration in `c`; returns (converged, Newton iterations used)
     /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
@@ -460,6 +473,10 @@ impl Integrator for BackwardEuler {
         true
     }
 
+    fn final_contacts(&self) -> Option<ContactCheck> {
+        Some(self.last_check)
+    }
+
     fn diagnostics(&self) -> Vec<(&'static str, u64)> {
         let s = &self.stats;
         vec![
@@ -524,6 +541,7 @@ impl Integrator for BackwardEuler {
             dt *= 0.5;
         }
         *ctx.step_scale = next_step_scale(scale, retried, newton);
+        self.last_check = self.contact_check(c, list);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
         c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {

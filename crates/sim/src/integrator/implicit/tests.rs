@@ -241,3 +241,42 @@ fn refreshed_list_holds_every_contact_while_growing() {
     assert!(checked > 100_000, "{checked}");
     assert!(sim.stats.refreshes > 2 * sim.stats.rebuilds, "refreshes {} rebuilds {}", sim.stats.refreshes, sim.stats.rebuilds);
 }
+
+/// The simulation's failure check on an implicit run reads the integrator's final
+/// evaluation (it skips its own force evaluation before every step): with the limit
+/// set below the colony's overlaps, the step fails with the deepest pair of the
+/// configuration it ended on — the pair and overlap a brute-force search over all
+/// pairs of that configuration finds.
+#[test]
+fn failure_check_reports_the_deepest_pair_of_the_final_configuration() {
+    use crate::contact::{hertz_contact, RodGeom};
+    use crate::initial::initial_state;
+    use crate::{SimError, Simulation};
+    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 3, ..Params::default() };
+    let d0 = p.diameter();
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    while sim.num_cells() < 200 {
+        sim.step(1.0).expect("implicit growth failed");
+    }
+    sim.params.max_overlap = 1e-4;
+    let Err(SimError::Overlap { a, b, overlap, limit, .. }) = sim.step(1.0) else { panic!("the step should fail its overlap check") };
+    assert_eq!(limit, 1e-4 * d0);
+    let c = &sim.state.colony;
+    let f0_sqrt_d0 = p.f0() * d0.sqrt();
+    let geom: Vec<RodGeom> = (0..c.len()).map(|i| RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], d0)).collect();
+    let (mut deepest, mut pair) = (0.0, [0, 0]);
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let h = hertz_contact(&geom[i], &geom[j], f0_sqrt_d0, d0).overlap;
+            if h > deepest {
+                (deepest, pair) = (h, [c.id[i], c.id[j]]);
+            }
+        }
+    }
+    assert!(deepest > limit);
+    assert!((overlap - deepest).abs() <= 1e-12 * d0, "reported {overlap}, brute force {deepest}");
+    let mut reported = [a, b];
+    reported.sort_unstable();
+    pair.sort_unstable();
+    assert_eq!(reported, pair);
+}
