@@ -106,6 +106,8 @@ pub struct SolverStats {
     pub newton_iterations: u64,
     pub cg_iterations: u64,
     pub evaluations: u64,
+    /// evaluations of the pairs of a few cells only ([`Evaluation::update_cells`])
+    pub partial_evaluations: u64,
     pub backtracks: u64,
     pub retries: u64,
     pub rebuilds: u64,
@@ -351,13 +353,30 @@ impl BackwardEuler {
             self.stats.predictor_rejected += 1;
             if round == PREDICTOR_ROUNDS {
                 write_q(c, &self.qn);
-            } else {
-                let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
-                for i in deep.into_iter().flatten().map(|i| i as usize) {
-                    (c.x[i], c.y[i], c.theta[i]) = (self.qn[i][0], self.qn[i][1], self.qn[i][2]);
-                }
+                self.evaluate_here(c, list, law, skin);
+                continue;
             }
-            self.evaluate_here(c, list, law, skin);
+            let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
+            let mut back: Vec<usize> = deep.into_iter().flatten().map(|i| i as usize).collect();
+            back.sort_unstable();
+            back.dedup();
+            for &i in &back {
+                (c.x[i], c.y[i], c.theta[i]) = (self.qn[i][0], self.qn[i][1], self.qn[i][2]);
+                self.q[i] = self.qn[i];
+            }
+            // only these cells changed: re-evaluate just their pairs, unless the list had to be rebuilt
+            let refreshed = !list.needs_rebuild(c, law.d0) || {
+                let moved = list.moved_cells(c, law.d0);
+                self.update_list(c, list, law, skin, &moved)
+            };
+            if refreshed {
+                self.cur.update_cells(c, list, law, &back);
+                self.stats.partial_evaluations += 1;
+            } else {
+                read_q(c, &mut self.q);
+                self.cur.compute(c, list, law);
+                self.stats.evaluations += 1;
+            }
         }
         self.residual();
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
@@ -484,6 +503,7 @@ impl Integrator for BackwardEuler {
             ("newton_iterations", s.newton_iterations),
             ("cg_iterations", s.cg_iterations),
             ("evaluations", s.evaluations),
+            ("partial_evaluations", s.partial_evaluations),
             ("backtracks", s.backtracks),
             ("retries", s.retries),
             ("rebuilds", s.rebuilds),

@@ -155,6 +155,31 @@ impl Evaluation {
         self.gather_forces(list);
     }
 
+    /// After the cells `moved` (and only they) changed their configuration in `c` since the
+    /// last evaluation (and the list was at most refreshed, appending pairs): recompute
+    /// their geometry, the terms of their pairs and of the appended pairs, and gather the
+    /// forces again. The same terms as a full evaluation of `c` on the same list.
+    pub fn update_cells(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, moved: &[usize]) {
+        for &i in moved {
+            self.geom[i] = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0);
+        }
+        let listed = self.pairs.len();
+        self.pairs.resize(list.pairs.len(), PairTerm::default());
+        self.blocks.resize(list.pairs.len(), PairBlock::default());
+        for k in listed..list.pairs.len() {
+            let [a, b] = list.pairs[k];
+            self.pairs[k] = pair_term(&self.geom[a as usize], &self.geom[b as usize], law, &mut self.blocks[k]);
+        }
+        for &i in moved {
+            for &e in list.neighbours(i) {
+                let k = (e >> 1) as usize;
+                let [a, b] = list.pairs[k];
+                self.pairs[k] = pair_term(&self.geom[a as usize], &self.geom[b as usize], law, &mut self.blocks[k]);
+            }
+        }
+        self.gather_forces(list);
+    }
+
     /// The contact force and torque on cell i: its pairs' terms summed in list order.
     pub fn cell_force(&self, list: &VerletList, i: usize) -> V3 {
         let mut s = [0.0; 3];
@@ -293,6 +318,46 @@ mod tests {
         assert!(fresh.pairs[listed..].iter().any(|p| p.overlap > 0.0), "the new pairs touch");
         for k in 0..vl.pairs.len() {
             assert_eq!((e.pairs[k].energy, e.pairs[k].f), (fresh.pairs[k].energy, fresh.pairs[k].f));
+        }
+        assert_eq!(e.force, fresh.force);
+        assert_eq!((e.contacts, e.mean_force), (fresh.contacts, fresh.mean_force));
+    }
+
+    /// Updating the pairs of a few moved cells (after a list refresh appended pairs)
+    /// gives exactly the evaluation from scratch: terms, blocks and gathered forces.
+    #[test]
+    fn updating_moved_cells_equals_a_fresh_evaluation() {
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
+        let mut c = Colony::default();
+        // rows of rods touching tip to tip (overlap 0.005)
+        for i in 0..192u64 {
+            c.push((i % 6) as f64 * 0.595, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
+        }
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, law.d0, 0.02);
+        let mut e = Evaluation::default();
+        e.compute(&c, &vl, law);
+        assert!(e.contacts > 100, "{}", e.contacts);
+        // one rod moves sideways into the next row (new contacts, a refresh), one pushes
+        // into its row neighbour within its budget
+        c.y[13] += 0.035;
+        c.x[40] += 0.008;
+        let moved = vl.moved_cells(&c, law.d0);
+        assert_eq!(moved, vec![13]);
+        let listed = vl.pairs.len();
+        assert!(vl.refresh_cells(&c, law.d0, &moved));
+        assert!(vl.pairs.len() > listed);
+        e.update_cells(&c, &vl, law, &[13, 40]);
+        let mut fresh = Evaluation::default();
+        fresh.compute(&c, &vl, law);
+        assert!(fresh.pairs[listed..].iter().any(|p| p.overlap > 0.0), "the new pairs touch");
+        for k in 0..vl.pairs.len() {
+            assert_eq!((e.pairs[k].energy, e.pairs[k].f), (fresh.pairs[k].energy, fresh.pairs[k].f), "pair {k}");
+            // (a block is valid where touching; a pair that stopped touching keeps its old numbers)
+            assert_eq!(e.blocks[k].touching, fresh.blocks[k].touching, "pair {k}");
+            if fresh.blocks[k].touching {
+                assert_eq!((e.blocks[k].ii, e.blocks[k].ij, e.blocks[k].jj), (fresh.blocks[k].ii, fresh.blocks[k].ij, fresh.blocks[k].jj), "pair {k}");
+            }
         }
         assert_eq!(e.force, fresh.force);
         assert_eq!((e.contacts, e.mean_force), (fresh.contacts, fresh.mean_force));
