@@ -44,6 +44,8 @@ use super::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
 use crate::forces::{ContactLaw, MIN_CHUNK};
 use crate::neighbor::VerletList;
+use crate::contact::RodGeom;
+use crate::geometry::closest_points_segment_segment;
 use linalg::{det_max, dot, V3};
 use operator::BlockMatrix;
 use rayon::prelude::*;
@@ -124,6 +126,8 @@ pub struct SolverStats {
     /// cells relaxed one at a time ([`relax`]) and the local moves accepted
     pub hot_cells: u64,
     pub local_moves: u64,
+    /// cells held back at a contact the Newton model did not see ([`BackwardEuler::hold_at_new_contacts`])
+    pub held_cells: u64,
 }
 
 /// Backward Euler with a Newton–CG solve; see the module documentation.
@@ -136,6 +140,8 @@ pub struct BackwardEuler {
     q: Vec<V3>,
     qt: Vec<V3>,
     p: Vec<V3>,
+    /// the Newton update before [`BackwardEuler::hold_at_new_contacts`] changed it
+    newton_p: Vec<V3>,
     r: Vec<V3>,
     m_inv_dt: Vec<V3>,
     cur: Evaluation,
@@ -337,6 +343,59 @@ impl BackwardEuler {
         ContactCheck { max_overlap, pair, non_finite }
     }
 
+    /// After a failed trial at `alpha`: the pairs that touch at the trial but not at the
+    /// current iterate (contacts the Gauss–Newton model does not see) hold their two cells
+    /// back along the update, each to the fraction s of it at which the pair's overlap
+    /// reaches the colony's mean overlap (or its trial overlap, if less): p_i ← s_i·p_i.
+    /// Returns the number of cells held back.
+    fn hold_at_new_contacts(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> usize {
+        let cur = &self.cur.pairs;
+        let (q, p) = (&self.q, &self.p);
+        let geom_at = |i: usize, s: f64| {
+            let a = s * alpha;
+            RodGeom::new(q[i][0] + a * p[i][0], q[i][1] + a * p[i][1], q[i][2] + a * p[i][2], c.length[i], law.d0)
+        };
+        let overlap_at = |i: usize, j: usize, s: f64| {
+            let (gi, gj) = (geom_at(i, s), geom_at(j, s));
+            law.d0 - closest_points_segment_segment(gi.center, gi.axis, gi.half_backbone, gj.center, gj.axis, gj.half_backbone).dist2.sqrt()
+        };
+        let new: Vec<(usize, f64)> = (0..cur.len())
+            .into_par_iter()
+            .with_min_len(MIN_CHUNK)
+            .filter(|&k| cur[k].overlap <= 0.0)
+            .filter_map(|k| {
+                let [i, j] = list.pairs[k].map(|v| v as usize);
+                let h = overlap_at(i, j, 1.0);
+                (h > 0.0).then_some((k, h))
+            })
+            .collect();
+        if new.is_empty() {
+            return 0;
+        }
+        let h_mean = if self.cur.contacts > 0 { linalg::det_sum(cur.len(), |k| cur[k].overlap) / self.cur.contacts as f64 } else { 0.0 };
+        self.newton_p.clone_from(&self.p);
+        let mut scale: Vec<(usize, f64)> = Vec::with_capacity(2 * new.len());
+        for &(k, h_trial) in &new {
+            let [i, j] = list.pairs[k].map(|v| v as usize);
+            let target = h_mean.min(h_trial);
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..16 {
+                let mid = 0.5 * (lo + hi);
+                if overlap_at(i, j, mid) < target { lo = mid } else { hi = mid }
+            }
+            scale.push((i, hi));
+            scale.push((j, hi));
+        }
+        scale.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        scale.dedup_by_key(|e| e.0);
+        for &(i, s) in &scale {
+            for v in self.p[i].iter_mut() {
+                *v *= s;
+            }
+        }
+        scale.len()
+    }
+
     /// Minimise Φ from the configuration in `c`; returns (converged, Newton iterations used)
     /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
@@ -396,6 +455,16 @@ impl BackwardEuler {
             // a trust region in displacement: no backbone point moves more than MAX_MOVE·d0
             // per iteration (a longer step could carry a rod through another)
             let mut alpha = if size > max_move { max_move / size } else { 1.0 };
+            // hold back the cells that the update would carry into contacts the Newton model
+            // does not see (kept only while the update stays a descent direction)
+            let held = self.hold_at_new_contacts(c, list, law, alpha);
+            if held > 0 {
+                if dot(&self.r, &self.p) > 0.0 {
+                    self.stats.held_cells += held as u64;
+                } else {
+                    self.p.clone_from(&self.newton_p);
+                }
+            }
             let mut rebuilt = false;
             let mut accepted = None;
             while alpha * size > x_tol {
@@ -514,6 +583,7 @@ impl Integrator for BackwardEuler {
             ("predictor_rejected", s.predictor_rejected),
             ("hot_cells", s.hot_cells),
             ("local_moves", s.local_moves),
+            ("held_cells", s.held_cells),
         ]
     }
 

@@ -280,3 +280,38 @@ fn failure_check_reports_the_deepest_pair_of_the_final_configuration() {
     pair.sort_unstable();
     assert_eq!(reported, pair);
 }
+
+/// An update that carries a rod into a rod it does not yet touch (a contact the
+/// Gauss–Newton model does not see) is held back to the fraction at which the new
+/// overlap equals the colony's mean overlap: parallel rods, A 0.02 from B and moved
+/// 0.05 towards it, B and C touching at h = 0.01, so A keeps 0.6 of its update
+/// (0.02 + 0.01 = 0.6 · 0.05); B and C, which enter no new contact, keep theirs.
+#[test]
+fn an_update_into_an_unseen_contact_is_held_at_the_mean_overlap() {
+    let d0 = 0.1;
+    let (p, law) = setup(d0);
+    let mut c = Colony::default();
+    c.push(0.0, 0.12, 0.0, 1.0, 0.0, 0); // A: gap 0.02 above B
+    c.push(0.0, 0.0, 0.0, 1.0, 0.0, 1); // B
+    c.push(0.0, -0.09, 0.0, 1.0, 0.0, 2); // C: overlap 0.01 with B
+    let mut list = VerletList::default();
+    list.rebuild(&mut c, d0, p.skin * d0);
+    let mut be = BackwardEuler::default();
+    be.cur.compute(&c, &list, law);
+    assert_eq!(be.cur.contacts, 1);
+    super::read_q(&c, &mut be.q);
+    let idx = |id: u64| c.id.iter().position(|&x| x == id).unwrap();
+    let (a, b, cc) = (idx(0), idx(1), idx(2));
+    be.p = vec![[0.0; 3]; 3];
+    be.p[a] = [0.0, -0.05, 0.0];
+    be.p[cc] = [0.003, 0.0, 0.0];
+    let held = be.hold_at_new_contacts(&c, &list, law, 1.0);
+    assert_eq!(held, 2, "the two cells of the one new pair");
+    assert!((be.p[a][1] / -0.05 - 0.6).abs() < 1e-4, "A keeps {} of its update", be.p[a][1] / -0.05);
+    assert_eq!(be.p[b], [0.0; 3]);
+    assert_eq!(be.p[cc], [0.003, 0.0, 0.0]);
+    // an update that enters no new contact is left alone
+    be.p[a] = [0.0, -0.01, 0.0];
+    assert_eq!(be.hold_at_new_contacts(&c, &list, law, 1.0), 0);
+    assert_eq!(be.p[a], [0.0, -0.01, 0.0]);
+}
