@@ -20,9 +20,11 @@
 //! backbone point moves more than 0.25·d0 (no rod can pass through another), and
 //! extended (doubled while Φ keeps falling) when Φ drops by more than its quadratic
 //! model predicts (soft, buckling modes the Gauss–Newton matrix sees as stiff).
-//! A predictor that puts any pair deeper than 0.45·d0 is replaced by q_n. Before
+//! The cells of a predicted pair deeper than 0.45·d0 start from q_n instead. Before
 //! each Newton iteration the few cells that hold most of the residual are relaxed
-//! one at a time ([`relax`]), so the global iterations are left the collective modes.
+//! one at a time ([`relax`]), so the global iterations are left the collective modes;
+//! before each line search the cells the update would carry into contacts the
+//! Gauss–Newton matrix does not see are held back at the colony's mean overlap.
 //!
 //! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt) so that the
 //! configuration after the step is relaxed against the lengths it is reported
@@ -343,51 +345,64 @@ impl BackwardEuler {
         ContactCheck { max_overlap, pair, non_finite }
     }
 
-    /// After a failed trial at `alpha`: the pairs that touch at the trial but not at the
-    /// current iterate (contacts the Gauss–Newton model does not see) hold their two cells
+    /// Before the line search along α·p: the listed pairs that do not touch now but would
+    /// at the full trial (contacts the Gauss–Newton model does not see, which made most
+    /// failed trials: their energy alone exceeded the trial's whole ΔΦ) hold their two cells
     /// back along the update, each to the fraction s of it at which the pair's overlap
     /// reaches the colony's mean overlap (or its trial overlap, if less): p_i ← s_i·p_i.
     /// Returns the number of cells held back.
     fn hold_at_new_contacts(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> usize {
         let cur = &self.cur.pairs;
-        let (q, p) = (&self.q, &self.p);
-        let geom_at = |i: usize, s: f64| {
-            let a = s * alpha;
-            RodGeom::new(q[i][0] + a * p[i][0], q[i][1] + a * p[i][1], q[i][2] + a * p[i][2], c.length[i], law.d0)
-        };
-        let overlap_at = |i: usize, j: usize, s: f64| {
-            let (gi, gj) = (geom_at(i, s), geom_at(j, s));
-            law.d0 - closest_points_segment_segment(gi.center, gi.axis, gi.half_backbone, gj.center, gj.axis, gj.half_backbone).dist2.sqrt()
-        };
         let new: Vec<(usize, f64)> = (0..cur.len())
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
             .filter(|&k| cur[k].overlap <= 0.0)
             .filter_map(|k| {
-                let [i, j] = list.pairs[k].map(|v| v as usize);
-                let h = overlap_at(i, j, 1.0);
+                let h = self.overlap_along(c, list, law, k, alpha);
                 (h > 0.0).then_some((k, h))
             })
             .collect();
         if new.is_empty() {
             return 0;
         }
-        let h_mean = if self.cur.contacts > 0 { linalg::det_sum(cur.len(), |k| cur[k].overlap) / self.cur.contacts as f64 } else { 0.0 };
-        self.newton_p.clone_from(&self.p);
-        let mut scale: Vec<(usize, f64)> = Vec::with_capacity(2 * new.len());
-        for &(k, h_trial) in &new {
-            let [i, j] = list.pairs[k].map(|v| v as usize);
-            let target = h_mean.min(h_trial);
+        let h_mean = self.mean_overlap();
+        let targets: Vec<(usize, f64)> = new.into_iter().map(|(k, h)| (k, h_mean.min(h))).collect();
+        self.hold_pairs(c, list, law, alpha, &targets)
+    }
+
+    /// The mean overlap of the touching pairs of the current evaluation.
+    fn mean_overlap(&self) -> f64 {
+        let cur = &self.cur.pairs;
+        if self.cur.contacts > 0 { linalg::det_sum(cur.len(), |k| cur[k].overlap) / self.cur.contacts as f64 } else { 0.0 }
+    }
+
+    /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in `c`).
+    fn overlap_along(&self, c: &Colony, list: &VerletList, law: ContactLaw, k: usize, s: f64) -> f64 {
+        let (q, p) = (&self.q, &self.p);
+        let at = |i: usize| RodGeom::new(q[i][0] + s * p[i][0], q[i][1] + s * p[i][1], q[i][2] + s * p[i][2], c.length[i], law.d0);
+        let [i, j] = list.pairs[k].map(|v| v as usize);
+        let (gi, gj) = (at(i), at(j));
+        law.d0 - closest_points_segment_segment(gi.center, gi.axis, gi.half_backbone, gj.center, gj.axis, gj.half_backbone).dist2.sqrt()
+    }
+
+    /// Scale the update of the two cells of every pair (k, target) to the fraction of α·p at
+    /// which the pair's overlap reaches its target (bisection; a cell in several pairs takes
+    /// the smallest). The update before is kept in `newton_p`. Returns the cells scaled.
+    fn hold_pairs(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, alpha: f64, targets: &[(usize, f64)]) -> usize {
+        let mut scale: Vec<(usize, f64)> = Vec::with_capacity(2 * targets.len());
+        for &(k, target) in targets {
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..16 {
                 let mid = 0.5 * (lo + hi);
-                if overlap_at(i, j, mid) < target { lo = mid } else { hi = mid }
+                if self.overlap_along(c, list, law, k, mid * alpha) < target { lo = mid } else { hi = mid }
             }
+            let [i, j] = list.pairs[k].map(|v| v as usize);
             scale.push((i, hi));
             scale.push((j, hi));
         }
         scale.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         scale.dedup_by_key(|e| e.0);
+        self.newton_p.clone_from(&self.p);
         for &(i, s) in &scale {
             for v in self.p[i].iter_mut() {
                 *v *= s;
