@@ -141,10 +141,12 @@ impl VerletList {
             return false;
         }
         let g = &self.grid;
-        let drift = (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(|j| (c.x[j] - g.x[j]).hypot(c.y[j] - g.y[j])).reduce(|| 0.0, f64::max);
-        if !(drift <= g.w) {
+        // (squared: no square root per cell)
+        let drift2 = (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(|j| (c.x[j] - g.x[j]).powi(2) + (c.y[j] - g.y[j]).powi(2)).reduce(|| 0.0, f64::max);
+        if !(drift2 <= g.w * g.w) {
             return false;
         }
+        let drift = drift2.sqrt();
         let half_max = c.length.iter().map(|&l| half_backbone(l, d0)).fold(0.0, f64::max);
         let is_moved = |j: usize| moved.binary_search(&j).is_ok();
         let binned = *g.bin_start.last().unwrap_or(&0) as usize;
