@@ -194,6 +194,7 @@ impl VerletList {
         }
         added.sort_unstable();
         added.dedup();
+        let listed_before = self.pairs.len();
         // appended, so the pairs listed so far keep their index (their terms stay valid)
         for p in added {
             let (a, b) = (p[0] as usize, p[1] as usize);
@@ -203,7 +204,10 @@ impl VerletList {
                 self.pairs.push(p);
             }
         }
-        self.build_adjacency(n);
+        if self.pairs.len() > listed_before || self.adj_start.len() != n + 1 {
+            // (nothing new: the adjacency stands)
+            self.build_adjacency(n);
+        }
         for &i in moved {
             self.ref_x[i] = c.x[i];
             self.ref_y[i] = c.y[i];
