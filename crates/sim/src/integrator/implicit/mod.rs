@@ -86,6 +86,11 @@ const PREDICTOR_ROUNDS: usize = 3;
 /// 604 Newton iterations without, 281 with a factor 10 (and the predictor limit 0.45);
 /// a factor 3 gave about the same (264) at 4× the local work.
 const HOT_FACTOR: f64 = 10.0;
+/// A hot cell is relaxed until its residual is below this many times the rms target (the
+/// global iterations take it the rest of the way). 4 rather than 1: from the 16,384-rod state to
+/// 17,500, local moves 349k → 247k, Newton iterations 129 → 121, evaluations 170 → 158; from 4,096
+/// and 2,048 rods a quarter fewer local moves for the same Newton iterations (6 and 8: more Newton).
+const RELAX_TO: f64 = 4.0;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
@@ -315,14 +320,14 @@ impl BackwardEuler {
     }
 
     /// Relax, one at a time ([`relax`]), the cells whose residual is above HOT_FACTOR × `target`
-    /// (the rms target tol·f_ref), each down to `target`; then gather the forces and the residual again.
+    /// (the rms target tol·f_ref), each down to RELAX_TO × `target`; then gather the forces and the residual again.
     fn relax_hot_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
         let hot: Vec<usize> = (0..self.r.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&i| self.cell_residual(c, i) > HOT_FACTOR * target).collect();
         if hot.is_empty() {
             return;
         }
         let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
-        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, target, HOT_FACTOR * target, MAX_MOVE * law.d0) as u64;
+        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, RELAX_TO * target, HOT_FACTOR * target, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
         self.cur.gather_forces(list);
         write_q(c, &self.q);
