@@ -90,6 +90,7 @@ const HOT_FACTOR: f64 = 10.0;
 /// global iterations take it the rest of the way). 4 rather than 1: from the 16,384-rod state to
 /// 17,500, local moves 349k → 247k, Newton iterations 129 → 121, evaluations 170 → 158; from 4,096
 /// and 2,048 rods a quarter fewer local moves for the same Newton iterations (6 and 8: more Newton).
+/// Over a whole growth 1 → 16,000 rods: 22 % fewer local moves, 2.6 % more Newton iterations.
 const RELAX_TO: f64 = 4.0;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
