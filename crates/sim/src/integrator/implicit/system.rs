@@ -289,18 +289,24 @@ mod tests {
         }
     }
 
+    /// 32 rows of 6 parallel rods of length 0.6, `spacing` apart along the row and 0.13 between
+    /// rows (192 rods: a refresh handles at most 1/64 of the cells), with their list (skin 0.02).
+    fn rows_of_rods(spacing: f64) -> (ContactLaw, Colony, VerletList) {
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
+        let mut c = Colony::default();
+        for i in 0..192u64 {
+            c.push((i % 6) as f64 * spacing, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
+        }
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, law.d0, 0.02);
+        (law, c, vl)
+    }
+
     /// Extending an evaluation by the pairs a list refresh appended gives exactly the
     /// evaluation of the refreshed list from scratch (terms and gathered forces).
     #[test]
     fn extending_after_a_refresh_equals_a_fresh_evaluation() {
-        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
-        let mut c = Colony::default();
-        // (192 rods: a refresh handles at most 1/64 of the cells)
-        for i in 0..192u64 {
-            c.push((i % 6) as f64 * 0.65, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
-        }
-        let mut vl = VerletList::default();
-        vl.rebuild(&mut c, law.d0, 0.02);
+        let (law, mut c, mut vl) = rows_of_rods(0.65);
         // two rods move sideways into the next row: new contacts the list does not hold
         for k in [13, 40] {
             c.y[k] += 0.035;
@@ -327,14 +333,8 @@ mod tests {
     /// gives exactly the evaluation from scratch: terms, blocks and gathered forces.
     #[test]
     fn updating_moved_cells_equals_a_fresh_evaluation() {
-        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
-        let mut c = Colony::default();
         // rows of rods touching tip to tip (overlap 0.005)
-        for i in 0..192u64 {
-            c.push((i % 6) as f64 * 0.595, (i / 6) as f64 * 0.13, 0.0, 0.6, 0.0, i);
-        }
-        let mut vl = VerletList::default();
-        vl.rebuild(&mut c, law.d0, 0.02);
+        let (law, mut c, mut vl) = rows_of_rods(0.595);
         let mut e = Evaluation::default();
         e.compute(&c, &vl, law);
         assert!(e.contacts > 100, "{}", e.contacts);
