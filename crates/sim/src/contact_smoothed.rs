@@ -135,8 +135,9 @@ pub fn smoothed_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64, phi_
     let inv = 1.0 / f_p;
     let g_p = [ct.force[0] * inv, ct.force[1] * inv, ct.torque_i * inv, -ct.force[0] * inv, -ct.force[1] * inv, ct.torque_j * inv];
     let (sin, cos) = (cross(a.axis, b.axis), dot(a.axis, b.axis));
-    // cheap rejection before the arctangent: |sin φ| ≥ sin φ_c means φ ≥ φ_c
-    let near = phi_c > 0.0 && sin.abs() < phi_c.sin();
+    // cheap rejection before the arctangent: |sin φ| ≥ sin φ_c means φ ≥ φ_c (and since
+    // sin φ_c < φ_c, |sin φ| ≥ φ_c rejects first without the sine, the same result)
+    let near = phi_c > 0.0 && sin.abs() < phi_c && sin.abs() < phi_c.sin();
     let (w, dw, ddw) = if near { blend_weight(sin.abs().atan2(cos.abs()), phi_c) } else { (0.0, 0.0, 0.0) };
     if w == 0.0 {
         out.f = [ct.force[0], ct.force[1], ct.torque_i, -ct.force[0], -ct.force[1], ct.torque_j];

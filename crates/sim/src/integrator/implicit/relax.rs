@@ -22,8 +22,19 @@
 //! whose residual is now above `spread` joins the end of the queue (once at a time),
 //! until the queue is empty or [`QUEUE_BUDGET`] times as many cells as were given
 //! have been relaxed. (If the moves carry a cell out of the neighbour list's
-//! displacement budget, the caller rebuilds the list before going on.) The sweep is
-//! sequential, so its result does not depend on the thread count.
+//! displacement budget, the caller rebuilds the list before going on.)
+//!
+//! In parallel, by bands: the colony is cut into horizontal bands at least as tall
+//! as the longest listed pair reaches, so every pair joins cells of one band or of
+//! two neighbouring ones. Each band keeps its own queue; the even bands run theirs at
+//! the same time, then the odd ones, and so on (up to [`MAX_PHASES`] phases); a push
+//! to a cell of another band waits for that band's next phase. Two bands that run at
+//! the same time are two apart and share no pair, so each band's moves do not depend
+//! on what runs beside it: the result is the same for any thread count. (It differs
+//! from one queue over the whole colony only in the order of the moves. Why: the
+//! sweep had been the one sequential part of the solve, 15 % of the CPU time and a
+//! larger share of the wall time on 2 threads; from a 16,384-rod state to 17,500 rods
+//! it took 0.58 s on one thread and 0.38 s on two.)
 //!
 //! Why the queue: a rod relaxed alone pushes its neighbour, which then holds the
 //! residual the rod had. Without passing it on, the neighbour waits for the next global
@@ -35,17 +46,22 @@ use super::linalg::{dot3, V3};
 use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
 use crate::contact::RodGeom;
-use crate::forces::ContactLaw;
+use crate::forces::{ContactLaw, MIN_CHUNK};
 use crate::neighbor::VerletList;
+use rayon::prelude::*;
+use std::collections::VecDeque;
 
 /// Local Newton iterations per cell and sweep.
 pub const LOCAL_ITERATIONS: usize = 4;
-/// A sweep relaxes at most this many times as many cells as it was given (plus a few),
+/// A band relaxes at most this many times as many cells as it was given (plus a few),
 /// so a push that travels through a jammed region cannot run on without end.
 pub const QUEUE_BUDGET: usize = 4;
 /// Halvings of a local step before the cell is left as it is.
 const LOCAL_BACKTRACKS: usize = 8;
 const ARMIJO: f64 = 1e-4;
+/// Phases of the band sweep (alternating even and odd bands) before the pushes still
+/// pending across band borders are left to the next global iteration.
+const MAX_PHASES: usize = 8;
 
 /// The per-cell arrays of one Newton solve that a local move reads and updates.
 pub struct LocalProblem<'a> {
@@ -55,62 +71,81 @@ pub struct LocalProblem<'a> {
     pub length: &'a [f64],
 }
 
-impl LocalProblem<'_> {
-    /// Residual (−∂Φ/∂q_i) of cell i from its pairs' current terms.
-    fn residual(&self, ev: &Evaluation, list: &VerletList, i: usize) -> V3 {
-        let f = ev.cell_force(list, i);
-        let (q, qn, m) = (&self.q[i], &self.qn[i], &self.m_inv_dt[i]);
-        [f[0] - m[0] * (q[0] - qn[0]), f[1] - m[1] * (q[1] - qn[1]), f[2] - m[2] * (q[2] - qn[2])]
-    }
-
-    /// The cell's mobility term of Φ at q_i, less its value at q_n,i (½ Σ_k m_k (q_k − q_n,k)²).
-    fn inertia(&self, i: usize, qi: &V3) -> f64 {
-        let (qn, m) = (&self.qn[i], &self.m_inv_dt[i]);
-        0.5 * (0..3).map(|k| m[k] * (qi[k] - qn[k]).powi(2)).sum::<f64>()
-    }
-}
-
 /// The per-cell residual measure of the solver: |r_F| + 2|r_τ|/l.
 #[inline]
 pub fn cell_measure(r: &V3, length: f64) -> f64 {
     (r[0] * r[0] + r[1] * r[1]).sqrt() + 2.0 * r[2].abs() / length
 }
 
-/// Relax the cells `hot` one after another (see the module documentation) until each
-/// one's residual measure is below `target`, queueing the touching neighbours of every
-/// moved cell whose residual measure then exceeds `spread`. Updates `p.q`, the
-/// evaluation's geometry and pair terms; the per-cell forces are left for the caller to
-/// gather again. Returns the number of accepted local moves.
-pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, spread: f64, max_move: f64) -> usize {
-    let mut moves = 0;
-    let mut trial: Vec<(usize, PairTerm, PairBlock)> = Vec::new();
-    let mut queue: std::collections::VecDeque<usize> = hot.iter().copied().collect();
-    let mut queued = vec![false; p.q.len()];
-    for &i in hot {
-        queued[i] = true;
-    }
-    let budget = QUEUE_BUDGET * hot.len() + 16;
-    let mut relaxed = 0;
-    while let Some(i) = queue.pop_front() {
-        queued[i] = false;
-        relaxed += 1;
-        if relaxed > budget {
-            break;
+/// The arrays a local move changes, shared by the bands relaxed at the same time.
+///
+/// Safety: a band relaxes only its own cells, so it writes the positions, geometry and
+/// queue marks of its own cells and the terms of their pairs, and reads those and the
+/// geometry of the cells of the two bands beside it. Bands relaxed at the same time are
+/// two bands apart and no pair spans more than one band border (checked in
+/// [`relax_cells`]), so no array element is written by one band while another reads or
+/// writes it.
+struct Shared {
+    q: *mut V3,
+    geom: *mut RodGeom,
+    pairs: *mut PairTerm,
+    blocks: *mut PairBlock,
+    queued: *mut bool,
+}
+
+unsafe impl Sync for Shared {}
+unsafe impl Send for Shared {}
+
+/// What every band reads and nobody writes.
+struct Fixed<'a> {
+    list: &'a VerletList,
+    law: ContactLaw,
+    qn: &'a [V3],
+    m_inv_dt: &'a [V3],
+    length: &'a [f64],
+    band: &'a [u32],
+}
+
+impl Shared {
+    /// Residual (−∂Φ/∂q_i) of cell i from its pairs' current terms.
+    unsafe fn residual(&self, f: &Fixed<'_>, i: usize) -> V3 {
+        let mut s = [0.0; 3];
+        for &e in f.list.neighbours(i) {
+            let pt = &*self.pairs.add((e >> 1) as usize);
+            let o = 3 * (e & 1) as usize;
+            s[0] += pt.f[o];
+            s[1] += pt.f[o + 1];
+            s[2] += pt.f[o + 2];
         }
-        let moves_before = moves;
-        let l = p.length[i];
+        let (q, qn, m) = (&*self.q.add(i), &f.qn[i], &f.m_inv_dt[i]);
+        [s[0] - m[0] * (q[0] - qn[0]), s[1] - m[1] * (q[1] - qn[1]), s[2] - m[2] * (q[2] - qn[2])]
+    }
+
+    /// Σ of the energies of cell i's pairs.
+    unsafe fn cell_energy(&self, f: &Fixed<'_>, i: usize) -> f64 {
+        f.list.neighbours(i).iter().map(|&e| (*self.pairs.add((e >> 1) as usize)).energy).sum()
+    }
+
+    /// Relax cell i (up to LOCAL_ITERATIONS local Newton moves, see the module
+    /// documentation); returns the moves accepted.
+    unsafe fn relax_one(&self, f: &Fixed<'_>, i: usize, target: f64, max_move: f64, trial: &mut Vec<(usize, PairTerm, PairBlock)>) -> usize {
+        let mut moves = 0;
+        let l = f.length[i];
         for _ in 0..LOCAL_ITERATIONS {
-            let r = p.residual(ev, list, i);
+            let r = self.residual(f, i);
             if cell_measure(&r, l) <= target {
                 break;
             }
-            let m = &p.m_inv_dt[i];
+            let m = &f.m_inv_dt[i];
             let mut d = [m[0], 0.0, 0.0, m[1], 0.0, m[2]];
-            for (k, own_first) in ev.touching_pairs(list, i) {
-                let blk = &ev.blocks[k];
-                let own = if own_first { &blk.ii } else { &blk.jj };
-                for t in 0..6 {
-                    d[t] += own[t];
+            for &e in f.list.neighbours(i) {
+                let k = (e >> 1) as usize;
+                if (*self.pairs.add(k)).overlap > 0.0 {
+                    let blk = &*self.blocks.add(k);
+                    let own = if e & 1 == 0 { &blk.ii } else { &blk.jj };
+                    for t in 0..6 {
+                        d[t] += own[t];
+                    }
                 }
             }
             let inv = inverse_sym3(&d);
@@ -125,30 +160,31 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
                 break;
             }
             let mut alpha = if size > max_move { max_move / size } else { 1.0 };
-            let q0 = p.q[i];
-            let e0 = ev.cell_energy(list, i) + p.inertia(i, &q0);
+            let q0 = *self.q.add(i);
+            let inertia = |qi: &V3| 0.5 * (0..3).map(|k| m[k] * (qi[k] - f.qn[i][k]).powi(2)).sum::<f64>();
+            let e0 = self.cell_energy(f, i) + inertia(&q0);
             let mut accepted = false;
             for _ in 0..LOCAL_BACKTRACKS {
                 let qi = [q0[0] + alpha * delta[0], q0[1] + alpha * delta[1], q0[2] + alpha * delta[2]];
-                let g = RodGeom::new(qi[0], qi[1], qi[2], l, law.d0);
+                let g = RodGeom::new(qi[0], qi[1], qi[2], l, f.law.d0);
                 trial.clear();
-                let mut e1 = p.inertia(i, &qi);
-                for &e in list.neighbours(i) {
+                let mut e1 = inertia(&qi);
+                for &e in f.list.neighbours(i) {
                     let k = (e >> 1) as usize;
-                    let [a, b] = list.pairs[k];
-                    let (ga, gb) = if a as usize == i { (&g, &ev.geom[b as usize]) } else { (&ev.geom[a as usize], &g) };
+                    let [a, b] = f.list.pairs[k];
+                    let (ga, gb) = if a as usize == i { (&g, &*self.geom.add(b as usize)) } else { (&*self.geom.add(a as usize), &g) };
                     let mut blk = PairBlock::default();
-                    let t = pair_term(ga, gb, law, &mut blk);
+                    let t = pair_term(ga, gb, f.law, &mut blk);
                     e1 += t.energy;
                     trial.push((k, t, blk));
                 }
                 let noise = 1e-13 * (e0.abs() + e1.abs());
                 if e1 - e0 <= -ARMIJO * alpha * slope + noise {
-                    p.q[i] = qi;
-                    ev.geom[i] = g;
-                    for &(k, t, blk) in &trial {
-                        ev.pairs[k] = t;
-                        ev.blocks[k] = blk;
+                    *self.q.add(i) = qi;
+                    *self.geom.add(i) = g;
+                    for &(k, t, blk) in trial.iter() {
+                        *self.pairs.add(k) = t;
+                        *self.blocks.add(k) = blk;
                     }
                     accepted = true;
                     moves += 1;
@@ -160,17 +196,124 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
                 break;
             }
         }
-        if moves > moves_before {
-            for (k, own_first) in ev.touching_pairs(list, i) {
-                let j = list.pairs[k][own_first as usize] as usize;
-                if !queued[j] && cell_measure(&p.residual(ev, list, j), p.length[j]) > spread {
-                    queued[j] = true;
-                    queue.push_back(j);
+        moves
+    }
+
+    /// Run band b's queue (see [`relax_cells`]): pushes to cells of band b join its queue,
+    /// pushes across its borders go to `outbox` for the next phase.
+    unsafe fn run_band(&self, f: &Fixed<'_>, b: u32, st: &mut Band, target: f64, spread: f64, max_move: f64) {
+        let mut trial = Vec::new();
+        while let Some(i) = st.queue.pop_front() {
+            *self.queued.add(i) = false;
+            if st.budget == 0 {
+                for j in st.queue.drain(..) {
+                    *self.queued.add(j) = false;
+                }
+                break;
+            }
+            st.budget -= 1;
+            let moved = self.relax_one(f, i, target, max_move, &mut trial);
+            st.moves += moved;
+            if moved == 0 {
+                continue;
+            }
+            for &e in f.list.neighbours(i) {
+                let k = (e >> 1) as usize;
+                if !((*self.pairs.add(k)).overlap > 0.0) {
+                    continue;
+                }
+                let j = f.list.pairs[k][1 - (e & 1) as usize] as usize;
+                if f.band[j] != b {
+                    st.outbox.push(j);
+                } else if !*self.queued.add(j) && cell_measure(&self.residual(f, j), f.length[j]) > spread {
+                    *self.queued.add(j) = true;
+                    st.queue.push_back(j);
                 }
             }
         }
     }
-    moves
+}
+
+/// One band's queue, what it may still relax, its moves, and its pushes across its borders.
+#[derive(Default)]
+struct Band {
+    queue: VecDeque<usize>,
+    budget: usize,
+    moves: usize,
+    outbox: Vec<usize>,
+}
+
+/// Relax the cells `hot` one at a time (see the module documentation) until each one's
+/// residual measure is below `target`, queueing the touching neighbours of every moved
+/// cell whose residual measure then exceeds `spread`. Updates `p.q`, the evaluation's
+/// geometry and pair terms; the per-cell forces are left for the caller to gather again.
+/// Returns the number of accepted local moves.
+///
+/// In parallel, and the same for any thread count: the colony is cut into horizontal
+/// bands at least as tall as the longest listed pair reaches (so a pair joins cells of
+/// one band or of two neighbouring bands), and the even bands are relaxed at the same
+/// time, then the odd ones, and so on for up to [`MAX_PHASES`] phases. Each band runs
+/// its queue in order; a push to a cell of another band waits for that band's next
+/// phase. Bands two apart share no pair, so what each band does does not depend on the
+/// others running beside it.
+pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, spread: f64, max_move: f64) -> usize {
+    if hot.is_empty() {
+        return 0;
+    }
+    let n = p.q.len();
+    let band = bands(ev, list, n);
+    let n_bands = band.iter().copied().max().unwrap_or(0) as usize + 1;
+    let mut bands: Vec<Band> = (0..n_bands).map(|_| Band::default()).collect();
+    let mut queued = vec![false; n];
+    for &i in hot {
+        let st = &mut bands[band[i] as usize];
+        st.queue.push_back(i);
+        queued[i] = true;
+    }
+    for st in &mut bands {
+        st.budget = QUEUE_BUDGET * st.queue.len() + 16;
+    }
+    let shared = Shared { q: p.q.as_mut_ptr(), geom: ev.geom.as_mut_ptr(), pairs: ev.pairs.as_mut_ptr(), blocks: ev.blocks.as_mut_ptr(), queued: queued.as_mut_ptr() };
+    let fixed = Fixed { list, law, qn: p.qn, m_inv_dt: p.m_inv_dt, length: p.length, band: &band };
+    for phase in 0..MAX_PHASES {
+        let parity = phase % 2;
+        bands.par_iter_mut().enumerate().filter(|(b, st)| b % 2 == parity && !st.queue.is_empty()).for_each(|(b, st)| {
+            // SAFETY: see [`Shared`]; bands of one parity are two apart
+            unsafe { shared.run_band(&fixed, b as u32, st, target, spread, max_move) }
+        });
+        // pass the pushes across band borders on, in band order
+        let outboxes: Vec<Vec<usize>> = bands.iter_mut().map(|st| std::mem::take(&mut st.outbox)).collect();
+        for j in outboxes.into_iter().flatten() {
+            // SAFETY: no band is running
+            if !queued[j] && cell_measure(&unsafe { shared.residual(&fixed, j) }, p.length[j]) > spread {
+                queued[j] = true;
+                bands[band[j] as usize].queue.push_back(j);
+            }
+        }
+        if bands.iter().all(|st| st.queue.is_empty()) {
+            break;
+        }
+    }
+    bands.iter().map(|st| st.moves).sum()
+}
+
+/// Each cell's band: ⌊(y − y_min)/W⌋ with W a little above the largest centre distance of
+/// any listed pair, so no pair spans more than one band border. One band for all where
+/// that cannot be checked (a non-finite centre).
+fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
+    let g = &ev.geom;
+    let reach = list.pairs.par_iter().with_min_len(MIN_CHUNK).map(|&[a, b]| {
+        let (ca, cb) = (g[a as usize].center, g[b as usize].center);
+        ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
+    }).reduce(|| 0.0, f64::max);
+    let y_min = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| r.center[1]).reduce(|| f64::INFINITY, f64::min);
+    let w = reach * (1.0 + 1e-9) + 1e-12;
+    if !(reach.is_finite() && y_min.is_finite()) {
+        return vec![0; n];
+    }
+    let band: Vec<u32> = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32).collect();
+    let spans = list.pairs.par_iter().with_min_len(MIN_CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
+    if spans { vec![0; n] } else { band }
 }
 
 #[cfg(test)]
@@ -197,9 +340,15 @@ mod tests {
         (c, list, ev)
     }
 
+    /// The cell's mobility term of Φ, less its value at q_n,i (½ Σ_k m_k (q_k − q_n,k)²).
+    fn inertia(p: &LocalProblem<'_>, i: usize) -> f64 {
+        let (q, qn, m) = (&p.q[i], &p.qn[i], &p.m_inv_dt[i]);
+        0.5 * (0..3).map(|k| m[k] * (q[k] - qn[k]).powi(2)).sum::<f64>()
+    }
+
     /// Φ restricted to what a move of cell i changes: its pairs' energies and its mobility term.
     fn local_phi(ev: &Evaluation, list: &VerletList, p: &LocalProblem<'_>, i: usize) -> f64 {
-        ev.cell_energy(list, i) + p.inertia(i, &p.q[i])
+        ev.cell_energy(list, i) + inertia(p, i)
     }
 
     /// The relaxed middle rod sits where its two Hertz forces and its friction balance:
@@ -249,7 +398,7 @@ mod tests {
     /// nothing passed on (spread = ∞) only the middle rod moves.
     #[test]
     fn a_moved_cell_passes_its_push_to_its_neighbours() {
-        let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..3).map(|i| p.inertia(i, &p.q[i])).sum::<f64>();
+        let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..3).map(|i| inertia(p, i)).sum::<f64>();
         let k = law().f0_sqrt_d0;
         let target = 1e-6 * k * (0.01f64).powf(1.5);
         for (spread, others_move) in [(f64::INFINITY, false), (target, true)] {
@@ -268,6 +417,53 @@ mod tests {
                 assert_eq!(moved[k], others_move, "cell {k}, spread {spread}: {:?}", p.q);
             }
         }
+    }
+
+    /// 24 rows of 8 rods, rows about 0.09 apart (overlapping by about 0.01), each rod
+    /// shifted and turned a little at random, with their list and evaluation.
+    fn pressed_rows() -> (Colony, VerletList, Evaluation) {
+        let mut c = Colony::default();
+        for k in 0..192u64 {
+            let u = |q| crate::rng::uniform(5, k, crate::rng::Purpose::Initial, q) - 0.5;
+            c.push((k % 8) as f64 * 0.65 + 0.02 * u(0), (k / 8) as f64 * 0.09 + 0.01 * u(1), 0.02 * u(2), 0.6, 0.0, k);
+        }
+        let mut list = VerletList::default();
+        list.rebuild(&mut c, D0, 0.02);
+        let mut ev = Evaluation::default();
+        ev.compute(&c, &list, law());
+        (c, list, ev)
+    }
+
+    /// The banded sweep: several bands, no pair across more than one band border, Φ
+    /// lowered, and the same positions and pair terms bit for bit on one thread and on
+    /// four (bands that run at the same time share no pair).
+    #[test]
+    fn the_banded_sweep_is_the_same_for_any_thread_count() {
+        let run = |threads: usize| {
+            let (c, list, mut ev) = pressed_rows();
+            let band = bands(&ev, &list, c.len());
+            let n_bands = band.iter().max().unwrap() + 1;
+            assert!(n_bands >= 8, "{n_bands} bands");
+            assert!(list.pairs.iter().all(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) <= 1));
+            let mut q: Vec<V3> = (0..c.len()).map(|k| [c.x[k], c.y[k], c.theta[k]]).collect();
+            let qn = q.clone();
+            let m_inv_dt = vec![[2.0e3, 2.0e3, 2.0e3 / 12.0]; c.len()];
+            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+            let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..c.len()).map(|i| inertia(p, i)).sum::<f64>();
+            let phi0 = phi(&ev, &p);
+            let hot: Vec<usize> = (0..c.len()).collect();
+            let target = 1e-6 * law().f0_sqrt_d0 * (0.01f64).powf(1.5);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let moves = pool.install(|| relax_cells(&mut ev, &list, law(), &mut p, &hot, target, target, 0.25 * D0));
+            assert!(moves > 100, "{moves} moves");
+            assert!(phi(&ev, &p) < phi0);
+            let energies: Vec<f64> = ev.pairs.iter().map(|t| t.energy).collect();
+            (q, energies, moves)
+        };
+        let (one, four) = (run(1), run(4));
+        assert_eq!(one.2, four.2);
+        assert_eq!(one.0, four.0);
+        assert_eq!(one.1, four.1);
     }
 
     /// A cell already below the target is not moved.
