@@ -11,6 +11,15 @@
 //!
 //! Every reduction is summed in blocks of [`BLOCK`] cells added in block order, so
 //! the solve is bit-identical for any thread count.
+//!
+//! The blocks are stored in single precision (the products and sums are in double).
+//! A is exactly symmetric still (row j holds the transpose of row i's rounded block),
+//! and it only shapes the Newton direction, which the line search accepts on the exact
+//! energies. Why: one CG iteration streams the whole matrix, and in double precision
+//! (diagonal, inverse and off-diagonal blocks ≈ 450 bytes a cell) the matrix and CG's
+//! vectors outgrew this machine's 8 MB cache at about 10⁴ rods; from a 16,384-rod
+//! state to 17,500 rods the whole run took 3.89 s instead of 4.54 s (medians of three,
+//! BENCHMARKS.md).
 
 use super::linalg::{dot3, V3, BLOCK};
 use super::system::PairBlock;
@@ -22,12 +31,12 @@ use rayon::prelude::*;
 /// A_ij for column `col[k]`) for k in `row_start[i]..row_start[i+1]`.
 #[derive(Clone, Debug, Default)]
 pub struct BlockMatrix {
-    pub diag: Vec<[f64; 6]>,
+    pub diag: Vec<[f32; 6]>,
     /// the inverse of each diagonal block (packed symmetric): the block-Jacobi preconditioner
-    pub inv_diag: Vec<[f64; 6]>,
+    pub inv_diag: Vec<[f32; 6]>,
     pub row_start: Vec<u32>,
     pub col: Vec<u32>,
-    pub blocks: Vec<[f64; 9]>,
+    pub blocks: Vec<[f32; 9]>,
 }
 
 /// The inverse of a symmetric 3×3 matrix, packed [00, 01, 02, 11, 12, 22] (adjugate / determinant).
@@ -85,7 +94,7 @@ impl BlockMatrix {
         // split the entry arrays at the row starts of every BLOCK-th row, one piece per chunk of rows
         let starts = &self.row_start;
         let mut pieces = Vec::with_capacity(n.div_ceil(BLOCK));
-        let (mut col, mut blocks): (&mut [u32], &mut [[f64; 9]]) = (&mut self.col, &mut self.blocks);
+        let (mut col, mut blocks): (&mut [u32], &mut [[f32; 9]]) = (&mut self.col, &mut self.blocks);
         for (b, (diag, inv)) in self.diag.chunks_mut(BLOCK).zip(self.inv_diag.chunks_mut(BLOCK)).enumerate() {
             let len = (starts[((b + 1) * BLOCK).min(n)] - starts[b * BLOCK]) as usize;
             let (c, rest_c) = std::mem::take(&mut col).split_at_mut(len);
@@ -105,21 +114,21 @@ impl BlockMatrix {
                     if !pb.touching {
                         continue;
                     }
+                    let t = &pb.ij;
                     let own = if e & 1 == 0 {
-                        (col[at], blk[at]) = (list.pairs[k][1], pb.ij);
+                        (col[at], blk[at]) = (list.pairs[k][1], *t);
                         &pb.ii
                     } else {
-                        let t = pb.ij;
                         (col[at], blk[at]) = (list.pairs[k][0], [t[0], t[3], t[6], t[1], t[4], t[7], t[2], t[5], t[8]]);
                         &pb.jj
                     };
                     for q in 0..6 {
-                        d[q] += own[q];
+                        d[q] += f64::from(own[q]);
                     }
                     at += 1;
                 }
-                *d_out = d;
-                *inv_out = inverse_sym3(&d);
+                *d_out = d.map(|v| v as f32);
+                *inv_out = inverse_sym3(&d).map(|v| v as f32);
             }
         });
     }
@@ -127,9 +136,9 @@ impl BlockMatrix {
     /// (A·v)_i for one row.
     #[inline]
     fn row_product(&self, i: usize, v: &[V3]) -> V3 {
-        let mut s = sym_mul(&self.diag[i], &v[i]);
+        let mut s = sym_mul(&self.diag[i].map(f64::from), &v[i]);
         for k in self.row_start[i] as usize..self.row_start[i + 1] as usize {
-            let (m, y) = (&self.blocks[k], &v[self.col[k] as usize]);
+            let (m, y) = (self.blocks[k].map(f64::from), &v[self.col[k] as usize]);
             s[0] += m[0] * y[0] + m[1] * y[1] + m[2] * y[2];
             s[1] += m[3] * y[0] + m[4] * y[1] + m[5] * y[2];
             s[2] += m[6] * y[0] + m[7] * y[1] + m[8] * y[2];
@@ -140,7 +149,7 @@ impl BlockMatrix {
     /// z = P·res for row i (the inverted diagonal block), adding res·res and res·z to `s`.
     #[inline]
     fn precondition_row(&self, i: usize, res: &V3, z: &mut V3, s: &mut [f64; 2]) {
-        *z = sym_mul(&self.inv_diag[i], res);
+        *z = sym_mul(&self.inv_diag[i].map(f64::from), res);
         s[0] += dot3(res, res);
         s[1] += dot3(res, z);
     }

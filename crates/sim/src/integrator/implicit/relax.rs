@@ -144,7 +144,7 @@ impl Shared {
                     let blk = &*self.blocks.add(k);
                     let own = if e & 1 == 0 { &blk.ii } else { &blk.jj };
                     for t in 0..6 {
-                        d[t] += own[t];
+                        d[t] += f64::from(own[t]);
                     }
                 }
             }

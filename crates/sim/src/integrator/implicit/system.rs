@@ -42,11 +42,18 @@ pub struct PairTerm {
 
 /// The Gauss–Newton Hessian block of one pair: ii and jj packed symmetric
 /// [00, 01, 02, 11, 12, 22], ij row-major.
+///
+/// In single precision: the blocks only shape the Newton direction (and a hot cell's
+/// local step); every step is accepted on the exact double-precision energies, so their
+/// rounding at 10⁻⁷ cannot make the solve accept a worse state. They are written with
+/// every evaluation and read by every assembly, and in f64 (176 bytes a pair) the
+/// evaluations, the Newton matrix and CG's vectors no longer fitted the cache at
+/// 10⁴ rods (measured in BENCHMARKS.md).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PairBlock {
-    pub ii: [f64; 6],
-    pub ij: [f64; 9],
-    pub jj: [f64; 6],
+    pub ii: [f32; 6],
+    pub ij: [f32; 9],
+    pub jj: [f32; 6],
     pub touching: bool,
 }
 
@@ -88,7 +95,8 @@ impl PairTerm {
 
 impl PairBlock {
     pub fn from_contact(pc: &PairContact) -> PairBlock {
-        let mut b = PairBlock { touching: pc.n_terms > 0, ..PairBlock::default() };
+        // summed in f64, stored in f32 (see [`PairBlock`])
+        let (mut ii, mut ij, mut jj) = ([0.0f64; 6], [0.0f64; 9], [0.0f64; 6]);
         for t in &pc.terms[..pc.n_terms] {
             let (g, k) = (&t.g, t.k);
             let sym = |o: usize, out: &mut [f64; 6]| {
@@ -99,15 +107,15 @@ impl PairBlock {
                 out[4] += k * g[o + 1] * g[o + 2];
                 out[5] += k * g[o + 2] * g[o + 2];
             };
-            sym(0, &mut b.ii);
-            sym(3, &mut b.jj);
+            sym(0, &mut ii);
+            sym(3, &mut jj);
             for r in 0..3 {
                 for c in 0..3 {
-                    b.ij[3 * r + c] += k * g[r] * g[3 + c];
+                    ij[3 * r + c] += k * g[r] * g[3 + c];
                 }
             }
         }
-        b
+        PairBlock { ii: ii.map(|v| v as f32), ij: ij.map(|v| v as f32), jj: jj.map(|v| v as f32), touching: pc.n_terms > 0 }
     }
 }
 
@@ -394,7 +402,8 @@ mod tests {
         }
         // and the value is the Hertz stiffness (3/2) F0 √d0 √h times the displacement
         let h: f64 = 0.1 - 0.092;
-        assert!((hv[1][1] - 1.5 * law.f0_sqrt_d0 * h.sqrt() * eps).abs() < 1e-9 * hv[1][1].abs());
+        // (to the blocks' single precision)
+        assert!((hv[1][1] - 1.5 * law.f0_sqrt_d0 * h.sqrt() * eps).abs() < 1e-6 * hv[1][1].abs());
     }
 
     /// A·v cell by cell from the packed blocks equals the dense sum over pairs and
@@ -436,10 +445,12 @@ mod tests {
             }
         }
         assert!(blended > 20, "{blended}");
+        // to the single precision the blocks are stored in (a term missing or misplaced is off by
+        // far more than that)
         let scale = want.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
         for i in 0..n {
             for k in 0..3 {
-                assert!((got[i][k] - want[i][k]).abs() < 1e-12 * scale, "{i} {k}: {} vs {}", got[i][k], want[i][k]);
+                assert!((got[i][k] - want[i][k]).abs() < 1e-6 * scale, "{i} {k}: {} vs {}", got[i][k], want[i][k]);
             }
         }
     }
