@@ -29,6 +29,30 @@ pub fn det_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
     parts.iter().sum()
 }
 
+/// K sums Σ_{i<n} f(i)[k] in one pass, each in the order of [`det_sum`] (so each equals
+/// the [`det_sum`] of its component bit for bit).
+pub fn det_sums<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
+    let nb = n.div_ceil(BLOCK);
+    let parts: Vec<[f64; K]> = (0..nb)
+        .into_par_iter()
+        .map(|b| {
+            let mut s = [0.0; K];
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                let v = f(i);
+                for k in 0..K {
+                    s[k] += v[k];
+                }
+            }
+            s
+        })
+        .collect();
+    let mut total = [0.0; K];
+    for k in 0..K {
+        total[k] = parts.iter().map(|p| p[k]).sum();
+    }
+    total
+}
+
 /// Largest f(i) (max is exact and order independent); 0 for n = 0.
 pub fn det_max(n: usize, f: impl Fn(usize) -> f64 + Sync + Send) -> f64 {
     (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(f).reduce(|| 0.0, f64::max)
@@ -58,5 +82,14 @@ mod tests {
         let a = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| det_sum(n, f));
         let b = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap().install(|| det_sum(n, f));
         assert_eq!(a.to_bits(), b.to_bits());
+    }
+
+    #[test]
+    fn det_sums_equal_det_sum_per_component() {
+        let n = 7 * BLOCK + 5;
+        let f = |i: usize| ((i as f64) * 0.37).sin() * 1e3;
+        let g = |i: usize| ((i as f64) * 1.1).cos();
+        let [a, b] = det_sums(n, |i| [f(i), g(i)]);
+        assert_eq!((a.to_bits(), b.to_bits()), (det_sum(n, f).to_bits(), det_sum(n, g).to_bits()));
     }
 }

@@ -378,8 +378,7 @@ impl BackwardEuler {
 
     /// The mean overlap of the touching pairs of the current evaluation.
     fn mean_overlap(&self) -> f64 {
-        let cur = &self.cur.pairs;
-        if self.cur.contacts > 0 { linalg::det_sum(cur.len(), |k| cur[k].overlap) / self.cur.contacts as f64 } else { 0.0 }
+        self.cur.mean_overlap()
     }
 
     /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in `c`).

@@ -19,7 +19,7 @@
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
 //! increasing pair index), so results are bit-identical for any thread count.
 
-use super::linalg::{det_sum, V3};
+use super::linalg::{det_sum, det_sums, V3};
 use crate::colony::Colony;
 use crate::contact::RodGeom;
 use crate::contact_smoothed::{smoothed_contact, PairContact};
@@ -130,6 +130,9 @@ pub struct Evaluation {
     /// number of touching pairs and their mean force magnitude (fixed-order sum)
     pub contacts: usize,
     pub mean_force: f64,
+    /// the total energy and the touching pairs' mean overlap (fixed-order sums, with the forces)
+    energy: f64,
+    mean_overlap: f64,
     /// the rods as the contact law sees them, at the configuration evaluated
     pub geom: Vec<RodGeom>,
 }
@@ -219,9 +222,15 @@ impl Evaluation {
         force.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| *out = self.cell_force(list, i));
         self.force = force;
         let pairs = &self.pairs;
-        self.contacts = det_sum(pairs.len(), |k| if pairs[k].force > 0.0 { 1.0 } else { 0.0 }) as usize;
-        let total = det_sum(pairs.len(), |k| pairs[k].force);
+        // one pass for the four sums (each in det_sum's order)
+        let [contacts, total, energy, overlap] = det_sums(pairs.len(), |k| {
+            let t = &pairs[k];
+            [if t.force > 0.0 { 1.0 } else { 0.0 }, t.force, t.energy, t.overlap.max(0.0)]
+        });
+        self.contacts = contacts as usize;
         self.mean_force = if self.contacts > 0 { total / self.contacts as f64 } else { 0.0 };
+        self.energy = energy;
+        self.mean_overlap = if self.contacts > 0 { overlap / self.contacts as f64 } else { 0.0 };
     }
 
     /// Σ_c (E_c(other) − E_c(self)) over the pairs of the same list, in fixed order:
@@ -237,9 +246,14 @@ impl Evaluation {
         super::linalg::det_max(self.pairs.len(), |k| self.pairs[k].overlap)
     }
 
-    /// Σ_c E_c, the total contact energy.
+    /// Σ_c E_c, the total contact energy (summed when the forces were gathered).
     pub fn energy(&self) -> f64 {
-        det_sum(self.pairs.len(), |k| self.pairs[k].energy)
+        self.energy
+    }
+
+    /// The mean overlap of the touching pairs (summed when the forces were gathered).
+    pub fn mean_overlap(&self) -> f64 {
+        self.mean_overlap
     }
 }
 
