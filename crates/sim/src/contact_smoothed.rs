@@ -125,6 +125,7 @@ pub fn blend_weight(phi: f64, phi_c: f64) -> (f64, f64, f64) {
 /// let (s, p) = (smoothed_contact(&a, &b, k, 0.1, 0.05), hertz_contact(&a, &b, k, 0.1));
 /// assert_eq!([s.f[0], s.f[1], s.f[2], s.f[5]], [p.force[0], p.force[1], p.torque_i, p.torque_j]);
 /// ```
+#[inline]
 pub fn smoothed_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64, phi_c: f64) -> PairContact {
     let ct = hertz_contact(a, b, f0_sqrt_d0, d0);
     let mut out = PairContact { overlap: ct.overlap, ..PairContact::default() };
