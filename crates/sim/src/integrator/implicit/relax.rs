@@ -107,7 +107,8 @@ struct Fixed<'a> {
 }
 
 impl Shared {
-    /// Residual (−∂Φ/∂q_i) of cell i from its pairs' current terms.
+    /// Residual (−∂Φ/∂q_i) of cell i from its pairs' current terms (the force summed as
+    /// [`Evaluation::cell_force`] sums it, read through the shared pointers).
     unsafe fn residual(&self, f: &Fixed<'_>, i: usize) -> V3 {
         let mut s = [0.0; 3];
         for &e in f.list.neighbours(i) {
@@ -348,7 +349,7 @@ mod tests {
 
     /// Φ restricted to what a move of cell i changes: its pairs' energies and its mobility term.
     fn local_phi(ev: &Evaluation, list: &VerletList, p: &LocalProblem<'_>, i: usize) -> f64 {
-        ev.cell_energy(list, i) + inertia(p, i)
+        list.neighbours(i).iter().map(|&e| ev.pairs[(e >> 1) as usize].energy).sum::<f64>() + inertia(p, i)
     }
 
     /// The relaxed middle rod sits where its two Hertz forces and its friction balance:

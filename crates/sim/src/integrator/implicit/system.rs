@@ -204,16 +204,6 @@ impl Evaluation {
         s
     }
 
-    /// Σ of the energies of cell i's pairs.
-    pub fn cell_energy(&self, list: &VerletList, i: usize) -> f64 {
-        list.neighbours(i).iter().map(|&e| self.pairs[(e >> 1) as usize].energy).sum()
-    }
-
-    /// The touching pairs of cell i: (pair index, whether i is the pair's first cell).
-    pub fn touching_pairs<'a>(&'a self, list: &'a VerletList, i: usize) -> impl Iterator<Item = (usize, bool)> + 'a {
-        list.neighbours(i).iter().map(|&e| ((e >> 1) as usize, e & 1 == 0)).filter(|&(k, _)| self.pairs[k].overlap > 0.0)
-    }
-
     /// Sum every cell's force from the pair terms, and the contact count and mean force.
     pub fn gather_forces(&mut self, list: &VerletList) {
         let n = list.adj_start.len().saturating_sub(1);
