@@ -62,6 +62,9 @@ const ARMIJO: f64 = 1e-4;
 /// Phases of the band sweep (alternating even and odd bands) before the pushes still
 /// pending across band borders are left to the next global iteration.
 const MAX_PHASES: usize = 8;
+/// Bands are made taller where the colony would otherwise be cut into more than this
+/// (taller bands are as safe, and the per-band state stays small).
+const MAX_BANDS: usize = 4096;
 
 /// The per-cell arrays of one Newton solve that a local move reads and updates.
 pub struct LocalProblem<'a> {
@@ -299,8 +302,9 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
 }
 
 /// Each cell's band: ⌊(y − y_min)/W⌋ with W a little above the largest centre distance of
-/// any listed pair, so no pair spans more than one band border. One band for all where
-/// that cannot be checked (a non-finite centre).
+/// any listed pair, so no pair spans more than one band border, and at least the colony's
+/// height over [`MAX_BANDS`]. One band for all where that cannot be checked (no pair, or a
+/// non-finite centre).
 fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
     let g = &ev.geom;
     let reach = list.pairs.par_iter().with_min_len(MIN_CHUNK).map(|&[a, b]| {
@@ -308,10 +312,11 @@ fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
         ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
     }).reduce(|| 0.0, f64::max);
     let y_min = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| r.center[1]).reduce(|| f64::INFINITY, f64::min);
-    let w = reach * (1.0 + 1e-9) + 1e-12;
-    if !(reach.is_finite() && y_min.is_finite()) {
+    let y_max = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| r.center[1]).reduce(|| f64::NEG_INFINITY, f64::max);
+    if !(reach > 0.0 && reach.is_finite() && y_min.is_finite() && y_max.is_finite()) {
         return vec![0; n];
     }
+    let w = (reach * (1.0 + 1e-9) + 1e-12).max((y_max - y_min) / MAX_BANDS as f64);
     let band: Vec<u32> = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32).collect();
     let spans = list.pairs.par_iter().with_min_len(MIN_CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
     if spans { vec![0; n] } else { band }
@@ -465,6 +470,29 @@ mod tests {
         assert_eq!(one.2, four.2);
         assert_eq!(one.0, four.0);
         assert_eq!(one.1, four.1);
+    }
+
+    /// Two rods far apart with no listed pair (nothing bounds the bands' height): one band,
+    /// and a hot rod is still relaxed.
+    #[test]
+    fn cells_without_pairs_share_one_band() {
+        let mut c = Colony::default();
+        c.push(0.0, 0.0, 0.0, 1.0, 0.0, 0);
+        c.push(0.0, 50.0, 0.0, 1.0, 0.0, 1);
+        let mut list = VerletList::default();
+        list.rebuild(&mut c, D0, 0.05);
+        assert!(list.pairs.is_empty());
+        let mut ev = Evaluation::default();
+        ev.compute(&c, &list, law());
+        assert_eq!(bands(&ev, &list, 2), vec![0, 0]);
+        // rod 0 sits 0.01 from where its friction term pulls it: one local move takes it there
+        let mut q: Vec<V3> = (0..2).map(|k| [c.x[k], c.y[k], c.theta[k]]).collect();
+        let mut qn = q.clone();
+        qn[0][0] += 0.01;
+        let m_inv_dt = vec![[1e3, 1e3, 1e2]; 2];
+        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+        assert!(relax_cells(&mut ev, &list, law(), &mut p, &[0], 1e-6, 1e-6, 0.25 * D0) > 0);
+        assert!((p.q[0][0] - 0.01).abs() < 1e-12, "{:?}", p.q[0]);
     }
 
     /// A cell already below the target is not moved.
