@@ -15,22 +15,12 @@ pub const BLOCK: usize = 1024;
 
 /// Σ_{i<n} f(i), in a fixed order independent of the thread count.
 pub fn det_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
-    let nb = n.div_ceil(BLOCK);
-    let parts: Vec<f64> = (0..nb)
-        .into_par_iter()
-        .map(|b| {
-            let mut s = 0.0;
-            for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
-                s += f(i);
-            }
-            s
-        })
-        .collect();
-    parts.iter().sum()
+    let [s] = det_sums(n, |i| [f(i)]);
+    s
 }
 
-/// K sums Σ_{i<n} f(i)[k] in one pass, each in the order of [`det_sum`] (so each equals
-/// the [`det_sum`] of its component bit for bit).
+/// K sums Σ_{i<n} f(i)[k] in one pass, each in the same fixed order (so each equals the
+/// [`det_sum`] of its component bit for bit).
 pub fn det_sums<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) -> [f64; K] {
     let nb = n.div_ceil(BLOCK);
     let parts: Vec<[f64; K]> = (0..nb)
@@ -84,12 +74,26 @@ mod tests {
         assert_eq!(a.to_bits(), b.to_bits());
     }
 
+    /// Each component equals the sum taken by hand in the documented order: block sums of
+    /// BLOCK items in index order, added in block order.
     #[test]
-    fn det_sums_equal_det_sum_per_component() {
+    fn det_sums_follow_the_block_order_per_component() {
         let n = 7 * BLOCK + 5;
         let f = |i: usize| ((i as f64) * 0.37).sin() * 1e3;
         let g = |i: usize| ((i as f64) * 1.1).cos();
+        let by_hand = |h: &dyn Fn(usize) -> f64| {
+            let mut total = 0.0;
+            for b in 0..n.div_ceil(BLOCK) {
+                let mut s = 0.0;
+                for i in b * BLOCK..((b + 1) * BLOCK).min(n) {
+                    s += h(i);
+                }
+                total += s;
+            }
+            total
+        };
         let [a, b] = det_sums(n, |i| [f(i), g(i)]);
-        assert_eq!((a.to_bits(), b.to_bits()), (det_sum(n, f).to_bits(), det_sum(n, g).to_bits()));
+        assert_eq!((a.to_bits(), b.to_bits()), (by_hand(&f).to_bits(), by_hand(&g).to_bits()));
+        assert_eq!(det_sum(n, f).to_bits(), a.to_bits());
     }
 }

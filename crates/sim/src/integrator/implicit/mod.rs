@@ -371,14 +371,9 @@ impl BackwardEuler {
         if new.is_empty() {
             return 0;
         }
-        let h_mean = self.mean_overlap();
+        let h_mean = self.cur.mean_overlap();
         let targets: Vec<(usize, f64)> = new.into_iter().map(|(k, h)| (k, h_mean.min(h))).collect();
         self.hold_pairs(c, list, law, alpha, &targets)
-    }
-
-    /// The mean overlap of the touching pairs of the current evaluation.
-    fn mean_overlap(&self) -> f64 {
-        self.cur.mean_overlap()
     }
 
     /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in `c`).

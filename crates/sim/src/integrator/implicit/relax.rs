@@ -311,8 +311,7 @@ fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
         let (ca, cb) = (g[a as usize].center, g[b as usize].center);
         ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
     }).reduce(|| 0.0, f64::max);
-    let y_min = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| r.center[1]).reduce(|| f64::INFINITY, f64::min);
-    let y_max = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| r.center[1]).reduce(|| f64::NEG_INFINITY, f64::max);
+    let (y_min, y_max) = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| (r.center[1], r.center[1])).reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     if !(reach > 0.0 && reach.is_finite() && y_min.is_finite() && y_max.is_finite()) {
         return vec![0; n];
     }
