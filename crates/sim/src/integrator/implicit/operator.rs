@@ -17,9 +17,9 @@
 //! and it only shapes the Newton direction, which the line search accepts on the exact
 //! energies. Why: one CG iteration streams the whole matrix, and in double precision
 //! (diagonal, inverse and off-diagonal blocks ≈ 450 bytes a cell) the matrix and CG's
-//! vectors outgrew this machine's 8 MB cache at about 10⁴ rods; from a 16,384-rod
-//! state to 17,500 rods the whole run took 3.89 s instead of 4.54 s (medians of three,
-//! BENCHMARKS.md).
+//! vectors outgrow this machine's 8 MB cache at about 10⁴ rods (an estimate of the
+//! working set); measured from a 16,384-rod state to 17,500 rods, the whole run took
+//! 3.89 s instead of 4.54 s (medians of three, BENCHMARKS.md).
 
 use super::linalg::{dot3, V3, BLOCK};
 use super::system::PairBlock;

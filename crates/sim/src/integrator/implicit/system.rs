@@ -47,8 +47,8 @@ pub struct PairTerm {
 /// local step); every step is accepted on the exact double-precision energies, so their
 /// rounding at 10⁻⁷ cannot make the solve accept a worse state. They are written with
 /// every evaluation and read by every assembly, and in f64 (176 bytes a pair) the
-/// evaluations, the Newton matrix and CG's vectors no longer fitted the cache at
-/// 10⁴ rods (measured in BENCHMARKS.md).
+/// evaluations, the Newton matrix and CG's vectors outgrow an 8 MB cache at about 10⁴ rods
+/// (an estimate of the working set; the time saved is measured in BENCHMARKS.md).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PairBlock {
     pub ii: [f32; 6],
