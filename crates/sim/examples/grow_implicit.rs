@@ -6,6 +6,11 @@ use colony_sim::params::IntegratorKind;
 use colony_sim::{Params, Simulation};
 
 fn main() {
+    // on a worker of the pool, as `colony run` runs (parallel loops too small to split then run inline)
+    rayon::scope(|_| run())
+}
+
+fn run() {
     let a: Vec<String> = std::env::args().collect();
     let n: usize = a.get(1).map(|s| s.parse().unwrap()).unwrap_or(1000);
     let kind = if a.get(2).map(|s| s.as_str()) == Some("explicit") { IntegratorKind::Explicit } else { IntegratorKind::Implicit };

@@ -5,6 +5,11 @@ use colony_sim::params::IntegratorKind;
 use colony_sim::{Params, Simulation};
 
 fn main() {
+    // on a worker of the pool, as `colony run` runs (parallel loops too small to split then run inline)
+    rayon::scope(|_| run())
+}
+
+fn run() {
     let a: Vec<String> = std::env::args().collect();
     let n1: usize = a[1].parse().unwrap();
     let n2: usize = a[2].parse().unwrap();

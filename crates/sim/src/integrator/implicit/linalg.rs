@@ -13,6 +13,14 @@ pub type V3 = [f64; 3];
 /// Cells per block of a deterministic sum.
 pub const BLOCK: usize = 1024;
 
+/// Smallest chunk the solver's parallel loops are split into (cells or pairs). Smaller than
+/// [`crate::forces::MIN_CHUNK`], the explicit integrator's: a Newton iteration is a few dozen
+/// passes over the colony, run from a worker of the pool (`rayon::scope`, as `colony run`
+/// runs), so a split costs a join and no thread hand-off. From 1 to 4,096 rods on 2 threads,
+/// 12.6 / 13.5 s at 1,024 against 17.6 / 16.1 s at 4,096 (alternating runs); from a
+/// 16,384-rod state to 17,500, 3.51 / 3.25 s against 3.90 / 3.67 s (BENCHMARKS.md).
+pub const CHUNK: usize = 1024;
+
 /// Σ_{i<n} f(i), in a fixed order independent of the thread count.
 pub fn det_sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
     let [s] = det_sums(n, |i| [f(i)]);
@@ -45,7 +53,7 @@ pub fn det_sums<const K: usize>(n: usize, f: impl Fn(usize) -> [f64; K] + Sync) 
 
 /// Largest f(i) (max is exact and order independent); 0 for n = 0.
 pub fn det_max(n: usize, f: impl Fn(usize) -> f64 + Sync + Send) -> f64 {
-    (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(f).reduce(|| 0.0, f64::max)
+    (0..n).into_par_iter().with_min_len(CHUNK).map(f).reduce(|| 0.0, f64::max)
 }
 
 /// a · b of one cell's triples.

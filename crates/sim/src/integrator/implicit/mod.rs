@@ -44,11 +44,11 @@ pub mod system;
 
 use super::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
-use crate::forces::{ContactLaw, MIN_CHUNK};
+use crate::forces::ContactLaw;
 use crate::neighbor::VerletList;
 use crate::contact::RodGeom;
 use crate::geometry::closest_points_segment_segment;
-use linalg::{det_max, dot, V3};
+use linalg::{det_max, dot, V3, CHUNK};
 use operator::BlockMatrix;
 use rayon::prelude::*;
 use system::Evaluation;
@@ -162,11 +162,11 @@ pub struct BackwardEuler {
 
 fn read_q(c: &Colony, q: &mut Vec<V3>) {
     q.resize(c.len(), [0.0; 3]);
-    q.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, v)| *v = [c.x[i], c.y[i], c.theta[i]]);
+    q.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, v)| *v = [c.x[i], c.y[i], c.theta[i]]);
 }
 
 fn write_q(c: &mut Colony, q: &[V3]) {
-    c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((x, y), t))| {
+    c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, ((x, y), t))| {
         *x = q[i][0];
         *y = q[i][1];
         *t = q[i][2];
@@ -208,7 +208,7 @@ impl BackwardEuler {
     fn residual(&mut self) {
         let (f, q, qn, m) = (&self.cur.force, &self.q, &self.qn, &self.m_inv_dt);
         self.r.resize(q.len(), [0.0; 3]);
-        self.r.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, r)| {
+        self.r.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, r)| {
             for k in 0..3 {
                 r[k] = f[i][k] - m[i][k] * (q[i][k] - qn[i][k]);
             }
@@ -278,7 +278,7 @@ impl BackwardEuler {
     fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Result<f64, Vec<usize>> {
         let (q, p) = (&self.q, &self.p);
         self.qt.resize(q.len(), [0.0; 3]);
-        self.qt.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
+        self.qt.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
         write_q(c, &self.qt);
         if list.needs_rebuild(c, law.d0) {
             return Err(list.moved_cells(c, law.d0));
@@ -323,7 +323,7 @@ impl BackwardEuler {
     /// Relax, one at a time ([`relax`]), the cells whose residual is above HOT_FACTOR × `target`
     /// (the rms target tol·f_ref), each down to RELAX_TO × `target`; then gather the forces and the residual again.
     fn relax_hot_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
-        let hot: Vec<usize> = (0..self.r.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&i| self.cell_residual(c, i) > HOT_FACTOR * target).collect();
+        let hot: Vec<usize> = (0..self.r.len()).into_par_iter().with_min_len(CHUNK).filter(|&i| self.cell_residual(c, i) > HOT_FACTOR * target).collect();
         if hot.is_empty() {
             return;
         }
@@ -344,9 +344,9 @@ impl BackwardEuler {
     fn contact_check(&self, c: &Colony, list: &VerletList) -> ContactCheck {
         let (ev, q) = (&self.cur, &self.q);
         let bad = |i: usize| !(q[i].iter().chain(ev.force[i].iter()).all(|v| v.is_finite()));
-        let non_finite = (0..q.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
+        let non_finite = (0..q.len()).into_par_iter().with_min_len(CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
         let max_overlap = ev.max_overlap();
-        let deepest = (0..ev.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
+        let deepest = (0..ev.pairs.len()).into_par_iter().with_min_len(CHUNK).find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
         let pair = deepest.map(|k| list.pairs[k].map(|i| c.id[i as usize]));
         ContactCheck { max_overlap, pair, non_finite }
     }
@@ -361,7 +361,7 @@ impl BackwardEuler {
         let cur = &self.cur.pairs;
         let new: Vec<(usize, f64)> = (0..cur.len())
             .into_par_iter()
-            .with_min_len(MIN_CHUNK)
+            .with_min_len(CHUNK)
             .filter(|&k| cur[k].overlap <= 0.0)
             .filter_map(|k| {
                 let h = self.overlap_along(c, list, law, k, alpha);
@@ -430,7 +430,7 @@ impl BackwardEuler {
                 self.evaluate_here(c, list, law, skin);
                 continue;
             }
-            let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
+            let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
             let mut back: Vec<usize> = deep.into_iter().flatten().map(|i| i as usize).collect();
             back.sort_unstable();
             back.dedup();
@@ -616,7 +616,7 @@ impl Integrator for BackwardEuler {
         read_q(c, &mut self.qn);
         self.ln.clone_from(&c.length);
         self.v0.resize(n, [0.0; 3]);
-        self.v0.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, v)| *v = [c.vx[i], c.vy[i], c.omega[i]]);
+        self.v0.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, v)| *v = [c.vx[i], c.vy[i], c.omega[i]]);
         self.stats.steps += 1;
         let mut newton = 0;
         let mut retried = 0;
@@ -624,13 +624,13 @@ impl Integrator for BackwardEuler {
             // growth (same arithmetic as division::grow), mobility and predictor
             let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
             self.m_inv_dt.resize(n, [0.0; 3]);
-            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, (l, m))| {
+            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, (l, m))| {
                 let mut li = ln[i];
                 li += c.growth_rate[i] * dt;
                 *l = li;
                 *m = [li / dt, li / dt, li * li * li / (12.0 * dt)];
             });
-            let pred: Vec<V3> = (0..n).into_par_iter().with_min_len(MIN_CHUNK).map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]).collect();
+            let pred: Vec<V3> = (0..n).into_par_iter().with_min_len(CHUNK).map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]).collect();
             write_q(c, &pred);
             let (ok, its) = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
             newton = its;
@@ -649,7 +649,7 @@ impl Integrator for BackwardEuler {
         self.last_check = self.contact_check(c, list);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
-        c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {
+        c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {
             *vx = (q[i][0] - qn[i][0]) / dt;
             *vy = (q[i][1] - qn[i][1]) / dt;
             *om = (q[i][2] - qn[i][2]) / dt;

@@ -42,11 +42,11 @@
 //! iterations from 304 to 169 and the steps from 92 to 51 (the step control lengthens
 //! the steps when Newton converges sooner), for 3.6× the local moves.
 
-use super::linalg::{dot3, V3};
+use super::linalg::{dot3, V3, CHUNK};
 use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
 use crate::contact::RodGeom;
-use crate::forces::{ContactLaw, MIN_CHUNK};
+use crate::forces::ContactLaw;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
 use std::collections::VecDeque;
@@ -307,17 +307,17 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
 /// non-finite centre).
 fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
     let g = &ev.geom;
-    let reach = list.pairs.par_iter().with_min_len(MIN_CHUNK).map(|&[a, b]| {
+    let reach = list.pairs.par_iter().with_min_len(CHUNK).map(|&[a, b]| {
         let (ca, cb) = (g[a as usize].center, g[b as usize].center);
         ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
     }).reduce(|| 0.0, f64::max);
-    let (y_min, y_max) = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| (r.center[1], r.center[1])).reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+    let (y_min, y_max) = g[..n].par_iter().with_min_len(CHUNK).map(|r| (r.center[1], r.center[1])).reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     if !(reach > 0.0 && reach.is_finite() && y_min.is_finite() && y_max.is_finite()) {
         return vec![0; n];
     }
     let w = (reach * (1.0 + 1e-9) + 1e-12).max((y_max - y_min) / MAX_BANDS as f64);
-    let band: Vec<u32> = g[..n].par_iter().with_min_len(MIN_CHUNK).map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32).collect();
-    let spans = list.pairs.par_iter().with_min_len(MIN_CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
+    let band: Vec<u32> = g[..n].par_iter().with_min_len(CHUNK).map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32).collect();
+    let spans = list.pairs.par_iter().with_min_len(CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
     if spans { vec![0; n] } else { band }
 }
 

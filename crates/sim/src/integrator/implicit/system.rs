@@ -19,11 +19,11 @@
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
 //! increasing pair index), so results are bit-identical for any thread count.
 
-use super::linalg::{det_sum, det_sums, V3};
+use super::linalg::{det_sum, det_sums, V3, CHUNK};
 use crate::colony::Colony;
 use crate::contact::RodGeom;
 use crate::contact_smoothed::{smoothed_contact, PairContact};
-use crate::forces::{ContactLaw, MIN_CHUNK};
+use crate::forces::ContactLaw;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
 
@@ -141,7 +141,7 @@ impl Evaluation {
     fn geometry(&mut self, c: &Colony, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
-        self.geom.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        self.geom.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
     }
 
     /// Evaluate energies, forces and Gauss–Newton blocks of every pair of `list` on the
@@ -160,7 +160,7 @@ impl Evaluation {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
         self.blocks.resize(list.pairs.len(), PairBlock::default());
-        self.pairs[from..].par_iter_mut().with_min_len(MIN_CHUNK).zip(self.blocks[from..].par_iter_mut()).zip(list.pairs[from..].par_iter()).for_each(|((out, blk), p)| {
+        self.pairs[from..].par_iter_mut().with_min_len(CHUNK).zip(self.blocks[from..].par_iter_mut()).zip(list.pairs[from..].par_iter()).for_each(|((out, blk), p)| {
             *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law, blk);
         });
         self.gather_forces(list);
@@ -209,7 +209,7 @@ impl Evaluation {
         let n = list.adj_start.len().saturating_sub(1);
         let mut force = std::mem::take(&mut self.force);
         force.resize(n, [0.0; 3]);
-        force.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, out)| *out = self.cell_force(list, i));
+        force.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, out)| *out = self.cell_force(list, i));
         self.force = force;
         let pairs = &self.pairs;
         // one pass for the four sums (each in det_sum's order)
