@@ -110,6 +110,16 @@ pub fn blend_weight(phi: f64, phi_c: f64) -> (f64, f64, f64) {
     (a * a, -4.0 * x * a / phi_c, -4.0 * (1.0 - 3.0 * x * x) / (phi_c * phi_c))
 }
 
+/// Whether the relative angle φ ∈ [0, π/2] with |sin φ| = `s` is below the blend angle φ_c > 0,
+/// i.e. s < sin φ_c, decided without the sine where it can be: since
+/// φ_c(1 − φ_c²/6) ≤ sin φ_c < φ_c, s ≥ φ_c is above and s below the lower bound (less a few
+/// rounding units) is below; only the sliver in between computes sin φ_c. (Most pairs are
+/// decided by the first test, and in a nematic colony many by the second.)
+#[inline]
+pub fn below_blend_angle(s: f64, phi_c: f64) -> bool {
+    phi_c > 0.0 && s < phi_c && (s < phi_c * (1.0 - phi_c * phi_c / 6.0 - 4.0 * f64::EPSILON) || s < phi_c.sin())
+}
+
 /// The smoothed Hertz contact between rods i (`a`) and j (`b`); see the module docs.
 ///
 /// Arguments: `f0_sqrt_d0` = F0·√d0, `d0` the diameter, `phi_c` the blend angle (rad, ≥ 0).
@@ -136,9 +146,7 @@ pub fn smoothed_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64, phi_
     let inv = 1.0 / f_p;
     let g_p = [ct.force[0] * inv, ct.force[1] * inv, ct.torque_i * inv, -ct.force[0] * inv, -ct.force[1] * inv, ct.torque_j * inv];
     let (sin, cos) = (cross(a.axis, b.axis), dot(a.axis, b.axis));
-    // cheap rejection before the arctangent: |sin φ| ≥ sin φ_c means φ ≥ φ_c (and since
-    // sin φ_c < φ_c, |sin φ| ≥ φ_c rejects first without the sine, the same result)
-    let near = phi_c > 0.0 && sin.abs() < phi_c && sin.abs() < phi_c.sin();
+    let near = below_blend_angle(sin.abs(), phi_c);
     let (w, dw, ddw) = if near { blend_weight(sin.abs().atan2(cos.abs()), phi_c) } else { (0.0, 0.0, 0.0) };
     if w == 0.0 {
         out.f = [ct.force[0], ct.force[1], ct.torque_i, -ct.force[0], -ct.force[1], ct.torque_j];
@@ -204,6 +212,30 @@ pub fn smoothed_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64, phi_
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The test without the sine decides as the sine test s < sin φ_c does, on a dense sweep
+    /// of s around φ_c, sin φ_c and the lower bound, for blend angles from 10⁻⁶ to 0.5.
+    #[test]
+    fn blend_angle_test_equals_the_sine_test() {
+        for &phi_c in &[1e-6f64, 1e-3, 0.01, 0.02, 0.05, 0.2, 0.5] {
+            let marks = [phi_c, phi_c.sin(), phi_c * (1.0 - phi_c * phi_c / 6.0)];
+            for &m in &marks {
+                let mut s = m;
+                for _ in 0..200 {
+                    s = f64::from_bits(s.to_bits() - 1);
+                }
+                for _ in 0..400 {
+                    assert_eq!(below_blend_angle(s, phi_c), s < phi_c.sin(), "phi_c {phi_c} s {s:e}");
+                    s = f64::from_bits(s.to_bits() + 1);
+                }
+                for k in 0..1000 {
+                    let s = m * (0.99 + 0.02 * k as f64 / 1000.0);
+                    assert_eq!(below_blend_angle(s, phi_c), s < phi_c.sin(), "phi_c {phi_c} s {s:e}");
+                }
+            }
+        }
+        assert!(!below_blend_angle(0.0, 0.0));
+    }
     use proptest::prelude::*;
 
     const D0: f64 = 0.1;
