@@ -117,7 +117,16 @@ pub fn blend_weight(phi: f64, phi_c: f64) -> (f64, f64, f64) {
 /// decided by the first test, and in a nematic colony many by the second.)
 #[inline]
 pub fn below_blend_angle(s: f64, phi_c: f64) -> bool {
-    phi_c > 0.0 && s < phi_c && (s < phi_c * (1.0 - phi_c * phi_c / 6.0 - 4.0 * f64::EPSILON) || s < phi_c.sin())
+    phi_c > 0.0 && s < phi_c && (s < phi_c * (1.0 - phi_c * phi_c / 6.0 - 4.0 * f64::EPSILON) || s < sine_out_of_line(phi_c))
+}
+
+/// sin x behind a call: `f64::sin` is an LLVM intrinsic the optimiser treats as free of side
+/// effects and computes ahead of the branch (measured: the sine still took 3 % of an
+/// evaluation with the short-circuit test written inline); a call is not hoisted.
+#[cold]
+#[inline(never)]
+fn sine_out_of_line(x: f64) -> f64 {
+    x.sin()
 }
 
 /// The smoothed Hertz contact between rods i (`a`) and j (`b`); see the module docs.
