@@ -92,6 +92,14 @@ const HOT_FACTOR: f64 = 10.0;
 /// and 2,048 rods a quarter fewer local moves for the same Newton iterations (6 and 8: more Newton).
 /// Over a whole growth 1 → 16,000 rods: 22 % fewer local moves, 2.6 % more Newton iterations.
 const RELAX_TO: f64 = 4.0;
+/// When the tolerance is missed only through the cells above FINISH_FACTOR × the rms target
+/// (the rest would meet it with those cells at the target), those cells are relaxed one at a
+/// time down to the target instead of running another Newton iteration
+/// ([`BackwardEuler::finish_locally`]). From a 4,096-rod state to 4,800: Newton iterations
+/// 287 → 191, steps 81 → 56, local moves 190k → 419k (factor 1.5: 128 Newton at 1.26 M
+/// local moves, slower; factor 2.5 / 3 / 5: 230 / 269 / 280 Newton); from 16,384 to 17,500:
+/// Newton 130 → 81, steps 37 → 25.
+const FINISH_FACTOR: f64 = 2.0;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
@@ -136,6 +144,8 @@ pub struct SolverStats {
     pub local_moves: u64,
     /// cells held back at a contact the Newton model did not see ([`BackwardEuler::hold_at_new_contacts`])
     pub held_cells: u64,
+    /// convergence checks that finished with a local relaxation instead of another Newton iteration
+    pub local_finishes: u64,
 }
 
 /// Backward Euler with a Newton–CG solve; see the module documentation.
@@ -323,12 +333,45 @@ impl BackwardEuler {
     /// Relax, one at a time ([`relax`]), the cells whose residual is above HOT_FACTOR × `target`
     /// (the rms target tol·f_ref), each down to RELAX_TO × `target`; then gather the forces and the residual again.
     fn relax_hot_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
-        let hot: Vec<usize> = (0..self.r.len()).into_par_iter().with_min_len(CHUNK).filter(|&i| self.cell_residual(c, i) > HOT_FACTOR * target).collect();
+        let hot = self.cells_above(c, HOT_FACTOR * target);
+        self.relax_cells(c, list, law, skin, &hot, RELAX_TO * target, HOT_FACTOR * target);
+    }
+
+    /// The cells whose residual is above `limit`, in index order.
+    fn cells_above(&self, c: &Colony, limit: f64) -> Vec<usize> {
+        (0..self.r.len()).into_par_iter().with_min_len(CHUNK).filter(|&i| self.cell_residual(c, i) > limit).collect()
+    }
+
+    /// The last part of a solve, done locally: when the rms residual misses the target
+    /// `target` (= tol·f_ref) only because of the cells above FINISH_FACTOR × `target` — the
+    /// rms with each of them counted at `target` is within it — relax those cells down to
+    /// `target` ([`relax`]) instead of running another global Newton iteration, which spends
+    /// a whole CG solve and line search on a residual held by a few hundred cells.
+    /// The convergence test that follows is unchanged, so the solution meets the same tolerance.
+    fn finish_locally(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
+        let limit = FINISH_FACTOR * target;
+        let n = self.r.len();
+        let [bulk, n_hot] = linalg::det_sums(n, |i| {
+            let m = self.cell_residual(c, i);
+            if m > limit { [0.0, 1.0] } else { [m * m, 0.0] }
+        });
+        if n == 0 || n_hot == 0.0 || bulk + n_hot * target * target > n as f64 * target * target {
+            return;
+        }
+        let hot = self.cells_above(c, limit);
+        self.stats.local_finishes += 1;
+        self.relax_cells(c, list, law, skin, &hot, target, limit);
+    }
+
+    /// Relax the cells `hot` one at a time ([`relax::relax_cells`]) until each residual is below
+    /// `to` (pushing on the neighbours whose residual rises above `spread`); then gather the
+    /// forces and the residual again.
+    fn relax_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, hot: &[usize], to: f64, spread: f64) {
         if hot.is_empty() {
             return;
         }
         let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
-        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, &hot, RELAX_TO * target, HOT_FACTOR * target, MAX_MOVE * law.d0) as u64;
+        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, hot, to, spread, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
         self.cur.gather_forces(list);
         write_q(c, &self.q);
@@ -458,6 +501,9 @@ impl BackwardEuler {
         for it in 0..max_it {
             self.relax_hot_cells(c, list, law, skin, tol * self.cur.mean_force.max(floor));
             let f_ref = self.cur.mean_force.max(floor);
+            if !self.converged(c, tol, f_ref) {
+                self.finish_locally(c, list, law, skin, tol * f_ref);
+            }
             if self.converged(c, tol, f_ref) {
                 write_q(c, &self.q);
                 return (true, it);
@@ -599,6 +645,7 @@ impl Integrator for BackwardEuler {
             ("hot_cells", s.hot_cells),
             ("local_moves", s.local_moves),
             ("held_cells", s.held_cells),
+            ("local_finishes", s.local_finishes),
         ]
     }
 

@@ -315,3 +315,56 @@ fn an_update_into_an_unseen_contact_is_held_at_the_mean_overlap() {
     assert_eq!(be.hold_at_new_contacts(&c, &list, law, 1.0), 0);
     assert_eq!(be.p[a], [0.0, -0.01, 0.0]);
 }
+
+/// A solve that ends with the local finish ([`BackwardEuler::finish_locally`]) meets the
+/// tolerance it claims: from a 600-rod colony grown with the defaults, the next 30 steps are
+/// taken directly, and after each the backward-Euler residual is recomputed independently —
+/// forces and torques from the explicit integrator's force pass ([`Forces::compute`]) on a
+/// freshly built list, minus the mobility term (l/Δt)(x − x_n), (l³/12Δt)(θ − θ_n) — and its
+/// rms (per-cell measure |r_F| + 2|r_τ|/l) is within tol × the mean contact force, its largest
+/// entry within 30× that. The local finish ran in some of the steps.
+#[test]
+fn a_solve_finished_locally_meets_the_tolerance() {
+    use crate::initial::initial_state;
+    use crate::Simulation;
+    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 30, max_time: 1e9, seed: 4, ..Params::default() };
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    while sim.num_cells() < 600 {
+        sim.step(1.0).expect("implicit growth failed");
+    }
+    let law = sim.law();
+    let mut c = sim.state.colony.clone();
+    let (mut list, mut forces, mut scale) = (VerletList::default(), Forces::default(), 1.0);
+    let mut be = BackwardEuler::default();
+    let mut finished_locally = 0;
+    for step in 0..30 {
+        list.rebuild(&mut c, law.d0, p.skin * law.d0);
+        forces.compute(&c, &list, law);
+        let before = c.clone();
+        let finishes = be.stats.local_finishes;
+        let dt = be.step(StepContext { colony: &mut c, list: &mut list, forces: &mut forces, law, params: &p, step_scale: &mut scale }, 1.0);
+        assert_eq!(be.stats.unconverged, 0);
+        // (a rebuild may reorder the cells: match them by id)
+        let mut fresh = VerletList::default();
+        fresh.rebuild(&mut c, law.d0, p.skin * law.d0);
+        let was: std::collections::HashMap<u64, usize> = before.id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
+        let mut f = Forces::default();
+        f.compute(&c, &fresh, law);
+        let (mut sum2, mut max) = (0.0f64, 0.0f64);
+        for i in 0..c.len() {
+            let (l, k) = (c.length[i], was[&c.id[i]]);
+            let rx = f.fx[i] - l / dt * (c.x[i] - before.x[k]);
+            let ry = f.fy[i] - l / dt * (c.y[i] - before.y[k]);
+            let rt = f.torque[i] - l * l * l / (12.0 * dt) * (c.theta[i] - before.theta[k]);
+            let m = (rx * rx + ry * ry).sqrt() + 2.0 * rt.abs() / l;
+            sum2 += m * m;
+            max = max.max(m);
+        }
+        let target = p.implicit_tolerance * be.cur.mean_force;
+        let rms = (sum2 / c.len() as f64).sqrt();
+        assert!(rms <= 1.001 * target, "step {step}: rms residual {rms:.3e} above the target {target:.3e}");
+        assert!(max <= 30.0 * 1.001 * target, "step {step}: largest residual {max:.3e}, target {target:.3e}");
+        finished_locally += (be.stats.local_finishes > finishes) as u32;
+    }
+    assert!(finished_locally >= 3, "steps finished locally: {finished_locally}");
+}
