@@ -93,13 +93,17 @@ const HOT_FACTOR: f64 = 10.0;
 /// Over a whole growth 1 → 16,000 rods: 22 % fewer local moves, 2.6 % more Newton iterations.
 const RELAX_TO: f64 = 4.0;
 /// When the tolerance is missed only through the cells above FINISH_FACTOR × the rms target
-/// (the rest would meet it with those cells at the target), those cells are relaxed one at a
-/// time down to the target instead of running another Newton iteration
-/// ([`BackwardEuler::finish_locally`]). From a 4,096-rod state to 4,800: Newton iterations
-/// 287 → 191, steps 81 → 56, local moves 190k → 419k (factor 1.5: 128 Newton at 1.26 M
-/// local moves, slower; factor 2.5 / 3 / 5: 230 / 269 / 280 Newton); from 16,384 to 17,500:
-/// Newton 130 → 81, steps 37 → 25.
+/// (the rest would meet it with those cells at the target), and those are at most
+/// FINISH_MAX_SHARE of the cells, they are relaxed one at a time down to the target instead
+/// of running another Newton iteration ([`BackwardEuler::finish_locally`]); the step control
+/// counts such a finish as one iteration. Measured (docs/MODEL.md, "The local finish"):
+/// 1 → 25,000 rods, one thread, side by side, 66.2 s against 78.3–82.0 s without; factor
+/// 1.5: 6× the local moves at 4,096 rods (slower); 2.5, 3, 5: fewer Newton iterations saved.
 const FINISH_FACTOR: f64 = 2.0;
+/// Above this share of hot cells a finish costs more than the Newton iteration it saves
+/// (1 → 25,000 rods: 66.2 s at 0.2 against 67.8 s at 0.1, 69.9 s at 0.3; with no limit
+/// the relaxation spends 4× the local moves above 16,000 rods).
+const FINISH_MAX_SHARE: f64 = 0.2;
 /// Largest displacement of a backbone point in one Newton iteration, in d0.
 const MAX_MOVE: f64 = 0.25;
 /// A step whose Φ decrease exceeds EXPAND·α·slope (the quadratic model predicts 0.5) is extended.
@@ -344,23 +348,25 @@ impl BackwardEuler {
 
     /// The last part of a solve, done locally: when the rms residual misses the target
     /// `target` (= tol·f_ref) only because of the cells above FINISH_FACTOR × `target` — the
-    /// rms with each of them counted at `target` is within it — relax those cells down to
-    /// `target` ([`relax`]) instead of running another global Newton iteration, which spends
-    /// a whole CG solve and line search on a residual held by a few hundred cells.
-    /// The convergence test that follows is unchanged, so the solution meets the same tolerance.
-    fn finish_locally(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
+    /// rms with each of them counted at `target` is within it — and those are at most
+    /// FINISH_MAX_SHARE of the cells, relax them down to `target` ([`relax`]) instead of
+    /// running another global Newton iteration, which spends a whole CG solve and line
+    /// search on a residual held by a few hundred cells. The convergence test that follows
+    /// is unchanged, so the solution meets the same tolerance. Returns whether it ran.
+    fn finish_locally(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) -> bool {
         let limit = FINISH_FACTOR * target;
         let n = self.r.len();
         let [bulk, n_hot] = linalg::det_sums(n, |i| {
             let m = self.cell_residual(c, i);
             if m > limit { [0.0, 1.0] } else { [m * m, 0.0] }
         });
-        if n == 0 || n_hot == 0.0 || bulk + n_hot * target * target > n as f64 * target * target {
-            return;
+        if n == 0 || n_hot == 0.0 || n_hot > FINISH_MAX_SHARE * n as f64 || bulk + n_hot * target * target > n as f64 * target * target {
+            return false;
         }
         let hot = self.cells_above(c, limit);
         self.stats.local_finishes += 1;
         self.relax_cells(c, list, law, skin, &hot, target, limit);
+        true
     }
 
     /// Relax the cells `hot` one at a time ([`relax::relax_cells`]) until each residual is below
@@ -454,7 +460,8 @@ impl BackwardEuler {
         scale.len()
     }
 
-    /// Minimise Φ from the configuration in `c`; returns (converged, Newton iterations used)
+    /// Minimise Φ from the configuration in `c`; returns (converged, iterations used: Newton
+    /// iterations plus local finishes, which the step control counts alike)
     /// (see the module documentation). On return `c` holds the last accepted iterate.
     fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
         self.evaluate_here(c, list, law, skin);
@@ -498,15 +505,16 @@ impl BackwardEuler {
         self.residual();
         let floor = law.f0_sqrt_d0 * (FORCE_FLOOR_OVERLAP * law.d0).powf(1.5);
         let max_move = MAX_MOVE * law.d0;
+        let mut finishes = 0;
         for it in 0..max_it {
             self.relax_hot_cells(c, list, law, skin, tol * self.cur.mean_force.max(floor));
             let f_ref = self.cur.mean_force.max(floor);
-            if !self.converged(c, tol, f_ref) {
-                self.finish_locally(c, list, law, skin, tol * f_ref);
+            if !self.converged(c, tol, f_ref) && self.finish_locally(c, list, law, skin, tol * f_ref) {
+                finishes += 1;
             }
             if self.converged(c, tol, f_ref) {
                 write_q(c, &self.q);
-                return (true, it);
+                return (true, it + finishes);
             }
             // update tolerance: tol times the overlap that carries the reference force
             let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
@@ -561,7 +569,7 @@ impl BackwardEuler {
                 // the iterates have stopped moving (a minimum within the update tolerance)
                 write_q(c, &self.q);
                 self.stats.stalled += 1;
-                return (true, it + 1);
+                return (true, it + 1 + finishes);
             };
             if better_than_model {
                 // Φ fell by much more than its quadratic model predicted: the Hessian
@@ -585,7 +593,7 @@ impl BackwardEuler {
             write_q(c, &self.q);
         }
         let f_ref = self.cur.mean_force.max(floor);
-        (self.converged(c, tol, f_ref), max_it)
+        (self.converged(c, tol, f_ref), max_it + finishes)
     }
 }
 
