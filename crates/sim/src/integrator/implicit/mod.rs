@@ -509,10 +509,12 @@ impl BackwardEuler {
         for it in 0..max_it {
             self.relax_hot_cells(c, list, law, skin, tol * self.cur.mean_force.max(floor));
             let f_ref = self.cur.mean_force.max(floor);
-            if !self.converged(c, tol, f_ref) && self.finish_locally(c, list, law, skin, tol * f_ref) {
+            let mut done = self.converged(c, tol, f_ref);
+            if !done && self.finish_locally(c, list, law, skin, tol * f_ref) {
                 finishes += 1;
+                done = self.converged(c, tol, f_ref);
             }
-            if self.converged(c, tol, f_ref) {
+            if done {
                 write_q(c, &self.q);
                 return (true, it + finishes);
             }
