@@ -98,7 +98,7 @@ const RELAX_TO: f64 = 4.0;
 /// of running another Newton iteration ([`BackwardEuler::finish_locally`]); the step control
 /// counts such a finish as one iteration. Measured (docs/MODEL.md, "The local finish"):
 /// 1 → 25,000 rods, one thread, side by side, 66.2 s against 78.3–82.0 s without; factor
-/// 1.5: 6× the local moves at 4,096 rods (slower); 2.5, 3, 5: fewer Newton iterations saved.
+/// 1.5: 6.6× the local moves at 4,096 rods (slower than 2); 2.5, 3, 5: fewer Newton iterations saved.
 const FINISH_FACTOR: f64 = 2.0;
 /// Above this share of hot cells a finish costs more than the Newton iteration it saves
 /// (1 → 25,000 rods: 66.2 s at 0.2 against 67.8 s at 0.1, 69.9 s at 0.3; with no limit
