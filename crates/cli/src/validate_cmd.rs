@@ -54,6 +54,14 @@ pub fn command() -> Command {
         .arg(Arg::new("aspects").long("aspects").value_name("A,...").required(true).allow_hyphen_values(true).help("aspect ratios l0/d0, comma separated (e.g. 2,5,10)"))
         .arg(Arg::new("gps").long("gps").value_name("G,...").default_value("0.05").allow_hyphen_values(true).help("implicit_growth_per_step [d0]; a comma list gives one implicit column per value (convergence study)"))
         .arg(Arg::new("allele-cells").long("allele-cells").value_name("M").value_parser(clap::value_parser!(u64)).help("assign the alleles at the first state with ≥ M cells [default: 100, or N/2 when N < 200]"))
+        .arg(
+            Arg::new("reference")
+                .long("reference")
+                .value_name("SIDE")
+                .value_parser(["explicit", "implicit"])
+                .default_value("explicit")
+                .help("the reference column: explicit runs, or `implicit`: no explicit runs, the smallest --gps is the reference (a convergence study at sizes the explicit integrator cannot reach)"),
+        )
         .arg(list("set").help("parameter for every run (repeatable), e.g. --set division_noise=0.02"))
         .arg(list("implicit-set").help("parameter for the implicit runs only (repeatable)"))
         .arg(list("explicit-set").help("parameter for the explicit runs only (repeatable)"))
@@ -140,6 +148,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         set: strings(m, "set"),
         implicit_set: strings(m, "implicit-set"),
         explicit_set: strings(m, "explicit-set"),
+        reference: if m.get_one::<String>("reference").map(String::as_str) == Some("implicit") { record::Side::Implicit } else { record::Side::Explicit },
     })?;
     let out = m.get_one::<PathBuf>("out").expect("required");
     check_config(out, &plan)?;

@@ -394,3 +394,23 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     expect_usage_error(&["validate-integrators", "--cells", "41", "--seeds", "2", "--aspects", "5", "--out", o], "other settings");
     assert_eq!(rows(&out), first);
 }
+
+#[test]
+fn validate_integrators_against_the_smallest_step_bound_runs_no_explicit_colony() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("g");
+    let o = out.to_str().unwrap();
+    let args = ["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--gps", "0.1,0.05", "--reference", "implicit", "-q", "--threads", "2", "--out", o];
+    let r = colony().args(args).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8(read(&out.join("runs.csv"))).unwrap();
+    let sides: Vec<(&str, &str)> = text.lines().skip(1).map(|l| { let f: Vec<&str> = l.split(',').collect(); (f[2], f[3]) }).collect();
+    assert_eq!(sides.len(), 4, "2 seeds × 2 bounds: {sides:?}");
+    assert!(sides.iter().all(|&(s, g)| s == "implicit" && (g == "0.1" || g == "0.05")), "{sides:?}");
+    let table = String::from_utf8(read(&out.join("table.md"))).unwrap();
+    assert!(table.contains("| statistic | implicit, gps 0.05 d0 (reference) | implicit, gps 0.1 d0 | Δ/SE |"), "{table}");
+    // the directory holds an implicit-reference study: the explicit one is refused there
+    let explicit: Vec<&str> = args.iter().copied().filter(|a| *a != "--reference" && *a != "implicit").collect();
+    expect_usage_error(&explicit, "other settings");
+    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--reference", "implicit", "--out", o], "--gps");
+}

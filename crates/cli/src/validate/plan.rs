@@ -24,17 +24,25 @@ pub struct Config {
     pub set: Vec<String>,
     pub implicit_set: Vec<String>,
     pub explicit_set: Vec<String>,
+    /// the reference column: the explicit runs, or (`--reference implicit`, no explicit runs)
+    /// the implicit column with the smallest gps
+    pub reference: Side,
 }
 
 impl Config {
     pub fn to_json(&self) -> serde_json::Value {
-        serde_json::json!({
+        let mut v = serde_json::json!({
             "cells": self.cells,
             "allele_cells": self.allele_cells,
             "set": self.set,
             "implicit_set": self.implicit_set,
             "explicit_set": self.explicit_set,
-        })
+        });
+        // recorded only when not the default, so directories made before the flag existed still match
+        if self.reference == Side::Implicit {
+            v["reference"] = "implicit".into();
+        }
+        v
     }
 }
 
@@ -45,6 +53,20 @@ pub struct Plan {
     pub seeds: u64,
     pub gps: Vec<f64>,
     pub runs: Vec<(RunKey, Params)>,
+}
+
+impl Plan {
+    /// The reference column (side, gps) and the compared columns, in table order.
+    pub fn columns(&self) -> ((Side, Option<f64>), Vec<(Side, Option<f64>)>) {
+        match self.config.reference {
+            Side::Explicit => ((Side::Explicit, None), self.gps.iter().map(|&g| (Side::Implicit, Some(g))).collect()),
+            Side::Implicit => {
+                let finest = self.gps.iter().copied().fold(f64::INFINITY, f64::min);
+                let rest = self.gps.iter().filter(|&&g| g != finest).map(|&g| (Side::Implicit, Some(g))).collect();
+                ((Side::Implicit, Some(finest)), rest)
+            }
+        }
+    }
 }
 
 /// A flag value as a TOML scalar (number, boolean, quoted string), else the bare text as a string
@@ -100,6 +122,7 @@ pub struct Flags<'a> {
     pub set: Vec<String>,
     pub implicit_set: Vec<String>,
     pub explicit_set: Vec<String>,
+    pub reference: Side,
 }
 
 /// Default allele assignment: the seed's N = 100, or N/2 in colonies smaller than
@@ -131,6 +154,9 @@ impl Plan {
         }
         let aspects = numbers("--aspects", f.aspects, "aspect_ratio", &common)?;
         let gps = numbers("--gps", f.gps, "implicit_growth_per_step", &sides[1].1)?;
+        if f.reference == Side::Implicit && gps.len() < 2 {
+            return Err(UsageError("--reference implicit: give at least two --gps values (the smallest is the reference)".into()));
+        }
         let allele_cells = f.allele_cells.unwrap_or_else(|| default_allele_cells(f.cells));
         if !(1..=f.cells).contains(&allele_cells) {
             return Err(UsageError(format!("invalid value for `--allele-cells`: {allele_cells} (expected an integer in [1, --cells = {}])", f.cells)));
@@ -138,7 +164,7 @@ impl Plan {
         let mut runs = Vec::new();
         for &aspect in &aspects {
             for seed in 1..=f.seeds {
-                for (side, table) in &sides {
+                for (side, table) in sides.iter().filter(|(side, _)| *side == Side::Implicit || f.reference == Side::Explicit) {
                     let variants: Vec<Option<f64>> = if *side == Side::Implicit { gps.iter().map(|&g| Some(g)).collect() } else { vec![None] };
                     for g in variants {
                         let key = RunKey { aspect, seed, side: *side, gps: g };
@@ -154,7 +180,7 @@ impl Plan {
                 }
             }
         }
-        let config = Config { cells: f.cells, allele_cells, set: f.set, implicit_set: f.implicit_set, explicit_set: f.explicit_set };
+        let config = Config { cells: f.cells, allele_cells, set: f.set, implicit_set: f.implicit_set, explicit_set: f.explicit_set, reference: f.reference };
         Ok(Plan { config, aspects, seeds: f.seeds, gps, runs })
     }
 }
@@ -164,7 +190,7 @@ mod tests {
     use super::*;
 
     fn flags<'a>(aspects: &'a str, gps: &'a str) -> Flags<'a> {
-        Flags { cells: 40, seeds: 2, aspects, gps, allele_cells: None, set: vec![], implicit_set: vec![], explicit_set: vec![] }
+        Flags { cells: 40, seeds: 2, aspects, gps, allele_cells: None, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Explicit }
     }
 
     #[test]
@@ -184,6 +210,24 @@ mod tests {
                 Side::Implicit => assert!(params.implicit_growth_per_step == k.gps.unwrap() && params.implicit_tolerance == 1e-4),
             }
         }
+    }
+
+    #[test]
+    fn an_implicit_reference_runs_no_explicit_colonies_and_compares_against_the_smallest_gps() {
+        let p = Plan::new(Flags { reference: Side::Implicit, ..flags("5", "0.1,0.025,0.05") }).unwrap();
+        // 1 aspect × 2 seeds × 3 implicit
+        assert_eq!(p.runs.len(), 6);
+        assert!(p.runs.iter().all(|(k, _)| k.side == Side::Implicit));
+        let (reference, rest) = p.columns();
+        assert_eq!(reference, (Side::Implicit, Some(0.025)));
+        assert_eq!(rest, vec![(Side::Implicit, Some(0.1)), (Side::Implicit, Some(0.05))]);
+        assert_eq!(p.config.to_json()["reference"], "implicit");
+        // the default leaves config.json as before the flag existed
+        let d = Plan::new(flags("5", "0.1")).unwrap();
+        assert!(d.config.to_json().get("reference").is_none());
+        assert_eq!(d.columns(), ((Side::Explicit, None), vec![(Side::Implicit, Some(0.1))]));
+        let e = Plan::new(Flags { reference: Side::Implicit, ..flags("5", "0.1") }).err().unwrap().0;
+        assert!(e.contains("--reference implicit") && e.contains("--gps"), "{e}");
     }
 
     #[test]

@@ -58,7 +58,9 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
     let c = &plan.config;
     let mut out = String::new();
     let list = |v: &[String]| if v.is_empty() { "(none)".to_string() } else { format!("`{}`", v.join(" ")) };
-    let _ = writeln!(out, "# Explicit vs implicit integrator\n");
+    let (reference, compared) = plan.columns();
+    let by_gps = c.reference == Side::Implicit;
+    let _ = writeln!(out, "{}", if by_gps { "# Implicit integrator: convergence in the step bound\n" } else { "# Explicit vs implicit integrator\n" });
     let _ = writeln!(
         out,
         "Colonies grown from one rod to N = {} cells, seeds 1–{}; alleles assigned at the first state with N ≥ {}. \
@@ -67,12 +69,17 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
     );
     let _ = writeln!(
         out,
-        "Entries: mean ± standard error over seeds ((k/n): defined in k of n runs); Δ/SE = (implicit − explicit)/√(SE_e² + SE_i²). \
-         gps = implicit_growth_per_step.\n"
+        "Entries: mean ± standard error over seeds ((k/n): defined in k of n runs); {} \
+         gps = implicit_growth_per_step.\n",
+        if by_gps {
+            format!("no explicit runs; Δ/SE = (column − reference)/√(SE² + SE_ref²), the reference being the smallest bound, {}.", column_name(reference.0, reference.1))
+        } else {
+            "Δ/SE = (implicit − explicit)/√(SE_e² + SE_i²).".to_string()
+        }
     );
-    // columns: explicit, then one implicit per gps
-    let mut cols: Vec<(Side, Option<f64>)> = vec![(Side::Explicit, None)];
-    cols.extend(plan.gps.iter().map(|&g| (Side::Implicit, Some(g))));
+    // columns: the reference (explicit, or the implicit column of the smallest gps), then the others
+    let mut cols: Vec<(Side, Option<f64>)> = vec![reference];
+    cols.extend(compared);
     let mut totals = vec![(0.0f64, 0usize); cols.len()];
     for &aspect in &plan.aspects {
         let runs: Vec<Vec<Option<&Row>>> = cols
@@ -80,7 +87,7 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
             .map(|&(side, gps)| (1..=plan.seeds).map(|seed| find(&RunKey { aspect, seed, side, gps })).collect())
             .collect();
         let _ = writeln!(out, "## Aspect ratio {aspect}\n");
-        let mut head = "| statistic | explicit |".to_string();
+        let mut head = if by_gps { format!("| statistic | {} (reference) |", column_name(reference.0, reference.1)) } else { "| statistic | explicit |".to_string() };
         let mut rule = "|---|---|".to_string();
         for &(side, gps) in &cols[1..] {
             let _ = write!(head, " {} | Δ/SE |", column_name(side, gps));
@@ -144,7 +151,7 @@ mod tests {
     #[test]
     fn table_of_hand_made_rows() {
         let plan = Plan {
-            config: Config { cells: 10, allele_cells: 5, set: vec![], implicit_set: vec![], explicit_set: vec![] },
+            config: Config { cells: 10, allele_cells: 5, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Explicit },
             aspects: vec![5.0],
             seeds: 2,
             gps: vec![0.1],
@@ -172,5 +179,24 @@ mod tests {
         // no rows yet: nothing done, zero (not −0) wall time
         let t = render(&plan, &[]);
         assert!(t.contains("| runs done / planned | 0/2 | 0/2 | |") && t.contains("| growth wall time, all seeds (s) | 0.00 | 0.00 | |"), "{t}");
+    }
+
+    #[test]
+    fn table_against_the_smallest_step_bound() {
+        let plan = Plan {
+            config: Config { cells: 10, allele_cells: 5, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Implicit },
+            aspects: vec![5.0],
+            seeds: 2,
+            gps: vec![0.1, 0.025],
+            runs: vec![],
+        };
+        let row = |seed, gps: f64, v: f64| Row { key: RunKey { aspect: 5.0, seed, side: Side::Implicit, gps: Some(gps) }, stats: vec![Some(v); STATS.len()], steps: 10, wall_s: 1.0, diagnostics: String::new() };
+        // reference gps 0.025: 1, 3 (mean 2, SE 1); gps 0.1: 2, 6 (mean 4, SE 2): Δ/SE = 2/√5 = 0.89
+        let rows = vec![row(1, 0.025, 1.0), row(2, 0.025, 3.0), row(1, 0.1, 2.0), row(2, 0.1, 6.0)];
+        let t = render(&plan, &rows);
+        assert!(t.contains("| statistic | implicit, gps 0.025 d0 (reference) | implicit, gps 0.1 d0 | Δ/SE |"), "{t}");
+        let line = t.lines().find(|l| l.starts_with("| global nematic order S |")).unwrap();
+        assert_eq!(line, "| global nematic order S | 2.000 ± 1.000 | 4.000 ± 2.000 | 0.89 |");
+        assert!(!t.contains("| explicit |") && t.contains("no explicit runs"), "{t}");
     }
 }
