@@ -7,6 +7,9 @@
 //! in memory with the analysis library (see `validate/measure.rs`). Runs are
 //! independent: T = `--threads` of them run at a time, each simulation on one
 //! thread (the engine is deterministic, so the results do not depend on T).
+//! With `--reference implicit` no explicit colony is grown and the implicit column
+//! of the smallest `--gps` is the reference: a convergence study in the step bound
+//! at sizes where the explicit integrator would take hours per colony.
 //!
 //! Outputs in `--out DIR`: `config.json` (the flags that define the colonies),
 //! `runs.csv` (one row per run, appended and fsynced as each run ends; a rerun
@@ -46,6 +49,7 @@ pub fn command() -> Command {
         .after_help(
             "Each (aspect, seed) colony is grown to --cells with integrator = explicit and with integrator = implicit\n\
              for each --gps value, and measured with the analysis library (area, overlaps, order, defects, τ̄, H0).\n\
+             With --reference implicit only the implicit colonies are grown, compared against the smallest --gps.\n\
              Rerunning with the same --out skips the runs already in runs.csv. Values of --set are TOML scalars\n\
              checked like `colony run`'s parameters; bad values are errors (exit code 2) before anything runs.",
         )
