@@ -12,10 +12,12 @@
 //! colonies grow on the same clock (the time to reach N agrees within 0.1 SE, docs/VALIDATION.md).
 //! With CHECK = k the explicit integrator then grows the colony in full from N1 to the k-th size (0-based),
 //! timed, to test the estimate against a real run in the same process.
-use colony_sim::colony::State;
-use colony_sim::initial::initial_state;
+#[path = "common/state_cache.rs"]
+mod state_cache;
+
 use colony_sim::params::IntegratorKind;
 use colony_sim::{Params, Simulation};
+use state_cache::cached_states;
 
 fn main() {
     // on a worker of the pool, as `colony run` runs
@@ -30,7 +32,8 @@ fn run() {
     let base = Params { aspect_ratio: 10.0, max_cells: 1 << 40, max_time: 1e9, ..Params::default() };
     let implicit = Params { integrator: IntegratorKind::Implicit, ..base.clone() };
     let explicit = Params { integrator: IntegratorKind::Explicit, ..base };
-    let states = grown_states(&implicit, &sizes);
+    let states = cached_states(&implicit, &sizes);
+    let first = states[0].clone();
     println!("N,t_state,wall_per_step_s,mean_dt,wall_per_unit_time_s,wall_per_rod_per_step_ns");
     let mut rows = Vec::new();
     for s in states {
@@ -58,8 +61,7 @@ fn run() {
     }
     // the method's check: grow explicitly, in full, from the first size to the CHECK-th, against the integral
     if let Some(k) = a.get(4).map(|s| s.parse::<usize>().unwrap()) {
-        let states = grown_states(&implicit, &sizes[..1]);
-        let mut sim = Simulation::new(explicit.clone(), states.into_iter().next().unwrap());
+        let mut sim = Simulation::new(explicit.clone(), first);
         let clock = std::time::Instant::now();
         let s0 = sim.state.step;
         while sim.num_cells() < sizes[k] {
@@ -74,25 +76,4 @@ fn run() {
 /// ∫ W dt from t1 to t2 with log W linear in t: (t2 − t1)(W2 − W1)/ln(W2/W1).
 fn integral(t1: f64, w1: f64, t2: f64, w2: f64) -> f64 {
     if (w2 / w1 - 1.0).abs() < 1e-9 { (t2 - t1) * w1 } else { (t2 - t1) * (w2 - w1) / (w2 / w1).ln() }
-}
-
-/// The implicit colony's state at the first step with ≥ N cells, for each N (ascending); cached in /tmp.
-fn grown_states(p: &Params, sizes: &[usize]) -> Vec<State> {
-    let mut sim = Simulation::new(p.clone(), initial_state(p).unwrap());
-    let mut out = Vec::new();
-    for &n in sizes {
-        let path = format!("/tmp/colony_state_{n}.bin");
-        if let Ok(b) = std::fs::read(&path) {
-            let s: State = bincode::deserialize(&b).unwrap();
-            sim = Simulation::new(p.clone(), s.clone());
-            out.push(s);
-            continue;
-        }
-        while sim.num_cells() < n {
-            sim.step(1.0).unwrap();
-        }
-        std::fs::write(&path, bincode::serialize(&sim.state).unwrap()).unwrap();
-        out.push(sim.state.clone());
-    }
-    out
 }

@@ -9,10 +9,13 @@
 //! N1. The same STEPS are run on one copy, then on the K copies, in one process, so the two per-rod
 //! costs are compared side by side; the solver counters of both are printed, since the step control is
 //! global (the copies divide with different noise, so their steps can differ).
+#[path = "common/state_cache.rs"]
+mod state_cache;
+
 use colony_sim::colony::{LineageRecord, State};
-use colony_sim::initial::initial_state;
 use colony_sim::params::IntegratorKind;
 use colony_sim::{Params, Simulation};
+use state_cache::cached_states;
 
 fn main() {
     // on a worker of the pool, as `colony run` runs
@@ -25,18 +28,7 @@ fn run() {
     let k: usize = a[2].parse().unwrap();
     let steps: u64 = a[3].parse().unwrap();
     let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 40, max_time: 1e9, ..Params::default() };
-    let path = format!("/tmp/colony_state_{n1}.bin");
-    let one: State = match std::fs::read(&path) {
-        Ok(b) => bincode::deserialize(&b).unwrap(),
-        Err(_) => {
-            let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
-            while sim.num_cells() < n1 {
-                sim.step(1.0).unwrap();
-            }
-            std::fs::write(&path, bincode::serialize(&sim.state).unwrap()).unwrap();
-            sim.state
-        }
-    };
+    let one: State = cached_states(&p, &[n1]).remove(0);
     let (w1, c1) = time_steps(&p, one.clone(), steps);
     let many = copies(&one, k, 4.0); // 4 l0 apart (l0 = 1)
     let bytes = state_bytes(&many);

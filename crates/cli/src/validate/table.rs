@@ -59,7 +59,7 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
     let mut out = String::new();
     let list = |v: &[String]| if v.is_empty() { "(none)".to_string() } else { format!("`{}`", v.join(" ")) };
     let (reference, compared) = plan.columns();
-    let by_gps = c.reference == Side::Implicit;
+    let by_gps = reference.0 == Side::Implicit;
     let _ = writeln!(out, "{}", if by_gps { "# Implicit integrator: convergence in the step bound\n" } else { "# Explicit vs implicit integrator\n" });
     let _ = writeln!(
         out,
@@ -87,7 +87,7 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
             .map(|&(side, gps)| (1..=plan.seeds).map(|seed| find(&RunKey { aspect, seed, side, gps })).collect())
             .collect();
         let _ = writeln!(out, "## Aspect ratio {aspect}\n");
-        let mut head = if by_gps { format!("| statistic | {} (reference) |", column_name(reference.0, reference.1)) } else { "| statistic | explicit |".to_string() };
+        let mut head = format!("| statistic | {}{} |", column_name(reference.0, reference.1), if by_gps { " (reference)" } else { "" });
         let mut rule = "|---|---|".to_string();
         for &(side, gps) in &cols[1..] {
             let _ = write!(head, " {} | Δ/SE |", column_name(side, gps));
