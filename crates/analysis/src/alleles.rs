@@ -229,7 +229,11 @@ pub struct MixingResult {
 /// to descendants through `lin`; H0 and H0_pairs are measured at that frame
 /// and every later one. Cells not descending from a coloured cell are left out
 /// of the measurement (counted in `n_cells − n_labelled`).
-pub fn heterozygosity_ensemble(frames: &[Snapshot], lin: &Lineage, p: &MixingParams) -> Result<MixingResult, MixingError> {
+pub fn heterozygosity_ensemble(
+    frames: &[Snapshot],
+    lin: &Lineage,
+    p: &MixingParams,
+) -> Result<MixingResult, MixingError> {
     check(p)?;
     if p.ensemble == 0 {
         return Err(MixingError::BadParams("ensemble must be >= 1".into()));

@@ -22,7 +22,11 @@ pub enum AnalyzeError {
     Input(String),
     /// Writing an output failed.
     #[error("{}: cannot write: {source}", path.display())]
-    Write { path: PathBuf, #[source] source: std::io::Error },
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
     /// Any other failure.
     #[error("{0}")]
     Failure(String),

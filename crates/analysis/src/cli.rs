@@ -165,14 +165,20 @@ fn run_all(path: &Path, a: &AllArgs, stdout: &mut dyn Write) -> Result<(), Analy
     bar.finish();
     write_outputs(&res, &out)?;
     if a.json {
-        let text = serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises");
+        let text =
+            serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises");
         writeln!(stdout, "{text}").map_err(AnalyzeError::write("<stdout>"))?;
     }
     if !a.common.quiet {
         for n in &res.notes {
             eprintln!("note: {n}");
         }
-        eprintln!("analysed {} frames in {:.1} s; results in {}", input.frames.len(), started.elapsed().as_secs_f64(), out.display());
+        eprintln!(
+            "analysed {} frames in {:.1} s; results in {}",
+            input.frames.len(),
+            started.elapsed().as_secs_f64(),
+            out.display()
+        );
     }
     Ok(())
 }
@@ -208,7 +214,9 @@ fn run_measure(m: Measure, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
                 f.rods.iter_mut().for_each(|r| r.allele = None);
             }
             let grids = (!a.json && name == "ftle").then(|| out.join("grids"));
-            let res = analyze(&lean, &p, grids.as_deref().map(|g| (g, GridOutput::Last)), &mut |s, k, n| bar.update(s, k, n))?;
+            let res = analyze(&lean, &p, grids.as_deref().map(|g| (g, GridOutput::Last)), &mut |s, k, n| {
+                bar.update(s, k, n)
+            })?;
             if name == "track" {
                 track_value(&res, (!a.json).then_some(out.as_path()))?
             } else {
@@ -260,7 +268,8 @@ fn make_dir(d: &Path) -> Result<(), AnalyzeError> {
 }
 
 fn frame_fields(input: &Input, p: &AnalysisParams, k: usize) -> Result<Fields, AnalyzeError> {
-    compute_fields(&input.frames[k], &p.fields).map_err(|e| AnalyzeError::Input(format!("{}: fields: {e}", input.frame_name(k))))
+    compute_fields(&input.frames[k], &p.fields)
+        .map_err(|e| AnalyzeError::Input(format!("{}: fields: {e}", input.frame_name(k))))
 }
 
 fn fields_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>, bar: &mut Bar) -> Result<Value, AnalyzeError> {
@@ -276,7 +285,11 @@ fn fields_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>, bar: &mut B
         }
         let inside = |v: &[f64]| {
             let s: Vec<f64> = v.iter().zip(&f.mask).filter(|(x, m)| **m && x.is_finite()).map(|(x, _)| *x).collect();
-            if s.is_empty() { Value::Null } else { json!(s.iter().sum::<f64>() / s.len() as f64) }
+            if s.is_empty() {
+                Value::Null
+            } else {
+                json!(s.iter().sum::<f64>() / s.len() as f64)
+            }
         };
         values.push(json!({
             "grid": {"origin": f.spec.origin, "spacing": f.spec.spacing, "shape": [f.spec.ny, f.spec.nx]},
@@ -318,14 +331,16 @@ fn defects_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>, bar: &mut 
 fn order_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
     let res = (0..input.frames.len())
         .map(|k| {
-            crate::order::orientational_order(&input.frames[k], &p.order).map_err(|e| AnalyzeError::Input(format!("{}: order: {e}", input.frame_name(k))))
+            crate::order::orientational_order(&input.frames[k], &p.order)
+                .map_err(|e| AnalyzeError::Input(format!("{}: order: {e}", input.frame_name(k))))
         })
         .collect::<Result<Vec<_>, _>>()?;
     if let Some(o) = out {
         make_dir(o)?;
         let path = o.join("order.csv");
         let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
-        crate::order::write_order_csv(res.last().expect("frames"), std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+        crate::order::write_order_csv(res.last().expect("frames"), std::io::BufWriter::new(f))
+            .map_err(AnalyzeError::write(&path))?;
         let path = o.join("order_frames.csv");
         let mut text = String::from("frame,time,n,S,director,correlation_length\n");
         for (k, r) in res.iter().enumerate() {
@@ -339,17 +354,24 @@ fn order_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Va
 
 fn tau_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
     let lin = input.lineage.as_ref().ok_or_else(|| {
-        AnalyzeError::Input(format!("{}: tau needs a lineage (lineage.csv beside the trajectory, or `id` and `parent` columns)", input.path.display()))
+        AnalyzeError::Input(format!(
+            "{}: tau needs a lineage (lineage.csv beside the trajectory, or `id` and `parent` columns)",
+            input.path.display()
+        ))
     })?;
     let ph = crate::phylo::Phylo::new(lin);
     let res = (0..input.frames.len())
-        .map(|k| crate::phylo::tau_map(&input.frames[k], lin, &ph, &p.tau).map_err(|e| AnalyzeError::Input(format!("{}: tau: {e}", input.frame_name(k)))))
+        .map(|k| {
+            crate::phylo::tau_map(&input.frames[k], lin, &ph, &p.tau)
+                .map_err(|e| AnalyzeError::Input(format!("{}: tau: {e}", input.frame_name(k))))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     if let Some(o) = out {
         make_dir(o)?;
         let path = o.join("tau_cells.csv");
         let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
-        crate::phylo::write_tau_cells_csv(res.last().expect("frames"), std::io::BufWriter::new(f)).map_err(AnalyzeError::write(&path))?;
+        crate::phylo::write_tau_cells_csv(res.last().expect("frames"), std::io::BufWriter::new(f))
+            .map_err(AnalyzeError::write(&path))?;
         let path = o.join("tau_time.csv");
         let rows: Vec<_> = res.iter().map(|r| r.summary.clone()).collect();
         let f = std::fs::File::create(&path).map_err(AnalyzeError::write(&path))?;
@@ -361,24 +383,47 @@ fn tau_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Valu
 fn mixing_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<Value, AnalyzeError> {
     let bad = |e: crate::alleles::MixingError| AnalyzeError::Input(format!("{}: mixing: {e}", input.path.display()));
     if input.has_alleles() {
-        let res = input.frames.iter().map(|f| mixing_from_alleles(f, &p.mixing)).collect::<Result<Vec<_>, _>>().map_err(bad)?;
+        let res = input
+            .frames
+            .iter()
+            .map(|f| mixing_from_alleles(f, &p.mixing))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(bad)?;
         if let Some(o) = out {
             make_dir(o)?;
             let path = o.join("mixing.csv");
             let mut text = String::from("time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs\n");
             let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
             for (f, m) in input.frames.iter().zip(&res) {
-                text += &format!("{},{},{},{},{},{},{},{},{}\n", f.time, f.rods.len(), opt(m.h0), opt(m.h0_pairs), m.c_by, m.a_b, m.a_y, m.touching_pairs, m.different_pairs);
+                text += &format!(
+                    "{},{},{},{},{},{},{},{},{}\n",
+                    f.time,
+                    f.rods.len(),
+                    opt(m.h0),
+                    opt(m.h0_pairs),
+                    m.c_by,
+                    m.a_b,
+                    m.a_y,
+                    m.touching_pairs,
+                    m.different_pairs
+                );
             }
             std::fs::write(&path, text).map_err(AnalyzeError::write(&path))?;
         }
         return Ok(per_frame(input, res.iter().map(to_value).collect()));
     }
     let lin = input.lineage.as_ref().ok_or_else(|| {
-        AnalyzeError::Input(format!("{}: mixing needs an `allele` column, or a lineage for random assignments", input.path.display()))
+        AnalyzeError::Input(format!(
+            "{}: mixing needs an `allele` column, or a lineage for random assignments",
+            input.path.display()
+        ))
     })?;
     let Some((a_index, a_snap)) = &input.assignment else {
-        return Err(AnalyzeError::Input(format!("{}: mixing: no frame has n_min = {} cells", input.path.display(), p.mixing.n_min)));
+        return Err(AnalyzeError::Input(format!(
+            "{}: mixing: no frame has n_min = {} cells",
+            input.path.display(),
+            p.mixing.n_min
+        )));
     };
     let mut list = vec![a_snap.clone()];
     list.extend((0..input.frames.len()).filter(|&k| input.indices[k] > *a_index).map(|k| input.frames[k].clone()));
@@ -414,7 +459,10 @@ fn track_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Va
 fn ftle_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Value, AnalyzeError> {
     if res.ftle.is_empty() {
         let why: Vec<&str> = res.notes.iter().filter(|n| n.starts_with("ftle")).map(|n| n.as_str()).collect();
-        return Err(AnalyzeError::Input(format!("no FTLE computed ({}); it needs at least two frames with velocities", why.join("; "))));
+        return Err(AnalyzeError::Input(format!(
+            "no FTLE computed ({}); it needs at least two frames with velocities",
+            why.join("; ")
+        )));
     }
     if let Some(o) = out {
         write_outputs(res, o)?;
@@ -429,7 +477,9 @@ fn ftle_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Val
                    "dilation_rate": r.dilation_rate, "mean_relative": r.mean_relative})
         })
         .collect();
-    Ok(json!({"windows": windows, "ftle_mean": s["ftle_mean"], "ftle_relative_mean": s["ftle_relative_mean"], "dilation_rate": s["dilation_rate"]}))
+    Ok(
+        json!({"windows": windows, "ftle_mean": s["ftle_mean"], "ftle_relative_mean": s["ftle_relative_mean"], "dilation_rate": s["dilation_rate"]}),
+    )
 }
 
 /// Progress over frames on stderr: a bar on a terminal, a line every 10 s otherwise.

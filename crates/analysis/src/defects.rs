@@ -328,7 +328,13 @@ pub const DEFECT_CSV_HEADER: &str = "frame,time,x,y,charge,heading_x,heading_y,c
 /// Write defects of one frame as CSV rows (header first when `header`).
 /// Columns: frame index, time, position, charge (±0.5), unit heading (empty for −1/2),
 /// number of candidate grid points.
-pub fn write_defects_csv<W: Write>(mut w: W, frame: usize, time: f64, defects: &[Defect], header: bool) -> std::io::Result<()> {
+pub fn write_defects_csv<W: Write>(
+    mut w: W,
+    frame: usize,
+    time: f64,
+    defects: &[Defect],
+    header: bool,
+) -> std::io::Result<()> {
     if header {
         writeln!(w, "{DEFECT_CSV_HEADER}")?;
     }
@@ -370,8 +376,9 @@ mod tests {
         let mut m = vec![true; nx * ny];
         m[2 * nx + 4] = false;
         let e = erode(&m, nx, ny, 1);
-        let want: Vec<bool> =
-            (0..nx * ny).map(|k| (1..nx - 1).contains(&(k % nx)) && (1..ny - 1).contains(&(k / nx)) && (k % nx).abs_diff(4) > 1).collect();
+        let want: Vec<bool> = (0..nx * ny)
+            .map(|k| (1..nx - 1).contains(&(k % nx)) && (1..ny - 1).contains(&(k / nx)) && (k % nx).abs_diff(4) > 1)
+            .collect();
         assert_eq!(e, want);
     }
 }

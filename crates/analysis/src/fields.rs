@@ -41,7 +41,13 @@ pub struct FieldParams {
 
 impl Default for FieldParams {
     fn default() -> Self {
-        FieldParams { sigma_over_d0: 2.0, spacing_over_d0: 1.0, cutoff_sigmas: 4.0, mask_threshold: 0.5, min_density: 1e-3 }
+        FieldParams {
+            sigma_over_d0: 2.0,
+            spacing_over_d0: 1.0,
+            cutoff_sigmas: 4.0,
+            mask_threshold: 0.5,
+            min_density: 1e-3,
+        }
     }
 }
 
@@ -92,7 +98,19 @@ pub struct Fields {
 
 /// Names accepted by [`Fields::grid`], in output order.
 pub const FIELD_NAMES: [&str; 14] = [
-    "density", "Qxx_raw", "Qxy_raw", "vx_raw", "vy_raw", "Qxx", "Qxy", "vx", "vy", "S", "angle", "vorticity", "mask",
+    "density",
+    "Qxx_raw",
+    "Qxy_raw",
+    "vx_raw",
+    "vy_raw",
+    "Qxx",
+    "Qxy",
+    "vx",
+    "vy",
+    "S",
+    "angle",
+    "vorticity",
+    "mask",
     "speed",
 ];
 
@@ -163,7 +181,8 @@ pub fn kernel(rod: &crate::Rod, d0: f64, sigma: f64, x: f64, y: f64) -> f64 {
     let w = -s * dx + c * dy;
     let hl = rod.length / 2.0;
     let hd = d0 / 2.0;
-    0.25 * (((u + hl) / sigma).tanh() - ((u - hl) / sigma).tanh()) * (((w + hd) / sigma).tanh() - ((w - hd) / sigma).tanh())
+    0.25 * (((u + hl) / sigma).tanh() - ((u - hl) / sigma).tanh())
+        * (((w + hd) / sigma).tanh() - ((w - hd) / sigma).tanh())
 }
 
 /// Rows of the grid handled by one parallel task; fixed so results do not
@@ -318,7 +337,8 @@ pub fn compute_fields(snap: &Snapshot, params: &FieldParams) -> Result<Fields, F
                     let mut eu = (2.0 * (g.c * dx0 + g.s * dy - g.hl) * inv_sigma).exp();
                     let mut ew = (2.0 * (-g.s * dx0 + g.c * dy - g.hd) * inv_sigma).exp();
                     for cell in row.iter_mut().take(i1 + 1).skip(i0) {
-                        let hv = (eu * g.ku1) * (ew * g.kw1) / ((eu + 1.0) * (eu * g.ku + 1.0) * (ew + 1.0) * (ew * g.kw + 1.0));
+                        let hv = (eu * g.ku1) * (ew * g.kw1)
+                            / ((eu + 1.0) * (eu * g.ku + 1.0) * (ew + 1.0) * (ew * g.kw + 1.0));
                         cell[0] += hv;
                         cell[1] += hv * g.w[0];
                         cell[2] += hv * g.w[1];
@@ -421,7 +441,9 @@ mod tests {
 
     #[test]
     fn slab_matches_tanh_form() {
-        for &(u, a, s) in &[(0.0f64, 0.5f64, 0.2f64), (0.3, 0.05, 0.2), (-1.7, 0.5, 0.2), (400.0, 300.0, 0.1), (-0.01, 1e-3, 0.5)] {
+        for &(u, a, s) in
+            &[(0.0f64, 0.5f64, 0.2f64), (0.3, 0.05, 0.2), (-1.7, 0.5, 0.2), (400.0, 300.0, 0.1), (-0.01, 1e-3, 0.5)]
+        {
             let want = ((u + a) / s).tanh() - ((u - a) / s).tanh();
             assert!((slab(u, a, 1.0 / s) - want).abs() < 1e-13, "u={u} a={a} s={s}");
         }
@@ -443,7 +465,10 @@ mod tests {
     fn rejects_bad_input() {
         let ok = Snapshot::new(vec![crate::Rod::new(0.0, 0.0, 0.0, 1.0)], 0.1, 0.0);
         assert!(compute_fields(&ok, &FieldParams::default()).is_ok());
-        assert!(matches!(compute_fields(&Snapshot::new(vec![], 0.1, 0.0), &FieldParams::default()), Err(FieldsError::Empty)));
+        assert!(matches!(
+            compute_fields(&Snapshot::new(vec![], 0.1, 0.0), &FieldParams::default()),
+            Err(FieldsError::Empty)
+        ));
         let mut bad = ok.clone();
         bad.diameter = 0.0;
         assert!(matches!(compute_fields(&bad, &FieldParams::default()), Err(FieldsError::Diameter(_))));

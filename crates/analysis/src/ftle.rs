@@ -171,7 +171,8 @@ pub fn ftle<V: VelocityField + ?Sized>(
             }
             let (x, y) = (seeds.x(k % seeds.nx), seeds.y(k / seeds.nx));
             let go = |dx: f64, dy: f64| advect(flow, [x + dx, y + dy], params.t0, params.duration, params.dt);
-            let (Some(xp), Some(xm), Some(yp), Some(ym)) = (go(delta, 0.0), go(-delta, 0.0), go(0.0, delta), go(0.0, -delta))
+            let (Some(xp), Some(xm), Some(yp), Some(ym)) =
+                (go(delta, 0.0), go(-delta, 0.0), go(0.0, delta), go(0.0, -delta))
             else {
                 return f64::NAN;
             };
@@ -194,8 +195,15 @@ pub fn ftle<V: VelocityField + ?Sized>(
     fin.sort_by(f64::total_cmp);
     let n = fin.len();
     let mean = if n > 0 { fin.iter().sum::<f64>() / n as f64 } else { f64::NAN };
-    let std = if n > 1 { (fin.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { f64::NAN };
-    let median = if n == 0 { f64::NAN } else if n % 2 == 1 { fin[n / 2] } else { 0.5 * (fin[n / 2 - 1] + fin[n / 2]) };
+    let std =
+        if n > 1 { (fin.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() } else { f64::NAN };
+    let median = if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        fin[n / 2]
+    } else {
+        0.5 * (fin[n / 2 - 1] + fin[n / 2])
+    };
     FtleResult {
         params: params.clone(),
         spec: seeds,
@@ -232,8 +240,14 @@ pub fn ftle_of_frames(frames: &[(f64, &Fields)], seed_stride: usize, dt: f64) ->
     let first = frames[0].1;
     let stride = seed_stride.max(1);
     let s = first.spec;
-    let seeds = GridSpec { origin: s.origin, spacing: s.spacing * stride as f64, nx: s.nx.div_ceil(stride), ny: s.ny.div_ceil(stride) };
-    let mask: Vec<bool> = (0..seeds.len()).map(|k| first.mask[s.index((k % seeds.nx) * stride, (k / seeds.nx) * stride)]).collect();
+    let seeds = GridSpec {
+        origin: s.origin,
+        spacing: s.spacing * stride as f64,
+        nx: s.nx.div_ceil(stride),
+        ny: s.ny.div_ceil(stride),
+    };
+    let mask: Vec<bool> =
+        (0..seeds.len()).map(|k| first.mask[s.index((k % seeds.nx) * stride, (k / seeds.nx) * stride)]).collect();
     let times: Vec<f64> = frames.iter().map(|f| f.0).collect();
     let areas: Vec<f64> = frames.iter().map(|f| f.1.mask_area()).collect();
     let rate = dilation_rate(&times, &areas).unwrap_or(0.0);

@@ -223,7 +223,8 @@ mod tests {
         let (shape, data) = npy::read_f64(std::fs::File::open(&p).unwrap()).unwrap();
         assert_eq!(shape, vec![2, 3]);
         assert_eq!(data, g.data);
-        let side: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("S.json")).unwrap()).unwrap();
+        let side: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("S.json")).unwrap()).unwrap();
         assert_eq!(side["shape"], serde_json::json!([2, 3]));
         assert_eq!(side["origin"], serde_json::json!([0.5, -0.25]));
         assert_eq!(side["field"], "S");

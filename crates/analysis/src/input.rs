@@ -105,7 +105,11 @@ fn load_run(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) -> R
     let (mut lo, mut hi) = (0usize, count);
     while lo < hi {
         let mid = (lo + hi) / 2;
-        if r.particles(mid)? >= n_min.max(1) { hi = mid } else { lo = mid + 1 }
+        if r.particles(mid)? >= n_min.max(1) {
+            hi = mid
+        } else {
+            lo = mid + 1
+        }
     }
     let assignment = if lo < count {
         let snap = match indices.iter().position(|&k| k == lo) {
@@ -116,7 +120,15 @@ fn load_run(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) -> R
     } else {
         None
     };
-    Ok(Input { path: path.into(), kind: SourceKind::Run, indices, frames: snaps, source_frames: count, lineage, assignment })
+    Ok(Input {
+        path: path.into(),
+        kind: SourceKind::Run,
+        indices,
+        frames: snaps,
+        source_frames: count,
+        lineage,
+        assignment,
+    })
 }
 
 fn load_table(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) -> Result<Input, AnalyzeError> {
@@ -132,5 +144,13 @@ fn load_table(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) ->
     };
     let assignment = all.iter().position(|f| f.rods.len() >= n_min.max(1)).map(|k| (k, all[k].clone()));
     let snaps = indices.iter().map(|&k| all[k].clone()).collect();
-    Ok(Input { path: path.into(), kind: SourceKind::Table, indices, frames: snaps, source_frames: count, lineage, assignment })
+    Ok(Input {
+        path: path.into(),
+        kind: SourceKind::Table,
+        indices,
+        frames: snaps,
+        source_frames: count,
+        lineage,
+        assignment,
+    })
 }

@@ -82,7 +82,11 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
     if let Some(rod) = labels.iter().position(|&l| l > 1) {
         return Err(InterfaceError::BadLabel { rod, label: labels[rod] });
     }
-    if let Some(i) = snap.rods.iter().position(|r| !(r.x.is_finite() && r.y.is_finite() && r.theta.is_finite() && r.length.is_finite())) {
+    if let Some(i) = snap
+        .rods
+        .iter()
+        .position(|r| !(r.x.is_finite() && r.y.is_finite() && r.theta.is_finite() && r.length.is_finite()))
+    {
         return Err(InterfaceError::NonFinite(i));
     }
     let h = spacing;
@@ -148,9 +152,19 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
             let w = if psi >= 0.0 {
                 ramp
             } else {
-                let edge = i == 0 || j == 0 || i + 1 == nx || j + 1 == ny
-                    || !inside(k - 1) || !inside(k + 1) || !inside(k - nx) || !inside(k + nx);
-                if edge { ramp } else { 1.0 }
+                let edge = i == 0
+                    || j == 0
+                    || i + 1 == nx
+                    || j + 1 == ny
+                    || !inside(k - 1)
+                    || !inside(k + 1)
+                    || !inside(k - nx)
+                    || !inside(k + nx);
+                if edge {
+                    ramp
+                } else {
+                    1.0
+                }
             };
             if w == 0.0 {
                 continue;

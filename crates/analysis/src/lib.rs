@@ -10,30 +10,30 @@
 
 pub mod snapshot;
 
-pub mod grid;
-pub mod npy;
-pub mod fields;
 pub mod defects;
-pub mod tracking;
-pub mod msd;
+pub mod fields;
 pub mod ftle;
+pub mod grid;
+pub mod msd;
+pub mod npy;
+pub mod tracking;
 
-pub mod table;
-pub mod neighbors;
-pub mod order;
-pub mod lineage;
-pub mod phylo;
 pub mod alleles;
 pub mod interface;
+pub mod lineage;
+pub mod neighbors;
+pub mod order;
+pub mod phylo;
+pub mod table;
 
 // `colony analyze`: reading runs, the pipeline of all measures, outputs, command line.
 pub mod analyze_error;
-pub mod run_dir;
-pub mod input;
-pub mod pipeline;
-pub mod outputs;
 pub mod cli;
+pub mod input;
+pub mod outputs;
+pub mod pipeline;
+pub mod run_dir;
 
-pub use snapshot::{Rod, Snapshot};
 pub use analyze_error::AnalyzeError;
 pub use cli::{run_cli, run_cli_with, AnalyzeArgs};
+pub use snapshot::{Rod, Snapshot};

@@ -138,7 +138,12 @@ impl Lineage {
                         recs.push(LineageRecord::new(id, r.parent));
                     }
                     Some(&p) if p != r.parent => {
-                        return Err(LineageError::InconsistentParent { origin: origin.into(), id, first: p, second: r.parent })
+                        return Err(LineageError::InconsistentParent {
+                            origin: origin.into(),
+                            id,
+                            first: p,
+                            second: r.parent,
+                        })
                     }
                     Some(_) => {}
                 }
@@ -247,15 +252,26 @@ pub fn parse_lineage_csv(text: &str, file: &str) -> Result<Lineage, LineageError
     let mut recs = records(text);
     let head = header(file, recs.next())?;
     let need = |name: &str| {
-        head.find(name).ok_or_else(|| TableError::MissingColumn { file: file.into(), line: head.line, column: name.into() })
+        head.find(name).ok_or_else(|| TableError::MissingColumn {
+            file: file.into(),
+            line: head.line,
+            column: name.into(),
+        })
     };
     let (cid, cpar) = (need("cell_id")?, need("parent_id")?);
-    let (cb, cd, cg, cr) = (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
+    let (cb, cd, cg, cr) =
+        (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
     let mut out = Vec::new();
     let mut lines = Vec::new();
     for (line, fields) in recs {
         if fields.len() != head.names.len() {
-            return Err(TableError::FieldCount { file: file.into(), line, expected: head.names.len(), found: fields.len() }.into());
+            return Err(TableError::FieldCount {
+                file: file.into(),
+                line,
+                expected: head.names.len(),
+                found: fields.len(),
+            }
+            .into());
         }
         let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
         let real = |c: Option<usize>| c.map(|c| cell(c).real_or_empty()).transpose().map(Option::flatten);

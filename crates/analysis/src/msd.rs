@@ -82,7 +82,8 @@ pub fn msd(tracks: &[Vec<TrackPoint>], times: &[f64], params: &MsdParams) -> Msd
             }
         }
     }
-    let mut r = MsdResult { lag_frames: vec![], lag_time: vec![], msd: vec![], pairs: vec![], exponent: None, prefactor: None };
+    let mut r =
+        MsdResult { lag_frames: vec![], lag_time: vec![], msd: vec![], pairs: vec![], exponent: None, prefactor: None };
     for lag in 1..=max_lag {
         if cnt[lag] > 0 {
             r.lag_frames.push(lag);
@@ -120,7 +121,12 @@ pub fn fit_line(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
 }
 
 /// MSD of the defect trajectories of one `charge` (±0.5); see [`msd`].
-pub fn defect_msd(tracks: &[crate::tracking::DefectTrack], times: &[f64], charge: f64, params: &MsdParams) -> MsdResult {
+pub fn defect_msd(
+    tracks: &[crate::tracking::DefectTrack],
+    times: &[f64],
+    charge: f64,
+    params: &MsdParams,
+) -> MsdResult {
     let sel: Vec<Vec<TrackPoint>> = tracks.iter().filter(|t| t.charge == charge).map(|t| t.points.clone()).collect();
     msd(&sel, times, params)
 }

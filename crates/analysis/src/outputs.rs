@@ -86,7 +86,19 @@ pub fn write_outputs(a: &Analysis, out: &Path) -> Result<(), AnalyzeError> {
             writeln!(w, "time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs")?;
             for (k, m) in v {
                 let f = &a.frames[*k];
-                writeln!(w, "{},{},{},{},{},{},{},{},{}", f.time, f.n_cells, opt(m.h0), opt(m.h0_pairs), m.c_by, m.a_b, m.a_y, m.touching_pairs, m.different_pairs)?;
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{},{},{}",
+                    f.time,
+                    f.n_cells,
+                    opt(m.h0),
+                    opt(m.h0_pairs),
+                    m.c_by,
+                    m.a_b,
+                    m.a_y,
+                    m.touching_pairs,
+                    m.different_pairs
+                )?;
             }
             Ok(())
         })?,
@@ -97,22 +109,44 @@ pub fn write_outputs(a: &Analysis, out: &Path) -> Result<(), AnalyzeError> {
             writeln!(w, "frame_first,frame_last,t0,duration,n,mean,median,std,max,dilation_rate,mean_relative")?;
             for (f0, f1, r) in &a.ftle {
                 let p = &r.params;
-                writeln!(w, "{f0},{f1},{},{},{},{},{},{},{},{},{}", p.t0, p.duration, r.n, opt(Some(r.mean)), opt(Some(r.median)), opt(Some(r.std)), opt(Some(r.max)), r.dilation_rate, opt(Some(r.mean_relative)))?;
+                writeln!(
+                    w,
+                    "{f0},{f1},{},{},{},{},{},{},{},{},{}",
+                    p.t0,
+                    p.duration,
+                    r.n,
+                    opt(Some(r.mean)),
+                    opt(Some(r.median)),
+                    opt(Some(r.std)),
+                    opt(Some(r.max)),
+                    r.dilation_rate,
+                    opt(Some(r.mean_relative))
+                )?;
             }
             Ok(())
         })?;
     }
     let params = serde_json::to_string_pretty(&a.params).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
     write_file(&out.join("params.json"), |w| writeln!(w, "{params}"))?;
-    let summary = serde_json::to_string_pretty(&Value::Object(summary(a))).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
+    let summary =
+        serde_json::to_string_pretty(&Value::Object(summary(a))).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
     write_file(&out.join("summary.json"), |w| writeln!(w, "{summary}"))
 }
 
 /// The histograms of one charge with their file-name stems (v·p only for +1/2).
 fn histograms(d: &MotionDistributions) -> Vec<(&'static str, &Histogram)> {
-    let mut v = vec![("speed_track", &d.speed_track), ("speed_field", &d.speed_field), ("radial_track", &d.radial_track), ("radial_field", &d.radial_field)];
+    let mut v = vec![
+        ("speed_track", &d.speed_track),
+        ("speed_field", &d.speed_field),
+        ("radial_track", &d.radial_track),
+        ("radial_field", &d.radial_field),
+    ];
     if d.charge > 0.0 {
-        v.extend([("heading_track", &d.heading_track), ("heading_field", &d.heading_field), ("heading_angle", &d.heading_angle)]);
+        v.extend([
+            ("heading_track", &d.heading_track),
+            ("heading_field", &d.heading_field),
+            ("heading_angle", &d.heading_angle),
+        ]);
     }
     v
 }
@@ -127,8 +161,21 @@ pub fn write_frames_csv(a: &Analysis, w: &mut dyn Write) -> std::io::Result<()> 
         writeln!(
             w,
             "{},{},{},{},{},{},{},{np},{nm},{},{},{},{},{},{},{},{}",
-            f.index, f.time, f.n_cells, f.order.s, f.order.director, opt(f.order.correlation_length), opt(Some(f.s_field_mean)),
-            f.mask_area, f.rod_area, opt(tm), opt(ts), opt(h), opt(hs), opt(hp), opt(hps)
+            f.index,
+            f.time,
+            f.n_cells,
+            f.order.s,
+            f.order.director,
+            opt(f.order.correlation_length),
+            opt(Some(f.s_field_mean)),
+            f.mask_area,
+            f.rod_area,
+            opt(tm),
+            opt(ts),
+            opt(h),
+            opt(hs),
+            opt(hp),
+            opt(hps)
         )?;
     }
     Ok(())
@@ -199,11 +246,14 @@ pub fn summary(a: &Analysis) -> Map<String, Value> {
     put("H0_sd", v.1);
     put("H0_pairs_mean", v.2);
     put("H0_pairs_sd", v.3);
-    put("H0_ensemble", match &a.mixing {
-        Some(MixingOutcome::Ensemble(r)) => Some(r.params.ensemble as f64),
-        Some(MixingOutcome::Given(_)) => Some(1.0),
-        None => None,
-    });
+    put(
+        "H0_ensemble",
+        match &a.mixing {
+            Some(MixingOutcome::Ensemble(r)) => Some(r.params.ensemble as f64),
+            Some(MixingOutcome::Given(_)) => Some(1.0),
+            None => None,
+        },
+    );
     // Lyapunov exponents: means over windows
     let w = &a.ftle;
     put("ftle_windows", Some(w.len() as f64));

@@ -263,7 +263,12 @@ pub fn tau_map(snap: &Snapshot, lin: &Lineage, ph: &Phylo, p: &TauParams) -> Res
 }
 
 /// τ̄ versus time: [`tau_map`] summaries of every frame, in order.
-pub fn tau_versus_time(frames: &[Snapshot], lin: &Lineage, ph: &Phylo, p: &TauParams) -> Result<Vec<TauSummary>, PhyloError> {
+pub fn tau_versus_time(
+    frames: &[Snapshot],
+    lin: &Lineage,
+    ph: &Phylo,
+    p: &TauParams,
+) -> Result<Vec<TauSummary>, PhyloError> {
     frames.iter().map(|f| tau_map(f, lin, ph, p).map(|r| r.summary)).collect()
 }
 

@@ -17,7 +17,10 @@ use crate::input::Input;
 use crate::msd::{defect_msd, MsdParams, MsdResult};
 use crate::order::{orientational_order, OrderParams, OrderResult};
 use crate::phylo::{tau_map, Phylo, TauParams, TauResult};
-use crate::tracking::{defect_motion, link_frames, motion_distributions, DefectMotion, DefectTrack, FrameDefects, LinkParams, MotionDistributions};
+use crate::tracking::{
+    defect_motion, link_frames, motion_distributions, DefectMotion, DefectTrack, FrameDefects, LinkParams,
+    MotionDistributions,
+};
 use std::path::Path;
 
 /// Which frames get their fields written as `.npy` grids.
@@ -118,7 +121,12 @@ pub type Progress<'a> = &'a mut dyn FnMut(&str, usize, usize);
 /// Computes everything on `input`. When `grids` is `Some((dir, which))`, the fields of the
 /// chosen frames are written there as `frame_<index>/<name>.npy` (+ JSON sidecar) while
 /// they are in memory, and FTLE grids as `ftle_<first>_<last>/{ftle,ftle_relative}.npy`.
-pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, GridOutput)>, progress: Progress) -> Result<Analysis, AnalyzeError> {
+pub fn analyze(
+    input: &Input,
+    params: &AnalysisParams,
+    grids: Option<(&Path, GridOutput)>,
+    progress: Progress,
+) -> Result<Analysis, AnalyzeError> {
     let n = input.frames.len();
     if n == 0 {
         return Err(AnalyzeError::Input(format!("{}: no frames to analyse", input.path.display())));
@@ -145,10 +153,14 @@ pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, Gri
     let mut ftle = Vec::new();
     let mut frames = Vec::with_capacity(n);
     let mut defects = Vec::with_capacity(n);
-    let grid_dir = |k: usize| grids.filter(|(_, w)| *w == GridOutput::All || (*w == GridOutput::Last && k + 1 == n)).map(|(d, _)| d);
+    let grid_dir = |k: usize| {
+        grids.filter(|(_, w)| *w == GridOutput::All || (*w == GridOutput::Last && k + 1 == n)).map(|(d, _)| d)
+    };
     for (k, snap) in input.frames.iter().enumerate() {
         progress("frames", k, n);
-        let ctx = |what: &str, e: &dyn std::fmt::Display| AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)));
+        let ctx = |what: &str, e: &dyn std::fmt::Display| {
+            AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)))
+        };
         let f = compute_fields(snap, &params.fields).map_err(|e| ctx("fields", &e))?;
         if let Some(dir) = grid_dir(k) {
             let sub = dir.join(format!("frame_{}", input.indices[k]));
@@ -162,7 +174,8 @@ pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, Gri
             Some((lin, ph)) => Some(tau_map(snap, lin, ph, &params.tau).map_err(|e| ctx("tau", &e))?),
             None => None,
         };
-        let in_mask: Vec<f64> = f.s.iter().zip(&f.mask).filter(|(s, m)| **m && s.is_finite()).map(|(s, _)| *s).collect();
+        let in_mask: Vec<f64> =
+            f.s.iter().zip(&f.mask).filter(|(s, m)| **m && s.is_finite()).map(|(s, _)| *s).collect();
         frames.push(FrameResult {
             index: input.indices[k],
             time: snap.time,
@@ -170,7 +183,11 @@ pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, Gri
             grid: f.spec,
             mask_area: f.mask_area(),
             rod_area: rod_area(snap),
-            s_field_mean: if in_mask.is_empty() { f64::NAN } else { in_mask.iter().sum::<f64>() / in_mask.len() as f64 },
+            s_field_mean: if in_mask.is_empty() {
+                f64::NAN
+            } else {
+                in_mask.iter().sum::<f64>() / in_mask.len() as f64
+            },
             order,
             tau,
         });
@@ -186,11 +203,13 @@ pub fn analyze(input: &Input, params: &AnalysisParams, grids: Option<(&Path, Gri
                     / params.ftle.steps_per_frame.max(1) as f64;
                 let r = ftle_of_frames(&refs, params.ftle.seed_stride, dt).map_err(|e| ctx("ftle", &e))?;
                 let last = input.indices[k];
-                if let Some(dir) = grid_dir(k).or_else(|| grids.filter(|(_, w)| *w == GridOutput::All).map(|(d, _)| d)) {
+                if let Some(dir) = grid_dir(k).or_else(|| grids.filter(|(_, w)| *w == GridOutput::All).map(|(d, _)| d))
+                {
                     let sub = dir.join(format!("ftle_{win_first}_{last}"));
                     std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
                     for (name, g) in [("ftle", r.grid()), ("ftle_relative", r.relative_grid())] {
-                        g.write_npy(&sub.join(format!("{name}.npy")), name).map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
+                        g.write_npy(&sub.join(format!("{name}.npy")), name)
+                            .map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
                     }
                 }
                 ftle.push((win_first, last, r));
@@ -248,7 +267,11 @@ fn slim(f: Fields) -> Fields {
 
 /// H0 from the table's alleles, else the seed's ensemble through the lineage; `None`
 /// (with a note) when neither is possible.
-fn mixing(input: &Input, params: &AnalysisParams, notes: &mut Vec<String>) -> Result<Option<MixingOutcome>, AnalyzeError> {
+fn mixing(
+    input: &Input,
+    params: &AnalysisParams,
+    notes: &mut Vec<String>,
+) -> Result<Option<MixingOutcome>, AnalyzeError> {
     let bad = |e: MixingError| AnalyzeError::Input(format!("{}: mixing: {e}", input.path.display()));
     if input.has_alleles() {
         let given = input

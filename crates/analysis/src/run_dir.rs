@@ -112,7 +112,8 @@ pub fn frame_to_snapshot(f: &HoomdFrame, path: &Path, frame: u64) -> Result<Snap
         what,
     };
     let log = |name: &str| f.log_particles.iter().find(|(k, _)| k == name).map(|(_, v)| v);
-    let length = log("length").ok_or(RunDirError::MissingChunk { path: path.into(), frame, chunk: "log/particles/length" })?;
+    let length =
+        log("length").ok_or(RunDirError::MissingChunk { path: path.into(), frame, chunk: "log/particles/length" })?;
     let length = reals(length, 1, n).map_err(|w| bad_chunk("log/particles/length", w))?;
     let velocity = match log("velocity") {
         Some(v) => Some(reals(v, 2, n).map_err(|w| bad_chunk("log/particles/velocity", w))?),
@@ -130,7 +131,11 @@ pub fn frame_to_snapshot(f: &HoomdFrame, path: &Path, frame: u64) -> Result<Snap
         None => f64::NAN, // no particles: checked below
         Some(&d0) => {
             if let Some(i) = f.diameter.iter().position(|&d| d != d0) {
-                return Err(bad("particles/diameter", i, format!("{} differs from {d0} (particle 0); the analysis needs one rod diameter", f.diameter[i])));
+                return Err(bad(
+                    "particles/diameter",
+                    i,
+                    format!("{} differs from {d0} (particle 0); the analysis needs one rod diameter", f.diameter[i]),
+                ));
             }
             if !(d0.is_finite() && d0 > 0.0) {
                 return Err(bad("particles/diameter", 0, format!("{d0} must be finite and > 0")));
@@ -175,12 +180,18 @@ pub fn frame_to_snapshot(f: &HoomdFrame, path: &Path, frame: u64) -> Result<Snap
             rod.vy = vy;
         }
         if let Some(ids) = &ids {
-            rod.id = Some(u64::try_from(ids[i]).map_err(|_| bad("log/particles/cell_id", i, format!("{} is negative", ids[i])))?);
+            rod.id = Some(
+                u64::try_from(ids[i])
+                    .map_err(|_| bad("log/particles/cell_id", i, format!("{} is negative", ids[i])))?,
+            );
         }
         if let Some(p) = &parents {
             rod.parent = match p[i] {
                 -1 => None,
-                v => Some(u64::try_from(v).map_err(|_| bad("log/particles/parent_id", i, format!("{v} is neither -1 nor a cell id")))?),
+                v => Some(
+                    u64::try_from(v)
+                        .map_err(|_| bad("log/particles/parent_id", i, format!("{v} is neither -1 nor a cell id")))?,
+                ),
             };
         }
         rods.push(rod);
@@ -215,9 +226,10 @@ fn integers(v: &LogArray, n: usize) -> Result<Vec<i64>, String> {
         LogArray::U32 { data, .. } => data.iter().map(|&x| x as i64).collect(),
         LogArray::U16 { data, .. } => data.iter().map(|&x| x as i64).collect(),
         LogArray::U8 { data, .. } => data.iter().map(|&x| x as i64).collect(),
-        LogArray::U64 { data, .. } => {
-            data.iter().map(|&x| i64::try_from(x).map_err(|_| format!("value {x} is too large"))).collect::<Result<_, _>>()?
-        }
+        LogArray::U64 { data, .. } => data
+            .iter()
+            .map(|&x| i64::try_from(x).map_err(|_| format!("value {x} is too large")))
+            .collect::<Result<_, _>>()?,
         _ => return Err("has a non-integer type, expected integers".into()),
     };
     if v.m() != 1 || out.len() != n {
@@ -314,7 +326,12 @@ pub struct RunData {
 pub fn read_run(path: &Path, indices: &[usize]) -> Result<RunData, RunDirError> {
     let r = RunReader::open(path)?;
     let frames = indices.iter().map(|&k| r.snapshot(k)).collect::<Result<Vec<_>, _>>()?;
-    Ok(RunData { path: r.path().to_path_buf(), indices: indices.to_vec(), frames, lineage: read_lineage_beside(r.path())? })
+    Ok(RunData {
+        path: r.path().to_path_buf(),
+        indices: indices.to_vec(),
+        frames,
+        lineage: read_lineage_beside(r.path())?,
+    })
 }
 
 /// The `lineage.csv` in the directory of `trajectory`, if there is one.

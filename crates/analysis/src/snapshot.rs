@@ -58,6 +58,10 @@ impl Snapshot {
             sy += r.length * r.y;
             sw += r.length;
         }
-        if sw > 0.0 { (sx / sw, sy / sw) } else { (0.0, 0.0) }
+        if sw > 0.0 {
+            (sx / sw, sy / sw)
+        } else {
+            (0.0, 0.0)
+        }
     }
 }

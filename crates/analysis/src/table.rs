@@ -29,7 +29,11 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
     #[error("{file}: cannot read: {source}")]
-    Io { file: String, #[source] source: std::io::Error },
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
     #[error("{file}: empty table (no header line)")]
     NoHeader { file: String },
     #[error("{file}: empty table (header on line {line} but no data rows)")]
@@ -122,12 +126,20 @@ impl Cell<'_> {
     }
     /// A finite real, or `None` for an empty field.
     pub fn real_or_empty(&self) -> Result<Option<f64>, TableError> {
-        if self.value.is_empty() { Ok(None) } else { self.real().map(Some) }
+        if self.value.is_empty() {
+            Ok(None)
+        } else {
+            self.real().map(Some)
+        }
     }
     /// A strictly positive finite real.
     pub fn positive(&self) -> Result<f64, TableError> {
         let v = self.real()?;
-        if v > 0.0 { Ok(v) } else { Err(self.range(format!("{v} must be > 0"))) }
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.range(format!("{v} must be > 0")))
+        }
     }
     pub fn range(&self, message: String) -> TableError {
         TableError::OutOfRange { file: self.file.into(), line: self.line, column: self.column.into(), message }
@@ -138,7 +150,11 @@ impl Cell<'_> {
     }
     /// A non-negative integer, or `None` for an empty field or `-1`.
     pub fn uint_or_none(&self) -> Result<Option<u64>, TableError> {
-        if self.value.is_empty() || self.value == "-1" { Ok(None) } else { self.uint().map(Some) }
+        if self.value.is_empty() || self.value == "-1" {
+            Ok(None)
+        } else {
+            self.uint().map(Some)
+        }
     }
 }
 
@@ -199,17 +215,31 @@ pub fn parse_rod_table(text: &str, file: &str, diameter: Option<f64>) -> Result<
     let mut n = 0usize;
     for (line, fields) in recs {
         if fields.len() != head.names.len() {
-            return Err(TableError::FieldCount { file: file.into(), line, expected: head.names.len(), found: fields.len() });
+            return Err(TableError::FieldCount {
+                file: file.into(),
+                line,
+                expected: head.names.len(),
+                found: fields.len(),
+            });
         }
         let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
         let mut rod = Rod::new(cell(cx).real()?, cell(cy).real()?, cell(ct).real()?, cell(cl).positive()?);
-        if let Some(c) = cvx { rod.vx = cell(c).real()?; }
-        if let Some(c) = cvy { rod.vy = cell(c).real()?; }
-        if let Some(c) = cid { rod.id = Some(cell(c).uint()?); }
-        if let Some(c) = cpar { rod.parent = cell(c).uint_or_none()?; }
+        if let Some(c) = cvx {
+            rod.vx = cell(c).real()?;
+        }
+        if let Some(c) = cvy {
+            rod.vy = cell(c).real()?;
+        }
+        if let Some(c) = cid {
+            rod.id = Some(cell(c).uint()?);
+        }
+        if let Some(c) = cpar {
+            rod.parent = cell(c).uint_or_none()?;
+        }
         if let Some(c) = call {
             let a = cell(c).uint()?;
-            rod.allele = Some(u32::try_from(a).map_err(|_| cell(c).range(format!("{a} is too large for an allele label")))?);
+            rod.allele =
+                Some(u32::try_from(a).map_err(|_| cell(c).range(format!("{a} is too large for an allele label")))?);
         }
         if let Some(c) = cdi {
             let d = cell(c).positive()?;
@@ -221,7 +251,10 @@ pub fn parse_rod_table(text: &str, file: &str, diameter: Option<f64>) -> Result<
                 Some(_) => {}
             }
         }
-        let frame = match cfr { Some(c) => cell(c).real()?, None => 0.0 };
+        let frame = match cfr {
+            Some(c) => cell(c).real()?,
+            None => 0.0,
+        };
         frames.entry(OrdF64(frame + 0.0)).or_default().push(rod);
         n += 1;
     }
@@ -237,8 +270,12 @@ pub fn parse_rod_table(text: &str, file: &str, diameter: Option<f64>) -> Result<
 struct OrdF64(f64);
 impl Eq for OrdF64 {}
 impl PartialOrd for OrdF64 {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> { Some(self.cmp(o)) }
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
 }
 impl Ord for OrdF64 {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering { self.0.total_cmp(&o.0) }
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
 }

@@ -101,7 +101,13 @@ pub fn link(frames: &[Vec<[f64; 2]>], params: &LinkParams) -> Vec<Track> {
 /// Choose links among candidate `(d², track, point)` pairs: per connected
 /// subnetwork, the assignment minimising Σ d² with `null_cost` per unlinked
 /// track (exhaustive branch and bound, as trackpy's `SubnetLinker`).
-fn assign(pairs: &[(f64, usize, usize)], ntracks: usize, npoints: usize, null_cost: f64, max_subnet: usize) -> Vec<(usize, usize)> {
+fn assign(
+    pairs: &[(f64, usize, usize)],
+    ntracks: usize,
+    npoints: usize,
+    null_cost: f64,
+    max_subnet: usize,
+) -> Vec<(usize, usize)> {
     // Union–find over nodes: tracks 0..ntracks, points ntracks...
     let mut parent: Vec<usize> = (0..ntracks + npoints).collect();
     fn root(p: &mut [usize], mut a: usize) -> usize {
@@ -277,7 +283,8 @@ pub struct FrameDefects {
 impl FrameDefects {
     /// Record `defects` of a frame, sampling `fields` (if given) at each core.
     pub fn new(time: f64, center: (f64, f64), defects: Vec<Defect>, fields: Option<&Fields>) -> Self {
-        let v_field = defects.iter().map(|d| fields.and_then(|f| f.velocity_at(d.x, d.y)).map(|(a, b)| [a, b])).collect();
+        let v_field =
+            defects.iter().map(|d| fields.and_then(|f| f.velocity_at(d.x, d.y)).map(|(a, b)| [a, b])).collect();
         FrameDefects { time, center, defects, v_field }
     }
 }

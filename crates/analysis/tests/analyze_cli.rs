@@ -123,7 +123,8 @@ fn full_analysis_writes_every_documented_output() {
     let dir = tmp("cli-all");
     write_run(&dir, &frames, &heap_lineage(8));
     let out = dir.join("out");
-    let text = run(&[dir.to_str().unwrap(), "--out", out.to_str().unwrap(), "--ensemble", "2", "--json", "-q"]).unwrap();
+    let text =
+        run(&[dir.to_str().unwrap(), "--out", out.to_str().unwrap(), "--ensemble", "2", "--json", "-q"]).unwrap();
     let s: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(s, serde_json::from_str::<Value>(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap());
     let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/ANALYSIS.md")).unwrap();
@@ -144,7 +145,24 @@ fn full_analysis_writes_every_documented_output() {
             }
         }
     }
-    for f in ["frames.csv", "defects.csv", "tracks.csv", "msd_plus.csv", "msd_minus.csv", "order.csv", "tau_cells.csv", "tau_time.csv", "mixing.csv", "ftle.csv", "params.json", "summary.json", "grids/frame_2/S.npy", "grids/frame_2/S.json", "grids/ftle_0_2/ftle.npy", "distributions/plus_heading_angle.csv"] {
+    for f in [
+        "frames.csv",
+        "defects.csv",
+        "tracks.csv",
+        "msd_plus.csv",
+        "msd_minus.csv",
+        "order.csv",
+        "tau_cells.csv",
+        "tau_time.csv",
+        "mixing.csv",
+        "ftle.csv",
+        "params.json",
+        "summary.json",
+        "grids/frame_2/S.npy",
+        "grids/frame_2/S.json",
+        "grids/ftle_0_2/ftle.npy",
+        "distributions/plus_heading_angle.csv",
+    ] {
         assert!(files.iter().any(|g| g == f), "{f} missing; have {files:?}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -154,7 +172,11 @@ fn walk(d: &std::path::Path) -> Vec<std::path::PathBuf> {
     let mut v = vec![];
     for e in std::fs::read_dir(d).unwrap() {
         let p = e.unwrap().path();
-        if p.is_dir() { v.extend(walk(&p)) } else { v.push(p) }
+        if p.is_dir() {
+            v.extend(walk(&p))
+        } else {
+            v.push(p)
+        }
     }
     v
 }
@@ -200,7 +222,10 @@ fn malformed_input_is_exit_code_2_naming_file_line_and_column() {
     let mut frames = defect_run(1.4, 8, 2);
     frames[1].rods[5].x = f64::NAN;
     write_run(&run_dir, &frames, &heap_lineage(8));
-    bad(&["order", run_dir.to_str().unwrap(), "--json"], &["trajectory.gsd", "frame 1", "particles/position", "particle 5"]);
+    bad(
+        &["order", run_dir.to_str().unwrap(), "--json"],
+        &["trajectory.gsd", "frame 1", "particles/position", "particle 5"],
+    );
     let frames = defect_run(1.4, 8, 2);
     write_run(&run_dir, &frames, &heap_lineage(8));
     std::fs::write(run_dir.join("lineage.csv"), "cell_id,parent_id\n0,\n1,0\n2,9\n").unwrap();

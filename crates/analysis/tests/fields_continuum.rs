@@ -12,7 +12,8 @@ use fields_common::{aligned_disk, snap, Rng};
 fn kernel_integrates_to_rod_area() {
     for &(theta, len) in &[(0.0, 1.0), (0.7, 0.6), (2.3, 1.4)] {
         let rod = Rod::new(0.03, -0.02, theta, len);
-        let f = compute_fields(&snap(vec![rod], 0.1), &FieldParams { spacing_over_d0: 0.5, ..Default::default() }).unwrap();
+        let f =
+            compute_fields(&snap(vec![rod], 0.1), &FieldParams { spacing_over_d0: 0.5, ..Default::default() }).unwrap();
         let h2 = f.spec.spacing * f.spec.spacing;
         let integral: f64 = f.density.iter().sum::<f64>() * h2;
         let want = len * 0.1;
@@ -33,7 +34,8 @@ fn grid_sums_match_brute_force() {
     let mut rng = Rng(7);
     let rods: Vec<Rod> = (0..60)
         .map(|_| {
-            let mut r = Rod::new(3.0 * rng.uniform(), 2.0 * rng.uniform(), 6.3 * rng.uniform(), 0.5 + 0.5 * rng.uniform());
+            let mut r =
+                Rod::new(3.0 * rng.uniform(), 2.0 * rng.uniform(), 6.3 * rng.uniform(), 0.5 + 0.5 * rng.uniform());
             r.vx = rng.normal();
             r.vy = rng.normal();
             r
@@ -56,7 +58,9 @@ fn grid_sums_match_brute_force() {
                 vy += h * r.vy;
             }
             let k = f.spec.index(i, j);
-            for (a, b) in [(rho, f.density[k]), (qxx, f.qxx_raw[k]), (qxy, f.qxy_raw[k]), (vx, f.vx_raw[k]), (vy, f.vy_raw[k])] {
+            for (a, b) in
+                [(rho, f.density[k]), (qxx, f.qxx_raw[k]), (qxy, f.qxy_raw[k]), (vx, f.vx_raw[k]), (vy, f.vy_raw[k])]
+            {
                 worst = worst.max((a - b).abs());
             }
         }
@@ -123,7 +127,8 @@ fn deterministic_across_thread_counts() {
     let mut rng = Rng(99);
     let rods: Vec<Rod> = (0..400)
         .map(|_| {
-            let mut r = Rod::new(6.0 * rng.uniform(), 6.0 * rng.uniform(), 6.3 * rng.uniform(), 0.5 + 0.5 * rng.uniform());
+            let mut r =
+                Rod::new(6.0 * rng.uniform(), 6.0 * rng.uniform(), 6.3 * rng.uniform(), 0.5 + 0.5 * rng.uniform());
             r.vx = rng.normal();
             r
         })
@@ -134,8 +139,14 @@ fn deterministic_across_thread_counts() {
         pool.install(|| compute_fields(&s, &FieldParams::default()).unwrap())
     };
     let (a, b) = (run(1), run(3));
-    assert_eq!(a.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
-    assert_eq!(a.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), b.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(
+        a.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.density.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        a.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.vx_raw.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
 }
 
 /// Timing of a 25,000-rod frame (aspect ratio 10, d0 = 0.1, radius ≈ 25).

@@ -95,7 +95,10 @@ fn gridded_uniform_dilation_is_zero_relative() {
         .collect();
     let frames: Vec<(f64, &_)> = times.iter().copied().zip(fields.iter()).collect();
     let r = ftle_of_frames(&frames, 4, 0.05).unwrap();
-    eprintln!("gridded dilation: n {} mean {:.4} rate {:.4} relative {:.4} std {:.4}", r.n, r.mean, r.dilation_rate, r.mean_relative, r.std);
+    eprintln!(
+        "gridded dilation: n {} mean {:.4} rate {:.4} relative {:.4} std {:.4}",
+        r.n, r.mean, r.dilation_rate, r.mean_relative, r.std
+    );
     assert!(r.n > 100);
     assert!((r.dilation_rate - c).abs() < 0.02, "mask dilation rate {}", r.dilation_rate);
     assert!((r.mean - c).abs() < 0.02, "raw FTLE {}", r.mean);

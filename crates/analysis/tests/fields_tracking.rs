@@ -3,7 +3,9 @@ mod fields_common;
 
 use colony_analysis::defects::Defect;
 use colony_analysis::msd::{defect_msd, msd, MsdParams};
-use colony_analysis::tracking::{defect_motion, link, link_defects, motion_distributions, FrameDefects, LinkParams, TrackPoint};
+use colony_analysis::tracking::{
+    defect_motion, link, link_defects, motion_distributions, FrameDefects, LinkParams, TrackPoint,
+};
 use fields_common::Rng;
 
 /// Five points on straight lines; point 2 is missing in frame 3 and point 4
@@ -48,20 +50,32 @@ fn linking_recovers_ids_with_memory() {
     let tracks = link(&frames, &LinkParams { max_displacement: 1.0, memory: 0, ..Default::default() });
     assert_eq!(tracks.len(), 6);
     // With too small a search radius nothing links.
-    assert_eq!(link(&frames, &LinkParams { max_displacement: 0.05, memory: 1, ..Default::default() }).len(), frames.iter().map(Vec::len).sum::<usize>());
+    assert_eq!(
+        link(&frames, &LinkParams { max_displacement: 0.05, memory: 1, ..Default::default() }).len(),
+        frames.iter().map(Vec::len).sum::<usize>()
+    );
 }
 
 #[test]
 fn defect_linking_keeps_charges_apart_and_velocities() {
     // A +1/2 and a −1/2 defect cross paths; they must never be linked together.
-    let d = |x: f64, y: f64, charge: f64| Defect { x, y, charge, heading: (charge > 0.0).then_some([1.0, 0.0]), candidates: 16 };
+    let d = |x: f64, y: f64, charge: f64| Defect {
+        x,
+        y,
+        charge,
+        heading: (charge > 0.0).then_some([1.0, 0.0]),
+        candidates: 16,
+    };
     let frames: Vec<Vec<Defect>> =
         (0..6).map(|f| vec![d(0.1 * f as f64, 0.0, 0.5), d(0.5 - 0.1 * f as f64, 0.0, -0.5)]).collect();
     let tracks = link_defects(&frames, &LinkParams::default());
     assert_eq!(tracks.len(), 2);
     assert_eq!(tracks[0].charge, 0.5);
-    assert!(tracks.iter().all(|t| t.points.len() == 6 && t.points.iter().all(|p| frames[p.frame][p.index].charge == t.charge)));
-    let info: Vec<FrameDefects> = (0..6).map(|f| FrameDefects::new(0.5 * f as f64, (-1.0, 0.0), frames[f].clone(), None)).collect();
+    assert!(tracks
+        .iter()
+        .all(|t| t.points.len() == 6 && t.points.iter().all(|p| frames[p.frame][p.index].charge == t.charge)));
+    let info: Vec<FrameDefects> =
+        (0..6).map(|f| FrameDefects::new(0.5 * f as f64, (-1.0, 0.0), frames[f].clone(), None)).collect();
     let rows = defect_motion(&tracks, &info);
     for r in &rows {
         let want = if r.charge > 0.0 { 0.2 } else { -0.2 };

@@ -12,8 +12,13 @@ use fields_common::Rng;
 
 fn python() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py = std::env::var_os("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|| root.join(".venv-test/bin/python"));
-    assert!(py.exists(), "Python interpreter {} not found: run scripts/setup-python.sh trackpy (or set COLONY_TEST_PYTHON)", py.display());
+    let py =
+        std::env::var_os("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|| root.join(".venv-test/bin/python"));
+    assert!(
+        py.exists(),
+        "Python interpreter {} not found: run scripts/setup-python.sh trackpy (or set COLONY_TEST_PYTHON)",
+        py.display()
+    );
     py
 }
 
@@ -74,7 +79,11 @@ fn linking_matches_trackpy() {
         .output()
         .expect("run python");
     std::fs::remove_dir_all(&dir).ok();
-    assert!(out.status.success(), "trackpy failed (run scripts/setup-python.sh trackpy): {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "trackpy failed (run scripts/setup-python.sh trackpy): {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let theirs: Vec<usize> = String::from_utf8(out.stdout)
         .unwrap()
         .lines()
@@ -112,7 +121,10 @@ fn partition_matches(
     for (r, key) in rows.iter().enumerate() {
         let a = our_id[key];
         if *map.entry(a).or_insert(theirs[r]) != theirs[r] || *back.entry(theirs[r]).or_insert(a) != a {
-            return Err(format!("row {r} (frame {}, {:?}): our track {a} vs trackpy particle {}", key.0, frames[key.0][key.1], theirs[r]));
+            return Err(format!(
+                "row {r} (frame {}, {:?}): our track {a} vs trackpy particle {}",
+                key.0, frames[key.0][key.1], theirs[r]
+            ));
         }
     }
     Ok(())

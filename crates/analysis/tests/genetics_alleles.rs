@@ -69,7 +69,11 @@ fn half_blue_disk_gives_4_over_pi_r() {
         let c = contact_line(&snap, &labels, d / 5.0).unwrap();
         let h0 = c.c_by / c.a_b;
         assert!((c.c_by - 2.0 * radius).abs() < 0.01 * 2.0 * radius, "angle {a}: C {}", c.c_by);
-        assert!((c.a_b - PI * radius * radius / 2.0).abs() < 0.02 * PI * radius * radius / 2.0, "angle {a}: A_B {}", c.a_b);
+        assert!(
+            (c.a_b - PI * radius * radius / 2.0).abs() < 0.02 * PI * radius * radius / 2.0,
+            "angle {a}: A_B {}",
+            c.a_b
+        );
         assert!((h0 - expect).abs() < 0.02 * expect, "angle {a}: H0 {h0} vs {expect}");
     }
 }
@@ -143,7 +147,11 @@ fn three_frames() -> (Vec<Snapshot>, Lineage) {
     recs.extend((0..120).map(|q| LineageRecord::new(100 + q, Some(q / 2))));
     recs.extend((0..240).map(|q| LineageRecord::new(300 + q, Some(100 + q / 2))));
     let lin = Lineage::from_records(recs, MissingParents::Error, "test", None).unwrap();
-    let f0 = Snapshot::new((0..60).map(|k| Rod { id: Some(k), ..Rod::new(k as f64 * 0.2, 0.0, 0.0, 0.5) }).collect(), d, 0.0);
+    let f0 = Snapshot::new(
+        (0..60).map(|k| Rod { id: Some(k), ..Rod::new(k as f64 * 0.2, 0.0, 0.0, 0.5) }).collect(),
+        d,
+        0.0,
+    );
     let (nc, nr) = (12, 10);
     let mut f1 = Vec::new();
     let mut f2 = Vec::new();
@@ -213,11 +221,17 @@ fn ensemble_statistics() {
     let mut csv = Vec::new();
     write_mixing_csv(&res, &mut csv).unwrap();
     let csv = String::from_utf8(csv).unwrap();
-    assert!(csv.starts_with("time,n_cells,n_labelled,H0,H0_sd,H0_pairs,H0_pairs_sd,blue_fraction\n1,120,120,"), "{csv}");
+    assert!(
+        csv.starts_with("time,n_cells,n_labelled,H0,H0_sd,H0_pairs,H0_pairs_sd,blue_fraction\n1,120,120,"),
+        "{csv}"
+    );
     assert_eq!(csv.lines().count(), 3);
     // Errors.
     let few = MixingParams { n_min: 1000, ..p.clone() };
-    assert_eq!(heterozygosity_ensemble(&frames, &lin, &few), Err(MixingError::TooFewCells { n_min: 1000, largest: 240 }));
+    assert_eq!(
+        heterozygosity_ensemble(&frames, &lin, &few),
+        Err(MixingError::TooFewCells { n_min: 1000, largest: 240 })
+    );
     let mut bad = frames.clone();
     bad[2].rods[7].id = Some(9999);
     assert!(matches!(heterozygosity_ensemble(&bad, &lin, &p), Err(MixingError::UnknownCell { id: 9999, .. })));
@@ -235,7 +249,10 @@ fn timing_25k_rods() {
     let rods: Vec<Rod> = (0..n)
         .map(|i| {
             let (r, a) = (radius * unit_f64(4 * i).sqrt(), 2.0 * PI * unit_f64(4 * i + 1));
-            Rod { id: Some(i), ..Rod::new(r * a.cos(), r * a.sin(), PI * unit_f64(4 * i + 2), 0.5 + 0.5 * unit_f64(4 * i + 3)) }
+            Rod {
+                id: Some(i),
+                ..Rod::new(r * a.cos(), r * a.sin(), PI * unit_f64(4 * i + 2), 0.5 + 0.5 * unit_f64(4 * i + 3))
+            }
         })
         .collect();
     let snap = Snapshot::new(rods, 0.1, 0.0);
@@ -248,6 +265,8 @@ fn timing_25k_rods() {
     let t_order = t.elapsed();
     eprintln!(
         "25k rods: one H0 + H0_pairs (h = d0/5) {t_mix:?} (H0 {:?}, pairs {}), order r_max 5 {t_order:?} ({} pairs)",
-        m.h0, m.touching_pairs, o.g_n.pairs.iter().sum::<u64>()
+        m.h0,
+        m.touching_pairs,
+        o.g_n.pairs.iter().sum::<u64>()
     );
 }

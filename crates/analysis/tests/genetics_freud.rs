@@ -50,7 +50,8 @@ const _: () = assert!(BOX - 2.0 * RADIUS > R_MAX && R_MAX < BOX / 2.0);
 
 fn python() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py = std::env::var_os("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|| root.join(".venv-test/bin/python"));
+    let py =
+        std::env::var_os("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|| root.join(".venv-test/bin/python"));
     assert!(
         py.exists(),
         "Python interpreter {} not found: run `bash scripts/setup-python.sh trackpy freud-analysis` (or set COLONY_TEST_PYTHON)",
@@ -106,7 +107,8 @@ fn configuration() -> Vec<Rod> {
             continue;
         }
         let (x, y) = ((RADIUS * u) as f32 as f64, (RADIUS * v) as f32 as f64);
-        let theta = 0.35 + 0.8 * (0.6 * x + 0.4 * y).sin() + 0.4 * (0.5 * y).cos() + 0.8 * noise + if flip { PI } else { 0.0 };
+        let theta =
+            0.35 + 0.8 * (0.6 * x + 0.4 * y).sin() + 0.4 * (0.5 * y).cos() + 0.8 * noise + if flip { PI } else { 0.0 };
         rods.push(Rod::new(x, y, theta, 1.0));
     }
     rods
@@ -136,7 +138,12 @@ fn drop_edge_pairs(rods: &mut Vec<Rod>) -> usize {
 }
 
 fn floats(v: &serde_json::Value, key: &str) -> Vec<f64> {
-    v[key].as_array().unwrap_or_else(|| panic!("freud output lacks {key}")).iter().map(|x| x.as_f64().unwrap()).collect()
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("freud output lacks {key}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -219,7 +226,12 @@ fn order_matches_freud() {
     let ds = (f["order"].as_f64().unwrap() - (1.0 + 3.0 * ours.s) / 4.0).abs();
     let d = floats(&f, "director");
     let dphi = (d[1].atan2(d[0]) - ours.director).sin().abs();
-    println!("S = {:.6}, S_freud = {:.6}: |ΔS_freud| {ds:.1e}, max |ΔQ| {dq:.1e}, director {dphi:.1e} rad, |d_z| {:.1e}", ours.s, f["order"], d[2].abs());
+    println!(
+        "S = {:.6}, S_freud = {:.6}: |ΔS_freud| {ds:.1e}, max |ΔQ| {dq:.1e}, director {dphi:.1e} rad, |d_z| {:.1e}",
+        ours.s,
+        f["order"],
+        d[2].abs()
+    );
     assert!(ds < 5e-6 && dq < 5e-6, "S_freud off by {ds}, tensor by {dq}");
     assert!(dphi < 5e-6 && d[2].abs() < 5e-6, "director ({}, {}, {}) vs angle {}", d[0], d[1], d[2], ours.director);
 }

@@ -14,9 +14,18 @@ const HEADER: &str = "cell_id,parent_id,birth_time,division_time,generation,grow
 /// Rows deliberately not in parent-first order.
 fn hand_tree() -> Lineage {
     let rows = [
-        "7,3,2.0,,3,1.0", "8,3,2.0,,3,1.0", "3,1,1.0,2.0,2,1.0", "0,,0.0,0.5,0,1.0", "1,0,0.5,1.0,1,1.0",
-        "2,0,0.5,1.1,1,1.0", "4,1,1.0,,2,1.0", "5,2,1.1,,2,1.0", "6,2,1.1,,2,1.0", "10,,0.0,0.7,0,1.0",
-        "11,10,0.7,,1,1.0", "12,10,0.7,,1,1.0",
+        "7,3,2.0,,3,1.0",
+        "8,3,2.0,,3,1.0",
+        "3,1,1.0,2.0,2,1.0",
+        "0,,0.0,0.5,0,1.0",
+        "1,0,0.5,1.0,1,1.0",
+        "2,0,0.5,1.1,1,1.0",
+        "4,1,1.0,,2,1.0",
+        "5,2,1.1,,2,1.0",
+        "6,2,1.1,,2,1.0",
+        "10,,0.0,0.7,0,1.0",
+        "11,10,0.7,,1,1.0",
+        "12,10,0.7,,1,1.0",
     ];
     parse_lineage_csv(&format!("{HEADER}\r\n{}\r\n", rows.join("\r\n")), "hand.csv").unwrap()
 }
@@ -93,7 +102,8 @@ fn invalid_lineages_are_clear_errors() {
     let e = parse_lineage_csv(&format!("{HEADER}\n0,,0,,0,1\n\n5,3,0,,1,1\n"), "l.csv").unwrap_err();
     assert!(matches!(e, LineageError::MissingParent { line: Some(4), id: 5, parent: 3, .. }), "{e}");
     assert!(e.to_string().contains("l.csv: line 4"), "{e}");
-    let e = parse_lineage_csv(&format!("{HEADER}\n0,,0,,0,1\n1,2,0,,1,1\n2,3,0,,1,1\n3,1,0,,1,1\n"), "l.csv").unwrap_err();
+    let e =
+        parse_lineage_csv(&format!("{HEADER}\n0,,0,,0,1\n1,2,0,,1,1\n2,3,0,,1,1\n3,1,0,,1,1\n"), "l.csv").unwrap_err();
     match e {
         LineageError::Cycle { ids, .. } => {
             let mut ids = ids;
@@ -117,16 +127,25 @@ fn lineage_from_rod_tables() {
     // Cells 1 and 2 are sisters whose mother 0 divided before the first frame.
     let f0 = Snapshot::new(vec![rod(1, Some(0)), rod(2, Some(0))], 0.1, 0.0);
     let f1 = Snapshot::new(vec![rod(2, Some(0)), rod(3, Some(1)), rod(4, Some(1))], 0.1, 1.0);
-    assert!(matches!(Lineage::from_snapshots(&[f0.clone(), f1.clone()], MissingParents::Error), Err(LineageError::MissingParent { parent: 0, .. })));
+    assert!(matches!(
+        Lineage::from_snapshots(&[f0.clone(), f1.clone()], MissingParents::Error),
+        Err(LineageError::MissingParent { parent: 0, .. })
+    ));
     let lin = Lineage::from_snapshots(&[f0.clone(), f1], MissingParents::AddFounders).unwrap();
     assert_eq!(lin.len(), 5);
     let ph = Phylo::new(&lin);
     assert_eq!(ph.tau(lin.node(1).unwrap(), lin.node(2).unwrap()), Some(2));
     assert_eq!(ph.tau(lin.node(3).unwrap(), lin.node(2).unwrap()), Some(3));
     let bad = Snapshot::new(vec![rod(1, Some(7))], 0.1, 1.0);
-    assert!(matches!(Lineage::from_snapshots(&[f0.clone(), bad], MissingParents::AddFounders), Err(LineageError::InconsistentParent { id: 1, .. })));
+    assert!(matches!(
+        Lineage::from_snapshots(&[f0.clone(), bad], MissingParents::AddFounders),
+        Err(LineageError::InconsistentParent { id: 1, .. })
+    ));
     let anon = Snapshot::new(vec![Rod::new(0.0, 0.0, 0.0, 1.0)], 0.1, 2.0);
-    assert!(matches!(Lineage::from_snapshots(&[anon], MissingParents::AddFounders), Err(LineageError::MissingId { rod: 0, .. })));
+    assert!(matches!(
+        Lineage::from_snapshots(&[anon], MissingParents::AddFounders),
+        Err(LineageError::MissingId { rod: 0, .. })
+    ));
 }
 
 /// Random forest: node k's parent is a random earlier node (or none), with a
@@ -270,7 +289,11 @@ fn timing_25k_cells() {
     let pairs: u64 = res.cells.iter().map(|c| c.neighbors as u64).sum::<u64>() / 2;
     eprintln!(
         "lineage nodes {}, cells {}, neighbour pairs {pairs}, Phylo::new {:?}, tau_map {:?}, tau_mean {:?}",
-        lin.len(), snap.rods.len(), t_build, t_map, res.summary.tau_mean
+        lin.len(),
+        snap.rods.len(),
+        t_build,
+        t_map,
+        res.summary.tau_mean
     );
     assert!(t_map.as_secs_f64() < 1.0);
 }

@@ -41,9 +41,18 @@ fn neighbor_list_is_symmetric_and_sorted() {
     let pairs = pairs_within(&p, 0.8).unwrap();
     let nl = NeighborList::from_pairs(p.len(), &pairs);
     for i in 0..p.len() {
-        let mut expect: Vec<u32> = brute(&p, 0.8).iter().filter_map(|&(a, b, _)| {
-            if a as usize == i { Some(b) } else if b as usize == i { Some(a) } else { None }
-        }).collect();
+        let mut expect: Vec<u32> = brute(&p, 0.8)
+            .iter()
+            .filter_map(|&(a, b, _)| {
+                if a as usize == i {
+                    Some(b)
+                } else if b as usize == i {
+                    Some(a)
+                } else {
+                    None
+                }
+            })
+            .collect();
         expect.sort();
         assert_eq!(nl.of(i), &expect[..]);
     }

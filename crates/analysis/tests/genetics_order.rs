@@ -1,7 +1,9 @@
 //! Orientational order against analytic cases and an O(N²) reference.
 
 use colony_analysis::alleles::unit_f64;
-use colony_analysis::order::{correlation_length, nematic_order, orientational_order, pair_sums_brute_force, Curve, OrderError, OrderParams};
+use colony_analysis::order::{
+    correlation_length, nematic_order, orientational_order, pair_sums_brute_force, Curve, OrderError, OrderParams,
+};
 use colony_analysis::{Rod, Snapshot};
 use std::f64::consts::PI;
 
@@ -106,8 +108,14 @@ fn correlated_cloud_has_finite_length_and_bad_params_fail() {
     // (binning over r-weighted bins and finite-cloud edges shift it slightly).
     let xi = res.correlation_length.unwrap();
     assert!((xi - 1.7525 / 4.0).abs() < 0.015, "{xi}");
-    assert!(matches!(orientational_order(&s, &OrderParams { bin_width: 0.0, r_max: 1.0 }), Err(OrderError::BadBins { .. })));
-    assert!(matches!(orientational_order(&s, &OrderParams { bin_width: 2.0, r_max: 1.0 }), Err(OrderError::BadBins { .. })));
+    assert!(matches!(
+        orientational_order(&s, &OrderParams { bin_width: 0.0, r_max: 1.0 }),
+        Err(OrderError::BadBins { .. })
+    ));
+    assert!(matches!(
+        orientational_order(&s, &OrderParams { bin_width: 2.0, r_max: 1.0 }),
+        Err(OrderError::BadBins { .. })
+    ));
     let mut bad = s.clone();
     bad.rods[3].theta = f64::NAN;
     assert_eq!(orientational_order(&bad, &OrderParams::default()), Err(OrderError::NonFiniteAngle(3)));

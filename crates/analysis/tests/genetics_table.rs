@@ -72,7 +72,10 @@ fn diameter_rules() {
     let (e, msg) = err("x,y,theta,length,diameter\n0,0,0,1,0.1\n0,0,0,1,0.2\n", None);
     assert!(matches!(e, TableError::InconsistentDiameter { line: 3, .. }), "{msg}");
     // Argument and column must agree.
-    assert!(matches!(err("x,y,theta,length,diameter\n0,0,0,1,0.1\n", Some(0.2)).0, TableError::InconsistentDiameter { line: 2, .. }));
+    assert!(matches!(
+        err("x,y,theta,length,diameter\n0,0,0,1,0.1\n", Some(0.2)).0,
+        TableError::InconsistentDiameter { line: 2, .. }
+    ));
     assert!(parse_rod_table("x,y,theta,length,diameter\n0,0,0,1,0.1\n", "t", Some(0.1)).is_ok());
     assert!(matches!(err("x,y,theta,length,diameter\n0,0,0,1,0\n", None).0, TableError::OutOfRange { line: 2, .. }));
     assert!(matches!(err("x,y,theta,length\n0,0,0,1\n", Some(-1.0)).0, TableError::OutOfRange { .. }));
@@ -80,7 +83,10 @@ fn diameter_rules() {
 
 #[test]
 fn other_malformed_rows() {
-    assert!(matches!(err("x,y,theta,length\n0,0,0\n", Some(0.1)).0, TableError::FieldCount { line: 2, expected: 4, found: 3, .. }));
+    assert!(matches!(
+        err("x,y,theta,length\n0,0,0\n", Some(0.1)).0,
+        TableError::FieldCount { line: 2, expected: 4, found: 3, .. }
+    ));
     assert!(matches!(err("x,y,theta,length\n0,0,0,-1\n", Some(0.1)).0, TableError::OutOfRange { line: 2, .. }));
     assert!(matches!(err("x,y,x,theta,length\n0,0,0,0,1\n", Some(0.1)).0, TableError::DuplicateColumn { line: 1, .. }));
     let (e, msg) = err("x,y,theta,length,id\n0,0,0,1,1.5\n", Some(0.1));

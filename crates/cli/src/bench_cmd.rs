@@ -28,7 +28,15 @@ pub fn command() -> Command {
 
 fn list(m: &ArgMatches, name: &str) -> Result<Vec<usize>> {
     let s: &String = m.get_one(name).unwrap();
-    s.split(',').filter(|t| !t.trim().is_empty()).map(|t| t.trim().parse::<usize>().map_err(|_| crate::UsageError(format!("--{name}: `{t}` is not a non-negative integer")).into())).filter(|r: &Result<usize>| !matches!(r, Ok(0))).collect()
+    s.split(',')
+        .filter(|t| !t.trim().is_empty())
+        .map(|t| {
+            t.trim()
+                .parse::<usize>()
+                .map_err(|_| crate::UsageError(format!("--{name}: `{t}` is not a non-negative integer")).into())
+        })
+        .filter(|r: &Result<usize>| !matches!(r, Ok(0)))
+        .collect()
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -78,7 +86,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     let threads = list(m, "threads-list")?;
     let p = Params { aspect_ratio: a, ..Params::default() };
     p.validate().map_err(|e| crate::UsageError(e.to_string()))?;
-    println!("colony bench — {} — aspect ratio {a}, stiffness ratio {:e}", colony_sim::run::output::rfc3339(std::time::SystemTime::now()), p.stiffness_ratio);
+    println!(
+        "colony bench — {} — aspect ratio {a}, stiffness ratio {:e}",
+        colony_sim::run::output::rfc3339(std::time::SystemTime::now()),
+        p.stiffness_ratio
+    );
     let mut srows = Vec::new();
     for n in list(m, "static")? {
         let base = static_colony(n, &p);
@@ -98,7 +110,14 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
                     f.compute(c, list, sim.law());
                     times.push(t0.elapsed().as_secs_f64());
                 }
-                StaticRow { n: c.len(), threads: t, pairs: list.pairs.len(), contacts: f.contacts, force_s: median(times), rebuild_s }
+                StaticRow {
+                    n: c.len(),
+                    threads: t,
+                    pairs: list.pairs.len(),
+                    contacts: f.contacts,
+                    force_s: median(times),
+                    rebuild_s,
+                }
             });
             println!(
                 "static  N = {:>6}  threads {}  pairs {:>7}  touching {:>7}  force pass {:>8.3} ms  → {:>6.1} M pair evaluations/s  ({:.1} ns per rod)  rebuild {:.1} ms",
@@ -117,7 +136,8 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     }
     let mut grows = Vec::new();
     let (sizes, threads) = (list(m, "grow")?, &threads);
-    let runs: Vec<(usize, IntegratorKind, usize)> = sizes.iter().flat_map(|&n| kinds.iter().flat_map(move |&k| threads.iter().map(move |&t| (n, k, t)))).collect();
+    let runs: Vec<(usize, IntegratorKind, usize)> =
+        sizes.iter().flat_map(|&n| kinds.iter().flat_map(move |&k| threads.iter().map(move |&t| (n, k, t)))).collect();
     for (n, kind, t) in runs {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build()?;
         let q = Params { max_cells: n as u64, integrator: kind, ..p.clone() };
@@ -125,7 +145,16 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
             let mut sim = Simulation::new(q.clone(), initial_state(&q)?);
             let t0 = Instant::now();
             sim.advance_to(q.max_time, n)?;
-            Ok(GrowRow { integrator: sim.integrator().name(), n, threads: t, wall_s: t0.elapsed().as_secs_f64(), steps: sim.stats.steps, sim_time: sim.state.time, final_dt: sim.stats.last_dt, pair_evaluations: sim.stats.pair_evaluations })
+            Ok(GrowRow {
+                integrator: sim.integrator().name(),
+                n,
+                threads: t,
+                wall_s: t0.elapsed().as_secs_f64(),
+                steps: sim.stats.steps,
+                sim_time: sim.state.time,
+                final_dt: sim.stats.last_dt,
+                pair_evaluations: sim.stats.pair_evaluations,
+            })
         })?;
         println!(
             "grow    {:<8}  1 → {:>6}  threads {}  wall {:>8.1} s  steps {:>9}  t = {:.3} l0/g  final dt {:.2e}  {:.0} steps/s  {:.1} M pair evaluations/s",

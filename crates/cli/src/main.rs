@@ -30,12 +30,21 @@ fn cli() -> Command {
         .about("Growing colonies of rod-shaped bacteria as active nematics: simulation and analysis")
         .subcommand_required(true)
         .arg_required_else_help(true)
-        .arg(Arg::new("threads").long("threads").global(true).value_parser(clap::value_parser!(usize)).help("worker threads (default: RAYON_NUM_THREADS, else all cores)").action(ArgAction::Set))
+        .arg(
+            Arg::new("threads")
+                .long("threads")
+                .global(true)
+                .value_parser(clap::value_parser!(usize))
+                .help("worker threads (default: RAYON_NUM_THREADS, else all cores)")
+                .action(ArgAction::Set),
+        )
         .subcommand(run_cmd::command())
         .subcommand(sweep_cmd::command())
         .subcommand(bench_cmd::command())
         .subcommand(validate_cmd::command())
-        .subcommand(<colony_analysis::AnalyzeArgs as clap::Args>::augment_args(Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE")))
+        .subcommand(<colony_analysis::AnalyzeArgs as clap::Args>::augment_args(
+            Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE"),
+        ))
         .subcommand(colony_figures::figures_command())
         .subcommand(colony_figures::report_command())
         .subcommand(colony_figures::movie_command())
@@ -65,9 +74,17 @@ fn main() -> ExitCode {
         Some(("sweep", m)) => sweep_cmd::execute(m),
         Some(("bench", m)) => bench_cmd::execute(m).map(|()| 0),
         Some(("validate-integrators", m)) => validate_cmd::execute(m).map(|()| 0),
-        Some(("analyze", m)) => <colony_analysis::AnalyzeArgs as clap::FromArgMatches>::from_arg_matches(m).map_err(anyhow::Error::from).and_then(|a| {
-            colony_analysis::run_cli(a).map(|()| 0).map_err(|e| if e.is_bad_input() { UsageError(e.to_string()).into() } else { anyhow::Error::new(e) })
-        }),
+        Some(("analyze", m)) => <colony_analysis::AnalyzeArgs as clap::FromArgMatches>::from_arg_matches(m)
+            .map_err(anyhow::Error::from)
+            .and_then(|a| {
+                colony_analysis::run_cli(a).map(|()| 0).map_err(|e| {
+                    if e.is_bad_input() {
+                        UsageError(e.to_string()).into()
+                    } else {
+                        anyhow::Error::new(e)
+                    }
+                })
+            }),
         Some(("figures", m)) => Ok(colony_figures::run_figures(m)),
         Some(("report", m)) => Ok(colony_figures::run_report(m)),
         Some(("movie", m)) => Ok(colony_figures::run_movie(m)),

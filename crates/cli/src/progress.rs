@@ -22,14 +22,20 @@ impl Reporter {
         let by_cells = wall * (((p.max_cells as f64) / (p.cells.max(1) as f64)).powf(1.6) - 1.0);
         let by_time = if p.time > 0.0 { wall * (p.max_time - p.time) / p.time } else { f64::INFINITY };
         let eta = by_cells.min(by_time).max(0.0);
-        let frac = ((p.cells.max(1) as f64).ln() / (p.max_cells.max(2) as f64).ln()).max(p.time / p.max_time).clamp(0.0, 1.0);
+        let frac =
+            ((p.cells.max(1) as f64).ln() / (p.max_cells.max(2) as f64).ln()).max(p.time / p.max_time).clamp(0.0, 1.0);
         if self.tty {
             let width = 24;
             let filled = (frac * width as f64) as usize;
             let bar: String = "#".repeat(filled) + &"-".repeat(width - filled);
             eprint!(
                 "\r[{bar}] {:>7}/{} cells  t = {:.3}  {:.0} steps/s  dt {:.1e}  ETA ~{}   ",
-                p.cells, p.max_cells, p.time, p.steps_per_second, p.last_dt, fmt_secs(eta)
+                p.cells,
+                p.max_cells,
+                p.time,
+                p.steps_per_second,
+                p.last_dt,
+                fmt_secs(eta)
             );
             let _ = std::io::stderr().flush();
         } else if self.last_line.map_or(true, |t| t.elapsed().as_secs_f64() >= 10.0) {

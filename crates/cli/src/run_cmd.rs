@@ -24,10 +24,36 @@ pub fn command() -> Command {
              Precedence: built-in defaults < --config FILE.toml < flags. Unknown keys, wrong types and\n\
              out-of-range values are errors (exit code 2) and nothing is written.",
         )
-        .arg(Arg::new("config").long("config").value_name("FILE.toml").value_parser(clap::value_parser!(PathBuf)).help("TOML file of parameters (same names as the flags, with underscores)"))
-        .arg(Arg::new("out").long("out").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).help(format!("output directory [default: {DEFAULT_OUT}]")))
-        .arg(Arg::new("force").long("force").action(ArgAction::SetTrue).help("replace the outputs of an existing run in --out"))
-        .arg(Arg::new("resume").long("resume").value_name("DIR").value_parser(clap::value_parser!(PathBuf)).conflicts_with_all(["config", "out", "force"]).help("continue the killed run in DIR from its last checkpoint (bit-identical to an uninterrupted run)"))
+        .arg(
+            Arg::new("config")
+                .long("config")
+                .value_name("FILE.toml")
+                .value_parser(clap::value_parser!(PathBuf))
+                .help("TOML file of parameters (same names as the flags, with underscores)"),
+        )
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .value_parser(clap::value_parser!(PathBuf))
+                .help(format!("output directory [default: {DEFAULT_OUT}]")),
+        )
+        .arg(
+            Arg::new("force")
+                .long("force")
+                .action(ArgAction::SetTrue)
+                .help("replace the outputs of an existing run in --out"),
+        )
+        .arg(
+            Arg::new("resume")
+                .long("resume")
+                .value_name("DIR")
+                .value_parser(clap::value_parser!(PathBuf))
+                .conflicts_with_all(["config", "out", "force"])
+                .help(
+                    "continue the killed run in DIR from its last checkpoint (bit-identical to an uninterrupted run)",
+                ),
+        )
         .arg(Arg::new("quiet").long("quiet").short('q').action(ArgAction::SetTrue).help("no progress output"));
     for f in FIELDS {
         if f.name == "initial_csv" {
@@ -38,7 +64,14 @@ pub fn command() -> Command {
         if f.name == "initial" {
             help.push_str("; or a path to a CSV of rods (x, y, theta, length), which implies csv");
         }
-        c = c.arg(Arg::new(f.name).allow_hyphen_values(true).long(Box::leak(flag(f.name).into_boxed_str()) as &str).value_name("VALUE").help(help).conflicts_with("resume"));
+        c = c.arg(
+            Arg::new(f.name)
+                .allow_hyphen_values(true)
+                .long(Box::leak(flag(f.name).into_boxed_str()) as &str)
+                .value_name("VALUE")
+                .help(help)
+                .conflicts_with("resume"),
+        );
     }
     c
 }
@@ -62,7 +95,8 @@ fn toml_value(text: &str) -> toml::Value {
 pub fn params_from(m: &ArgMatches) -> Result<Params> {
     let mut table = toml::Table::new();
     if let Some(path) = m.get_one::<PathBuf>("config") {
-        let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("cannot read config {}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| UsageError(format!("cannot read config {}: {e}", path.display())))?;
         table = text.parse::<toml::Table>().map_err(|e| {
             let line = e.span().map(|s| text[..s.start].lines().count().max(1)).unwrap_or(1);
             UsageError(format!("{}:{line}: {}", path.display(), e.message()))
@@ -70,7 +104,8 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     }
     for f in FIELDS {
         if let Some(v) = m.try_get_one::<String>(f.name).ok().flatten() {
-            if f.name == "initial" && !["single", "plus-half-defect", "minus-half-defect", "csv"].contains(&v.as_str()) {
+            if f.name == "initial" && !["single", "plus-half-defect", "minus-half-defect", "csv"].contains(&v.as_str())
+            {
                 table.insert("initial".into(), toml::Value::String("csv".into()));
                 table.insert("initial_csv".into(), toml::Value::String(v.clone()));
                 continue;
@@ -91,7 +126,11 @@ fn prepare_out(out: &Path, force: bool) -> Result<()> {
         }
         let nonempty = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false);
         if nonempty && !force {
-            return Err(UsageError(format!("output directory {} is not empty (use --force to replace its run, or --resume to continue it)", out.display())).into());
+            return Err(UsageError(format!(
+                "output directory {} is not empty (use --force to replace its run, or --resume to continue it)",
+                out.display()
+            ))
+            .into());
         }
         for f in outputs {
             let p = out.join(f);
@@ -115,7 +154,12 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     };
     let summary = if let Some(dir) = m.get_one::<PathBuf>("resume") {
         if !dir.join(output::CHECKPOINT).exists() {
-            return Err(UsageError(format!("--resume {}: no {} there (not a colony run directory?)", dir.display(), output::CHECKPOINT)).into());
+            return Err(UsageError(format!(
+                "--resume {}: no {} there (not a colony run directory?)",
+                dir.display(),
+                output::CHECKPOINT
+            ))
+            .into());
         }
         run::resume(dir, &mut cb)?
     } else {
@@ -125,7 +169,15 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from(DEFAULT_OUT));
         prepare_out(&out, m.get_flag("force"))?;
         if !quiet {
-            eprintln!("colony run: aspect ratio {}, stiffness ratio {:e}, up to {} cells, seed {}, {} threads → {}", params.aspect_ratio, params.stiffness_ratio, params.max_cells, params.seed, rayon::current_num_threads(), out.display());
+            eprintln!(
+                "colony run: aspect ratio {}, stiffness ratio {:e}, up to {} cells, seed {}, {} threads → {}",
+                params.aspect_ratio,
+                params.stiffness_ratio,
+                params.max_cells,
+                params.seed,
+                rayon::current_num_threads(),
+                out.display()
+            );
         }
         run::start(params, state, &out, &mut cb)?
     };

@@ -87,9 +87,14 @@ fn check_config(out: &Path, plan: &Plan) -> Result<()> {
     let want = plan.config.to_json();
     match std::fs::read(&path) {
         Ok(bytes) => {
-            let have: serde_json::Value = serde_json::from_slice(&bytes).with_context(|| format!("reading {}", path.display()))?;
+            let have: serde_json::Value =
+                serde_json::from_slice(&bytes).with_context(|| format!("reading {}", path.display()))?;
             if have != want {
-                return Err(UsageError(format!("--out {} holds runs made with other settings ({have} here, {want} now): use another --out", out.display())).into());
+                return Err(UsageError(format!(
+                    "--out {} holds runs made with other settings ({have} here, {want} now): use another --out",
+                    out.display()
+                ))
+                .into());
             }
             Ok(())
         }
@@ -111,7 +116,11 @@ fn run_one(key: RunKey, params: &Params, allele_cells: usize) -> Result<Row> {
     let stats = measure::measure(&mut g, allele_cells)?;
     let s = &g.sim.stats;
     // the simulation's counters (prefixed: the implicit integrator has its own `rebuilds`), then the integrator's
-    let mut diag = vec![format!("sim_rebuilds={}", s.rebuilds), format!("sim_pair_evaluations={}", s.pair_evaluations), format!("sim_divisions={}", s.divisions)];
+    let mut diag = vec![
+        format!("sim_rebuilds={}", s.rebuilds),
+        format!("sim_pair_evaluations={}", s.pair_evaluations),
+        format!("sim_divisions={}", s.divisions),
+    ];
     diag.extend(g.sim.integrator().diagnostics().iter().map(|(k, v)| format!("{k}={v}")));
     Ok(Row { key, stats, steps: s.steps, wall_s: g.wall_s, diagnostics: diag.join(";") })
 }
@@ -121,7 +130,12 @@ fn run_one(key: RunKey, params: &Params, allele_cells: usize) -> Result<Row> {
 /// Plain threads, not a rayon `par_iter`: a rayon worker that waits on another pool
 /// steals more jobs meanwhile, which would start runs beyond `threads` and inflate
 /// every wall time. `done(result)` is called as each run ends, from its worker thread.
-fn run_all(jobs: &[&(RunKey, Params)], threads: usize, allele_cells: usize, done: &(dyn Fn(RunKey, Result<Row>) + Sync)) {
+fn run_all(
+    jobs: &[&(RunKey, Params)],
+    threads: usize,
+    allele_cells: usize,
+    done: &(dyn Fn(RunKey, Result<Row>) + Sync),
+) {
     let next = AtomicUsize::new(0);
     std::thread::scope(|scope| {
         for _ in 0..threads.clamp(1, jobs.len().max(1)) {
@@ -152,7 +166,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         set: strings(m, "set"),
         implicit_set: strings(m, "implicit-set"),
         explicit_set: strings(m, "explicit-set"),
-        reference: if m.get_one::<String>("reference").map(String::as_str) == Some("implicit") { record::Side::Implicit } else { record::Side::Explicit },
+        reference: if m.get_one::<String>("reference").map(String::as_str) == Some("implicit") {
+            record::Side::Implicit
+        } else {
+            record::Side::Explicit
+        },
     })?;
     let out = m.get_one::<PathBuf>("out").expect("required");
     check_config(out, &plan)?;
@@ -175,7 +193,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     let failures = Mutex::new(Vec::new());
     let done = |key: RunKey, result: Result<Row>| {
         let result = result.and_then(|row| {
-            appender.lock().expect("no writer panicked").append(&row).with_context(|| format!("appending to {}", runs_path.display()))?;
+            appender
+                .lock()
+                .expect("no writer panicked")
+                .append(&row)
+                .with_context(|| format!("appending to {}", runs_path.display()))?;
             Ok(row)
         });
         let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
@@ -197,6 +219,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     if failures.is_empty() {
         Ok(())
     } else {
-        Err(anyhow!("{} of {} runs failed (rerun the same command to retry them): {}", failures.len(), pending.len(), failures.join("; ")))
+        Err(anyhow!(
+            "{} of {} runs failed (rerun the same command to retry them): {}",
+            failures.len(),
+            pending.len(),
+            failures.join("; ")
+        ))
     }
 }

@@ -14,7 +14,8 @@ fn run_ok(args: &[&str]) -> Output {
 }
 
 /// A small, fast colony: aspect ratio 5, 40 cells.
-const SMALL: &[&str] = &["run", "-q", "--aspect-ratio", "5", "--max-cells", "40", "--frame-interval", "0.1", "--seed", "3"];
+const SMALL: &[&str] =
+    &["run", "-q", "--aspect-ratio", "5", "--max-cells", "40", "--frame-interval", "0.1", "--seed", "3"];
 
 fn small_run(dir: &Path, extra: &[&str]) -> PathBuf {
     let out = dir.join("run");
@@ -151,7 +152,11 @@ fn same_seed_same_colony_with_one_and_two_threads() {
 }
 
 fn frames_in(run_json: &Path) -> u64 {
-    std::fs::read(run_json).ok().and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok()).and_then(|v| v["frames"].as_u64()).unwrap_or(0)
+    std::fs::read(run_json)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .and_then(|v| v["frames"].as_u64())
+        .unwrap_or(0)
 }
 
 #[test]
@@ -188,7 +193,10 @@ fn killed_runs_resume_bit_identically() {
     }
     assert!(child.wait().unwrap().success());
     assert!(resumes >= 1, "the run finished before the first kill");
-    assert!(gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")), "trajectory differs after {resumes} resumes");
+    assert!(
+        gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")),
+        "trajectory differs after {resumes} resumes"
+    );
     assert!(read(&reference.join("lineage.csv")) == read(&killed.join("lineage.csv")), "lineage differs");
     let a = json(&reference.join("run.json"));
     let b = json(&killed.join("run.json"));
@@ -225,7 +233,10 @@ fn bad_input_is_exit_code_2_with_the_field_named_and_nothing_written() {
     expect_usage_error(&["run", "--stiffness-ratio", "-1e-7", "--out", o], "stiffness_ratio");
     expect_usage_error(&["run", "--max-time", "-1", "--out", o], "max_time");
     expect_usage_error(&["run", "--max-cells", "abc", "--out", o], "max_cells");
-    expect_usage_error(&["run", "--initial", tmp.path().join("missing.csv").to_str().unwrap(), "--out", o], "missing.csv");
+    expect_usage_error(
+        &["run", "--initial", tmp.path().join("missing.csv").to_str().unwrap(), "--out", o],
+        "missing.csv",
+    );
     let csv = tmp.path().join("rods.csv");
     std::fs::write(&csv, "x,y,theta,length\n0,0,0,0.5\n1,oops,0,0.5\n").unwrap();
     expect_usage_error(&["run", "--initial", csv.to_str().unwrap(), "--out", o], "rods.csv:3: column `y`");
@@ -246,7 +257,18 @@ fn initial_conditions_from_csv_and_defect_patches() {
     let csv = tmp.path().join("rods.csv");
     std::fs::write(&csv, "x,y,theta,length\n0,0,0,0.6\n0,0.6,1.5707963,0.7\n2,0,0.5,0.9\n").unwrap();
     let out = tmp.path().join("csv");
-    run_ok(&["run", "-q", "--aspect-ratio", "5", "--initial", csv.to_str().unwrap(), "--max-time", "0.2", "--out", out.to_str().unwrap()]);
+    run_ok(&[
+        "run",
+        "-q",
+        "--aspect-ratio",
+        "5",
+        "--initial",
+        csv.to_str().unwrap(),
+        "--max-time",
+        "0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
     let f0 = colony_gsd::hoomd::read_frame(&g, 0).unwrap();
     assert_eq!(f0.n(), 3);
@@ -255,7 +277,18 @@ fn initial_conditions_from_csv_and_defect_patches() {
     assert_eq!(lin.iter().filter(|r| r.parent.is_none()).count(), 3);
     for kind in ["plus-half-defect", "minus-half-defect"] {
         let out = tmp.path().join(kind);
-        run_ok(&["run", "-q", "--initial", kind, "--defect-radius", "1.5", "--max-time", "0.05", "--out", out.to_str().unwrap()]);
+        run_ok(&[
+            "run",
+            "-q",
+            "--initial",
+            kind,
+            "--defect-radius",
+            "1.5",
+            "--max-time",
+            "0.05",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
         let f0 = colony_gsd::hoomd::read_frame(&g, 0).unwrap();
         assert!(f0.n() > 50, "{kind}: {}", f0.n());
@@ -274,8 +307,13 @@ fn initial_conditions_from_csv_and_defect_patches() {
 #[test]
 fn python_gsd_reads_the_trajectory() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py = std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
-    assert!(py.exists(), "Python interpreter {} not found: run scripts/setup-python.sh (or set COLONY_TEST_PYTHON)", py.display());
+    let py =
+        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    assert!(
+        py.exists(),
+        "Python interpreter {} not found: run scripts/setup-python.sh (or set COLONY_TEST_PYTHON)",
+        py.display()
+    );
     let tmp = tempfile::tempdir().unwrap();
     let out = small_run(tmp.path(), &[]);
     let rj = json(&out.join("run.json"));
@@ -308,10 +346,22 @@ with gsd.hoomd.open(path, 'r') as t:
 print("ok")
 "#;
     let o = Command::new(&py)
-        .args(["-c", script, out.join("trajectory.gsd").to_str().unwrap(), &rj["frames"].to_string(), &rj["cells"].to_string(), out.join("lineage.csv").to_str().unwrap()])
+        .args([
+            "-c",
+            script,
+            out.join("trajectory.gsd").to_str().unwrap(),
+            &rj["frames"].to_string(),
+            &rj["cells"].to_string(),
+            out.join("lineage.csv").to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(o.status.success(), "python gsd check failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "python gsd check failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
@@ -319,14 +369,32 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("v");
     let args = |out: &Path, threads: &str| -> Vec<String> {
-        ["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "-q", "--threads", threads, "--out", out.to_str().unwrap()].map(String::from).to_vec()
+        [
+            "validate-integrators",
+            "--cells",
+            "40",
+            "--seeds",
+            "2",
+            "--aspects",
+            "5",
+            "-q",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from)
+        .to_vec()
     };
     let rows = |dir: &Path| -> Vec<Vec<String>> {
         let text = String::from_utf8(read(&dir.join("runs.csv"))).unwrap();
         let mut lines = text.lines();
         let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
         assert_eq!(&header[..4], ["aspect", "seed", "integrator", "gps"]);
-        lines.map(|l| l.split(',').map(String::from).collect::<Vec<_>>()).inspect(|r| assert_eq!(r.len(), header.len(), "{r:?}")).collect()
+        lines
+            .map(|l| l.split(',').map(String::from).collect::<Vec<_>>())
+            .inspect(|r| assert_eq!(r.len(), header.len(), "{r:?}"))
+            .collect()
     };
     let o = colony().args(args(&out, "2")).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -346,12 +414,32 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
             assert!(x.is_finite() && x >= 0.0, "{name} = {x}");
         }
         let col = |n: &str| r[header.iter().position(|h| *h == n).unwrap()].parse::<f64>().unwrap();
-        assert!(col("area_final") > col("area_quarter") && col("overlap_max") >= col("overlap_p95") && col("t_final") > 0.0, "{r:?}");
+        assert!(
+            col("area_final") > col("area_quarter") && col("overlap_max") >= col("overlap_p95") && col("t_final") > 0.0,
+            "{r:?}"
+        );
     }
     // the table: every statistic, both columns, printed to stdout too
     let table = String::from_utf8(read(&out.join("table.md"))).unwrap();
     assert_eq!(String::from_utf8_lossy(&o.stdout), table);
-    for label in ["colony area at N/4", "colony area at N/2", "colony area at N (", "overlap h/d0: mean", "median", "95th percentile", "overlap h/d0: max", "global nematic order S", "⟨cos 2Δθ⟩", "correlation length", "+1/2 defects", "−1/2 defects", "τ̄", "H0", "time to reach N", "wall time"] {
+    for label in [
+        "colony area at N/4",
+        "colony area at N/2",
+        "colony area at N (",
+        "overlap h/d0: mean",
+        "median",
+        "95th percentile",
+        "overlap h/d0: max",
+        "global nematic order S",
+        "⟨cos 2Δθ⟩",
+        "correlation length",
+        "+1/2 defects",
+        "−1/2 defects",
+        "τ̄",
+        "H0",
+        "time to reach N",
+        "wall time",
+    ] {
         assert!(table.contains(label), "{label} missing from table.md:\n{table}");
     }
     assert!(table.contains("| statistic | explicit | implicit, gps 0.05 d0 | Δ/SE |"), "{table}");
@@ -369,7 +457,13 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     assert!(total <= elapsed, "runs overlapped: Σ wall_s = {total} s in {elapsed} s");
     let strip = |v: Vec<Vec<String>>| -> Vec<Vec<String>> {
         let wall = header.iter().position(|h| *h == "wall_s").unwrap();
-        let mut v: Vec<Vec<String>> = v.into_iter().map(|mut r| { r.remove(wall); r }).collect();
+        let mut v: Vec<Vec<String>> = v
+            .into_iter()
+            .map(|mut r| {
+                r.remove(wall);
+                r
+            })
+            .collect();
         v.sort();
         v
     };
@@ -378,7 +472,9 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     let killed = tmp.path().join("killed");
     let mut child = colony().args(args(&killed, "1")).stdout(std::process::Stdio::null()).spawn().unwrap();
     let csv = killed.join("runs.csv");
-    while std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0) < 2 && child.try_wait().unwrap().is_none() {
+    while std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0) < 2
+        && child.try_wait().unwrap().is_none()
+    {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
     child.kill().unwrap();
@@ -388,10 +484,34 @@ fn validate_integrators_writes_resumable_rows_and_the_table() {
     assert_eq!(strip(rows(&killed)), strip(first.clone()));
     // bad flags: exit 2, naming the flag and the field; a different N into the same --out is refused
     let o = out.to_str().unwrap();
-    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "0.5", "--out", o], "aspect_ratio");
-    expect_usage_error(&["validate-integrators", "--cells", "0", "--seeds", "2", "--aspects", "5", "--out", o], "max_cells");
-    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--set", "max_ovrlap=0.1", "--out", o], "max_ovrlap");
-    expect_usage_error(&["validate-integrators", "--cells", "41", "--seeds", "2", "--aspects", "5", "--out", o], "other settings");
+    expect_usage_error(
+        &["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "0.5", "--out", o],
+        "aspect_ratio",
+    );
+    expect_usage_error(
+        &["validate-integrators", "--cells", "0", "--seeds", "2", "--aspects", "5", "--out", o],
+        "max_cells",
+    );
+    expect_usage_error(
+        &[
+            "validate-integrators",
+            "--cells",
+            "40",
+            "--seeds",
+            "2",
+            "--aspects",
+            "5",
+            "--set",
+            "max_ovrlap=0.1",
+            "--out",
+            o,
+        ],
+        "max_ovrlap",
+    );
+    expect_usage_error(
+        &["validate-integrators", "--cells", "41", "--seeds", "2", "--aspects", "5", "--out", o],
+        "other settings",
+    );
     assert_eq!(rows(&out), first);
 }
 
@@ -400,17 +520,59 @@ fn validate_integrators_against_the_smallest_step_bound_runs_no_explicit_colony(
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("g");
     let o = out.to_str().unwrap();
-    let args = ["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--gps", "0.1,0.05", "--reference", "implicit", "-q", "--threads", "2", "--out", o];
+    let args = [
+        "validate-integrators",
+        "--cells",
+        "40",
+        "--seeds",
+        "2",
+        "--aspects",
+        "5",
+        "--gps",
+        "0.1,0.05",
+        "--reference",
+        "implicit",
+        "-q",
+        "--threads",
+        "2",
+        "--out",
+        o,
+    ];
     let r = colony().args(args).output().unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let text = String::from_utf8(read(&out.join("runs.csv"))).unwrap();
-    let sides: Vec<(&str, &str)> = text.lines().skip(1).map(|l| { let f: Vec<&str> = l.split(',').collect(); (f[2], f[3]) }).collect();
+    let sides: Vec<(&str, &str)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[2], f[3])
+        })
+        .collect();
     assert_eq!(sides.len(), 4, "2 seeds × 2 bounds: {sides:?}");
     assert!(sides.iter().all(|&(s, g)| s == "implicit" && (g == "0.1" || g == "0.05")), "{sides:?}");
     let table = String::from_utf8(read(&out.join("table.md"))).unwrap();
-    assert!(table.contains("| statistic | implicit, gps 0.05 d0 (reference) | implicit, gps 0.1 d0 | Δ/SE |"), "{table}");
+    assert!(
+        table.contains("| statistic | implicit, gps 0.05 d0 (reference) | implicit, gps 0.1 d0 | Δ/SE |"),
+        "{table}"
+    );
     // the directory holds an implicit-reference study: the explicit one is refused there
     let explicit: Vec<&str> = args.iter().copied().filter(|a| *a != "--reference" && *a != "implicit").collect();
     expect_usage_error(&explicit, "other settings");
-    expect_usage_error(&["validate-integrators", "--cells", "40", "--seeds", "2", "--aspects", "5", "--reference", "implicit", "--out", o], "--gps");
+    expect_usage_error(
+        &[
+            "validate-integrators",
+            "--cells",
+            "40",
+            "--seeds",
+            "2",
+            "--aspects",
+            "5",
+            "--reference",
+            "implicit",
+            "--out",
+            o,
+        ],
+        "--gps",
+    );
 }

@@ -26,20 +26,51 @@ pub fn figures_command() -> Command {
         .about("Draw the panels of Figs. 2–6 of the study (PNG at 200 dpi + SVG) from a run or a sweep")
         .after_help(format!("Panels: {}.\nSee docs/FIGURES.md for what each shows.", names.join(", ")))
         .arg(dirs_arg())
-        .arg(Arg::new("out").long("out").value_name("DIR").value_parser(value_parser!(PathBuf)).help("output directory [default: FIRST_DIR/figures]"))
-        .arg(Arg::new("panels").long("panels").value_name("LIST").help("comma-separated panel names or prefixes, e.g. fig2,fig4e [default: all]"))
-        .arg(Arg::new("frame").long("frame").value_name("K").value_parser(value_parser!(usize)).help("frame of the single-frame panels of a single run [default: last]"))
-        .arg(Arg::new("zoom").long("zoom").value_name("X0,X1,Y0,Y1").help("zoom box of fig3d/fig3e in l0 [default: around the defect nearest the centre]"))
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .value_parser(value_parser!(PathBuf))
+                .help("output directory [default: FIRST_DIR/figures]"),
+        )
+        .arg(
+            Arg::new("panels")
+                .long("panels")
+                .value_name("LIST")
+                .help("comma-separated panel names or prefixes, e.g. fig2,fig4e [default: all]"),
+        )
+        .arg(
+            Arg::new("frame")
+                .long("frame")
+                .value_name("K")
+                .value_parser(value_parser!(usize))
+                .help("frame of the single-frame panels of a single run [default: last]"),
+        )
+        .arg(
+            Arg::new("zoom")
+                .long("zoom")
+                .value_name("X0,X1,Y0,Y1")
+                .help("zoom box of fig3d/fig3e in l0 [default: around the defect nearest the centre]"),
+        )
         .arg(Arg::new("no-svg").long("no-svg").action(ArgAction::SetTrue).help("write PNG only"))
-        .arg(Arg::new("compact").long("compact").action(ArgAction::SetTrue).help("indexed ≤256-colour PNGs, several times smaller (for documentation)"))
+        .arg(
+            Arg::new("compact")
+                .long("compact")
+                .action(ArgAction::SetTrue)
+                .help("indexed ≤256-colour PNGs, several times smaller (for documentation)"),
+        )
 }
 
 fn parse_zoom(s: &str) -> Result<(f64, f64, f64, f64), FiguresError> {
-    let v: Vec<f64> = s.split(',').map(|x| x.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
-        FiguresError::Usage(format!("--zoom {s:?}: expected four numbers X0,X1,Y0,Y1"))
-    })?;
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| FiguresError::Usage(format!("--zoom {s:?}: expected four numbers X0,X1,Y0,Y1")))?;
     if v.len() != 4 || !v.iter().all(|x| x.is_finite()) || v[1] <= v[0] || v[3] <= v[2] {
-        return Err(FiguresError::Usage(format!("--zoom {s:?}: expected four finite numbers X0,X1,Y0,Y1 with X0 < X1 and Y0 < Y1")));
+        return Err(FiguresError::Usage(format!(
+            "--zoom {s:?}: expected four finite numbers X0,X1,Y0,Y1 with X0 < X1 and Y0 < Y1"
+        )));
     }
     Ok((v[0], v[1], v[2], v[3]))
 }
@@ -68,7 +99,12 @@ pub fn execute_figures(m: &ArgMatches) -> Result<u8, FiguresError> {
     let mut failed = 0;
     for r in &results {
         match (&r.skipped, r.failed) {
-            (None, _) => println!("{:<28} {:>6.2} s  {}", r.id, r.seconds, r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(" ")),
+            (None, _) => println!(
+                "{:<28} {:>6.2} s  {}",
+                r.id,
+                r.seconds,
+                r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(" ")
+            ),
             (Some(why), false) => println!("{:<28} skipped: {why}", r.id),
             (Some(why), true) => {
                 failed += 1;
@@ -85,14 +121,32 @@ pub fn report_command() -> Command {
     Command::new("report")
         .about("Write a self-contained HTML report (report/index.html): parameters, summary numbers, every panel")
         .arg(dirs_arg())
-        .arg(Arg::new("out").long("out").value_name("DIR").value_parser(value_parser!(PathBuf)).help("report directory [default: FIRST_DIR/report]"))
-        .arg(Arg::new("panels").long("panels").value_name("LIST").help("comma-separated panel names or prefixes [default: all]"))
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("DIR")
+                .value_parser(value_parser!(PathBuf))
+                .help("report directory [default: FIRST_DIR/report]"),
+        )
+        .arg(
+            Arg::new("panels")
+                .long("panels")
+                .value_name("LIST")
+                .help("comma-separated panel names or prefixes [default: all]"),
+        )
 }
 
 pub fn execute_report(m: &ArgMatches) -> Result<u8, FiguresError> {
     let dirs: Vec<PathBuf> = m.get_many::<PathBuf>("dirs").map(|v| v.cloned().collect()).unwrap_or_default();
     let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| dirs[0].join("report"));
-    let req = FigureRequest { dirs, panels: m.get_one::<String>("panels").cloned(), frame: None, options: PanelOptions::default(), svg: true, compact_png: false };
+    let req = FigureRequest {
+        dirs,
+        panels: m.get_one::<String>("panels").cloned(),
+        frame: None,
+        options: PanelOptions::default(),
+        svg: true,
+        compact_png: false,
+    };
     crate::panels::select(req.panels.as_deref())?;
     let rep = write_report(&req, &out)?;
     println!("{}", rep.index.display());
@@ -103,12 +157,52 @@ pub fn execute_report(m: &ArgMatches) -> Result<u8, FiguresError> {
 pub fn movie_command() -> Command {
     Command::new("movie")
         .about("Render the colony's growth as an animation (GIF; MP4 through ffmpeg when the output ends in .mp4)")
-        .arg(Arg::new("dir").value_name("DIR").required(true).value_parser(value_parser!(PathBuf)).help("a `colony run` directory"))
-        .arg(Arg::new("color").long("color").value_name("BY").default_value("orientation").value_parser(["orientation", "allele", "tau"]).help("rod colouring"))
-        .arg(Arg::new("out").long("out").value_name("FILE").value_parser(value_parser!(PathBuf)).help("output .gif or .mp4 [default: DIR/movie_<color>.gif]"))
-        .arg(Arg::new("frames").long("frames").value_name("N").value_parser(value_parser!(usize)).default_value("120").help("at most this many frames, evenly spaced"))
-        .arg(Arg::new("size").long("size").value_name("PX").value_parser(value_parser!(u32)).default_value("640").help("width and height in pixels"))
-        .arg(Arg::new("fps").long("fps").value_name("F").value_parser(value_parser!(f64)).default_value("15").help("frames per second"))
+        .arg(
+            Arg::new("dir")
+                .value_name("DIR")
+                .required(true)
+                .value_parser(value_parser!(PathBuf))
+                .help("a `colony run` directory"),
+        )
+        .arg(
+            Arg::new("color")
+                .long("color")
+                .value_name("BY")
+                .default_value("orientation")
+                .value_parser(["orientation", "allele", "tau"])
+                .help("rod colouring"),
+        )
+        .arg(
+            Arg::new("out")
+                .long("out")
+                .value_name("FILE")
+                .value_parser(value_parser!(PathBuf))
+                .help("output .gif or .mp4 [default: DIR/movie_<color>.gif]"),
+        )
+        .arg(
+            Arg::new("frames")
+                .long("frames")
+                .value_name("N")
+                .value_parser(value_parser!(usize))
+                .default_value("120")
+                .help("at most this many frames, evenly spaced"),
+        )
+        .arg(
+            Arg::new("size")
+                .long("size")
+                .value_name("PX")
+                .value_parser(value_parser!(u32))
+                .default_value("640")
+                .help("width and height in pixels"),
+        )
+        .arg(
+            Arg::new("fps")
+                .long("fps")
+                .value_name("F")
+                .value_parser(value_parser!(f64))
+                .default_value("15")
+                .help("frames per second"),
+        )
 }
 
 pub fn execute_movie(m: &ArgMatches) -> Result<u8, FiguresError> {

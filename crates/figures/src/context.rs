@@ -68,7 +68,8 @@ impl RunContext {
     }
     pub fn fields(&self) -> Result<&Fields, FiguresError> {
         get_or_try(&self.fields, || {
-            compute_fields(self.snap()?, &FieldParams::default()).map_err(|e| FiguresError::analysis(format!("fields of frame {}", self.frame), e))
+            compute_fields(self.snap()?, &FieldParams::default())
+                .map_err(|e| FiguresError::analysis(format!("fields of frame {}", self.frame), e))
         })
     }
     pub fn defects(&self) -> Result<&[Defect], FiguresError> {
@@ -82,7 +83,8 @@ impl RunContext {
             for &k in &idx {
                 snaps.push(self.run.snapshot(k)?);
             }
-            analyze_defects(snaps.iter(), &DefectAnalysisParams::default()).map_err(|e| FiguresError::analysis("defect tracking", e))
+            analyze_defects(snaps.iter(), &DefectAnalysisParams::default())
+                .map_err(|e| FiguresError::analysis("defect tracking", e))
         })
     }
     fn phylo(&self) -> Result<&Phylo, FiguresError> {
@@ -91,7 +93,8 @@ impl RunContext {
     /// τ_i of the chosen frame.
     pub fn tau(&self) -> Result<&TauResult, FiguresError> {
         get_or_try(&self.tau, || {
-            tau_map(self.snap()?, self.run.lineage()?, self.phylo()?, &TauParams::default()).map_err(|e| FiguresError::analysis("τ map", e))
+            tau_map(self.snap()?, self.run.lineage()?, self.phylo()?, &TauParams::default())
+                .map_err(|e| FiguresError::analysis("τ map", e))
         })
     }
     /// τ̄ at up to [`MAX_TAU_FRAMES`] frames.
@@ -101,7 +104,9 @@ impl RunContext {
             let mut out = Vec::new();
             for k in self.run.sampled_frames(MAX_TAU_FRAMES) {
                 let s = self.run.snapshot(k)?;
-                out.push(tau_map(&s, lin, ph, &TauParams::default()).map_err(|e| FiguresError::analysis("τ̄(t)", e))?.summary);
+                out.push(
+                    tau_map(&s, lin, ph, &TauParams::default()).map_err(|e| FiguresError::analysis("τ̄(t)", e))?.summary,
+                );
             }
             Ok(out)
         })
@@ -127,11 +132,8 @@ impl RunContext {
             return Ok(vec![None; snap.rods.len()]);
         }
         let founders = self.run.snapshot(at)?;
-        let given: Vec<(usize, u32)> = founders
-            .rods
-            .iter()
-            .filter_map(|r| Some((lin.node(r.id?)?, allele_draw(p.seed, k, r.id?))))
-            .collect();
+        let given: Vec<(usize, u32)> =
+            founders.rods.iter().filter_map(|r| Some((lin.node(r.id?)?, allele_draw(p.seed, k, r.id?)))).collect();
         let lab = inherit(lin, &given);
         Ok(snap.rods.iter().map(|r| r.id.and_then(|id| lin.node(id)).and_then(|n| lab[n])).collect())
     }
@@ -145,8 +147,13 @@ impl RunContext {
             if at > self.frame || self.run.counts[at] < p.n_min {
                 return Ok(None);
             }
-            let frames = if at == self.frame { vec![self.snap()?.clone()] } else { vec![self.run.snapshot(at)?, self.snap()?.clone()] };
-            let res = heterozygosity_ensemble(&frames, self.run.lineage()?, &p).map_err(|e| FiguresError::analysis("heterozygosity H0", e))?;
+            let frames = if at == self.frame {
+                vec![self.snap()?.clone()]
+            } else {
+                vec![self.run.snapshot(at)?, self.snap()?.clone()]
+            };
+            let res = heterozygosity_ensemble(&frames, self.run.lineage()?, &p)
+                .map_err(|e| FiguresError::analysis("heterozygosity H0", e))?;
             let last = res.frames.last();
             Ok(last.and_then(|f| Some((f.h0_mean?, f.h0_sd.unwrap_or(0.0)))))
         })

@@ -24,5 +24,8 @@ pub mod report;
 pub mod run_data;
 pub mod style;
 
-pub use cli::{execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, run_figures, run_movie, run_report};
+pub use cli::{
+    execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, run_figures,
+    run_movie, run_report,
+};
 pub use error::FiguresError;

@@ -24,7 +24,12 @@ pub enum Coloring {
 
 /// Rods of `snap` as spherocylinders, coloured by `coloring`, with a colour bar (or a
 /// legend) and optionally a magnified inset of `inset` in the upper-right corner.
-pub fn colony_map(snap: &Snapshot, coloring: &Coloring, title: &str, inset: Option<Region>) -> Result<Drawing, FiguresError> {
+pub fn colony_map(
+    snap: &Snapshot,
+    coloring: &Coloring,
+    title: &str,
+    inset: Option<Region>,
+) -> Result<Drawing, FiguresError> {
     let mut d = style::page(MAP_IN)?;
     let lim = style::colony_limits(snap);
     let rods = style::shapes(snap);
@@ -47,7 +52,8 @@ pub fn colony_map(snap: &Snapshot, coloring: &Coloring, title: &str, inset: Opti
         }
     };
     if let Some(r) = inset {
-        let mut zoom = Axes::new().xlim(r.0, r.1).ylim(r.2, r.3).equal().hide_axes().background(Color::WHITE).legend_at(None);
+        let mut zoom =
+            Axes::new().xlim(r.0, r.1).ylim(r.2, r.3).equal().hide_axes().background(Color::WHITE).legend_at(None);
         zoom.rods(&rods, snap.diameter, colors)?;
         let inset = zoom.render(&mut d, frame.inset(0.66, 0.66, 0.99, 0.99))?;
         d.stroke(GPath::rect(inset.plot), StrokeStyle::solid(Color::BLACK, d.pt(0.8)));
@@ -166,9 +172,8 @@ pub fn flow_map(f: &Fields, lim: Region, marks: &DefectMarks, title: &str) -> Re
     ax.heatmap(style::masked_grid(f, &f.vorticity)?, sm);
     let width = lim.1 - lim.0;
     let step = style::step_for(f, width, 22.0);
-    let (xs, ys, v) = style::sample_points(f, step, |k| {
-        (f.vx[k].is_finite() && f.vy[k].is_finite()).then_some((f.vx[k], f.vy[k]))
-    });
+    let (xs, ys, v) =
+        style::sample_points(f, step, |k| (f.vx[k].is_finite() && f.vy[k].is_finite()).then_some((f.vx[k], f.vy[k])));
     let vmax = v.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
     // the fastest arrow spans 1.6 sampling steps
     let scale = if vmax > 0.0 { 1.6 * step as f64 * f.spec.spacing / vmax } else { 1.0 };
@@ -183,4 +188,3 @@ pub fn flow_map(f: &Fields, lim: Region, marks: &DefectMarks, title: &str) -> Re
     ax.render_with_colorbar(&mut d, area, &bar)?;
     Ok(d)
 }
-

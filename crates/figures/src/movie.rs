@@ -9,7 +9,9 @@ use crate::run_data::RunData;
 use crate::style::{self, ORIENTATION_MAP};
 use colony_analysis::phylo::{tau_map, Phylo, TauParams};
 use colony_render::geom::{pt, Path as GPath, Rect};
-use colony_render::{draw_colony, raster, Color, ColorMap, Drawing, HAlign, Norm, RodColors, ScalarMap, TextStyle, VAlign, View};
+use colony_render::{
+    draw_colony, raster, Color, ColorMap, Drawing, HAlign, Norm, RodColors, ScalarMap, TextStyle, VAlign, View,
+};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -80,7 +82,12 @@ pub fn write_movie(req: &MovieRequest) -> Result<MovieReport, FiguresError> {
 /// One movie frame: white `size` × `size` pixels, the rods of `snap` in the fixed
 /// `world` view (below a 14 pt strip holding the time and cell count), coloured by
 /// `colors` or, when None, by orientation.
-pub fn movie_frame(snap: &colony_analysis::Snapshot, world: Rect, size: u32, colors: Option<&[Color]>) -> Result<Drawing, FiguresError> {
+pub fn movie_frame(
+    snap: &colony_analysis::Snapshot,
+    world: Rect,
+    size: u32,
+    colors: Option<&[Color]>,
+) -> Result<Drawing, FiguresError> {
     let mut d = Drawing::new(size, size, 100.0)?;
     d.fill(GPath::rect(d.bounds()), Color::WHITE);
     let margin = d.pt(14.0);
@@ -126,7 +133,12 @@ impl Colorer {
         })
     }
 
-    fn colors(&self, ctx: &RunContext, k: usize, snap: &colony_analysis::Snapshot) -> Result<Option<Vec<Color>>, FiguresError> {
+    fn colors(
+        &self,
+        ctx: &RunContext,
+        k: usize,
+        snap: &colony_analysis::Snapshot,
+    ) -> Result<Option<Vec<Color>>, FiguresError> {
         Ok(match self {
             Colorer::Orientation => None,
             Colorer::Allele(lab, at) => {
@@ -134,16 +146,19 @@ impl Colorer {
                 Some(
                     snap.rods
                         .iter()
-                        .map(|r| match (k >= *at).then(|| r.id.and_then(|id| lin.node(id)).and_then(|n| lab[n])).flatten() {
-                            Some(0) => colony_render::color::ALLELE_BLUE,
-                            Some(_) => colony_render::color::ALLELE_YELLOW,
-                            None => Color::GREY,
+                        .map(|r| {
+                            match (k >= *at).then(|| r.id.and_then(|id| lin.node(id)).and_then(|n| lab[n])).flatten() {
+                                Some(0) => colony_render::color::ALLELE_BLUE,
+                                Some(_) => colony_render::color::ALLELE_YELLOW,
+                                None => Color::GREY,
+                            }
                         })
                         .collect(),
                 )
             }
             Colorer::Tau(ph, sm) => {
-                let t = tau_map(snap, ctx.run.lineage()?, ph, &TauParams::default()).map_err(|e| FiguresError::analysis("τ map", e))?;
+                let t = tau_map(snap, ctx.run.lineage()?, ph, &TauParams::default())
+                    .map_err(|e| FiguresError::analysis("τ map", e))?;
                 Some(t.cells.iter().map(|c| c.tau.map(|v| sm.color(v)).unwrap_or(Color::GREY)).collect())
             }
         })
@@ -164,18 +179,39 @@ impl Encoder {
             MovieFormat::Gif => {
                 let f = std::fs::File::create(&req.out).map_err(FiguresError::io(&req.out))?;
                 let s = size as u16;
-                let mut e = gif::Encoder::new(std::io::BufWriter::new(f), s, s, &[]).map_err(|e| FiguresError::Encode(e.to_string()))?;
+                let mut e = gif::Encoder::new(std::io::BufWriter::new(f), s, s, &[])
+                    .map_err(|e| FiguresError::Encode(e.to_string()))?;
                 e.set_repeat(gif::Repeat::Infinite).map_err(|e| FiguresError::Encode(e.to_string()))?;
                 // GIF delays are in 1/100 s
                 Ok(Encoder::Gif(e, (100.0 / req.fps).round().max(1.0) as u16))
             }
             MovieFormat::Mp4 => {
                 let child = std::process::Command::new("ffmpeg")
-                    .args(["-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgba", "-s", &format!("{size}x{size}"), "-r", &req.fps.to_string(), "-i", "-", "-pix_fmt", "yuv420p", "-vcodec", "libx264"])
+                    .args([
+                        "-y",
+                        "-loglevel",
+                        "error",
+                        "-f",
+                        "rawvideo",
+                        "-pix_fmt",
+                        "rgba",
+                        "-s",
+                        &format!("{size}x{size}"),
+                        "-r",
+                        &req.fps.to_string(),
+                        "-i",
+                        "-",
+                        "-pix_fmt",
+                        "yuv420p",
+                        "-vcodec",
+                        "libx264",
+                    ])
                     .arg(&req.out)
                     .stdin(std::process::Stdio::piped())
                     .spawn()
-                    .map_err(|e| FiguresError::Usage(format!("MP4 needs ffmpeg on PATH ({e}); write a .gif instead")))?;
+                    .map_err(|e| {
+                        FiguresError::Usage(format!("MP4 needs ffmpeg on PATH ({e}); write a .gif instead"))
+                    })?;
                 Ok(Encoder::Mp4(child))
             }
         }

@@ -57,7 +57,10 @@ pub fn select(list: Option<&str>) -> Result<Vec<&'static PanelInfo>, FiguresErro
         let hits: Vec<&PanelInfo> = PANELS.iter().filter(|p| p.id.starts_with(want)).collect();
         if hits.is_empty() {
             let names: Vec<&str> = PANELS.iter().map(|p| p.id).collect();
-            return Err(FiguresError::Usage(format!("--panels: no panel is named {want:?}; panels: {}", names.join(", "))));
+            return Err(FiguresError::Usage(format!(
+                "--panels: no panel is named {want:?}; panels: {}",
+                names.join(", ")
+            )));
         }
         for h in hits {
             if !out.iter().any(|o| o.id == h.id) {
@@ -187,7 +190,14 @@ pub fn pool_msd(parts: &[&colony_analysis::msd::MsdResult]) -> colony_analysis::
             e.2 += m.pairs[k];
         }
     }
-    let mut r = colony_analysis::msd::MsdResult { lag_frames: vec![], lag_time: vec![], msd: vec![], pairs: vec![], exponent: None, prefactor: None };
+    let mut r = colony_analysis::msd::MsdResult {
+        lag_frames: vec![],
+        lag_time: vec![],
+        msd: vec![],
+        pairs: vec![],
+        exponent: None,
+        prefactor: None,
+    };
     for (lag, (sm, st, n)) in acc {
         if n > 0 {
             r.lag_frames.push(lag);
@@ -212,7 +222,9 @@ pub fn pool_msd(parts: &[&colony_analysis::msd::MsdResult]) -> colony_analysis::
 pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing>, FiguresError> {
     let r = set.reference();
     let d = match id {
-        "fig2a_colony_orientation" => maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)?,
+        "fig2a_colony_orientation" => {
+            maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)?
+        }
         "fig2b_director_order" | "fig2c_flow_vorticity" => {
             let s = r.snap()?;
             let core = maps::nearest_defect(r.defects()?, s.center_of_mass());
@@ -255,7 +267,8 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
                 let ys: Vec<f64> = o.g_n.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
                 sets.push((ar_label(c), o.g_n.r.clone(), ys));
             }
-            let mut ax = plots::axes("distance r / l₀", "g_N(r)", "orientational correlation").legend_at(Some(Corner::UpperRight));
+            let mut ax = plots::axes("distance r / l₀", "g_N(r)", "orientational correlation")
+                .legend_at(Some(Corner::UpperRight));
             let has = plots::curves(&mut ax, &sets)?;
             ax.hline(0.25, LineSpec::new(Color::GREY).dotted().label("uncorrelated (1/4)"));
             plots::finish(ax, has, "no rod pairs")?
@@ -266,22 +279,38 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
             let a = &pooled_defects(set)?;
             let (mut ax, hists) = match id {
                 "fig4a_defect_speed" => (
-                    plots::axes("defect speed |v| / g", "probability density", &format!("{}{}", "defect speed", a.pooled_note)),
+                    plots::axes(
+                        "defect speed |v| / g",
+                        "probability density",
+                        &format!("{}{}", "defect speed", a.pooled_note),
+                    ),
                     vec![(&a.plus.speed_track, "+1/2", PLUS_HIST), (&a.minus.speed_track, "−1/2", MINUS_HIST)],
                 ),
                 "fig4b_radial_velocity" => (
-                    plots::axes("radial velocity v·r̂ / g", "probability density", &format!("{}{}", "radial defect velocity", a.pooled_note)),
+                    plots::axes(
+                        "radial velocity v·r̂ / g",
+                        "probability density",
+                        &format!("{}{}", "radial defect velocity", a.pooled_note),
+                    ),
                     vec![(&a.plus.radial_track, "+1/2", PLUS_HIST), (&a.minus.radial_track, "−1/2", MINUS_HIST)],
                 ),
                 "fig4c_heading_velocity" => (
-                    plots::axes("velocity along heading v·p / g", "probability density", &format!("{}{}", "+1/2 defects: v·p", a.pooled_note)),
+                    plots::axes(
+                        "velocity along heading v·p / g",
+                        "probability density",
+                        &format!("{}{}", "+1/2 defects: v·p", a.pooled_note),
+                    ),
                     vec![
                         (&a.plus.heading_track, "trajectory", Color::BLACK),
                         (&a.plus.heading_field, "flow field", Color::rgb(220, 30, 30)),
                     ],
                 ),
                 _ => (
-                    plots::axes("heading angle to radial direction / rad", "probability density", &format!("{}{}", "+1/2 heading relative to r̂", a.pooled_note)),
+                    plots::axes(
+                        "heading angle to radial direction / rad",
+                        "probability density",
+                        &format!("{}{}", "+1/2 heading relative to r̂", a.pooled_note),
+                    ),
                     vec![(&a.plus.heading_angle, "+1/2", PLUS_HIST)],
                 ),
             };
@@ -305,9 +334,14 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
             let mut sets = Vec::new();
             for c in set.one_per_aspect_ratio() {
                 let t = c.tau_time()?;
-                sets.push((ar_label(c), t.iter().map(|s| s.time).collect(), t.iter().map(|s| s.tau_mean.unwrap_or(f64::NAN)).collect()));
+                sets.push((
+                    ar_label(c),
+                    t.iter().map(|s| s.time).collect(),
+                    t.iter().map(|s| s.tau_mean.unwrap_or(f64::NAN)).collect(),
+                ));
             }
-            let mut ax = plots::axes("time t / (l₀/g)", "mean phylogenetic distance τ̄", "τ̄ versus time").legend_at(Some(Corner::UpperLeft));
+            let mut ax = plots::axes("time t / (l₀/g)", "mean phylogenetic distance τ̄", "τ̄ versus time")
+                .legend_at(Some(Corner::UpperLeft));
             let has = plots::curves(&mut ax, &sets)?;
             plots::finish(ax, has, "no cell has a related neighbour")?
         }
@@ -316,7 +350,8 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
                 let t = &c.tau()?.summary;
                 Ok(t.tau_mean.map(|m| (m, t.tau_sd.unwrap_or(0.0))))
             })?;
-            let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio").legend_at(Some(Corner::LowerRight));
+            let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio")
+                .legend_at(Some(Corner::LowerRight));
             let has = plots::error_curve(&mut ax, &pts, "τ̄ ± s.d.")?;
             plots::finish(ax, has, "no τ̄")?
         }
@@ -324,11 +359,14 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
         "fig6b_alleles" if set.is_multi() => allele_panel(set.largest())?,
         "fig6c_h0_vs_aspect_ratio" if set.is_multi() => {
             let pts = per_group(set, |c| c.h0())?;
-            let mut ax = plots::axes("aspect ratio l₀/d₀", "heterozygosity H₀ / l₀⁻¹", "H₀ versus aspect ratio").legend_at(Some(Corner::LowerRight));
+            let mut ax = plots::axes("aspect ratio l₀/d₀", "heterozygosity H₀ / l₀⁻¹", "H₀ versus aspect ratio")
+                .legend_at(Some(Corner::LowerRight));
             let has = plots::error_curve(&mut ax, &pts, "H₀ ± s.d.")?;
             plots::finish(ax, has, "no run reached 100 cells")?
         }
-        "fig5c_tau_map" | "fig5e_tau_vs_aspect_ratio" | "fig6b_alleles" | "fig6c_h0_vs_aspect_ratio" => return Ok(None),
+        "fig5c_tau_map" | "fig5e_tau_vs_aspect_ratio" | "fig6b_alleles" | "fig6c_h0_vs_aspect_ratio" => {
+            return Ok(None)
+        }
         other => return Err(FiguresError::Usage(format!("unknown panel {other}"))),
     };
     Ok(Some(d))
@@ -337,7 +375,10 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
 /// (aspect ratio, mean, error) per group: with several runs in a group, the mean and
 /// sample standard deviation of the per-run values; with one, its value and its own
 /// spread (τ_i within the colony, H0 over the allele ensemble).
-fn per_group(set: &RunSet, f: impl Fn(&RunContext) -> Result<Option<(f64, f64)>, FiguresError>) -> Result<Vec<(f64, f64, f64)>, FiguresError> {
+fn per_group(
+    set: &RunSet,
+    f: impl Fn(&RunContext) -> Result<Option<(f64, f64)>, FiguresError>,
+) -> Result<Vec<(f64, f64, f64)>, FiguresError> {
     let mut out = Vec::new();
     for (a, runs) in set.groups() {
         let mut vals = Vec::new();
@@ -438,7 +479,14 @@ mod pool_tests {
 
     fn curve(msd: Vec<f64>, pairs: Vec<usize>) -> MsdResult {
         let n = msd.len();
-        MsdResult { lag_frames: (1..=n).collect(), lag_time: (1..=n).map(|k| 0.05 * k as f64).collect(), msd, pairs, exponent: None, prefactor: None }
+        MsdResult {
+            lag_frames: (1..=n).collect(),
+            lag_time: (1..=n).map(|k| 0.05 * k as f64).collect(),
+            msd,
+            pairs,
+            exponent: None,
+            prefactor: None,
+        }
     }
 
     #[test]

@@ -50,7 +50,8 @@ pub fn histograms(ax: &mut Axes, hists: &[(&Histogram, &str, Color)]) -> Result<
 pub fn curves(ax: &mut Axes, sets: &[(String, Vec<f64>, Vec<f64>)]) -> Result<bool, FiguresError> {
     let mut any = false;
     for (k, (label, xs, ys)) in sets.iter().enumerate() {
-        let (x, y): (Vec<f64>, Vec<f64>) = xs.iter().zip(ys).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).unzip();
+        let (x, y): (Vec<f64>, Vec<f64>) =
+            xs.iter().zip(ys).filter(|(a, b)| a.is_finite() && b.is_finite()).map(|(a, b)| (*a, *b)).unzip();
         if x.is_empty() {
             continue;
         }
@@ -76,10 +77,19 @@ pub fn error_curve(ax: &mut Axes, pts: &[(f64, f64, f64)], label: &str) -> Resul
 
 /// MSD of both charges on log–log axes with a t² guide through the first +1/2 point
 /// (or −1/2 when there is no +1/2 curve).
-pub fn msd_panel(plus: &colony_analysis::msd::MsdResult, minus: &colony_analysis::msd::MsdResult, title: &str) -> Result<Drawing, FiguresError> {
+pub fn msd_panel(
+    plus: &colony_analysis::msd::MsdResult,
+    minus: &colony_analysis::msd::MsdResult,
+    title: &str,
+) -> Result<Drawing, FiguresError> {
     let mut ax = axes("lag time Δt / (l₀/g)", "MSD / l₀²", title).log_x().log_y().legend_at(Some(Corner::UpperLeft));
     let clean = |m: &colony_analysis::msd::MsdResult| -> (Vec<f64>, Vec<f64>) {
-        m.lag_time.iter().zip(&m.msd).filter(|(t, v)| **t > 0.0 && **v > 0.0 && v.is_finite()).map(|(t, v)| (*t, *v)).unzip()
+        m.lag_time
+            .iter()
+            .zip(&m.msd)
+            .filter(|(t, v)| **t > 0.0 && **v > 0.0 && v.is_finite())
+            .map(|(t, v)| (*t, *v))
+            .unzip()
     };
     let (tp, mp) = clean(plus);
     let (tm, mm) = clean(minus);

@@ -41,11 +41,14 @@ pub fn summary_rows(c: &RunContext, with_defects: bool) -> Vec<(String, String)>
         Err(e) => rows.push(("g_N(r)".into(), format!("not computed: {e}"))),
     }
     match c.tau() {
-        Ok(t) => rows.push(("τ̄ ± s.d. of τ_i".into(), format!("{} ± {}", num(t.summary.tau_mean, 3), num(t.summary.tau_sd, 3)))),
+        Ok(t) => rows
+            .push(("τ̄ ± s.d. of τ_i".into(), format!("{} ± {}", num(t.summary.tau_mean, 3), num(t.summary.tau_sd, 3)))),
         Err(e) => rows.push(("τ̄".into(), format!("not computed: {e}"))),
     }
     match c.h0() {
-        Ok(Some((m, s))) => rows.push(("H₀ ± s.d. over 10 allele assignments / l₀⁻¹".into(), format!("{m:.3} ± {s:.3}"))),
+        Ok(Some((m, s))) => {
+            rows.push(("H₀ ± s.d. over 10 allele assignments / l₀⁻¹".into(), format!("{m:.3} ± {s:.3}")))
+        }
         Ok(None) => rows.push(("H₀".into(), "– (fewer than 100 cells)".into())),
         Err(e) => rows.push(("H₀".into(), format!("not computed: {e}"))),
     }
@@ -56,9 +59,18 @@ pub fn summary_rows(c: &RunContext, with_defects: bool) -> Vec<(String, String)>
         }
         if let Ok(a) = c.tracks() {
             rows.push(("defect tracks".into(), a.tracks.len().to_string()));
-            rows.push(("mean speed +1/2, −1/2 / g".into(), format!("{}, {}", num(Some(a.plus.speed_track.mean), 3), num(Some(a.minus.speed_track.mean), 3))));
-            rows.push(("mean v·p of +1/2 (trajectory, field) / g".into(), format!("{}, {}", num(Some(a.plus.heading_track.mean), 3), num(Some(a.plus.heading_field.mean), 3))));
-            rows.push(("MSD exponent +1/2, −1/2".into(), format!("{}, {}", num(a.msd_plus.exponent, 2), num(a.msd_minus.exponent, 2))));
+            rows.push((
+                "mean speed +1/2, −1/2 / g".into(),
+                format!("{}, {}", num(Some(a.plus.speed_track.mean), 3), num(Some(a.minus.speed_track.mean), 3)),
+            ));
+            rows.push((
+                "mean v·p of +1/2 (trajectory, field) / g".into(),
+                format!("{}, {}", num(Some(a.plus.heading_track.mean), 3), num(Some(a.plus.heading_field.mean), 3)),
+            ));
+            rows.push((
+                "MSD exponent +1/2, −1/2".into(),
+                format!("{}, {}", num(a.msd_plus.exponent, 2), num(a.msd_minus.exponent, 2)),
+            ));
         }
     }
     rows
@@ -76,7 +88,9 @@ fn table(rows: &[(String, String)]) -> String {
 fn params_rows(c: &RunContext) -> Vec<(String, String)> {
     let mut rows = vec![("directory".to_string(), c.run.dir.display().to_string())];
     if let Some(j) = &c.run.run_json {
-        for key in ["colony_version", "status", "stop_reason", "seed", "integrator", "wall_time_s", "steps", "divisions"] {
+        for key in
+            ["colony_version", "status", "stop_reason", "seed", "integrator", "wall_time_s", "steps", "divisions"]
+        {
             if let Some(v) = j.get(key) {
                 rows.push((key.to_string(), json_text(v)));
             }
@@ -128,11 +142,16 @@ pub fn write_report(req: &FigureRequest, out: &Path) -> Result<ReportOutcome, Fi
                 let png = p.files.iter().find(|f| f.extension().is_some_and(|e| e == "png"));
                 let svg = p.files.iter().find(|f| f.extension().is_some_and(|e| e == "svg"));
                 let src = match png {
-                    Some(f) => format!("data:image/png;base64,{}", crate::base64::encode(&std::fs::read(f).map_err(FiguresError::io(f))?)),
+                    Some(f) => format!(
+                        "data:image/png;base64,{}",
+                        crate::base64::encode(&std::fs::read(f).map_err(FiguresError::io(f))?)
+                    ),
                     None => String::new(),
                 };
                 let link = |f: Option<&PathBuf>, name: &str| {
-                    f.and_then(|f| f.file_name()).map(|n| format!(" <a href=\"{0}\">{name}</a>", escape(&n.to_string_lossy()))).unwrap_or_default()
+                    f.and_then(|f| f.file_name())
+                        .map(|n| format!(" <a href=\"{0}\">{name}</a>", escape(&n.to_string_lossy())))
+                        .unwrap_or_default()
                 };
                 let _ = writeln!(
                     h,
@@ -145,7 +164,13 @@ pub fn write_report(req: &FigureRequest, out: &Path) -> Result<ReportOutcome, Fi
             }
             (Some(why), f) => {
                 failed += f as usize;
-                let _ = writeln!(h, "<p class=\"skip\"><b>{}</b>: {}{}</p>", p.id, if f { "failed: " } else { "" }, escape(why));
+                let _ = writeln!(
+                    h,
+                    "<p class=\"skip\"><b>{}</b>: {}{}</p>",
+                    p.id,
+                    if f { "failed: " } else { "" },
+                    escape(why)
+                );
             }
         }
     }
@@ -164,7 +189,11 @@ fn runs_section(h: &mut String, set: &RunSet) {
     }
     let _ = writeln!(h, "<h2>Runs</h2>\n<table><tr><th>run</th><th>l₀/d₀</th><th>seed</th><th>N</th><th>t / (l₀/g)</th><th>τ̄ ± s.d.</th><th>H₀ ± s.d.</th></tr>");
     for c in &set.runs {
-        let tau = c.tau().ok().map(|t| format!("{} ± {}", num(t.summary.tau_mean, 3), num(t.summary.tau_sd, 3))).unwrap_or_else(|| "–".into());
+        let tau = c
+            .tau()
+            .ok()
+            .map(|t| format!("{} ± {}", num(t.summary.tau_mean, 3), num(t.summary.tau_sd, 3)))
+            .unwrap_or_else(|| "–".into());
         let h0 = c.h0().ok().flatten().map(|(m, s)| format!("{m:.3} ± {s:.3}")).unwrap_or_else(|| "–".into());
         let seed = c.run.param("seed").map(json_text).unwrap_or_else(|| "–".into());
         let _ = writeln!(

@@ -82,7 +82,8 @@ impl RunData {
             .and_then(|j: &serde_json::Value| j.pointer("/params/aspect_ratio")?.as_f64())
             .filter(|a| *a >= 1.0)
             .map(|a| 1.0 / a);
-        let mut run = RunData { dir: dir.to_path_buf(), run_json, reader, times, counts, diameter: 0.1, lineage, lineage_error };
+        let mut run =
+            RunData { dir: dir.to_path_buf(), run_json, reader, times, counts, diameter: 0.1, lineage, lineage_error };
         run.diameter = match diameter {
             Some(d) => d,
             None => {
@@ -106,9 +107,9 @@ impl RunData {
     }
     /// The lineage, or a usage error saying why there is none.
     pub fn lineage(&self) -> Result<&Lineage, FiguresError> {
-        self.lineage.as_ref().ok_or_else(|| {
-            FiguresError::Usage(self.lineage_error.clone().unwrap_or_else(|| "no lineage".into()))
-        })
+        self.lineage
+            .as_ref()
+            .ok_or_else(|| FiguresError::Usage(self.lineage_error.clone().unwrap_or_else(|| "no lineage".into())))
     }
     pub fn last(&self) -> usize {
         self.frame_count() - 1

@@ -91,14 +91,7 @@ pub fn colony_limits(s: &Snapshot) -> (f64, f64, f64, f64) {
 
 /// Equal-aspect axes labelled in l0 over `lim`.
 pub fn map_axes(lim: (f64, f64, f64, f64), title: &str) -> Axes {
-    Axes::new()
-        .equal()
-        .font(FONT)
-        .xlim(lim.0, lim.1)
-        .ylim(lim.2, lim.3)
-        .xlabel("x / l₀")
-        .ylabel("y / l₀")
-        .title(title)
+    Axes::new().equal().font(FONT).xlim(lim.0, lim.1).ylim(lim.2, lim.3).xlabel("x / l₀").ylabel("y / l₀").title(title)
 }
 
 /// Colour bar of rod orientation θ mod π with ticks at multiples of π/4.
@@ -134,7 +127,11 @@ pub fn masked_grid(f: &Fields, values: &[f64]) -> Result<HeatGrid, FiguresError>
 
 /// Grid points inside the mask, every `step`-th in each direction, with the values of
 /// `pick(index)`: (xs, ys, picked).
-pub fn sample_points<T>(f: &Fields, step: usize, mut pick: impl FnMut(usize) -> Option<T>) -> (Vec<f64>, Vec<f64>, Vec<T>) {
+pub fn sample_points<T>(
+    f: &Fields,
+    step: usize,
+    mut pick: impl FnMut(usize) -> Option<T>,
+) -> (Vec<f64>, Vec<f64>, Vec<T>) {
     let sp = &f.spec;
     let step = step.max(1);
     let (mut xs, mut ys, mut vs) = (Vec::new(), Vec::new(), Vec::new());
@@ -186,7 +183,11 @@ mod tests {
 
     #[test]
     fn limits_are_square_and_hold_every_rod() {
-        let mut s = Snapshot::new(vec![colony_analysis::Rod::new(0.0, 0.0, 0.0, 1.0), colony_analysis::Rod::new(4.0, 1.0, 0.0, 1.0)], 0.1, 0.0);
+        let mut s = Snapshot::new(
+            vec![colony_analysis::Rod::new(0.0, 0.0, 0.0, 1.0), colony_analysis::Rod::new(4.0, 1.0, 0.0, 1.0)],
+            0.1,
+            0.0,
+        );
         let (x0, x1, y0, y1) = colony_limits(&s);
         assert!((x1 - x0 - (y1 - y0)).abs() < 1e-12);
         assert!(x0 < -0.5 && x1 > 4.5 && y0 < -0.5 && y1 > 1.5);

@@ -1,8 +1,10 @@
 //! Each command on small synthetic runs: files exist, decode, and have the expected size.
 
 mod common;
-use colony_figures::{execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, FiguresError};
 use colony_figures::panels::PANELS;
+use colony_figures::{
+    execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, FiguresError,
+};
 use std::path::Path;
 
 fn args(v: &[&str]) -> Vec<String> {
@@ -32,7 +34,9 @@ fn figures_of_one_run_and_of_several() {
 
     // one run: every single-run panel, PNG + SVG
     let out = tmp.path().join("one");
-    let m = figures_command().try_get_matches_from(args(&["figures", a.to_str().unwrap(), "--out", out.to_str().unwrap()])).unwrap();
+    let m = figures_command()
+        .try_get_matches_from(args(&["figures", a.to_str().unwrap(), "--out", out.to_str().unwrap()]))
+        .unwrap();
     assert_eq!(execute_figures(&m).unwrap(), 0);
     for p in PANELS {
         let png = out.join(format!("{}.png", p.id));
@@ -41,7 +45,9 @@ fn figures_of_one_run_and_of_several() {
             continue;
         }
         // colony/field maps are 5.4 × 4.6 in, plots 5.0 × 3.8 in, at 200 dpi
-        let is_map = ["fig2", "fig3a", "fig3b", "fig3c", "fig3d", "fig3e", "fig3g", "fig3h", "fig5b", "fig6a"].iter().any(|s| p.id.starts_with(s));
+        let is_map = ["fig2", "fig3a", "fig3b", "fig3c", "fig3d", "fig3e", "fig3g", "fig3h", "fig5b", "fig6a"]
+            .iter()
+            .any(|s| p.id.starts_with(s));
         if is_map {
             check_png(&png, 1080, 920);
         } else {
@@ -53,10 +59,28 @@ fn figures_of_one_run_and_of_several() {
     // two runs: the aspect-ratio panels too, PNG only
     let out2 = tmp.path().join("two");
     let m = figures_command()
-        .try_get_matches_from(args(&["figures", a.to_str().unwrap(), b.to_str().unwrap(), "--out", out2.to_str().unwrap(), "--panels", "fig5,fig6,fig3f", "--no-svg"]))
+        .try_get_matches_from(args(&[
+            "figures",
+            a.to_str().unwrap(),
+            b.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+            "--panels",
+            "fig5,fig6,fig3f",
+            "--no-svg",
+        ]))
         .unwrap();
     assert_eq!(execute_figures(&m).unwrap(), 0);
-    for id in ["fig3f_orientational_order", "fig5b_tau_map", "fig5c_tau_map", "fig5d_tau_time", "fig5e_tau_vs_aspect_ratio", "fig6a_alleles", "fig6b_alleles", "fig6c_h0_vs_aspect_ratio"] {
+    for id in [
+        "fig3f_orientational_order",
+        "fig5b_tau_map",
+        "fig5c_tau_map",
+        "fig5d_tau_time",
+        "fig5e_tau_vs_aspect_ratio",
+        "fig6a_alleles",
+        "fig6b_alleles",
+        "fig6c_h0_vs_aspect_ratio",
+    ] {
         assert!(out2.join(format!("{id}.png")).exists(), "{id}");
         assert!(!out2.join(format!("{id}.svg")).exists(), "{id}");
     }
@@ -68,7 +92,9 @@ fn report_is_one_self_contained_page() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
     common::write_run(&run, 5.0);
-    let m = report_command().try_get_matches_from(args(&["report", run.to_str().unwrap(), "--panels", "fig2a,fig4e,fig6a"])).unwrap();
+    let m = report_command()
+        .try_get_matches_from(args(&["report", run.to_str().unwrap(), "--panels", "fig2a,fig4e,fig6a"]))
+        .unwrap();
     assert_eq!(execute_report(&m).unwrap(), 0);
     let html = std::fs::read_to_string(run.join("report/index.html")).unwrap();
     assert_eq!(html.matches("<img").count(), 3);
@@ -88,7 +114,18 @@ fn movie_gif_has_one_frame_per_sampled_frame() {
     for (color, frames) in [("orientation", "20"), ("allele", "5"), ("tau", "3")] {
         let out = tmp.path().join(format!("{color}.gif"));
         let m = movie_command()
-            .try_get_matches_from(args(&["movie", run.to_str().unwrap(), "--color", color, "--out", out.to_str().unwrap(), "--frames", frames, "--size", "160"]))
+            .try_get_matches_from(args(&[
+                "movie",
+                run.to_str().unwrap(),
+                "--color",
+                color,
+                "--out",
+                out.to_str().unwrap(),
+                "--frames",
+                frames,
+                "--size",
+                "160",
+            ]))
             .unwrap();
         assert_eq!(execute_movie(&m).unwrap(), 0);
         let mut opts = gif::DecodeOptions::new();
@@ -133,7 +170,9 @@ fn bad_input_is_exit_code_2_with_the_reason() {
     assert_eq!(execute_figures(&m).unwrap_err().exit_code(), 2);
     // a movie must be .gif or .mp4
     common::write_run(&tmp.path().join("run2"), 5.0);
-    let m = movie_command().try_get_matches_from(args(&["movie", tmp.path().join("run2").to_str().unwrap(), "--out", "x.avi"])).unwrap();
+    let m = movie_command()
+        .try_get_matches_from(args(&["movie", tmp.path().join("run2").to_str().unwrap(), "--out", "x.avi"]))
+        .unwrap();
     assert_eq!(execute_movie(&m).unwrap_err().exit_code(), 2);
 }
 
@@ -144,7 +183,9 @@ fn a_sweep_root_is_read_through_its_tasks() {
     common::write_run(&root.join("tasks/0000/run"), 4.0);
     common::write_run(&root.join("tasks/0001/run"), 5.0);
     std::fs::create_dir_all(root.join("tasks/0002")).unwrap(); // unfinished task: no run yet
-    let m = figures_command().try_get_matches_from(args(&["figures", root.to_str().unwrap(), "--panels", "fig6c,fig5e", "--no-svg"])).unwrap();
+    let m = figures_command()
+        .try_get_matches_from(args(&["figures", root.to_str().unwrap(), "--panels", "fig6c,fig5e", "--no-svg"]))
+        .unwrap();
     assert_eq!(execute_figures(&m).unwrap(), 0);
     for id in ["fig5e_tau_vs_aspect_ratio", "fig6c_h0_vs_aspect_ratio"] {
         check_png(&root.join(format!("figures/{id}.png")), 1000, 760);

@@ -21,7 +21,11 @@ fn one_horizontal_rod_in_the_colour_of_theta_zero() {
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let px = |x: f64, y: f64| img.pixel((cx + x * scale) as u32, (cy - y * scale) as u32).unwrap();
     let want = orientation_color(ORIENTATION_MAP, 0.0);
-    let close = |a: Color, b: Color| (a.r as i32 - b.r as i32).abs() <= 6 && (a.g as i32 - b.g as i32).abs() <= 6 && (a.b as i32 - b.b as i32).abs() <= 6;
+    let close = |a: Color, b: Color| {
+        (a.r as i32 - b.r as i32).abs() <= 6
+            && (a.g as i32 - b.g as i32).abs() <= 6
+            && (a.b as i32 - b.b as i32).abs() <= 6
+    };
     // inside: the centre and points along the axis up to 0.4 l0 (cap starts at 0.4)
     for x in [-0.4, -0.2, 0.0, 0.2, 0.4] {
         assert!(close(px(x, 0.0), want), "at x = {x}: {:?} vs {:?}", px(x, 0.0), want);

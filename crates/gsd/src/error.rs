@@ -20,40 +20,22 @@ pub enum GsdError {
     BadMagic { path: PathBuf, what: String },
     /// The file layer version is one this crate cannot read (or append to).
     #[error("{}: unsupported GSD file layer version {major}.{minor} ({expected})", path.display())]
-    UnsupportedVersion {
-        path: PathBuf,
-        major: u16,
-        minor: u16,
-        expected: &'static str,
-    },
+    UnsupportedVersion { path: PathBuf, major: u16, minor: u16, expected: &'static str },
     /// The file's structure is invalid: `what` says which field and why.
     #[error("{}: corrupt GSD file: {what}", path.display())]
     Corrupt { path: PathBuf, what: String },
     /// A chunk has another element type than the one requested.
     #[error("{}: chunk '{name}' has type {found}, expected {expected}", path.display())]
-    TypeMismatch {
-        path: PathBuf,
-        name: String,
-        expected: GsdType,
-        found: GsdType,
-    },
+    TypeMismatch { path: PathBuf, name: String, expected: GsdType, found: GsdType },
     /// Data does not have the shape its chunk declares or the schema requires.
     #[error("{}: chunk '{name}': {what}", path.display())]
-    ShapeMismatch {
-        path: PathBuf,
-        name: String,
-        what: String,
-    },
+    ShapeMismatch { path: PathBuf, name: String, what: String },
     /// A frame index past the end of the file.
     #[error("{}: frame {frame} does not exist (file has {count} frames)", path.display())]
     FrameOutOfRange { path: PathBuf, frame: u64, count: u64 },
     /// The same chunk name written twice in one frame.
     #[error("{}: chunk '{name}' written twice in frame {frame}", path.display())]
-    DuplicateChunk {
-        path: PathBuf,
-        name: String,
-        frame: u64,
-    },
+    DuplicateChunk { path: PathBuf, name: String, frame: u64 },
     /// An argument the file layer cannot store (empty name, NUL in a name, M = 0, ...).
     #[error("{}: invalid argument: {what}", path.display())]
     InvalidArgument { path: PathBuf, what: String },
@@ -79,8 +61,5 @@ pub(crate) fn io_err(path: &std::path::Path, op: &'static str) -> impl FnOnce(st
 
 /// Helper: a `Corrupt` error.
 pub(crate) fn corrupt(path: &std::path::Path, what: impl Into<String>) -> GsdError {
-    GsdError::Corrupt {
-        path: path.to_path_buf(),
-        what: what.into(),
-    }
+    GsdError::Corrupt { path: path.to_path_buf(), what: what.into() }
 }

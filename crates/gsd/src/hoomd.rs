@@ -14,16 +14,46 @@ pub const SCHEMA_VERSION: (u16, u16) = (1, 4);
 /// Logged data: an `N×m` array (`data.len() == N·m`) of one element type, or text.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LogArray {
-    U8 { m: u32, data: Vec<u8> },
-    U16 { m: u32, data: Vec<u16> },
-    U32 { m: u32, data: Vec<u32> },
-    U64 { m: u32, data: Vec<u64> },
-    I8 { m: u32, data: Vec<i8> },
-    I16 { m: u32, data: Vec<i16> },
-    I32 { m: u32, data: Vec<i32> },
-    I64 { m: u32, data: Vec<i64> },
-    F32 { m: u32, data: Vec<f32> },
-    F64 { m: u32, data: Vec<f64> },
+    U8 {
+        m: u32,
+        data: Vec<u8>,
+    },
+    U16 {
+        m: u32,
+        data: Vec<u16>,
+    },
+    U32 {
+        m: u32,
+        data: Vec<u32>,
+    },
+    U64 {
+        m: u32,
+        data: Vec<u64>,
+    },
+    I8 {
+        m: u32,
+        data: Vec<i8>,
+    },
+    I16 {
+        m: u32,
+        data: Vec<i16>,
+    },
+    I32 {
+        m: u32,
+        data: Vec<i32>,
+    },
+    I64 {
+        m: u32,
+        data: Vec<i64>,
+    },
+    F32 {
+        m: u32,
+        data: Vec<f32>,
+    },
+    F64 {
+        m: u32,
+        data: Vec<f64>,
+    },
     /// A `char` chunk (scalar logs only).
     Text(String),
 }
@@ -154,7 +184,9 @@ fn schema_err(w: &GsdWriter, what: String) -> GsdError {
 /// a typeid is out of range, or a log chunk is new after frame 0 (the schema forbids it).
 pub fn write_frame(w: &mut GsdWriter, f: &HoomdFrame, first_frame: bool) -> Result<()> {
     let n = f.n();
-    for (what, len) in [("typeid", f.typeid.len()), ("orientation", f.orientation.len()), ("diameter", f.diameter.len())] {
+    for (what, len) in
+        [("typeid", f.typeid.len()), ("orientation", f.orientation.len()), ("diameter", f.diameter.len())]
+    {
         if len != n {
             return Err(schema_err(w, format!("particles/{what} has {len} rows, position has N = {n}")));
         }
@@ -173,7 +205,10 @@ pub fn write_frame(w: &mut GsdWriter, f: &HoomdFrame, first_frame: bool) -> Resu
     let logs: Vec<_> = logs.collect();
     for (name, v, per_particle) in &logs {
         if *per_particle && (matches!(v, LogArray::Text(_)) || v.m() == 0 || v.len() != n * v.m() as usize) {
-            return Err(schema_err(w, format!("{name} must be N x M numeric with N = {n}, has {} values, M = {}", v.len(), v.m())));
+            return Err(schema_err(
+                w,
+                format!("{name} must be N x M numeric with N = {n}, has {} values, M = {}", v.len(), v.m()),
+            ));
         }
         if !*per_particle && v.m() == 0 {
             return Err(schema_err(w, format!("{name}: M must be at least 1")));
@@ -229,7 +264,8 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
     }
     if let Some(f) = src("configuration/box") {
         let v = read_floats(r, f, "configuration/box")?;
-        out.box_ = v.try_into().map_err(|v: Vec<f32>| bad(format!("configuration/box has {} values, expected 6", v.len())))?;
+        out.box_ =
+            v.try_into().map_err(|v: Vec<f32>| bad(format!("configuration/box has {} values, expected 6", v.len())))?;
     }
     let n_of = |f: u64| -> Result<u64> {
         Ok(if r.find_chunk(f, "particles/N").is_some() { one::<u32>(r, f, "particles/N")? as u64 } else { 0 })
@@ -267,7 +303,9 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
         None => vec![[0.0; 3]; n_us],
     };
     out.orientation = match per_particle("particles/orientation", 4)? {
-        Some(f) => read_floats(r, f, "particles/orientation")?.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect(),
+        Some(f) => {
+            read_floats(r, f, "particles/orientation")?.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect()
+        }
         None => vec![[1.0, 0.0, 0.0, 0.0]; n_us],
     };
     out.diameter = match per_particle("particles/diameter", 1)? {

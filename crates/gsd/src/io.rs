@@ -20,9 +20,7 @@ pub(crate) fn read_at(file: &File, path: &Path, buf: &mut [u8], offset: u64) -> 
         use std::os::windows::fs::FileExt;
         let mut done = 0;
         while done < buf.len() {
-            let k = file
-                .seek_read(&mut buf[done..], offset + done as u64)
-                .map_err(io_err(path, "reading"))?;
+            let k = file.seek_read(&mut buf[done..], offset + done as u64).map_err(io_err(path, "reading"))?;
             if k == 0 {
                 return Err(io_err(path, "reading")(std::io::ErrorKind::UnexpectedEof.into()));
             }
@@ -43,9 +41,7 @@ fn write_at(file: &File, path: &Path, buf: &[u8], offset: u64) -> Result<()> {
         use std::os::windows::fs::FileExt;
         let mut done = 0;
         while done < buf.len() {
-            done += file
-                .seek_write(&buf[done..], offset + done as u64)
-                .map_err(io_err(path, "writing"))?;
+            done += file.seek_write(&buf[done..], offset + done as u64).map_err(io_err(path, "writing"))?;
         }
         Ok(())
     }
@@ -146,10 +142,6 @@ impl RawFile {
     }
 
     pub fn len(&self) -> Result<u64> {
-        Ok(self
-            .file
-            .metadata()
-            .map_err(io_err(&self.path, "reading metadata of"))?
-            .len())
+        Ok(self.file.metadata().map_err(io_err(&self.path, "reading metadata of"))?.len())
     }
 }

@@ -161,16 +161,9 @@ pub fn parse_names(block: &[u8], v1: bool) -> (Vec<Vec<u8>>, usize) {
     let mut names = Vec::new();
     let mut pos = 0usize;
     while pos < block.len() && block[pos] != 0 {
-        let end = block[pos..]
-            .iter()
-            .position(|&c| c == 0)
-            .map_or(block.len(), |e| pos + e);
+        let end = block[pos..].iter().position(|&c| c == 0).map_or(block.len(), |e| pos + e);
         names.push(block[pos..end].to_vec());
-        pos = if v1 {
-            pos + NAME_UNIT as usize
-        } else {
-            end + 1
-        };
+        pos = if v1 { pos + NAME_UNIT as usize } else { end + 1 };
     }
     (names, pos.min(block.len()))
 }

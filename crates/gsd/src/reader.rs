@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use crate::error::{corrupt, io_err, GsdError, Result};
 use crate::io::read_at;
 use crate::layout::{
-    field_text, parse_names, split_version, Header, IndexEntry, ENTRY_SIZE, GSD_MAGIC, HEADER_SIZE,
-    MAX_NAMES, NAME_UNIT,
+    field_text, parse_names, split_version, Header, IndexEntry, ENTRY_SIZE, GSD_MAGIC, HEADER_SIZE, MAX_NAMES,
+    NAME_UNIT,
 };
 use crate::types::{decode_slice, GsdScalar, GsdType};
 
@@ -51,10 +51,7 @@ pub(crate) fn parse(file: &File, path: &Path) -> Result<Parsed> {
     read_at(file, path, &mut hb, 0)?;
     let (magic, header) = Header::decode(&hb);
     if magic != GSD_MAGIC {
-        return Err(GsdError::BadMagic {
-            path: path.to_path_buf(),
-            what: format!("found {magic:#018x}"),
-        });
+        return Err(GsdError::BadMagic { path: path.to_path_buf(), what: format!("found {magic:#018x}") });
     }
     let (major, minor) = split_version(header.gsd_version);
     if !(major == 1 || major == 2) {
@@ -68,16 +65,18 @@ pub(crate) fn parse(file: &File, path: &Path) -> Result<Parsed> {
     let v1 = major == 1;
 
     // namelist block
-    let nl_bytes = header
-        .namelist_allocated_entries
-        .checked_mul(NAME_UNIT)
-        .filter(|&b| b > 0)
-        .ok_or_else(|| corrupt(path, format!("namelist_allocated_entries = {} is invalid", header.namelist_allocated_entries)))?;
+    let nl_bytes = header.namelist_allocated_entries.checked_mul(NAME_UNIT).filter(|&b| b > 0).ok_or_else(|| {
+        corrupt(path, format!("namelist_allocated_entries = {} is invalid", header.namelist_allocated_entries))
+    })?;
     let nl_end = header.namelist_location.checked_add(nl_bytes);
     if header.namelist_location < HEADER_SIZE || !fits(nl_end, file_size) {
-        return Err(corrupt(path, format!(
-            "namelist block [{}, +{nl_bytes}) lies outside the file ({file_size} bytes)",
-            header.namelist_location)));
+        return Err(corrupt(
+            path,
+            format!(
+                "namelist block [{}, +{nl_bytes}) lies outside the file ({file_size} bytes)",
+                header.namelist_location
+            ),
+        ));
     }
     let mut block = vec![0u8; nl_bytes as usize];
     read_at(file, path, &mut block, header.namelist_location)?;
@@ -97,9 +96,10 @@ pub(crate) fn parse(file: &File, path: &Path) -> Result<Parsed> {
         .ok_or_else(|| corrupt(path, format!("index_allocated_entries = {cap} is invalid")))?;
     let idx_end = header.index_location.checked_add(idx_bytes);
     if header.index_location < HEADER_SIZE || !fits(idx_end, file_size) {
-        return Err(corrupt(path, format!(
-            "index block [{}, +{idx_bytes}) lies outside the file ({file_size} bytes)",
-            header.index_location)));
+        return Err(corrupt(
+            path,
+            format!("index block [{}, +{idx_bytes}) lies outside the file ({file_size} bytes)", header.index_location),
+        ));
     }
     let mut ib = vec![0u8; idx_bytes as usize];
     read_at(file, path, &mut ib, header.index_location)?;
@@ -155,11 +155,10 @@ fn validate_entry(
     if e.location < HEADER_SIZE as i64 {
         return bad(format!("data location {} lies inside the header", e.location));
     }
-    let end = e
-        .n
-        .checked_mul(e.m as u64)
-        .and_then(|k| k.checked_mul(ty.size() as u64))
-        .and_then(|b| b.checked_add(e.location as u64));
+    let end =
+        e.n.checked_mul(e.m as u64)
+            .and_then(|k| k.checked_mul(ty.size() as u64))
+            .and_then(|b| b.checked_add(e.location as u64));
     if !fits(end, file_size) {
         return bad(format!(
             "data {}x{} {ty} at {} runs past the end of the file ({file_size} bytes)",
@@ -275,13 +274,7 @@ impl GsdReader {
 
     /// Names of the chunks present in the file (used by at least one committed entry), in id order.
     pub fn chunk_names(&self) -> Vec<&str> {
-        self.p
-            .names
-            .iter()
-            .zip(&self.used)
-            .filter(|(_, &u)| u)
-            .map(|(n, _)| n.as_str())
-            .collect()
+        self.p.names.iter().zip(&self.used).filter(|(_, &u)| u).map(|(n, _)| n.as_str()).collect()
     }
 
     fn frame_entries(&self, frame: u64) -> &[IndexEntry] {
@@ -292,10 +285,7 @@ impl GsdReader {
 
     /// The chunks of `frame` with their names, in file order.
     pub fn frame_chunks(&self, frame: u64) -> Vec<(&str, ChunkInfo)> {
-        self.frame_entries(frame)
-            .iter()
-            .map(|e| (self.p.names[e.id as usize].as_str(), info(e)))
-            .collect()
+        self.frame_entries(frame).iter().map(|e| (self.p.names[e.id as usize].as_str(), info(e))).collect()
     }
 
     /// Type and shape of chunk `name` in `frame`, or `None` when absent (or frame out of range).
@@ -312,11 +302,7 @@ impl GsdReader {
 
     fn check_frame(&self, frame: u64) -> Result<()> {
         if frame >= self.frame_count() {
-            return Err(GsdError::FrameOutOfRange {
-                path: self.path.clone(),
-                frame,
-                count: self.frame_count(),
-            });
+            return Err(GsdError::FrameOutOfRange { path: self.path.clone(), frame, count: self.frame_count() });
         }
         Ok(())
     }
@@ -389,10 +375,5 @@ impl GsdReader {
 }
 
 fn info(e: &IndexEntry) -> ChunkInfo {
-    ChunkInfo {
-        ty: GsdType::from_id(e.type_id).expect("validated type"),
-        n: e.n,
-        m: e.m,
-        location: e.location as u64,
-    }
+    ChunkInfo { ty: GsdType::from_id(e.type_id).expect("validated type"), n: e.n, m: e.m, location: e.location as u64 }
 }

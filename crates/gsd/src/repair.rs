@@ -34,11 +34,7 @@ use crate::reader::{parse, Parsed};
 /// ```
 pub fn truncate_frames(path: impl AsRef<Path>, keep: u64) -> Result<u64> {
     let path = path.as_ref();
-    let file = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(path)
-        .map_err(io_err(path, "opening for truncation"))?;
+    let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening for truncation"))?;
     let mut raw = RawFile::new(file, path);
     repair(&mut raw, keep)?;
     Ok(parse(&raw.file, path)?.frame_count())

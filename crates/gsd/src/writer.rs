@@ -7,9 +7,8 @@ use std::path::Path;
 use crate::error::{io_err, GsdError, Result};
 use crate::io::RawFile;
 use crate::layout::{
-    encode_names, make_version, name_field, split_version, Header, IndexEntry, ENTRY_SIZE,
-    GSD_VERSION_WRITTEN, HEADER_SIZE, INITIAL_INDEX_ENTRIES, INITIAL_NAMELIST_BYTES, MAX_NAMES,
-    NAME_UNIT,
+    encode_names, make_version, name_field, split_version, Header, IndexEntry, ENTRY_SIZE, GSD_VERSION_WRITTEN,
+    HEADER_SIZE, INITIAL_INDEX_ENTRIES, INITIAL_NAMELIST_BYTES, MAX_NAMES, NAME_UNIT,
 };
 use crate::reader::parse;
 use crate::repair::repair;
@@ -139,11 +138,7 @@ impl GsdWriter {
     /// `keep = u64::MAX`), then upgrades a 2.0 header to 2.1 as the reference does.
     pub fn open_append(path: impl AsRef<Path>) -> Result<GsdWriter> {
         let path = path.as_ref();
-        let file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .open(path)
-            .map_err(io_err(path, "opening for append"))?;
+        let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening for append"))?;
         let mut raw = RawFile::new(file, path);
         Self::from_raw(&mut raw)?;
         Self::finish_open(raw)
@@ -275,7 +270,15 @@ impl GsdWriter {
             }
         };
         let location = self.file_end + self.pending_data.len() as u64;
-        self.pending.push(IndexEntry { frame: self.frame, n, location: location as i64, m, id, type_id: ty.id(), flags: 0 });
+        self.pending.push(IndexEntry {
+            frame: self.frame,
+            n,
+            location: location as i64,
+            m,
+            id,
+            type_id: ty.id(),
+            flags: 0,
+        });
         self.pending_data.extend_from_slice(&bytes);
         if self.pending_data.len() >= DATA_BUFFER_BYTES {
             self.guard(|w| w.flush_data())?;

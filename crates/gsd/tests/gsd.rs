@@ -91,8 +91,10 @@ fn round_trip_all_types_with_index_and_namelist_growth() {
     drop(w);
     let r = GsdReader::open(&path).unwrap();
     assert_eq!(r.frame_count(), frames);
-    assert_eq!((r.application(), r.schema(), r.schema_version(), r.gsd_version()),
-               ("colony-test".into(), "hoomd".into(), (1, 4), (2, 1)));
+    assert_eq!(
+        (r.application(), r.schema(), r.schema_version(), r.gsd_version()),
+        ("colony-test".into(), "hoomd".into(), (1, 4), (2, 1))
+    );
     for i in 0..frames {
         check_all_types(&r, i);
         assert_eq!(r.frame_chunks(i).len(), 13);
@@ -102,7 +104,10 @@ fn round_trip_all_types_with_index_and_namelist_growth() {
     assert_eq!(header_u64(&path, 16), 512, "index_allocated_entries");
     // 30 names of 51 bytes + short names > 1,024 bytes: namelist doubled to 2,048 bytes
     assert_eq!(header_u64(&path, 32) * 64, 2048, "namelist bytes");
-    assert!(matches!(r.read_chunk::<f32>(0, "t/u8"), Err(GsdError::TypeMismatch { expected: GsdType::F32, found: GsdType::U8, .. })));
+    assert!(matches!(
+        r.read_chunk::<f32>(0, "t/u8"),
+        Err(GsdError::TypeMismatch { expected: GsdType::F32, found: GsdType::U8, .. })
+    ));
     assert!(matches!(r.read_chunk::<u8>(frames, "t/u8"), Err(GsdError::FrameOutOfRange { .. })));
     assert_eq!(r.read_chunk::<u8>(0, "no/such").unwrap(), None);
     assert_eq!(r.find_chunk(0, "log/a_rather_long_chunk_name_for_frame_number_0001"), None);
@@ -285,7 +290,9 @@ fn corrupt_inputs_give_the_right_error() {
     assert!(matches!(open_patched(&path, &b, |b| b.truncate(100)), Err(GsdError::BadMagic { .. })));
     let e = open_patched(&path, &b, |b| b[44..48].copy_from_slice(&0x0003_0000u32.to_le_bytes())).unwrap_err();
     assert!(matches!(e, GsdError::UnsupportedVersion { major: 3, minor: 0, .. }), "{e}");
-    let w = corrupt_what(open_patched(&path, &b, |b| b[entry0 + 16..entry0 + 24].copy_from_slice(&(10_000_000i64).to_le_bytes())));
+    let w = corrupt_what(open_patched(&path, &b, |b| {
+        b[entry0 + 16..entry0 + 24].copy_from_slice(&(10_000_000i64).to_le_bytes())
+    }));
     assert!(w.contains("past the end of the file"), "{w}");
     let w = corrupt_what(open_patched(&path, &b, |b| b[entry0 + 30] = 12));
     assert!(w.contains("unknown type id 12"), "{w}");
@@ -293,7 +300,8 @@ fn corrupt_inputs_give_the_right_error() {
     assert!(w.contains("flags"), "{w}");
     let w = corrupt_what(open_patched(&path, &b, |b| b[entry0 + 28] = 200));
     assert!(w.contains("name id 200"), "{w}");
-    let w = corrupt_what(open_patched(&path, &b, |b| b[entry0 + 8..entry0 + 16].copy_from_slice(&u64::MAX.to_le_bytes())));
+    let w =
+        corrupt_what(open_patched(&path, &b, |b| b[entry0 + 8..entry0 + 16].copy_from_slice(&u64::MAX.to_le_bytes())));
     assert!(w.contains("past the end"), "overflowing N: {w}");
     let w = corrupt_what(open_patched(&path, &b, |b| b[8..16].copy_from_slice(&(1u64 << 40).to_le_bytes())));
     assert!(w.contains("index block"), "{w}");
@@ -386,7 +394,11 @@ fn hoomd_round_trip_and_schema_rules() {
     for (i, f) in frames.iter().enumerate() {
         assert_eq!(&hoomd::read_frame(&r, i as u64).unwrap(), f, "frame {i}");
         // entries of a frame are sorted by id
-        let ids: Vec<_> = r.frame_chunks(i as u64).iter().map(|(n, _)| r.chunk_names().iter().position(|x| x == n).unwrap()).collect();
+        let ids: Vec<_> = r
+            .frame_chunks(i as u64)
+            .iter()
+            .map(|(n, _)| r.chunk_names().iter().position(|x| x == n).unwrap())
+            .collect();
         assert!(ids.windows(2).all(|p| p[0] < p[1]));
     }
     assert!(r.find_chunk(1, "particles/types").is_none() && r.find_chunk(0, "particles/types").is_some());
@@ -398,7 +410,7 @@ fn hoomd_read_frame_falls_back_to_frame0_only_when_allowed() {
     let path = d.path().join("fb.gsd");
     let mut w = GsdWriter::create(&path, "t", "hoomd", (1, 4)).unwrap();
     hoomd::write_frame(&mut w, &colony_frame(1), true).unwrap(); // N = 5
-    // frame 1: N = 5, only step and N; frame 2: N = 3, only step and N
+                                                                 // frame 1: N = 5, only step and N; frame 2: N = 3, only step and N
     for n in [5u32, 3] {
         w.write_chunk("configuration/step", 1, 1, &[7u64]).unwrap();
         w.write_chunk("particles/N", 1, 1, &[n]).unwrap();
@@ -424,9 +436,8 @@ fn hoomd_read_frame_falls_back_to_frame0_only_when_allowed() {
 
 fn python() -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py = std::env::var_os("COLONY_TEST_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv-test/bin/python"));
+    let py =
+        std::env::var_os("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|| root.join(".venv-test/bin/python"));
     assert!(
         py.exists(),
         "Python interpreter {} not found: run scripts/setup-python.sh (or set COLONY_TEST_PYTHON)",
@@ -533,17 +544,29 @@ fn we_read_files_written_by_python_gsd() {
         assert_eq!(f.orientation.iter().flatten().copied().collect::<Vec<_>>(), f32s(&e["orientation"]));
         assert_eq!(f.diameter, f32s(&e["diameter"]));
         let logs = e["logs"].as_object().unwrap();
-        let got: std::collections::BTreeMap<String, &LogArray> = f.log_particles.iter().map(|(k, v)| (format!("particles/{k}"), v))
-            .chain(f.log_scalars.iter().map(|(k, v)| (k.clone(), v))).collect();
+        let got: std::collections::BTreeMap<String, &LogArray> = f
+            .log_particles
+            .iter()
+            .map(|(k, v)| (format!("particles/{k}"), v))
+            .chain(f.log_scalars.iter().map(|(k, v)| (k.clone(), v)))
+            .collect();
         assert_eq!(got.len(), logs.len(), "frame {i} logs {:?}", got.keys());
         for (k, le) in logs {
             let data = &le["data"];
             let nums = || data.as_array().unwrap();
             match (le["dtype"].as_str().unwrap(), got[k]) {
-                ("float64", LogArray::F64 { data: d, .. }) => assert_eq!(*d, nums().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>()),
-                ("uint64", LogArray::U64 { data: d, .. }) => assert_eq!(*d, nums().iter().map(|x| x.as_u64().unwrap()).collect::<Vec<_>>()),
-                ("int64", LogArray::I64 { m: 2, data: d }) => assert_eq!(*d, nums().iter().map(|x| x.as_i64().unwrap()).collect::<Vec<_>>()),
-                ("int32", LogArray::I32 { data: d, .. }) => assert_eq!(*d, nums().iter().map(|x| x.as_i64().unwrap() as i32).collect::<Vec<_>>()),
+                ("float64", LogArray::F64 { data: d, .. }) => {
+                    assert_eq!(*d, nums().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>())
+                }
+                ("uint64", LogArray::U64 { data: d, .. }) => {
+                    assert_eq!(*d, nums().iter().map(|x| x.as_u64().unwrap()).collect::<Vec<_>>())
+                }
+                ("int64", LogArray::I64 { m: 2, data: d }) => {
+                    assert_eq!(*d, nums().iter().map(|x| x.as_i64().unwrap()).collect::<Vec<_>>())
+                }
+                ("int32", LogArray::I32 { data: d, .. }) => {
+                    assert_eq!(*d, nums().iter().map(|x| x.as_i64().unwrap() as i32).collect::<Vec<_>>())
+                }
                 ("str", LogArray::Text(s)) => assert_eq!(s, data.as_str().unwrap()),
                 (t, v) => panic!("frame {i} log {k}: expected {t}, got {v:?}"),
             }

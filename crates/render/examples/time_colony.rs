@@ -18,13 +18,7 @@ fn main() -> Result<(), colony_render::RenderError> {
             let t0 = Instant::now();
             let mut d = Drawing::new(side, side, 150.0)?;
             let view = View::fit(colony_bounds(&rods, 0.1).unwrap(), d.bounds())?;
-            draw_colony(
-                &mut d,
-                &rods,
-                0.1,
-                &RodColors::Orientation(ColorMap::Phase),
-                &view,
-            )?;
+            draw_colony(&mut d, &rods, 0.1, &RodColors::Orientation(ColorMap::Phase), &view)?;
             let tb = Instant::now();
             let img = raster::render_rgba(&d)?;
             build = build.min((tb - t0).as_secs_f64());

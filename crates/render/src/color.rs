@@ -12,12 +12,7 @@ pub struct Color {
 impl Color {
     pub const WHITE: Color = Color::rgb(255, 255, 255);
     pub const BLACK: Color = Color::rgb(0, 0, 0);
-    pub const TRANSPARENT: Color = Color {
-        r: 0,
-        g: 0,
-        b: 0,
-        a: 0,
-    };
+    pub const TRANSPARENT: Color = Color { r: 0, g: 0, b: 0, a: 0 };
     /// Light grey used for grids and frames of insets.
     pub const GREY: Color = Color::rgb(128, 128, 128);
 
@@ -45,10 +40,7 @@ impl Color {
 
     /// The same colour with alpha replaced by `alpha` in [0, 1].
     pub fn with_alpha(self, alpha: f32) -> Color {
-        Color {
-            a: (alpha.clamp(0.0, 1.0) * 255.0).round() as u8,
-            ..self
-        }
+        Color { a: (alpha.clamp(0.0, 1.0) * 255.0).round() as u8, ..self }
     }
 
     /// `#rrggbb` (alpha is written separately as an SVG opacity).

@@ -26,21 +26,11 @@ pub struct StrokeStyle {
 impl StrokeStyle {
     /// Solid stroke with butt caps.
     pub fn solid(color: Color, width: f64) -> StrokeStyle {
-        StrokeStyle {
-            color,
-            width,
-            dash: None,
-            cap: LineCap::Butt,
-        }
+        StrokeStyle { color, width, dash: None, cap: LineCap::Butt }
     }
     /// Dashed stroke (`on`, `off` lengths in pixels).
     pub fn dashed(color: Color, width: f64, on: f64, off: f64) -> StrokeStyle {
-        StrokeStyle {
-            color,
-            width,
-            dash: Some(vec![on, off]),
-            cap: LineCap::Butt,
-        }
+        StrokeStyle { color, width, dash: Some(vec![on, off]), cap: LineCap::Butt }
     }
     pub fn with_cap(mut self, cap: LineCap) -> StrokeStyle {
         self.cap = cap;
@@ -79,13 +69,7 @@ pub struct TextStyle {
 
 impl TextStyle {
     pub fn new(size: f64) -> TextStyle {
-        TextStyle {
-            size,
-            color: Color::BLACK,
-            halign: HAlign::Left,
-            valign: VAlign::Baseline,
-            rotation: 0.0,
-        }
+        TextStyle { size, color: Color::BLACK, halign: HAlign::Left, valign: VAlign::Baseline, rotation: 0.0 }
     }
     pub fn align(mut self, h: HAlign, v: VAlign) -> TextStyle {
         self.halign = h;
@@ -126,23 +110,10 @@ pub struct Capsules {
 /// One drawing call.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
-    Fill {
-        path: Path,
-        color: Color,
-    },
-    Stroke {
-        path: Path,
-        style: StrokeStyle,
-    },
-    Text {
-        pos: Point,
-        text: String,
-        style: TextStyle,
-    },
-    Image {
-        rect: Rect,
-        image: Image,
-    },
+    Fill { path: Path, color: Color },
+    Stroke { path: Path, style: StrokeStyle },
+    Text { pos: Point, text: String, style: TextStyle },
+    Image { rect: Rect, image: Image },
     Capsules(Capsules),
 }
 
@@ -175,26 +146,13 @@ impl Drawing {
     pub fn new(width: u32, height: u32, dpi: f64) -> Result<Drawing, RenderError> {
         for (field, v) in [("width", width), ("height", height)] {
             if v == 0 || v > MAX_SIDE {
-                return Err(RenderError::InvalidSize {
-                    field,
-                    value: v as f64,
-                });
+                return Err(RenderError::InvalidSize { field, value: v as f64 });
             }
         }
         if !(dpi.is_finite() && dpi > 0.0) {
-            return Err(RenderError::InvalidSize {
-                field: "dpi",
-                value: dpi,
-            });
+            return Err(RenderError::InvalidSize { field: "dpi", value: dpi });
         }
-        Ok(Drawing {
-            width,
-            height,
-            dpi,
-            background: Color::WHITE,
-            elements: Vec::new(),
-            clip_stack: Vec::new(),
-        })
+        Ok(Drawing { width, height, dpi, background: Color::WHITE, elements: Vec::new(), clip_stack: Vec::new() })
     }
 
     /// Drawing of a physical size in inches at `dpi` (6.4 × 4.8 in at 150 dpi → 960 × 720 px).
@@ -240,10 +198,7 @@ impl Drawing {
     }
 
     fn push(&mut self, item: Item) {
-        self.elements.push(Element {
-            item,
-            clip: self.clip_stack.last().copied(),
-        });
+        self.elements.push(Element { item, clip: self.clip_stack.last().copied() });
     }
 
     pub fn fill(&mut self, path: Path, color: Color) {
@@ -260,11 +215,7 @@ impl Drawing {
 
     pub fn text(&mut self, pos: Point, text: &str, style: TextStyle) {
         if !text.is_empty() {
-            self.push(Item::Text {
-                pos,
-                text: text.to_string(),
-                style,
-            });
+            self.push(Item::Text { pos, text: text.to_string(), style });
         }
     }
 
@@ -307,10 +258,7 @@ mod tests {
         let d = Drawing::inches(6.4, 4.8, 150.0).unwrap();
         assert_eq!((d.width, d.height), (960, 720));
         assert!((d.pt(72.0) - 150.0).abs() < 1e-12);
-        assert!(matches!(
-            Drawing::new(0, 10, 100.0),
-            Err(RenderError::InvalidSize { field: "width", .. })
-        ));
+        assert!(matches!(Drawing::new(0, 10, 100.0), Err(RenderError::InvalidSize { field: "width", .. })));
         assert!(Drawing::inches(6.4, f64::NAN, 150.0).is_err());
         assert!(Drawing::new(10, 10, -1.0).is_err());
     }
@@ -331,26 +279,9 @@ mod tests {
     #[test]
     fn bad_buffers_are_errors() {
         let mut d = Drawing::new(10, 10, 72.0).unwrap();
-        let img = Image {
-            width: 2,
-            height: 2,
-            rgba: vec![0; 15],
-            smooth: false,
-        };
-        assert!(matches!(
-            d.image(d.bounds(), img),
-            Err(RenderError::LengthMismatch {
-                expected: 16,
-                got: 15,
-                ..
-            })
-        ));
-        let c = Capsules {
-            axes: vec![[0.0; 4]; 3],
-            radius: 1.0,
-            colors: vec![Color::BLACK; 2],
-            outline: None,
-        };
+        let img = Image { width: 2, height: 2, rgba: vec![0; 15], smooth: false };
+        assert!(matches!(d.image(d.bounds(), img), Err(RenderError::LengthMismatch { expected: 16, got: 15, .. })));
+        let c = Capsules { axes: vec![[0.0; 4]; 3], radius: 1.0, colors: vec![Color::BLACK; 2], outline: None };
         assert!(d.capsules(c).is_err());
     }
 }

@@ -8,11 +8,7 @@ pub enum RenderError {
     InvalidSize { field: &'static str, value: f64 },
     /// Two inputs that must have the same length do not.
     #[error("length mismatch in {what}: expected {expected}, got {got}")]
-    LengthMismatch {
-        what: &'static str,
-        expected: usize,
-        got: usize,
-    },
+    LengthMismatch { what: &'static str, expected: usize, got: usize },
     /// A numeric argument is outside its domain.
     #[error("invalid {what}: {why}")]
     InvalidArgument { what: &'static str, why: String },
@@ -21,10 +17,7 @@ pub enum RenderError {
     Png(String),
     /// Writing an output file failed.
     #[error("cannot write {path}: {source}")]
-    Io {
-        path: String,
-        source: std::io::Error,
-    },
+    Io { path: String, source: std::io::Error },
     /// The output file name has no known extension.
     #[error("unknown output format for {path}: use .png or .svg")]
     UnknownFormat { path: String },

@@ -24,12 +24,7 @@ pub struct Rect {
 impl Rect {
     /// Rectangle from two corners in any order.
     pub fn new(xa: f64, ya: f64, xb: f64, yb: f64) -> Rect {
-        Rect {
-            x0: xa.min(xb),
-            y0: ya.min(yb),
-            x1: xa.max(xb),
-            y1: ya.max(yb),
-        }
+        Rect { x0: xa.min(xb), y0: ya.min(yb), x1: xa.max(xb), y1: ya.max(yb) }
     }
     /// Rectangle from its top-left corner and size.
     pub fn xywh(x: f64, y: f64, w: f64, h: f64) -> Rect {
@@ -48,12 +43,7 @@ impl Rect {
     pub fn inset(&self, l: f64, t: f64, r: f64, b: f64) -> Rect {
         let x0 = self.x0 + l;
         let y0 = self.y0 + t;
-        Rect {
-            x0,
-            y0,
-            x1: (self.x1 - r).max(x0),
-            y1: (self.y1 - b).max(y0),
-        }
+        Rect { x0, y0, x1: (self.x1 - r).max(x0), y1: (self.y1 - b).max(y0) }
     }
     pub fn contains(&self, p: Point) -> bool {
         p.x >= self.x0 && p.x <= self.x1 && p.y >= self.y0 && p.y <= self.y1
@@ -127,12 +117,7 @@ impl Path {
 
     /// Axis-aligned rectangle.
     pub fn rect(r: Rect) -> Path {
-        Path::polygon(&[
-            pt(r.x0, r.y0),
-            pt(r.x1, r.y0),
-            pt(r.x1, r.y1),
-            pt(r.x0, r.y1),
-        ])
+        Path::polygon(&[pt(r.x0, r.y0), pt(r.x1, r.y0), pt(r.x1, r.y1), pt(r.x0, r.y1)])
     }
 
     /// Circle of radius `r` about `c` from four cubic quarter arcs.
@@ -162,8 +147,7 @@ impl Path {
         let (nx, ny) = (-uy, ux);
         let k = KAPPA;
         let mut p = Path::new();
-        p.move_to(pt(a.x + nx, a.y + ny))
-            .line_to(pt(b.x + nx, b.y + ny));
+        p.move_to(pt(a.x + nx, a.y + ny)).line_to(pt(b.x + nx, b.y + ny));
         // cap at b: from b+n through b+u to b−n
         p.cubic_to(
             pt(b.x + nx + k * ux, b.y + ny + k * uy),
@@ -200,10 +184,7 @@ mod tests {
     fn bez(p0: Point, c1: Point, c2: Point, p3: Point, s: f64) -> Point {
         let m = 1.0 - s;
         let w = [m * m * m, 3.0 * m * m * s, 3.0 * m * s * s, s * s * s];
-        pt(
-            w[0] * p0.x + w[1] * c1.x + w[2] * c2.x + w[3] * p3.x,
-            w[0] * p0.y + w[1] * c1.y + w[2] * c2.y + w[3] * p3.y,
-        )
+        pt(w[0] * p0.x + w[1] * c1.x + w[2] * c2.x + w[3] * p3.x, w[0] * p0.y + w[1] * c1.y + w[2] * c2.y + w[3] * p3.y)
     }
 
     /// Every point of the capsule outline lies at distance `radius` from segment a–b

@@ -35,9 +35,7 @@ pub use color::Color;
 pub use colormap::{orientation_color, ColorMap, Norm, ScalarMap};
 pub use drawing::{Drawing, HAlign, StrokeStyle, TextStyle, VAlign};
 pub use error::RenderError;
-pub use rods::{
-    colony_bounds, draw_colony, draw_colony_styled, Outline, RodColors, RodShape, View,
-};
+pub use rods::{colony_bounds, draw_colony, draw_colony_styled, Outline, RodColors, RodShape, View};
 
 use std::path::Path as FsPath;
 
@@ -45,24 +43,12 @@ impl Drawing {
     /// Write the drawing to `path`, PNG or SVG by the extension.
     pub fn save(&self, path: impl AsRef<FsPath>) -> Result<(), RenderError> {
         let path = path.as_ref();
-        let bytes = match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-            .as_deref()
-        {
+        let bytes = match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
             Some("png") => raster::to_png(self)?,
             Some("svg") => svg::to_svg(self)?.into_bytes(),
-            _ => {
-                return Err(RenderError::UnknownFormat {
-                    path: path.display().to_string(),
-                })
-            }
+            _ => return Err(RenderError::UnknownFormat { path: path.display().to_string() }),
         };
-        std::fs::write(path, bytes).map_err(|source| RenderError::Io {
-            path: path.display().to_string(),
-            source,
-        })
+        std::fs::write(path, bytes).map_err(|source| RenderError::Io { path: path.display().to_string(), source })
     }
 
     /// Write a small indexed-colour PNG (≤ 256 colours, see [`raster::encode_png_indexed`]),
@@ -70,10 +56,7 @@ impl Drawing {
     pub fn save_png_compact(&self, path: impl AsRef<FsPath>) -> Result<(), RenderError> {
         let path = path.as_ref();
         let bytes = raster::encode_png_indexed(&raster::render_rgba(self)?, self.dpi, 3)?;
-        std::fs::write(path, bytes).map_err(|source| RenderError::Io {
-            path: path.display().to_string(),
-            source,
-        })
+        std::fs::write(path, bytes).map_err(|source| RenderError::Io { path: path.display().to_string(), source })
     }
 
     /// Write `<stem>.png` and `<stem>.svg`.

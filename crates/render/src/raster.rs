@@ -41,14 +41,9 @@ fn sk_path(p: &Path) -> Option<sk::Path> {
         match *s {
             Seg::MoveTo(q) => b.move_to(q.x as f32, q.y as f32),
             Seg::LineTo(q) => b.line_to(q.x as f32, q.y as f32),
-            Seg::CubicTo(c1, c2, q) => b.cubic_to(
-                c1.x as f32,
-                c1.y as f32,
-                c2.x as f32,
-                c2.y as f32,
-                q.x as f32,
-                q.y as f32,
-            ),
+            Seg::CubicTo(c1, c2, q) => {
+                b.cubic_to(c1.x as f32, c1.y as f32, c2.x as f32, c2.y as f32, q.x as f32, q.y as f32)
+            }
             Seg::Close => b.close(),
         }
     }
@@ -64,10 +59,7 @@ fn sk_stroke(st: &StrokeStyle) -> sk::Stroke {
             LineCap::Square => sk::LineCap::Square,
         },
         line_join: sk::LineJoin::Round,
-        dash: st
-            .dash
-            .as_ref()
-            .and_then(|d| sk::StrokeDash::new(d.iter().map(|&v| v as f32).collect(), 0.0)),
+        dash: st.dash.as_ref().and_then(|d| sk::StrokeDash::new(d.iter().map(|&v| v as f32).collect(), 0.0)),
         ..Default::default()
     }
 }
@@ -85,12 +77,7 @@ impl ClipCache {
             self.mask = clip.and_then(|r| {
                 let mut m = sk::Mask::new(w, h)?;
                 let path = sk_path(&Path::rect(r))?;
-                m.fill_path(
-                    &path,
-                    sk::FillRule::Winding,
-                    false,
-                    sk::Transform::identity(),
-                );
+                m.fill_path(&path, sk::FillRule::Winding, false, sk::Transform::identity());
                 Some(m)
             });
         }
@@ -100,16 +87,11 @@ impl ClipCache {
 
 /// Render to a premultiplied tiny-skia pixmap.
 pub fn render_pixmap(d: &Drawing) -> Result<sk::Pixmap, RenderError> {
-    let mut pm = sk::Pixmap::new(d.width, d.height).ok_or(RenderError::InvalidSize {
-        field: "width",
-        value: d.width as f64,
-    })?;
+    let mut pm =
+        sk::Pixmap::new(d.width, d.height).ok_or(RenderError::InvalidSize { field: "width", value: d.width as f64 })?;
     let bg = d.background;
     pm.fill(sk::Color::from_rgba8(bg.r, bg.g, bg.b, bg.a));
-    let mut clips = ClipCache {
-        rect: None,
-        mask: None,
-    };
+    let mut clips = ClipCache { rect: None, mask: None };
     let id = sk::Transform::identity();
     for el in &d.elements {
         let mask = clips.get(el.clip, d.width, d.height);
@@ -124,11 +106,7 @@ pub fn render_pixmap(d: &Drawing) -> Result<sk::Pixmap, RenderError> {
                     pm.stroke_path(&p, &paint(style.color), &sk_stroke(style), id, mask);
                 }
             }
-            Item::Text {
-                pos,
-                text: s,
-                style,
-            } => {
+            Item::Text { pos, text: s, style } => {
                 if let Some(p) = sk_path(&text::text_path(s, *pos, style)) {
                     pm.fill_path(&p, &paint(style.color), sk::FillRule::Winding, id, mask);
                 }
@@ -147,20 +125,12 @@ fn draw_image(pm: &mut sk::Pixmap, rect: Rect, img: &Image, mask: Option<&sk::Ma
     for (px, c) in src.pixels_mut().iter_mut().zip(img.rgba.chunks_exact(4)) {
         let a = c[3] as u16;
         let pre = |v: u8| ((v as u16 * a + 127) / 255) as u8;
-        if let Some(p) = sk::PremultipliedColorU8::from_rgba(pre(c[0]), pre(c[1]), pre(c[2]), c[3])
-        {
+        if let Some(p) = sk::PremultipliedColorU8::from_rgba(pre(c[0]), pre(c[1]), pre(c[2]), c[3]) {
             *px = p;
         }
     }
-    let quality = if img.smooth {
-        sk::FilterQuality::Bilinear
-    } else {
-        sk::FilterQuality::Nearest
-    };
-    let pp = sk::PixmapPaint {
-        quality,
-        ..Default::default()
-    };
+    let quality = if img.smooth { sk::FilterQuality::Bilinear } else { sk::FilterQuality::Nearest };
+    let pp = sk::PixmapPaint { quality, ..Default::default() };
     let t = sk::Transform::from_row(
         (rect.width() / img.width as f64) as f32,
         0.0,
@@ -187,10 +157,7 @@ fn draw_capsules(pm: &mut sk::Pixmap, c: &Capsules, mask: Option<&sk::Mask>) {
     let data = pm.data_mut();
     for (i, a) in c.axes.iter().enumerate() {
         let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];
-        let line = c
-            .outline
-            .map(|(oc, _)| outline_mix(fill, oc))
-            .unwrap_or(fill);
+        let line = c.outline.map(|(oc, _)| outline_mix(fill, oc)).unwrap_or(fill);
         let fillf = [fill.r as f32, fill.g as f32, fill.b as f32];
         let linef = [line.r as f32, line.g as f32, line.b as f32];
         let [x0, y0, x1, y1] = *a;
@@ -208,11 +175,7 @@ fn draw_capsules(pm: &mut sk::Pixmap, c: &Capsules, mask: Option<&sk::Mask>) {
         // unit normal of the axis: only pixels within `reach` of the axis line matter,
         // which bounds each row to a short x-interval for non-horizontal rods.
         let len = l2.sqrt();
-        let (nx, ny) = if len > 0.0 {
-            (-dy / len, dx / len)
-        } else {
-            (0.0, 1.0)
-        };
+        let (nx, ny) = if len > 0.0 { (-dy / len, dx / len) } else { (0.0, 1.0) };
         for py in by0..by1 {
             let cy = py as f32 + 0.5 - y0;
             let (mut rx0, mut rx1) = (bx0, bx1);
@@ -232,11 +195,7 @@ fn draw_capsules(pm: &mut sk::Pixmap, c: &Capsules, mask: Option<&sk::Mask>) {
                     continue;
                 }
                 let dist = d2.sqrt();
-                let mut cov = if r >= 0.5 {
-                    (r + 0.5 - dist).min(1.0)
-                } else {
-                    2.0 * r * (1.0 - dist)
-                };
+                let mut cov = if r >= 0.5 { (r + 0.5 - dist).min(1.0) } else { 2.0 * r * (1.0 - dist) };
                 let idx = py * w + px;
                 if let Some(m) = mask {
                     cov *= m[idx] as f32 / 255.0;
@@ -265,11 +224,7 @@ fn draw_capsules(pm: &mut sk::Pixmap, c: &Capsules, mask: Option<&sk::Mask>) {
 pub fn outline_mix(fill: Color, outline: Color) -> Color {
     let a = outline.a as f32 / 255.0;
     let m = |f: u8, o: u8| (f as f32 + a * (o as f32 - f as f32)).round() as u8;
-    Color::rgb(
-        m(fill.r, outline.r),
-        m(fill.g, outline.g),
-        m(fill.b, outline.b),
-    )
+    Color::rgb(m(fill.r, outline.r), m(fill.g, outline.g), m(fill.b, outline.b))
 }
 
 /// Render to straight-alpha RGBA pixels.
@@ -280,11 +235,7 @@ pub fn render_rgba(d: &Drawing) -> Result<RgbaImage, RenderError> {
         let c = p.demultiply();
         data.extend_from_slice(&[c.red(), c.green(), c.blue(), c.alpha()]);
     }
-    Ok(RgbaImage {
-        width: d.width,
-        height: d.height,
-        data,
-    })
+    Ok(RgbaImage { width: d.width, height: d.height, data })
 }
 
 /// Encode straight-alpha RGBA pixels as PNG with `dpi` in the pHYs chunk. Fully opaque
@@ -294,30 +245,16 @@ pub fn encode_png(img: &RgbaImage, dpi: f64) -> Result<Vec<u8>, RenderError> {
     {
         let mut enc = png::Encoder::new(&mut out, img.width, img.height);
         let opaque = img.data.chunks_exact(4).all(|c| c[3] == 255);
-        enc.set_color(if opaque {
-            png::ColorType::Rgb
-        } else {
-            png::ColorType::Rgba
-        });
+        enc.set_color(if opaque { png::ColorType::Rgb } else { png::ColorType::Rgba });
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::Default);
         // per-row filter choice: 20–40 % smaller files for plots and colonies
         enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let ppm = (dpi / 0.0254).round() as u32; // pixels per metre
-        enc.set_pixel_dims(Some(png::PixelDimensions {
-            xppu: ppm,
-            yppu: ppm,
-            unit: png::Unit::Meter,
-        }));
-        let mut w = enc
-            .write_header()
-            .map_err(|e| RenderError::Png(e.to_string()))?;
+        enc.set_pixel_dims(Some(png::PixelDimensions { xppu: ppm, yppu: ppm, unit: png::Unit::Meter }));
+        let mut w = enc.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
         let res = if opaque {
-            let rgb: Vec<u8> = img
-                .data
-                .chunks_exact(4)
-                .flat_map(|c| [c[0], c[1], c[2]])
-                .collect();
+            let rgb: Vec<u8> = img.data.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect();
             w.write_image_data(&rgb)
         } else {
             w.write_image_data(&img.data)
@@ -338,15 +275,8 @@ pub fn to_png(d: &Drawing) -> Result<Vec<u8>, RenderError> {
 pub fn encode_png_indexed(img: &RgbaImage, dpi: f64, sample: i32) -> Result<Vec<u8>, RenderError> {
     let nq = color_quant::NeuQuant::new(sample.clamp(1, 30), 256, &img.data);
     let map = nq.color_map_rgba();
-    let indices: Vec<u8> = img
-        .data
-        .chunks_exact(4)
-        .map(|c| nq.index_of(c) as u8)
-        .collect();
-    let rgb: Vec<u8> = map
-        .chunks_exact(4)
-        .flat_map(|c| [c[0], c[1], c[2]])
-        .collect();
+    let indices: Vec<u8> = img.data.chunks_exact(4).map(|c| nq.index_of(c) as u8).collect();
+    let rgb: Vec<u8> = map.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect();
     let alpha: Vec<u8> = map.chunks_exact(4).map(|c| c[3]).collect();
     let mut out = Vec::new();
     {
@@ -359,16 +289,9 @@ pub fn encode_png_indexed(img: &RgbaImage, dpi: f64, sample: i32) -> Result<Vec<
         }
         enc.set_compression(png::Compression::Best);
         let ppm = (dpi / 0.0254).round() as u32;
-        enc.set_pixel_dims(Some(png::PixelDimensions {
-            xppu: ppm,
-            yppu: ppm,
-            unit: png::Unit::Meter,
-        }));
-        let mut w = enc
-            .write_header()
-            .map_err(|e| RenderError::Png(e.to_string()))?;
-        w.write_image_data(&indices)
-            .map_err(|e| RenderError::Png(e.to_string()))?;
+        enc.set_pixel_dims(Some(png::PixelDimensions { xppu: ppm, yppu: ppm, unit: png::Unit::Meter }));
+        let mut w = enc.write_header().map_err(|e| RenderError::Png(e.to_string()))?;
+        w.write_image_data(&indices).map_err(|e| RenderError::Png(e.to_string()))?;
     }
     Ok(out)
 }

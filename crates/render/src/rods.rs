@@ -21,10 +21,7 @@ impl RodShape {
     pub fn axis(&self, diameter: f64) -> (Point, Point) {
         let h = 0.5 * (self.length - diameter).max(0.0);
         let (s, c) = self.theta.sin_cos();
-        (
-            pt(self.x - h * c, self.y - h * s),
-            pt(self.x + h * c, self.y + h * s),
-        )
+        (pt(self.x - h * c, self.y - h * s), pt(self.x + h * c, self.y + h * s))
     }
 }
 
@@ -72,11 +69,7 @@ impl View {
             });
         }
         let scale = (target.width() / w).min(target.height() / h);
-        Ok(View {
-            world_center: world.center(),
-            center: target.center(),
-            scale,
-        })
+        Ok(View { world_center: world.center(), center: target.center(), scale })
     }
 
     /// Pixel position of a world point.
@@ -93,20 +86,10 @@ pub fn colony_bounds(rods: &[RodShape], diameter: f64) -> Option<Rect> {
     let mut b: Option<Rect> = None;
     for r in rods {
         let (a, e) = r.axis(diameter);
-        let q = Rect::new(a.x, a.y, e.x, e.y).inset(
-            -0.5 * diameter,
-            -0.5 * diameter,
-            -0.5 * diameter,
-            -0.5 * diameter,
-        );
+        let q = Rect::new(a.x, a.y, e.x, e.y).inset(-0.5 * diameter, -0.5 * diameter, -0.5 * diameter, -0.5 * diameter);
         b = Some(match b {
             None => q,
-            Some(o) => Rect::new(
-                o.x0.min(q.x0),
-                o.y0.min(q.y0),
-                o.x1.max(q.x1),
-                o.y1.max(q.y1),
-            ),
+            Some(o) => Rect::new(o.x0.min(q.x0), o.y0.min(q.y0), o.x1.max(q.x1), o.y1.max(q.y1)),
         });
     }
     b
@@ -138,27 +121,17 @@ pub fn draw_colony_styled(
     outline: Outline,
 ) -> Result<(), RenderError> {
     if !(diameter.is_finite() && diameter > 0.0) {
-        return Err(RenderError::InvalidArgument {
-            what: "rod diameter",
-            why: format!("{diameter} is not positive"),
-        });
+        return Err(RenderError::InvalidArgument { what: "rod diameter", why: format!("{diameter} is not positive") });
     }
     let cols: Vec<Color> = match colors {
         RodColors::Uniform(c) => vec![*c],
         RodColors::PerRod(c) => {
             if c.len() != rods.len() {
-                return Err(RenderError::LengthMismatch {
-                    what: "rod colours",
-                    expected: rods.len(),
-                    got: c.len(),
-                });
+                return Err(RenderError::LengthMismatch { what: "rod colours", expected: rods.len(), got: c.len() });
             }
             c.to_vec()
         }
-        RodColors::Orientation(m) => rods
-            .iter()
-            .map(|r| orientation_color(*m, r.theta))
-            .collect(),
+        RodColors::Orientation(m) => rods.iter().map(|r| orientation_color(*m, r.theta)).collect(),
     };
     let axes = rods
         .iter()
@@ -171,17 +144,11 @@ pub fn draw_colony_styled(
     let radius_px = 0.5 * diameter * view.scale;
     let outline = match outline {
         Outline::None => None,
-        Outline::Auto if 2.0 * radius_px >= 4.0 => Some((
-            Color::rgba(0, 0, 0, 110),
-            (0.16 * radius_px).clamp(0.75, 2.0) as f32,
-        )),
+        Outline::Auto if 2.0 * radius_px >= 4.0 => {
+            Some((Color::rgba(0, 0, 0, 110), (0.16 * radius_px).clamp(0.75, 2.0) as f32))
+        }
         Outline::Auto => None,
         Outline::Fixed(c, w) => Some((c, w as f32)),
     };
-    d.capsules(Capsules {
-        axes,
-        radius: radius_px as f32,
-        colors: cols,
-        outline,
-    })
+    d.capsules(Capsules { axes, radius: radius_px as f32, colors: cols, outline })
 }

@@ -60,16 +60,7 @@ fn path_data(p: &Path) -> String {
             Seg::MoveTo(q) => write!(s, "M{} {}", n(q.x), n(q.y)),
             Seg::LineTo(q) => write!(s, "L{} {}", n(q.x), n(q.y)),
             Seg::CubicTo(a, b, q) => {
-                write!(
-                    s,
-                    "C{} {} {} {} {} {}",
-                    n(a.x),
-                    n(a.y),
-                    n(b.x),
-                    n(b.y),
-                    n(q.x),
-                    n(q.y)
-                )
+                write!(s, "C{} {} {} {} {} {}", n(a.x), n(a.y), n(b.x), n(b.y), n(q.x), n(q.y))
             }
             Seg::Close => write!(s, "Z"),
         }
@@ -82,20 +73,12 @@ fn fill_attr(c: Color) -> String {
     if c.a == 255 {
         format!("fill=\"{}\"", c.hex())
     } else {
-        format!(
-            "fill=\"{}\" fill-opacity=\"{}\"",
-            c.hex(),
-            n(c.alpha_f32() as f64)
-        )
+        format!("fill=\"{}\" fill-opacity=\"{}\"", c.hex(), n(c.alpha_f32() as f64))
     }
 }
 
 fn stroke_attr(st: &StrokeStyle) -> String {
-    let mut s = format!(
-        "fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"",
-        st.color.hex(),
-        n(st.width)
-    );
+    let mut s = format!("fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"", st.color.hex(), n(st.width));
     if st.color.a != 255 {
         write!(s, " stroke-opacity=\"{}\"", n(st.color.alpha_f32() as f64)).ok();
     }
@@ -132,14 +115,7 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
     .ok();
     // clip paths, one per distinct rectangle
     let mut clip_ids: HashMap<[u64; 4], usize> = HashMap::new();
-    let key = |r: &Rect| {
-        [
-            r.x0.to_bits(),
-            r.y0.to_bits(),
-            r.x1.to_bits(),
-            r.y1.to_bits(),
-        ]
-    };
+    let key = |r: &Rect| [r.x0.to_bits(), r.y0.to_bits(), r.x1.to_bits(), r.y1.to_bits()];
     let mut defs = String::new();
     for el in &d.elements {
         if let Some(r) = el.clip {
@@ -162,37 +138,17 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
         writeln!(s, "<defs>\n{defs}</defs>").ok();
     }
     if d.background.a > 0 {
-        writeln!(
-            s,
-            "<rect width=\"100%\" height=\"100%\" {}/>",
-            fill_attr(d.background)
-        )
-        .ok();
+        writeln!(s, "<rect width=\"100%\" height=\"100%\" {}/>", fill_attr(d.background)).ok();
     }
     writeln!(s, "<g font-family=\"{}\">", escape(FONT_FAMILY)).ok();
     for el in &d.elements {
-        let clip = el
-            .clip
-            .map(|r| format!(" clip-path=\"url(#c{})\"", clip_ids[&key(&r)]))
-            .unwrap_or_default();
+        let clip = el.clip.map(|r| format!(" clip-path=\"url(#c{})\"", clip_ids[&key(&r)])).unwrap_or_default();
         match &el.item {
             Item::Fill { path, color } => {
-                writeln!(
-                    s,
-                    "<path d=\"{}\" {}{clip}/>",
-                    path_data(path),
-                    fill_attr(*color)
-                )
-                .ok();
+                writeln!(s, "<path d=\"{}\" {}{clip}/>", path_data(path), fill_attr(*color)).ok();
             }
             Item::Stroke { path, style } => {
-                writeln!(
-                    s,
-                    "<path d=\"{}\" {}{clip}/>",
-                    path_data(path),
-                    stroke_attr(style)
-                )
-                .ok();
+                writeln!(s, "<path d=\"{}\" {}{clip}/>", path_data(path), stroke_attr(style)).ok();
             }
             Item::Text { pos, text, style } => {
                 // Baseline offset from our metrics; horizontal anchoring by text-anchor so
@@ -203,11 +159,8 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
                     HAlign::Center => "middle",
                     HAlign::Right => "end",
                 };
-                let rot = if style.rotation != 0.0 {
-                    format!(" rotate({})", n(-style.rotation))
-                } else {
-                    String::new()
-                };
+                let rot =
+                    if style.rotation != 0.0 { format!(" rotate({})", n(-style.rotation)) } else { String::new() };
                 writeln!(
                     s,
                     "<text transform=\"translate({} {}){rot}\" y=\"{}\" font-size=\"{}\" text-anchor=\"{anchor}\" {}{clip}>{}</text>",
@@ -222,11 +175,7 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
             }
             Item::Image { rect, image } => {
                 let png = encode_png(
-                    &RgbaImage {
-                        width: image.width,
-                        height: image.height,
-                        data: image.rgba.clone(),
-                    },
+                    &RgbaImage { width: image.width, height: image.height, data: image.rgba.clone() },
                     d.dpi,
                 )?;
                 let rendering = if image.smooth {
@@ -255,11 +204,7 @@ pub fn to_svg(d: &Drawing) -> Result<String, RenderError> {
                     _ => None,
                 };
                 let full = n(2.0 * c.radius as f64);
-                let w = if inner.is_some() {
-                    String::new()
-                } else {
-                    format!(" stroke-width=\"{full}\"")
-                };
+                let w = if inner.is_some() { String::new() } else { format!(" stroke-width=\"{full}\"") };
                 writeln!(s, "<g stroke-linecap=\"round\"{w}{clip}>").ok();
                 for (i, a) in c.axes.iter().enumerate() {
                     let fill = c.colors[if c.colors.len() == 1 { 0 } else { i }];

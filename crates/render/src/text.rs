@@ -38,17 +38,9 @@ pub fn metrics() -> Metrics {
     let cap = f
         .capital_height()
         .map(|c| c as f64)
-        .or_else(|| {
-            f.glyph_index('H')
-                .and_then(|g| f.glyph_bounding_box(g))
-                .map(|b| b.y_max as f64)
-        })
+        .or_else(|| f.glyph_index('H').and_then(|g| f.glyph_bounding_box(g)).map(|b| b.y_max as f64))
         .unwrap_or(0.73 * upm);
-    Metrics {
-        cap_height: cap / upm,
-        ascender: f.ascender() as f64 / upm,
-        descender: -(f.descender() as f64) / upm,
-    }
+    Metrics { cap_height: cap / upm, ascender: f.ascender() as f64 / upm, descender: -(f.descender() as f64) / upm }
 }
 
 /// Advance width of `text` at font size `size` (pixels), without kerning.
@@ -91,18 +83,8 @@ pub fn text_path(text: &str, pos: Point, style: &TextStyle) -> Path {
     let s = style.size / f.units_per_em() as f64;
     let (dx, dy) = anchor_offset(text, style);
     let (sin, cos) = style.rotation.to_radians().sin_cos();
-    let mut b = Builder {
-        path: Path::new(),
-        cur: pt(0.0, 0.0),
-        start: pt(0.0, 0.0),
-        pen: 0.0,
-        s,
-        dx,
-        dy,
-        cos,
-        sin,
-        pos,
-    };
+    let mut b =
+        Builder { path: Path::new(), cur: pt(0.0, 0.0), start: pt(0.0, 0.0), pen: 0.0, s, dx, dy, cos, sin, pos };
     for c in text.chars() {
         let g = f.glyph_index(c).unwrap_or(ttf_parser::GlyphId(0));
         f.outline_glyph(g, &mut b);
@@ -131,10 +113,7 @@ impl Builder {
         let lx = self.dx + (self.pen + x as f64) * self.s;
         let ly = self.dy - y as f64 * self.s;
         // counter-clockwise on screen (y down): x' = x cos + y sin, y' = −x sin + y cos
-        pt(
-            self.pos.x + lx * self.cos + ly * self.sin,
-            self.pos.y - lx * self.sin + ly * self.cos,
-        )
+        pt(self.pos.x + lx * self.cos + ly * self.sin, self.pos.y - lx * self.sin + ly * self.cos)
     }
 }
 
@@ -153,10 +132,7 @@ impl OutlineBuilder for Builder {
     fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
         // Exact degree elevation: c1 = p0 + 2/3 (q − p0), c2 = p + 2/3 (q − p).
         let (q, p, p0) = (self.map(x1, y1), self.map(x, y), self.cur);
-        let c1 = pt(
-            p0.x + 2.0 / 3.0 * (q.x - p0.x),
-            p0.y + 2.0 / 3.0 * (q.y - p0.y),
-        );
+        let c1 = pt(p0.x + 2.0 / 3.0 * (q.x - p0.x), p0.y + 2.0 / 3.0 * (q.y - p0.y));
         let c2 = pt(p.x + 2.0 / 3.0 * (q.x - p.x), p.y + 2.0 / 3.0 * (q.y - p.y));
         self.path.cubic_to(c1, c2, p);
         self.cur = p;

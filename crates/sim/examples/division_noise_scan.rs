@@ -9,7 +9,8 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let n: usize = a.get(1).map(|s| s.parse().unwrap()).unwrap_or(100);
     let seeds: u64 = a.get(2).map(|s| s.parse().unwrap()).unwrap_or(3);
-    let etas: Vec<f64> = if a.len() > 3 { a[3..].iter().map(|s| s.parse().unwrap()).collect() } else { vec![0.0, 0.001, 0.01, 0.1] };
+    let etas: Vec<f64> =
+        if a.len() > 3 { a[3..].iter().map(|s| s.parse().unwrap()).collect() } else { vec![0.0, 0.001, 0.01, 0.1] };
     println!("eta      seed  N     t       anisotropy   S");
     for &eta in &etas {
         for seed in 1..=seeds {

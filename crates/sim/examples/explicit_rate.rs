@@ -75,5 +75,9 @@ fn run() {
 
 /// ∫ W dt from t1 to t2 with log W linear in t: (t2 − t1)(W2 − W1)/ln(W2/W1).
 fn integral(t1: f64, w1: f64, t2: f64, w2: f64) -> f64 {
-    if (w2 / w1 - 1.0).abs() < 1e-9 { (t2 - t1) * w1 } else { (t2 - t1) * (w2 - w1) / (w2 / w1).ln() }
+    if (w2 / w1 - 1.0).abs() < 1e-9 {
+        (t2 - t1) * w1
+    } else {
+        (t2 - t1) * (w2 - w1) / (w2 / w1).ln()
+    }
 }

@@ -27,16 +27,33 @@ fn run() {
     let n1: usize = a[1].parse().unwrap();
     let k: usize = a[2].parse().unwrap();
     let steps: u64 = a[3].parse().unwrap();
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 40, max_time: 1e9, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 10.0,
+        max_cells: 1 << 40,
+        max_time: 1e9,
+        ..Params::default()
+    };
     let one: State = cached_states(&p, &[n1]).remove(0);
     let (w1, c1) = time_steps(&p, one.clone(), steps);
     let many = copies(&one, k, 4.0); // 4 l0 apart (l0 = 1)
     let bytes = state_bytes(&many);
     let (wk, ck) = time_steps(&p, many, steps);
     let per = |w: f64, n: usize| w / steps as f64 / n as f64 * 1e6;
-    println!("one copy: {} rods, {steps} steps, {w1:.2} s, {:.2} µs per rod per step, {c1:?}", one.colony.len(), per(w1, one.colony.len()));
-    println!("{k} copies: {} rods, {steps} steps, {wk:.2} s, {:.2} µs per rod per step, {ck:?}", k * one.colony.len(), per(wk, k * one.colony.len()));
-    println!("ratio (per rod per step, {k} copies / one): {:.3}", per(wk, k * one.colony.len()) / per(w1, one.colony.len()));
+    println!(
+        "one copy: {} rods, {steps} steps, {w1:.2} s, {:.2} µs per rod per step, {c1:?}",
+        one.colony.len(),
+        per(w1, one.colony.len())
+    );
+    println!(
+        "{k} copies: {} rods, {steps} steps, {wk:.2} s, {:.2} µs per rod per step, {ck:?}",
+        k * one.colony.len(),
+        per(wk, k * one.colony.len())
+    );
+    println!(
+        "ratio (per rod per step, {k} copies / one): {:.3}",
+        per(wk, k * one.colony.len()) / per(w1, one.colony.len())
+    );
     println!("state of the {k} copies: {:.1} MB; peak resident {}", bytes as f64 / 1e6, peak_resident());
 }
 
@@ -53,7 +70,8 @@ fn time_steps(p: &Params, state: State, steps: u64) -> (f64, Vec<(&'static str, 
     let w = t0.elapsed().as_secs_f64();
     let after = sim.integrator().diagnostics();
     let keep = ["steps", "newton_iterations", "cg_iterations", "local_finishes", "retries"];
-    let d = after.iter().zip(&before).filter(|((n, _), _)| keep.contains(n)).map(|((n, x), (_, y))| (*n, x - y)).collect();
+    let d =
+        after.iter().zip(&before).filter(|((n, _), _)| keep.contains(n)).map(|((n, x), (_, y))| (*n, x - y)).collect();
     (w, d)
 }
 
@@ -86,5 +104,8 @@ fn state_bytes(s: &State) -> usize {
 
 fn peak_resident() -> String {
     let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    s.lines().find(|l| l.starts_with("VmHWM")).map(|l| l.split_whitespace().skip(1).collect::<Vec<_>>().join(" ")).unwrap_or_else(|| "n/a".into())
+    s.lines()
+        .find(|l| l.starts_with("VmHWM"))
+        .map(|l| l.split_whitespace().skip(1).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|| "n/a".into())
 }

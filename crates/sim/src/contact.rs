@@ -81,7 +81,11 @@ pub fn hertz_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64) -> Cont
         let dx = a.center[0] - b.center[0];
         let dy = a.center[1] - b.center[1];
         let dc = (dx * dx + dy * dy).sqrt();
-        if dc > 0.0 { [dx / dc, dy / dc] } else { [1.0, 0.0] }
+        if dc > 0.0 {
+            [dx / dc, dy / dc]
+        } else {
+            [1.0, 0.0]
+        }
     };
     let h = d0 - dist;
     let sqrt_h = h.sqrt();

@@ -117,7 +117,9 @@ pub fn blend_weight(phi: f64, phi_c: f64) -> (f64, f64, f64) {
 /// decided by the first test, and in a nematic colony many by the second.)
 #[inline]
 pub fn below_blend_angle(s: f64, phi_c: f64) -> bool {
-    phi_c > 0.0 && s < phi_c && (s < phi_c * (1.0 - phi_c * phi_c / 6.0 - 4.0 * f64::EPSILON) || s < sine_out_of_line(phi_c))
+    phi_c > 0.0
+        && s < phi_c
+        && (s < phi_c * (1.0 - phi_c * phi_c / 6.0 - 4.0 * f64::EPSILON) || s < sine_out_of_line(phi_c))
 }
 
 /// sin x behind a call: `f64::sin` is an LLVM intrinsic the optimiser treats as free of side
@@ -153,7 +155,14 @@ pub fn smoothed_contact(a: &RodGeom, b: &RodGeom, f0_sqrt_d0: f64, d0: f64, phi_
     }
     let (u_p, f_p, k_p) = hertz(f0_sqrt_d0, ct.overlap);
     let inv = 1.0 / f_p;
-    let g_p = [ct.force[0] * inv, ct.force[1] * inv, ct.torque_i * inv, -ct.force[0] * inv, -ct.force[1] * inv, ct.torque_j * inv];
+    let g_p = [
+        ct.force[0] * inv,
+        ct.force[1] * inv,
+        ct.torque_i * inv,
+        -ct.force[0] * inv,
+        -ct.force[1] * inv,
+        ct.torque_j * inv,
+    ];
     let (sin, cos) = (cross(a.axis, b.axis), dot(a.axis, b.axis));
     let near = below_blend_angle(sin.abs(), phi_c);
     let (w, dw, ddw) = if near { blend_weight(sin.abs().atan2(cos.abs()), phi_c) } else { (0.0, 0.0, 0.0) };
@@ -310,7 +319,10 @@ mod tests {
             let s = smoothed_contact(&a, &b, k(), D0, phi_c);
             let p = hertz_contact(&a, &b, k(), D0);
             assert!(p.overlap > 0.0);
-            assert_eq!([s.f[0], s.f[1], s.f[2], s.f[3], s.f[4], s.f[5]], [p.force[0], p.force[1], p.torque_i, -p.force[0], -p.force[1], p.torque_j]);
+            assert_eq!(
+                [s.f[0], s.f[1], s.f[2], s.f[3], s.f[4], s.f[5]],
+                [p.force[0], p.force[1], p.torque_i, -p.force[0], -p.force[1], p.torque_j]
+            );
             let u = 0.4 * p.force[0].hypot(p.force[1]) * p.overlap;
             assert!((s.energy - u).abs() < 1e-14 * u);
         }

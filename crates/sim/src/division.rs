@@ -55,7 +55,14 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
             let g = newborn_growth_rate(params.seed, id);
             let theta = th + newborn_angle_kick(params.seed, id, params.division_noise);
             let (dx, dy) = (sign * 0.25 * l * co, sign * 0.25 * l * s);
-            state.lineage.push(LineageRecord { id, parent: Some(parent), birth_time: time, division_time: None, generation, growth_rate: g });
+            state.lineage.push(LineageRecord {
+                id,
+                parent: Some(parent),
+                birth_time: time,
+                division_time: None,
+                generation,
+                growth_rate: g,
+            });
             let c = &mut state.colony;
             // each daughter keeps the velocity the parent's material had at its centre:
             // rigid motion v + ω × r plus the growth stretch, (dl/dt)/4 outwards along the axis
@@ -90,7 +97,14 @@ mod tests {
     fn founder_state(n: usize) -> State {
         let mut s = State::default();
         for i in 0..n as u64 {
-            s.lineage.push(LineageRecord { id: i, parent: None, birth_time: 0.0, division_time: None, generation: 0, growth_rate: 1.0 });
+            s.lineage.push(LineageRecord {
+                id: i,
+                parent: None,
+                birth_time: 0.0,
+                division_time: None,
+                generation: 0,
+                growth_rate: 1.0,
+            });
             s.colony.push(i as f64 * 3.0, 0.0, 0.2 * i as f64, 0.5 + 0.2 * i as f64, 1.0, i);
         }
         s
@@ -149,13 +163,27 @@ mod growth_law_tests {
             let n = 2000;
             let h = 1.0 / n as f64;
             let g = |k: usize| (-lam / (2.0 * (0.5 + k as f64 * h))).exp();
-            let s: f64 = (0..=n).map(|k| g(k) * if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 }).sum();
+            let s: f64 = (0..=n)
+                .map(|k| {
+                    g(k) * if k == 0 || k == n {
+                        1.0
+                    } else if k % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    }
+                })
+                .sum();
             s * h / 3.0 - 0.5
         };
         let (mut a, mut b) = (0.1, 5.0);
         for _ in 0..100 {
             let m = 0.5 * (a + b);
-            if f(m) > 0.0 { a = m } else { b = m }
+            if f(m) > 0.0 {
+                a = m
+            } else {
+                b = m
+            }
         }
         0.5 * (a + b)
     }
@@ -168,7 +196,10 @@ mod growth_law_tests {
         assert!(lam >= 2.0f64.ln() / (0.5 * 3.0f64.ln()) && lam < 2.0f64.ln() * 3.0, "{lam}");
         // Growth and division alone (mechanics does not enter N(t) in this model).
         let p = Params::default();
-        let mut s = crate::initial::state_from_rods(&[crate::initial::InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }], 21);
+        let mut s = crate::initial::state_from_rods(
+            &[crate::initial::InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }],
+            21,
+        );
         let p = Params { seed: 21, ..p };
         let dt = 1e-3;
         let mut samples = Vec::new();
@@ -186,7 +217,8 @@ mod growth_law_tests {
         let m = samples.len() as f64;
         let (st, sy) = samples.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0, a.1 + s.1));
         let (tb, yb) = (st / m, sy / m);
-        let (sxy, sxx) = samples.iter().fold((0.0, 0.0), |a, s| (a.0 + (s.0 - tb) * (s.1 - yb), a.1 + (s.0 - tb).powi(2)));
+        let (sxy, sxx) =
+            samples.iter().fold((0.0, 0.0), |a, s| (a.0 + (s.0 - tb) * (s.1 - yb), a.1 + (s.0 - tb).powi(2)));
         let slope = sxy / sxx;
         // finite-size noise at N ≥ 2000 is ≈ 1/√N per generation: 2 % is several sigma
         assert!((slope - lam).abs() < 0.02 * lam, "measured {slope}, Euler–Lotka {lam}");

@@ -49,14 +49,24 @@ impl Forces {
     pub fn compute(&mut self, c: &Colony, list: &VerletList, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
-        self.geom.par_iter_mut().with_min_len(MIN_CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        self.geom
+            .par_iter_mut()
+            .with_min_len(MIN_CHUNK)
+            .enumerate()
+            .for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), Contact::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
             let (a, b) = (&geom[p[0] as usize], &geom[p[1] as usize]);
             *out = if law.phi_c > 0.0 {
                 let pc = smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c);
-                Contact { force: [pc.f[0], pc.f[1]], torque_i: pc.f[2], torque_j: pc.f[5], overlap: pc.overlap, stiffness: pc.stiffness }
+                Contact {
+                    force: [pc.f[0], pc.f[1]],
+                    torque_i: pc.f[2],
+                    torque_j: pc.f[5],
+                    overlap: pc.overlap,
+                    stiffness: pc.stiffness,
+                }
             } else {
                 // the seed's law: the point contact alone (what smoothed_contact returns for φ_c = 0, without its Hessian terms)
                 hertz_contact(a, b, law.f0_sqrt_d0, law.d0)
@@ -103,18 +113,24 @@ impl Forces {
             .par_iter()
             .with_min_len(MIN_CHUNK)
             .enumerate()
-            .fold(|| ((f64::NEG_INFINITY, usize::MAX), 0usize), |(b, cnt), (k, p)| {
-                if p.overlap > 0.0 {
-                    let nb = if p.overlap > b.0 || (p.overlap == b.0 && k < b.1) { (p.overlap, k) } else { b };
-                    (nb, cnt + 1)
-                } else {
-                    (b, cnt)
-                }
-            })
-            .reduce(|| ((f64::NEG_INFINITY, usize::MAX), 0), |(a, ca), (b, cb)| {
-                let m = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a };
-                (m, ca + cb)
-            });
+            .fold(
+                || ((f64::NEG_INFINITY, usize::MAX), 0usize),
+                |(b, cnt), (k, p)| {
+                    if p.overlap > 0.0 {
+                        let nb = if p.overlap > b.0 || (p.overlap == b.0 && k < b.1) { (p.overlap, k) } else { b };
+                        (nb, cnt + 1)
+                    } else {
+                        (b, cnt)
+                    }
+                },
+            )
+            .reduce(
+                || ((f64::NEG_INFINITY, usize::MAX), 0),
+                |(a, ca), (b, cb)| {
+                    let m = if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a };
+                    (m, ca + cb)
+                },
+            );
         self.contacts = contacts;
         if contacts > 0 {
             self.max_overlap = best.0;

@@ -14,7 +14,9 @@ pub enum InitialError {
     Io { path: String, source: std::io::Error },
     #[error("{path}:{line}: {message}")]
     Csv { path: String, line: usize, message: String },
-    #[error("initial rods overlap: rods on lines {a} and {b} of {path} overlap by {overlap:.3e} (more than max_overlap·d0)")]
+    #[error(
+        "initial rods overlap: rods on lines {a} and {b} of {path} overlap by {overlap:.3e} (more than max_overlap·d0)"
+    )]
     Overlap { path: String, a: usize, b: usize, overlap: f64 },
 }
 
@@ -44,7 +46,14 @@ pub fn state_from_rods(rods: &[InitialRod], seed: u64) -> State {
     for (i, r) in rods.iter().enumerate() {
         let id = i as u64;
         let g = newborn_growth_rate(seed, id);
-        s.lineage.push(LineageRecord { id, parent: None, birth_time: 0.0, division_time: None, generation: 0, growth_rate: g });
+        s.lineage.push(LineageRecord {
+            id,
+            parent: None,
+            birth_time: 0.0,
+            division_time: None,
+            generation: 0,
+            growth_rate: g,
+        });
         s.colony.push(r.x, r.y, r.theta, r.length, g, id);
     }
     s
@@ -84,7 +93,8 @@ pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
         let half = 0.5 * (length - d0).max(0.0);
         let (s, c) = theta.sin_cos();
         // whole rod inside the disk
-        let far = ((x.abs() + half * c.abs() + 0.5 * d0).powi(2) + (y.abs() + half * s.abs() + 0.5 * d0).powi(2)).sqrt();
+        let far =
+            ((x.abs() + half * c.abs() + 0.5 * d0).powi(2) + (y.abs() + half * s.abs() + 0.5 * d0).powi(2)).sqrt();
         if far > r_disk {
             return false;
         }
@@ -95,7 +105,14 @@ pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
                 for &j in &grid[gy * nb + gx] {
                     let o: &InitialRod = &rods[j];
                     let oh = 0.5 * (o.length - d0).max(0.0);
-                    let cp = closest_points_segment_segment([x, y], [c, s], half, [o.x, o.y], [o.theta.cos(), o.theta.sin()], oh);
+                    let cp = closest_points_segment_segment(
+                        [x, y],
+                        [c, s],
+                        half,
+                        [o.x, o.y],
+                        [o.theta.cos(), o.theta.sin()],
+                        oh,
+                    );
                     if cp.dist2 < d0 * d0 {
                         return false;
                     }
@@ -139,7 +156,10 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_ascii_lowercase()).collect();
     let mut col = [usize::MAX; 4];
     for (k, want) in ["x", "y", "theta", "length"].iter().enumerate() {
-        col[k] = names.iter().position(|n| n == want).ok_or_else(|| err(hl + 1, format!("missing column `{want}` (header must name x, y, theta, length)")))?;
+        col[k] = names
+            .iter()
+            .position(|n| n == want)
+            .ok_or_else(|| err(hl + 1, format!("missing column `{want}` (header must name x, y, theta, length)")))?;
     }
     if let Some(extra) = names.iter().find(|n| !["x", "y", "theta", "length"].contains(&n.as_str())) {
         return Err(err(hl + 1, format!("unknown column `{extra}` (expected only x, y, theta, length)")));
@@ -161,7 +181,10 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
             v[k] = x;
         }
         if !(v[3] > 0.0 && v[3] <= 1.0) {
-            return Err(err(ln + 1, format!("column `length`: {} is outside (0, 1] (lengths are in l0; cells divide at l0)", v[3])));
+            return Err(err(
+                ln + 1,
+                format!("column `length`: {} is outside (0, 1] (lengths are in l0; cells divide at l0)", v[3]),
+            ));
         }
         rods.push(InitialRod { x: v[0], y: v[1], theta: v[2], length: v[3] });
         lineno.push(ln + 1);
@@ -180,7 +203,14 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
     for pr in &vl.pairs {
         let (i, j) = (pr[0] as usize, pr[1] as usize);
         let h = |k: usize| 0.5 * (c.length[k] - d0).max(0.0);
-        let cp = closest_points_segment_segment([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], h(i), [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], h(j));
+        let cp = closest_points_segment_segment(
+            [c.x[i], c.y[i]],
+            [c.theta[i].cos(), c.theta[i].sin()],
+            h(i),
+            [c.x[j], c.y[j]],
+            [c.theta[j].cos(), c.theta[j].sin()],
+            h(j),
+        );
         let ov = d0 - cp.dist2.sqrt();
         if ov > lim {
             let (a, b) = (lineno[c.id[i] as usize], lineno[c.id[j] as usize]);
@@ -209,8 +239,12 @@ mod tests {
                 assert!((a.theta - k * a.y.atan2(a.x)).abs() < 1e-12);
                 for b in &rods[i + 1..] {
                     let cp = closest_points_segment_segment(
-                        [a.x, a.y], [a.theta.cos(), a.theta.sin()], 0.5 * (a.length - d0),
-                        [b.x, b.y], [b.theta.cos(), b.theta.sin()], 0.5 * (b.length - d0),
+                        [a.x, a.y],
+                        [a.theta.cos(), a.theta.sin()],
+                        0.5 * (a.length - d0),
+                        [b.x, b.y],
+                        [b.theta.cos(), b.theta.sin()],
+                        0.5 * (b.length - d0),
                     );
                     assert!(cp.dist2 >= d0 * d0 * (1.0 - 1e-12));
                 }

@@ -108,7 +108,11 @@ impl VerletList {
             return Vec::new();
         }
         let lim = 0.5 * self.skin;
-        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).filter(|&i| self.displacement(c, i, d0) > lim).collect()
+        (0..c.len())
+            .into_par_iter()
+            .with_min_len(crate::forces::MIN_CHUNK)
+            .filter(|&i| self.displacement(c, i, d0) > lim)
+            .collect()
     }
 
     /// Bring a valid list up to date after the cells `moved` (sorted, from
@@ -136,13 +140,19 @@ impl VerletList {
     pub fn refresh_cells(&mut self, c: &Colony, d0: f64, moved: &[usize]) -> bool {
         let cut = d0 + self.skin;
         let n = c.len();
-        let local = moved.len() <= n / REFRESH_SHARE && 16 * n <= 17 * self.built_cells && self.pairs.len() <= 2 * self.built_pairs;
+        let local = moved.len() <= n / REFRESH_SHARE
+            && 16 * n <= 17 * self.built_cells
+            && self.pairs.len() <= 2 * self.built_pairs;
         if !self.valid || self.ref_x.len() != n || !local {
             return false;
         }
         let g = &self.grid;
         // (squared: no square root per cell)
-        let drift2 = (0..n).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).map(|j| (c.x[j] - g.x[j]).powi(2) + (c.y[j] - g.y[j]).powi(2)).reduce(|| 0.0, f64::max);
+        let drift2 = (0..n)
+            .into_par_iter()
+            .with_min_len(crate::forces::MIN_CHUNK)
+            .map(|j| (c.x[j] - g.x[j]).powi(2) + (c.y[j] - g.y[j]).powi(2))
+            .reduce(|| 0.0, f64::max);
         if !(drift2 <= g.w * g.w) {
             return false;
         }
@@ -199,7 +209,11 @@ impl VerletList {
         for p in added {
             let (a, b) = (p[0] as usize, p[1] as usize);
             // (cells added by add_divided have no adjacency yet, hence no pairs)
-            let listed = a + 1 < self.adj_start.len() && self.neighbours(a).iter().any(|&e| self.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize == b);
+            let listed = a + 1 < self.adj_start.len()
+                && self
+                    .neighbours(a)
+                    .iter()
+                    .any(|&e| self.pairs[(e >> 1) as usize][1 - (e & 1) as usize] as usize == b);
             if !listed {
                 self.pairs.push(p);
             }
@@ -240,7 +254,14 @@ impl VerletList {
         if self.refresh_cells(c, d0, &moved) {
             return true;
         }
-        for v in [&mut self.ref_x, &mut self.ref_y, &mut self.ref_theta, &mut self.ref_half, &mut self.grid.x, &mut self.grid.y] {
+        for v in [
+            &mut self.ref_x,
+            &mut self.ref_y,
+            &mut self.ref_theta,
+            &mut self.ref_half,
+            &mut self.grid.x,
+            &mut self.grid.y,
+        ] {
             v.truncate(old);
         }
         false
@@ -275,7 +296,8 @@ impl VerletList {
         self.skin = skin;
         let max_len = c.length.iter().cloned().fold(0.0, f64::max);
         let reach = 2.0 * half_backbone(max_len, d0) + d0 + skin;
-        let (mut xmin, mut ymin, mut xmax, mut ymax) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let (mut xmin, mut ymin, mut xmax, mut ymax) =
+            (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
         for i in 0..n {
             xmin = xmin.min(c.x[i]);
             ymin = ymin.min(c.y[i]);
@@ -330,7 +352,14 @@ impl VerletList {
                             if dx * dx + dy * dy >= r * r {
                                 continue;
                             }
-                            let cp = closest_points_segment_segment([c.x[i], c.y[i]], axis[i], half[i], [c.x[j], c.y[j]], axis[j], half[j]);
+                            let cp = closest_points_segment_segment(
+                                [c.x[i], c.y[i]],
+                                axis[i],
+                                half[i],
+                                [c.x[j], c.y[j]],
+                                axis[j],
+                                half[j],
+                            );
                             if cp.dist2 < cut2 {
                                 out.push(j as u32);
                             }
@@ -430,7 +459,12 @@ mod tests {
         // must add are the ones its margin is there for)
         let jumpers = [17, 230, 231, 512, 877];
         let nearest = |c: &Colony, i: usize| -> [f64; 2] {
-            let k = *jumpers.iter().min_by(|&&a, &&b| (c.x[a] - c.x[i]).hypot(c.y[a] - c.y[i]).total_cmp(&(c.x[b] - c.x[i]).hypot(c.y[b] - c.y[i]))).unwrap();
+            let k = *jumpers
+                .iter()
+                .min_by(|&&a, &&b| {
+                    (c.x[a] - c.x[i]).hypot(c.y[a] - c.y[i]).total_cmp(&(c.x[b] - c.x[i]).hypot(c.y[b] - c.y[i]))
+                })
+                .unwrap();
             let (dx, dy) = (c.x[k] - c.x[i], c.y[k] - c.y[i]);
             let d = dx.hypot(dy).max(1e-12);
             [dx / d, dy / d]
@@ -468,7 +502,11 @@ mod tests {
         let mut critical = 0;
         for &i in &jumpers {
             // each jumper heads for a cell just outside the cut that drifted away from it
-            let near = (0..c.len()).filter(|j| !jumpers.contains(j)).map(|j| (dist(&c, i, j), j)).filter(|&(d, _)| d >= d0 + skin && d < d0 + skin + 0.9 * lim).min_by(|a, b| a.0.total_cmp(&b.0));
+            let near = (0..c.len())
+                .filter(|j| !jumpers.contains(j))
+                .map(|j| (dist(&c, i, j), j))
+                .filter(|&(d, _)| d >= d0 + skin && d < d0 + skin + 0.9 * lim)
+                .min_by(|a, b| a.0.total_cmp(&b.0));
             if let Some((_, j)) = near {
                 critical += 1;
                 let (dx, dy) = (c.x[j] - c.x[i], c.y[j] - c.y[i]);
@@ -498,7 +536,8 @@ mod tests {
                 let tr = tr - rot;
                 m.x[i] = vl.ref_x[i] + tr * a.cos();
                 m.y[i] = vl.ref_y[i] + tr * a.sin();
-                m.theta[i] = vl.ref_theta[i] + if b > 0.0 { rot / b } else { 0.0 } * if v(3) < 0.5 { -1.0 } else { 1.0 };
+                m.theta[i] =
+                    vl.ref_theta[i] + if b > 0.0 { rot / b } else { 0.0 } * if v(3) < 0.5 { -1.0 } else { 1.0 };
             }
             assert!(!vl.needs_rebuild(&m, d0));
             let want = touching_pairs(&m, d0);
@@ -546,7 +585,14 @@ mod tests {
         let daughters = [900usize, 902, 904];
         let jumpers: Vec<usize> = daughters
             .iter()
-            .map(|&j| (0..900).filter(|&i| !mothers.contains(&i) && sorted.binary_search(&[i as u32, j as u32]).is_err()).min_by(|&a, &b| (c.x[a] - c.x[j]).hypot(c.y[a] - c.y[j]).total_cmp(&(c.x[b] - c.x[j]).hypot(c.y[b] - c.y[j]))).unwrap())
+            .map(|&j| {
+                (0..900)
+                    .filter(|&i| !mothers.contains(&i) && sorted.binary_search(&[i as u32, j as u32]).is_err())
+                    .min_by(|&a, &b| {
+                        (c.x[a] - c.x[j]).hypot(c.y[a] - c.y[j]).total_cmp(&(c.x[b] - c.x[j]).hypot(c.y[b] - c.y[j]))
+                    })
+                    .unwrap()
+            })
             .collect();
         for (&i, &j) in jumpers.iter().zip(&daughters) {
             let u = [c.theta[j].cos(), c.theta[j].sin()];

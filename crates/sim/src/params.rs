@@ -144,7 +144,8 @@ impl Params {
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
-            let float_field = matches!(defaults.get(key), Some(toml::Value::Float(_))) || OPTIONAL_FLOATS.contains(&key.as_str());
+            let float_field =
+                matches!(defaults.get(key), Some(toml::Value::Float(_))) || OPTIONAL_FLOATS.contains(&key.as_str());
             if let (toml::Value::Integer(i), true) = (&*value, float_field) {
                 *value = toml::Value::Float(*i as f64);
             }
@@ -152,7 +153,10 @@ impl Params {
         for (key, value) in &table {
             let Some(doc) = FIELDS.iter().find(|f| f.name == key) else {
                 let names: Vec<&str> = FIELDS.iter().map(|f| f.name).collect();
-                return Err(ParamsError::Parse(format!("unknown field `{key}` (expected one of: {})", names.join(", "))));
+                return Err(ParamsError::Parse(format!(
+                    "unknown field `{key}` (expected one of: {})",
+                    names.join(", ")
+                )));
             };
             let expected = match defaults.get(key) {
                 _ if OPTIONAL_FLOATS.contains(&key.as_str()) => "a number",
@@ -170,7 +174,9 @@ impl Params {
                 return Err(ParamsError::Invalid { field: doc.name, value: value.to_string(), expected });
             }
         }
-        let p: Params = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
+        let p: Params = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
         p.validate()?;
         Ok(p)
     }
@@ -203,11 +209,25 @@ impl Params {
 
     /// Check every range; the first violation is reported.
     pub fn validate(&self) -> Result<(), ParamsError> {
-        fn check(ok: bool, field: &'static str, value: impl std::fmt::Display, expected: &'static str) -> Result<(), ParamsError> {
-            if ok { Ok(()) } else { Err(ParamsError::Invalid { field, value: value.to_string(), expected }) }
+        fn check(
+            ok: bool,
+            field: &'static str,
+            value: impl std::fmt::Display,
+            expected: &'static str,
+        ) -> Result<(), ParamsError> {
+            if ok {
+                Ok(())
+            } else {
+                Err(ParamsError::Invalid { field, value: value.to_string(), expected })
+            }
         }
         let pos = |v: f64| v.is_finite() && v > 0.0;
-        check(self.aspect_ratio.is_finite() && self.aspect_ratio >= 1.0, "aspect_ratio", self.aspect_ratio, "a finite number ≥ 1")?;
+        check(
+            self.aspect_ratio.is_finite() && self.aspect_ratio >= 1.0,
+            "aspect_ratio",
+            self.aspect_ratio,
+            "a finite number ≥ 1",
+        )?;
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
@@ -222,13 +242,33 @@ impl Params {
         )?;
         check(pos(self.defect_radius), "defect_radius", self.defect_radius, "a finite number > 0")?;
         check(pos(self.dt_max), "dt_max", self.dt_max, "a finite number > 0")?;
-        check(pos(self.stability_factor) && self.stability_factor <= 1.0, "stability_factor", self.stability_factor, "a number in (0, 1]")?;
+        check(
+            pos(self.stability_factor) && self.stability_factor <= 1.0,
+            "stability_factor",
+            self.stability_factor,
+            "a number in (0, 1]",
+        )?;
         check(pos(self.max_displacement), "max_displacement", self.max_displacement, "a finite number > 0")?;
         check(pos(self.skin), "skin", self.skin, "a finite number > 0")?;
         check(pos(self.max_overlap) && self.max_overlap <= 1.0, "max_overlap", self.max_overlap, "a number in (0, 1]")?;
-        check(pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0, "implicit_growth_per_step", self.implicit_growth_per_step, "a number in (0, 10]")?;
-        check(pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1, "implicit_tolerance", self.implicit_tolerance, "a number in (0, 0.1]")?;
-        check(self.implicit_max_iterations >= 1, "implicit_max_iterations", self.implicit_max_iterations, "an integer ≥ 1")?;
+        check(
+            pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0,
+            "implicit_growth_per_step",
+            self.implicit_growth_per_step,
+            "a number in (0, 10]",
+        )?;
+        check(
+            pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1,
+            "implicit_tolerance",
+            self.implicit_tolerance,
+            "a number in (0, 0.1]",
+        )?;
+        check(
+            self.implicit_max_iterations >= 1,
+            "implicit_max_iterations",
+            self.implicit_max_iterations,
+            "an integer ≥ 1",
+        )?;
         let blend = self.blend_angle();
         check(blend.is_finite() && (0.0..=0.5).contains(&blend), "contact_blend_angle", blend, "a number in [0, 0.5]")?;
         check(
@@ -239,10 +279,18 @@ impl Params {
         )?;
         match (self.initial, &self.initial_csv) {
             (InitialKind::Csv, None) => {
-                return Err(ParamsError::Invalid { field: "initial_csv", value: "(none)".into(), expected: "a CSV path when initial = csv" })
+                return Err(ParamsError::Invalid {
+                    field: "initial_csv",
+                    value: "(none)".into(),
+                    expected: "a CSV path when initial = csv",
+                })
             }
             (k, Some(p)) if k != InitialKind::Csv => {
-                return Err(ParamsError::Invalid { field: "initial", value: format!("{k:?} with initial_csv = {}", p.display()), expected: "csv when initial_csv is given" })
+                return Err(ParamsError::Invalid {
+                    field: "initial",
+                    value: format!("{k:?} with initial_csv = {}", p.display()),
+                    expected: "csv when initial_csv is given",
+                })
             }
             _ => {}
         }

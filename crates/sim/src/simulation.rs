@@ -53,7 +53,16 @@ impl Simulation {
         let d0 = params.diameter();
         let law = ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt(), phi_c: params.blend_angle() };
         let integrator = make_integrator(params.integrator);
-        Simulation { params, state, law, list: VerletList::default(), forces: Forces::default(), forces_fresh: false, integrator, stats: Stats::default() }
+        Simulation {
+            params,
+            state,
+            law,
+            list: VerletList::default(),
+            forces: Forces::default(),
+            forces_fresh: false,
+            integrator,
+            stats: Stats::default(),
+        }
     }
 
     pub fn num_cells(&self) -> usize {
@@ -100,7 +109,11 @@ impl Simulation {
     /// integrator allows it, rebuilt otherwise.
     fn refresh_list(&mut self) {
         if self.list.needs_rebuild(&self.state.colony, self.law.d0) {
-            let moved = if self.integrator.refreshes_list() { self.list.moved_cells(&self.state.colony, self.law.d0) } else { Vec::new() };
+            let moved = if self.integrator.refreshes_list() {
+                self.list.moved_cells(&self.state.colony, self.law.d0)
+            } else {
+                Vec::new()
+            };
             if !moved.is_empty() && self.list.refresh_cells(&self.state.colony, self.law.d0, &moved) {
                 self.stats.refreshes += 1;
                 self.forces_fresh = false;
@@ -122,7 +135,14 @@ impl Simulation {
         let limit = self.params.max_overlap * self.law.d0;
         if self.forces.max_overlap > limit {
             let [a, b] = self.forces.max_overlap_pair.expect("overlap implies a pair");
-            return Err(SimError::Overlap { time: t, step, a: c.id[a as usize], b: c.id[b as usize], overlap: self.forces.max_overlap, limit });
+            return Err(SimError::Overlap {
+                time: t,
+                step,
+                a: c.id[a as usize],
+                b: c.id[b as usize],
+                overlap: self.forces.max_overlap,
+                limit,
+            });
         }
         Ok(())
     }
@@ -135,7 +155,9 @@ impl Simulation {
         }
         let limit = self.params.max_overlap * self.law.d0;
         match check.pair {
-            Some([a, b]) if check.max_overlap > limit => Err(SimError::Overlap { time, step, a, b, overlap: check.max_overlap, limit }),
+            Some([a, b]) if check.max_overlap > limit => {
+                Err(SimError::Overlap { time, step, a, b, overlap: check.max_overlap, limit })
+            }
             _ => Ok(()),
         }
     }
@@ -153,7 +175,14 @@ impl Simulation {
             // the list as `refresh` leaves it, so the trajectory is the same either way
             self.refresh_list();
         }
-        let ctx = StepContext { colony: &mut self.state.colony, list: &mut self.list, forces: &mut self.forces, law: self.law, params: &self.params, step_scale: &mut self.state.step_scale };
+        let ctx = StepContext {
+            colony: &mut self.state.colony,
+            list: &mut self.list,
+            forces: &mut self.forces,
+            law: self.law,
+            params: &self.params,
+            step_scale: &mut self.state.step_scale,
+        };
         let dt = self.integrator.step(ctx, dt_limit);
         self.forces_fresh = false;
         if !self.integrator.applies_growth() {

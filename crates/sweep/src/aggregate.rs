@@ -158,7 +158,8 @@ pub fn aggregate_runs(m: &Manifest, runs: &[RunRow], missing_tasks: Vec<usize>) 
     let mut order: Vec<Vec<String>> = Vec::new();
     let mut members: BTreeMap<Vec<String>, Vec<&RunRow>> = BTreeMap::new();
     for r in &runs {
-        let key: Vec<String> = m.group_by.iter().map(|k| r.params.get(k).map(|v| v.to_string()).unwrap_or_default()).collect();
+        let key: Vec<String> =
+            m.group_by.iter().map(|k| r.params.get(k).map(|v| v.to_string()).unwrap_or_default()).collect();
         if !members.contains_key(&key) {
             order.push(key.clone());
         }
@@ -222,11 +223,16 @@ pub fn aggregate_csv(t: &AggregateTable) -> String {
     }
     let mut out = header.iter().map(|h| csv_field(h)).collect::<Vec<_>>().join(",") + "\n";
     for g in &t.groups {
-        let mut row: Vec<String> = t.group_by.iter().map(|k| g.params.get(k).map(json_label).unwrap_or_default()).collect();
+        let mut row: Vec<String> =
+            t.group_by.iter().map(|k| g.params.get(k).map(json_label).unwrap_or_default()).collect();
         row.push(g.tasks.len().to_string());
         for name in &t.measures {
             match g.stats.get(name) {
-                Some(s) => row.extend([s.mean.to_string(), s.std.map(|x| x.to_string()).unwrap_or_default(), s.count.to_string()]),
+                Some(s) => row.extend([
+                    s.mean.to_string(),
+                    s.std.map(|x| x.to_string()).unwrap_or_default(),
+                    s.count.to_string(),
+                ]),
                 None => row.extend([String::new(), String::new(), "0".into()]),
             }
         }
@@ -302,7 +308,8 @@ pub fn run_aggregate(ctx: &Context, m: &Manifest, analyze_missing: bool) -> Resu
                     return Ok(AggregateReport { table, files: vec![], analysis_failures, interrupted: true });
                 }
                 StageEnd::Failed { stage, reason } => {
-                    analysis_failures.push((task.index, format!("{stage}: {reason}; log: {}", task.dir.join("log.txt").display())));
+                    analysis_failures
+                        .push((task.index, format!("{stage}: {reason}; log: {}", task.dir.join("log.txt").display())));
                     missing.push(task.index);
                     continue;
                 }
@@ -336,9 +343,12 @@ mod tests {
     fn row(index: usize, ar: f64, seed: i64, measures: &[(&str, f64)]) -> RunRow {
         RunRow {
             index,
-            params: [("aspect_ratio".to_string(), serde_json::json!(ar)), ("seed".to_string(), serde_json::json!(seed))]
-                .into_iter()
-                .collect(),
+            params: [
+                ("aspect_ratio".to_string(), serde_json::json!(ar)),
+                ("seed".to_string(), serde_json::json!(seed)),
+            ]
+            .into_iter()
+            .collect(),
             measures: measures.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
         }
     }

@@ -138,7 +138,11 @@ pub fn execute_with(cmd: SweepCommand, ctx: &Context) -> Result<i32, SweepError>
                 "sweep {}: {} tasks: {now} run now, {already} already done, {failed} failed, {busy} held elsewhere{}",
                 m.name,
                 tasks.len(),
-                if report.interrupted { "; INTERRUPTED (unfinished tasks are not marked done; re-run to resume)" } else { "" }
+                if report.interrupted {
+                    "; INTERRUPTED (unfinished tasks are not marked done; re-run to resume)"
+                } else {
+                    ""
+                }
             );
             for f in report.failed() {
                 eprintln!("  task {} failed at {} ({}): {}", f.index, f.stage, f.reason, f.log.display());
@@ -250,7 +254,11 @@ fn aggregate_figures(ctx: &Context, m: &Manifest) {
         .status();
     match status {
         Ok(s) if s.success() => println!("wrote figures into {}", out.display()),
-        Ok(s) => eprintln!("warning: `{} figures {}` failed ({s}); tables are complete", ctx.colony_exe.display(), m.root.display()),
+        Ok(s) => eprintln!(
+            "warning: `{} figures {}` failed ({s}); tables are complete",
+            ctx.colony_exe.display(),
+            m.root.display()
+        ),
         Err(e) => eprintln!("warning: cannot run `{} figures`: {e}; tables are complete", ctx.colony_exe.display()),
     }
 }

@@ -171,7 +171,8 @@ mod tests {
 
     #[test]
     fn remote_holders_are_judged_by_slurm_or_assumed_alive() {
-        let remote = LockInfo { host: "elsewhere.invalid".into(), pid: 1, start_time: None, slurm_job: Some("7_1".into()) };
+        let remote =
+            LockInfo { host: "elsewhere.invalid".into(), pid: 1, start_time: None, slurm_job: Some("7_1".into()) };
         assert_eq!(liveness(&remote, &no_slurm), Liveness::Unknown);
         assert_eq!(liveness(&remote, &|_| Some(false)), Liveness::Dead);
         assert_eq!(liveness(&remote, &|_| Some(true)), Liveness::Alive);

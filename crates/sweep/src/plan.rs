@@ -97,8 +97,7 @@ pub fn format_table(m: &Manifest, tasks: &[Task]) -> String {
         rows.push(r);
     }
     let ncol = rows[0].len();
-    let widths: Vec<usize> =
-        (0..ncol).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0)).collect();
+    let widths: Vec<usize> = (0..ncol).map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0)).collect();
     let mut out = String::new();
     for r in &rows {
         let line: Vec<String> = r.iter().zip(&widths).map(|(s, w)| format!("{s:<w$}")).collect();

@@ -123,7 +123,10 @@ pub struct SlurmScripts {
 /// Writes the frozen manifest and the scripts under `root/slurm/`.
 pub fn write_scripts(ctx: &Context, m: &Manifest, with_aggregate: bool) -> Result<SlurmScripts, SweepError> {
     if m.root.to_string_lossy().chars().any(char::is_whitespace) {
-        return Err(SweepError::invalid("out", "a SLURM sweep's output root must not contain whitespace (#SBATCH lines)"));
+        return Err(SweepError::invalid(
+            "out",
+            "a SLURM sweep's output root must not contain whitespace (#SBATCH lines)",
+        ));
     }
     let dir = slurm_dir(m);
     create_dir_all(&dir.join("logs"))?;
@@ -174,7 +177,10 @@ fn sbatch(args: &[&str], script: &Path) -> Result<String, SweepError> {
         .map_err(|e| SweepError::Spawn { program: "sbatch".into(), source: e })?;
     let label = script.display().to_string();
     if !out.status.success() {
-        return Err(SweepError::Submit { script: label, message: String::from_utf8_lossy(&out.stderr).trim().to_string() });
+        return Err(SweepError::Submit {
+            script: label,
+            message: String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        });
     }
     let stdout = String::from_utf8_lossy(&out.stdout);
     parse_parsable(&stdout)

@@ -45,7 +45,11 @@ impl StatusReport {
             self.running.len(),
             self.failed.len(),
             self.missing.len(),
-            if self.needs_analysis.is_empty() { String::new() } else { format!(", {} awaiting analysis", self.needs_analysis.len()) }
+            if self.needs_analysis.is_empty() {
+                String::new()
+            } else {
+                format!(", {} awaiting analysis", self.needs_analysis.len())
+            }
         );
         for (i, info) in &self.running {
             let job = info.slurm_job.as_deref().map(|j| format!(", SLURM job {j}")).unwrap_or_default();
@@ -67,7 +71,10 @@ impl StatusReport {
             }
         }
         if let Some((job, st)) = &self.aggregate_job {
-            s.push_str(&format!("  aggregation job {job}: {}\n", st.as_deref().unwrap_or("not in queue (finished or cancelled)")));
+            s.push_str(&format!(
+                "  aggregation job {job}: {}\n",
+                st.as_deref().unwrap_or("not in queue (finished or cancelled)")
+            ));
         }
         s
     }

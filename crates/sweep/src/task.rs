@@ -13,7 +13,7 @@
 
 use crate::error::SweepError;
 use crate::fsutil::{create_dir_all, fnv1a_hex, write_atomic};
-use crate::lock::{self, Acquire, LockInfo, Liveness};
+use crate::lock::{self, Acquire, Liveness, LockInfo};
 use crate::manifest::Manifest;
 use crate::plan::Task;
 use crate::procs::{describe, supervise, ChildEnd};
@@ -240,7 +240,10 @@ pub fn run_task(
         }
         let missing: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| !run_dir.join(f).is_file()).collect();
         if !missing.is_empty() {
-            return fail("outputs", format!("colony run exited 0 but {} missing in {}", missing.join(", "), run_dir.display()));
+            return fail(
+                "outputs",
+                format!("colony run exited 0 but {} missing in {}", missing.join(", "), run_dir.display()),
+            );
         }
     }
     if m.analyze {

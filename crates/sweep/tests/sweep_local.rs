@@ -45,7 +45,14 @@ fn run_completes_every_task_and_rerun_skips_them() {
     assert_eq!(done_tasks(&root), ["0000", "0001", "0002", "0003"]);
     for t in 0..4 {
         let d = root.join(format!("tasks/{t:04}"));
-        for f in ["config.toml", "log.txt", "run/run.json", "run/trajectory.gsd", "run/lineage.csv", "run/analysis/summary.json"] {
+        for f in [
+            "config.toml",
+            "log.txt",
+            "run/run.json",
+            "run/trajectory.gsd",
+            "run/lineage.csv",
+            "run/analysis/summary.json",
+        ] {
             assert!(d.join(f).is_file(), "task {t}: {f} missing");
         }
         assert!(!d.join("lock").exists(), "lock left behind");
@@ -324,14 +331,33 @@ fn parallel_colonies_share_the_cores_through_rayon_num_threads() {
         v
     };
     let cores = std::thread::available_parallelism().unwrap().get();
-    let o = sb.sweep().args(["run", m.to_str().unwrap(), "-j", "2"]).env("FAKE_ENV", &env).env_remove("RAYON_NUM_THREADS").output().unwrap();
+    let o = sb
+        .sweep()
+        .args(["run", m.to_str().unwrap(), "-j", "2"])
+        .env("FAKE_ENV", &env)
+        .env_remove("RAYON_NUM_THREADS")
+        .output()
+        .unwrap();
     let want = format!("RAYON_NUM_THREADS={}", (cores / 2).max(1));
     assert_eq!(seen(&o), [want.clone(), want]);
     // An explicit setting wins; a SLURM array task uses its allocation.
     std::fs::remove_dir_all(sb.path().join("r-out")).unwrap();
-    let o = sb.sweep().args(["run", m.to_str().unwrap(), "-j", "1"]).env("FAKE_ENV", &env).env("RAYON_NUM_THREADS", "7").output().unwrap();
+    let o = sb
+        .sweep()
+        .args(["run", m.to_str().unwrap(), "-j", "1"])
+        .env("FAKE_ENV", &env)
+        .env("RAYON_NUM_THREADS", "7")
+        .output()
+        .unwrap();
     assert_eq!(seen(&o), ["RAYON_NUM_THREADS=7"; 2]);
     std::fs::remove_dir_all(sb.path().join("r-out")).unwrap();
-    let o = sb.sweep().args(["task", m.to_str().unwrap(), "--index", "1"]).env("FAKE_ENV", &env).env_remove("RAYON_NUM_THREADS").env("SLURM_CPUS_PER_TASK", "3").output().unwrap();
+    let o = sb
+        .sweep()
+        .args(["task", m.to_str().unwrap(), "--index", "1"])
+        .env("FAKE_ENV", &env)
+        .env_remove("RAYON_NUM_THREADS")
+        .env("SLURM_CPUS_PER_TASK", "3")
+        .output()
+        .unwrap();
     assert_eq!(seen(&o), ["RAYON_NUM_THREADS=3"]);
 }

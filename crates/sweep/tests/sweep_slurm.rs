@@ -97,15 +97,24 @@ fn array_tasks_executed_by_index_reproduce_the_local_sweep() {
     assert!(o.status.success(), "{}", text(&o));
     assert!(sb.run(&["aggregate", local.to_str().unwrap()]).status.success());
     for f in ["aggregate.csv", "runs.csv"] {
-        assert_eq!(read(&sb.path().join("local-out/aggregate").join(f)), read(&sb.path().join("arr-out/aggregate").join(f)));
+        assert_eq!(
+            read(&sb.path().join("local-out/aggregate").join(f)),
+            read(&sb.path().join("arr-out/aggregate").join(f))
+        );
     }
-    let load = |d: &str| colony_sweep::AggregateTable::load(&sb.path().join(d).join("aggregate/aggregate.json")).unwrap();
+    let load =
+        |d: &str| colony_sweep::AggregateTable::load(&sb.path().join(d).join("aggregate/aggregate.json")).unwrap();
     let (a, b) = (load("local-out"), load("arr-out"));
     assert_eq!((a.sweep.as_str(), b.sweep.as_str()), ("local", "arr"));
     assert_eq!(a.groups, b.groups);
     // A resubmitted array task of a finished task does nothing.
     sb.clear_calls();
-    let o = std::process::Command::new("bash").arg(&script).env("SLURM_ARRAY_TASK_ID", "2").env("FAKE_CALLS", &sb.calls).output().unwrap();
+    let o = std::process::Command::new("bash")
+        .arg(&script)
+        .env("SLURM_ARRAY_TASK_ID", "2")
+        .env("FAKE_CALLS", &sb.calls)
+        .output()
+        .unwrap();
     assert!(o.status.success() && sb.calls().is_empty(), "{}", text(&o));
 }
 
@@ -145,7 +154,11 @@ fn submit_chains_aggregation_after_the_array_and_status_reads_squeue() {
     let calls: Vec<&str> = args.lines().collect();
     assert_eq!(calls.len(), 2);
     assert!(calls[0].starts_with("--parsable ") && calls[0].ends_with("slurm/array.sbatch"), "{}", calls[0]);
-    assert!(calls[1].contains("--dependency=afterok:4242") && calls[1].contains("--kill-on-invalid-dep=yes"), "{}", calls[1]);
+    assert!(
+        calls[1].contains("--dependency=afterok:4242") && calls[1].contains("--kill-on-invalid-dep=yes"),
+        "{}",
+        calls[1]
+    );
     assert!(calls[1].ends_with("slurm/aggregate.sbatch"), "{}", calls[1]);
     let jobs: serde_json::Value = serde_json::from_str(&read(&sb.path().join("q-out/slurm/jobs.json"))).unwrap();
     assert_eq!(jobs[0]["array_job"], "4242");
@@ -172,7 +185,10 @@ fn sbatch_refusal_is_an_error_with_its_message() {
     let m = sb.manifest("r", SLURM_2X2);
     let bin = sb.path().join("bin");
     std::fs::create_dir_all(&bin).unwrap();
-    write_exec(&bin.join("sbatch"), "#!/bin/bash\necho 'sbatch: error: invalid partition specified: debug' >&2\nexit 1\n");
+    write_exec(
+        &bin.join("sbatch"),
+        "#!/bin/bash\necho 'sbatch: error: invalid partition specified: debug' >&2\nexit 1\n",
+    );
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
     let o = sb.sweep().args(["slurm", m.to_str().unwrap(), "--submit"]).env("PATH", &path).output().unwrap();
     assert_eq!(o.status.code(), Some(2));

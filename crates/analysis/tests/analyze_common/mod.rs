@@ -39,7 +39,15 @@ pub fn defect_run(radius: f64, levels: u32, frames: usize) -> Vec<Snapshot> {
                 .enumerate()
                 .map(|(i, r)| {
                     let id = first_leaf + i as u64;
-                    Rod { x: r.x * s, y: r.y * s, vx: C * r.x * s, vy: C * r.y * s, id: Some(id), parent: Some((id - 1) / 2), ..r.clone() }
+                    Rod {
+                        x: r.x * s,
+                        y: r.y * s,
+                        vx: C * r.x * s,
+                        vy: C * r.y * s,
+                        id: Some(id),
+                        parent: Some((id - 1) / 2),
+                        ..r.clone()
+                    }
                 })
                 .collect();
             Snapshot::new(rs, D0, t)
@@ -73,8 +81,14 @@ pub fn write_run(dir: &Path, frames: &[Snapshot], lineage: &[LineageRecord]) {
             log_particles: vec![
                 ("length".into(), LogArray::F32 { m: 1, data: f.rods.iter().map(|r| r.length as f32).collect() }),
                 ("cell_id".into(), LogArray::I64 { m: 1, data: f.rods.iter().map(|r| r.id.unwrap() as i64).collect() }),
-                ("parent_id".into(), LogArray::I64 { m: 1, data: f.rods.iter().map(|r| r.parent.map_or(-1, |p| p as i64)).collect() }),
-                ("velocity".into(), LogArray::F32 { m: 2, data: f.rods.iter().flat_map(|r| [r.vx as f32, r.vy as f32]).collect() }),
+                (
+                    "parent_id".into(),
+                    LogArray::I64 { m: 1, data: f.rods.iter().map(|r| r.parent.map_or(-1, |p| p as i64)).collect() },
+                ),
+                (
+                    "velocity".into(),
+                    LogArray::F32 { m: 2, data: f.rods.iter().flat_map(|r| [r.vx as f32, r.vy as f32]).collect() },
+                ),
             ],
             log_scalars: vec![("time".into(), LogArray::F64 { m: 1, data: vec![f.time] })],
         };
@@ -116,10 +130,25 @@ pub fn as_stored(frames: &[Snapshot]) -> Vec<Snapshot> {
 
 /// A rod table with every column (f64 printed round-trip exact by `{}`).
 pub fn table_text(frames: &[Snapshot], with_allele: Option<&dyn Fn(&Rod) -> u32>) -> String {
-    let mut t = String::from(if with_allele.is_some() { "frame,x,y,theta,length,vx,vy,id,parent,allele\n" } else { "frame,x,y,theta,length,vx,vy,id,parent\n" });
+    let mut t = String::from(if with_allele.is_some() {
+        "frame,x,y,theta,length,vx,vy,id,parent,allele\n"
+    } else {
+        "frame,x,y,theta,length,vx,vy,id,parent\n"
+    });
     for f in frames {
         for r in &f.rods {
-            t += &format!("{},{},{},{},{},{},{},{},{}", f.time, r.x, r.y, r.theta, r.length, r.vx, r.vy, r.id.unwrap(), r.parent.map_or(-1, |p| p as i64));
+            t += &format!(
+                "{},{},{},{},{},{},{},{},{}",
+                f.time,
+                r.x,
+                r.y,
+                r.theta,
+                r.length,
+                r.vx,
+                r.vy,
+                r.id.unwrap(),
+                r.parent.map_or(-1, |p| p as i64)
+            );
             if let Some(a) = with_allele {
                 t += &format!(",{}", a(r));
             }

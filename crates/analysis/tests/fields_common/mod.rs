@@ -54,7 +54,14 @@ fn seg_dist2(p1: [f64; 2], q1: [f64; 2], p2: [f64; 2], q2: [f64; 2]) -> f64 {
 /// `d0`) in the disk |r − c| < radius, oriented by the director field
 /// `theta(x, y)`, placed by random sequential adsorption over several passes
 /// of a jittered candidate lattice.
-pub fn rsa_disk(center: (f64, f64), radius: f64, length: f64, d0: f64, theta: impl Fn(f64, f64) -> f64, seed: u64) -> Vec<Rod> {
+pub fn rsa_disk(
+    center: (f64, f64),
+    radius: f64,
+    length: f64,
+    d0: f64,
+    theta: impl Fn(f64, f64) -> f64,
+    seed: u64,
+) -> Vec<Rod> {
     let mut rng = Rng(seed);
     let cell = length + d0;
     let nc = (2.0 * radius / cell).ceil() as i64 + 1;

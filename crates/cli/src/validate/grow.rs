@@ -78,7 +78,10 @@ pub fn grow(params: &Params, allele_cells: usize) -> Result<Grown> {
             break;
         }
         if sim.state.time >= params.max_time {
-            bail!("{cells} cells at max_time = {} (N = {n} not reached; raise it with --set max_time=…)", params.max_time);
+            bail!(
+                "{cells} cells at max_time = {} (N = {n} not reached; raise it with --set max_time=…)",
+                params.max_time
+            );
         }
         // the integrator bounds its own step (explicit: stability and dt_max; implicit: growth per step)
         sim.step(1.0)?;

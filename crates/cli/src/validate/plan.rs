@@ -137,12 +137,18 @@ impl Plan {
         apply_sets(&mut common, "--set", &f.set)?;
         params(&common, "--set")?;
         let mut sides = Vec::new();
-        for (side, flag, sets) in [(Side::Explicit, "--explicit-set", &f.explicit_set), (Side::Implicit, "--implicit-set", &f.implicit_set)] {
+        for (side, flag, sets) in
+            [(Side::Explicit, "--explicit-set", &f.explicit_set), (Side::Implicit, "--implicit-set", &f.implicit_set)]
+        {
             let mut t = common.clone();
             apply_sets(&mut t, flag, sets)?;
             t.insert("integrator".into(), toml::Value::String(side.name().into()));
             // a value valid for one integrator only is reported against the flag that gave it
-            let what = if sets.is_empty() { format!("--set (with integrator = {})", side.name()) } else { format!("--set/{flag}") };
+            let what = if sets.is_empty() {
+                format!("--set (with integrator = {})", side.name())
+            } else {
+                format!("--set/{flag}")
+            };
             params(&t, &what)?;
             sides.push((side, t));
         }
@@ -155,17 +161,25 @@ impl Plan {
         let aspects = numbers("--aspects", f.aspects, "aspect_ratio", &common)?;
         let gps = numbers("--gps", f.gps, "implicit_growth_per_step", &sides[1].1)?;
         if f.reference == Side::Implicit && gps.len() < 2 {
-            return Err(UsageError("--reference implicit: give at least two --gps values (the smallest is the reference)".into()));
+            return Err(UsageError(
+                "--reference implicit: give at least two --gps values (the smallest is the reference)".into(),
+            ));
         }
         let allele_cells = f.allele_cells.unwrap_or_else(|| default_allele_cells(f.cells));
         if !(1..=f.cells).contains(&allele_cells) {
-            return Err(UsageError(format!("invalid value for `--allele-cells`: {allele_cells} (expected an integer in [1, --cells = {}])", f.cells)));
+            return Err(UsageError(format!(
+                "invalid value for `--allele-cells`: {allele_cells} (expected an integer in [1, --cells = {}])",
+                f.cells
+            )));
         }
         let mut runs = Vec::new();
         for &aspect in &aspects {
             for seed in 1..=f.seeds {
-                for (side, table) in sides.iter().filter(|(side, _)| *side == Side::Implicit || f.reference == Side::Explicit) {
-                    let variants: Vec<Option<f64>> = if *side == Side::Implicit { gps.iter().map(|&g| Some(g)).collect() } else { vec![None] };
+                for (side, table) in
+                    sides.iter().filter(|(side, _)| *side == Side::Implicit || f.reference == Side::Explicit)
+                {
+                    let variants: Vec<Option<f64>> =
+                        if *side == Side::Implicit { gps.iter().map(|&g| Some(g)).collect() } else { vec![None] };
                     for g in variants {
                         let key = RunKey { aspect, seed, side: *side, gps: g };
                         let mut t = table.clone();
@@ -180,7 +194,14 @@ impl Plan {
                 }
             }
         }
-        let config = Config { cells: f.cells, allele_cells, set: f.set, implicit_set: f.implicit_set, explicit_set: f.explicit_set, reference: f.reference };
+        let config = Config {
+            cells: f.cells,
+            allele_cells,
+            set: f.set,
+            implicit_set: f.implicit_set,
+            explicit_set: f.explicit_set,
+            reference: f.reference,
+        };
         Ok(Plan { config, aspects, seeds: f.seeds, gps, runs })
     }
 }
@@ -190,7 +211,17 @@ mod tests {
     use super::*;
 
     fn flags<'a>(aspects: &'a str, gps: &'a str) -> Flags<'a> {
-        Flags { cells: 40, seeds: 2, aspects, gps, allele_cells: None, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Explicit }
+        Flags {
+            cells: 40,
+            seeds: 2,
+            aspects,
+            gps,
+            allele_cells: None,
+            set: vec![],
+            implicit_set: vec![],
+            explicit_set: vec![],
+            reference: Side::Explicit,
+        }
     }
 
     #[test]
@@ -206,8 +237,13 @@ mod tests {
             assert_eq!((params.aspect_ratio, params.seed, params.max_cells), (k.aspect, k.seed, 40));
             assert_eq!(params.division_noise, 0.02);
             match k.side {
-                Side::Explicit => assert!(params.integrator == colony_sim::params::IntegratorKind::Explicit && params.implicit_tolerance == colony_sim::Params::default().implicit_tolerance),
-                Side::Implicit => assert!(params.implicit_growth_per_step == k.gps.unwrap() && params.implicit_tolerance == 1e-4),
+                Side::Explicit => assert!(
+                    params.integrator == colony_sim::params::IntegratorKind::Explicit
+                        && params.implicit_tolerance == colony_sim::Params::default().implicit_tolerance
+                ),
+                Side::Implicit => {
+                    assert!(params.implicit_growth_per_step == k.gps.unwrap() && params.implicit_tolerance == 1e-4)
+                }
             }
         }
     }

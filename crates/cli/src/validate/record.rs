@@ -99,7 +99,12 @@ fn opt(v: Option<f64>) -> String {
 impl Row {
     /// The CSV line, newline included.
     pub fn to_line(&self) -> String {
-        let mut f = vec![self.key.aspect.to_string(), self.key.seed.to_string(), self.key.side.name().to_string(), opt(self.key.gps)];
+        let mut f = vec![
+            self.key.aspect.to_string(),
+            self.key.seed.to_string(),
+            self.key.side.name().to_string(),
+            opt(self.key.gps),
+        ];
         f.extend(self.stats.iter().map(|&v| opt(v)));
         f.extend([self.steps.to_string(), self.wall_s.to_string(), self.diagnostics.replace([',', '\n'], ";")]);
         let mut line = f.join(",");
@@ -150,8 +155,14 @@ pub fn load(path: &Path) -> Result<Vec<Row>> {
     };
     let complete = text.rfind('\n').map(|k| k + 1).unwrap_or(0);
     if complete < text.len() {
-        eprintln!("{}: dropping an incomplete last line (a run killed while writing); it will be redone", path.display());
-        let f = std::fs::OpenOptions::new().write(true).open(path).with_context(|| format!("opening {}", path.display()))?;
+        eprintln!(
+            "{}: dropping an incomplete last line (a run killed while writing); it will be redone",
+            path.display()
+        );
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("opening {}", path.display()))?;
         f.set_len(complete as u64).with_context(|| format!("truncating {}", path.display()))?;
     }
     let mut lines = text[..complete].lines();
@@ -159,7 +170,12 @@ pub fn load(path: &Path) -> Result<Vec<Row>> {
         None => return Ok(Vec::new()),
         Some(h) if h == header() => {}
         Some(h) => {
-            return Err(UsageError(format!("{}: header `{h}` is not this version's `{}` (use another --out)", path.display(), header())).into());
+            return Err(UsageError(format!(
+                "{}: header `{h}` is not this version's `{}` (use another --out)",
+                path.display(),
+                header()
+            ))
+            .into());
         }
     }
     lines
@@ -176,7 +192,11 @@ pub struct Appender {
 impl Appender {
     /// Opens (creating, with the header) runs.csv for appending.
     pub fn open(path: &Path) -> Result<Appender> {
-        let mut file = std::fs::OpenOptions::new().create(true).append(true).open(path).with_context(|| format!("opening {}", path.display()))?;
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("opening {}", path.display()))?;
         if file.metadata()?.len() == 0 {
             file.write_all(format!("{}\n", header()).as_bytes())?;
             file.sync_data()?;
@@ -200,7 +220,13 @@ mod tests {
         let mut stats: Vec<Option<f64>> = (0..STATS.len()).map(|k| Some(k as f64 * 0.1 + 1e-7)).collect();
         stats[10] = None;
         let gps = (side == Side::Implicit).then_some(0.05);
-        Row { key: RunKey { aspect: 5.0, seed: 3, side, gps }, stats, steps: 17, wall_s: 0.25, diagnostics: "newton_iterations=4;cg_iterations=9".into() }
+        Row {
+            key: RunKey { aspect: 5.0, seed: 3, side, gps },
+            stats,
+            steps: 17,
+            wall_s: 0.25,
+            diagnostics: "newton_iterations=4;cg_iterations=9".into(),
+        }
     }
 
     #[test]

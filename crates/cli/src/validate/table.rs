@@ -60,8 +60,17 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
     let list = |v: &[String]| if v.is_empty() { "(none)".to_string() } else { format!("`{}`", v.join(" ")) };
     let (reference, compared) = plan.columns();
     let by_gps = reference.0 == Side::Implicit;
-    let _ = writeln!(out, "{}", if by_gps { "# Implicit integrator: convergence in the step bound\n" } else { "# Explicit vs implicit integrator\n" });
     let _ = writeln!(
+        out,
+        "{}",
+        if by_gps {
+            "# Implicit integrator: convergence in the step bound\n"
+        } else {
+            "# Explicit vs implicit integrator\n"
+        }
+    );
+    let _ =
+        writeln!(
         out,
         "Colonies grown from one rod to N = {} cells, seeds 1–{}; alleles assigned at the first state with N ≥ {}. \
          --set {}; --explicit-set {}; --implicit-set {}.\n",
@@ -87,7 +96,11 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
             .map(|&(side, gps)| (1..=plan.seeds).map(|seed| find(&RunKey { aspect, seed, side, gps })).collect())
             .collect();
         let _ = writeln!(out, "## Aspect ratio {aspect}\n");
-        let mut head = format!("| statistic | {}{} |", column_name(reference.0, reference.1), if by_gps { " (reference)" } else { "" });
+        let mut head = format!(
+            "| statistic | {}{} |",
+            column_name(reference.0, reference.1),
+            if by_gps { " (reference)" } else { "" }
+        );
         let mut rule = "|---|---|".to_string();
         for &(side, gps) in &cols[1..] {
             let _ = write!(head, " {} | Δ/SE |", column_name(side, gps));
@@ -95,7 +108,8 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
         }
         let _ = writeln!(out, "{head}\n{rule}");
         for (q, stat) in STATS.iter().enumerate() {
-            let values: Vec<Vec<Option<f64>>> = runs.iter().map(|col| col.iter().flatten().map(|r| r.stats[q]).collect()).collect();
+            let values: Vec<Vec<Option<f64>>> =
+                runs.iter().map(|col| col.iter().flatten().map(|r| r.stats[q]).collect()).collect();
             let (ex, ex_ms) = cell(&values[0]);
             let _ = write!(out, "| {} | {ex} |", stat.label);
             for v in &values[1..] {
@@ -105,8 +119,12 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
             }
             out.push('\n');
         }
-        let done: Vec<String> = runs.iter().map(|col| format!("{}/{}", col.iter().flatten().count(), col.len())).collect();
-        let steps: Vec<String> = runs.iter().map(|col| cell(&col.iter().flatten().map(|r| Some(r.steps as f64)).collect::<Vec<_>>()).0).collect();
+        let done: Vec<String> =
+            runs.iter().map(|col| format!("{}/{}", col.iter().flatten().count(), col.len())).collect();
+        let steps: Vec<String> = runs
+            .iter()
+            .map(|col| cell(&col.iter().flatten().map(|r| Some(r.steps as f64)).collect::<Vec<_>>()).0)
+            .collect();
         let walls: Vec<f64> = runs.iter().map(|col| col.iter().flatten().fold(0.0, |a, r| a + r.wall_s)).collect();
         for (k, col) in runs.iter().enumerate() {
             totals[k].0 += walls[k];
@@ -126,7 +144,10 @@ pub fn render(plan: &Plan, rows: &[Row]) -> String {
         }
         out.push('\n');
     }
-    let _ = writeln!(out, "## Total growth wall time per integrator\n\n| integrator | runs | wall time (s) |\n|---|---|---|");
+    let _ = writeln!(
+        out,
+        "## Total growth wall time per integrator\n\n| integrator | runs | wall time (s) |\n|---|---|---|"
+    );
     for (k, &(side, gps)) in cols.iter().enumerate() {
         let _ = writeln!(out, "| {} | {} | {:.2} |", column_name(side, gps), totals[k].1, totals[k].0);
     }
@@ -151,7 +172,14 @@ mod tests {
     #[test]
     fn table_of_hand_made_rows() {
         let plan = Plan {
-            config: Config { cells: 10, allele_cells: 5, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Explicit },
+            config: Config {
+                cells: 10,
+                allele_cells: 5,
+                set: vec![],
+                implicit_set: vec![],
+                explicit_set: vec![],
+                reference: Side::Explicit,
+            },
             aspects: vec![5.0],
             seeds: 2,
             gps: vec![0.1],
@@ -165,7 +193,12 @@ mod tests {
             diagnostics: String::new(),
         };
         // explicit 1, 3 (mean 2, SE 1); implicit 2, 6 (mean 4, SE 2): Δ/SE = 2/√5 = 0.89
-        let rows = vec![row(1, Side::Explicit, None, 1.0), row(2, Side::Explicit, None, 3.0), row(1, Side::Implicit, Some(0.1), 2.0), row(2, Side::Implicit, Some(0.1), 6.0)];
+        let rows = vec![
+            row(1, Side::Explicit, None, 1.0),
+            row(2, Side::Explicit, None, 3.0),
+            row(1, Side::Implicit, Some(0.1), 2.0),
+            row(2, Side::Implicit, Some(0.1), 6.0),
+        ];
         let t = render(&plan, &rows);
         let line = t.lines().find(|l| l.starts_with("| global nematic order S |")).unwrap();
         assert_eq!(line, "| global nematic order S | 2.000 ± 1.000 | 4.000 ± 2.000 | 0.89 |");
@@ -178,19 +211,36 @@ mod tests {
         assert!(t.contains("| explicit | 2 | 3.00 |") && t.contains("| implicit, gps 0.1 d0 | 2 | 3.00 |"), "{t}");
         // no rows yet: nothing done, zero (not −0) wall time
         let t = render(&plan, &[]);
-        assert!(t.contains("| runs done / planned | 0/2 | 0/2 | |") && t.contains("| growth wall time, all seeds (s) | 0.00 | 0.00 | |"), "{t}");
+        assert!(
+            t.contains("| runs done / planned | 0/2 | 0/2 | |")
+                && t.contains("| growth wall time, all seeds (s) | 0.00 | 0.00 | |"),
+            "{t}"
+        );
     }
 
     #[test]
     fn table_against_the_smallest_step_bound() {
         let plan = Plan {
-            config: Config { cells: 10, allele_cells: 5, set: vec![], implicit_set: vec![], explicit_set: vec![], reference: Side::Implicit },
+            config: Config {
+                cells: 10,
+                allele_cells: 5,
+                set: vec![],
+                implicit_set: vec![],
+                explicit_set: vec![],
+                reference: Side::Implicit,
+            },
             aspects: vec![5.0],
             seeds: 2,
             gps: vec![0.1, 0.025],
             runs: vec![],
         };
-        let row = |seed, gps: f64, v: f64| Row { key: RunKey { aspect: 5.0, seed, side: Side::Implicit, gps: Some(gps) }, stats: vec![Some(v); STATS.len()], steps: 10, wall_s: 1.0, diagnostics: String::new() };
+        let row = |seed, gps: f64, v: f64| Row {
+            key: RunKey { aspect: 5.0, seed, side: Side::Implicit, gps: Some(gps) },
+            stats: vec![Some(v); STATS.len()],
+            steps: 10,
+            wall_s: 1.0,
+            diagnostics: String::new(),
+        };
         // reference gps 0.025: 1, 3 (mean 2, SE 1); gps 0.1: 2, 6 (mean 4, SE 2): Δ/SE = 2/√5 = 0.89
         let rows = vec![row(1, 0.025, 1.0), row(2, 0.025, 3.0), row(1, 0.1, 2.0), row(2, 0.1, 6.0)];
         let t = render(&plan, &rows);

@@ -53,7 +53,15 @@ pub fn write_run(dir: &Path, ar: f64) {
                 len.push(length as f32);
                 let p = parent(k, i, j);
                 let division = if k + 1 < FRAMES { format!("{}", t + std::f64::consts::LN_2) } else { String::new() };
-                let _ = writeln!(lineage, "{},{},{},{},{},1", id(k, i, j), if p < 0 { String::new() } else { p.to_string() }, t, division, k);
+                let _ = writeln!(
+                    lineage,
+                    "{},{},{},{},{},1",
+                    id(k, i, j),
+                    if p < 0 { String::new() } else { p.to_string() },
+                    t,
+                    division,
+                    k
+                );
             }
         }
         let n = pos.len();
@@ -78,7 +86,9 @@ pub fn write_run(dir: &Path, ar: f64) {
     }
     drop(w);
     std::fs::write(dir.join("lineage.csv"), lineage).unwrap();
-    let json = format!("{{\"status\":\"complete\",\"seed\":1,\"params\":{{\"aspect_ratio\":{ar},\"seed\":1,\"initial\":\"single\"}}}}");
+    let json = format!(
+        "{{\"status\":\"complete\",\"seed\":1,\"params\":{{\"aspect_ratio\":{ar},\"seed\":1,\"initial\":\"single\"}}}}"
+    );
     std::fs::write(dir.join("run.json"), json).unwrap();
 }
 

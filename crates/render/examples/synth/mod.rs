@@ -36,29 +36,15 @@ fn seg_dist(p1: (f64, f64), q1: (f64, f64), p2: (f64, f64), q2: (f64, f64)) -> f
     fn ps(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let l2 = dx * dx + dy * dy;
-        let t = if l2 > 0.0 {
-            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let t = if l2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
         (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
     }
-    let cross = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
-        (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
-    };
-    let (d1, d2, d3, d4) = (
-        cross(p2, q2, p1),
-        cross(p2, q2, q1),
-        cross(p1, q1, p2),
-        cross(p1, q1, q2),
-    );
+    let cross = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+    let (d1, d2, d3, d4) = (cross(p2, q2, p1), cross(p2, q2, q1), cross(p1, q1, p2), cross(p1, q1, q2));
     if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
         return 0.0;
     }
-    ps(p1, p2, q2)
-        .min(ps(q1, p2, q2))
-        .min(ps(p2, p1, q1))
-        .min(ps(q2, p1, q1))
+    ps(p1, p2, q2).min(ps(q1, p2, q2)).min(ps(p2, p1, q1)).min(ps(q2, p1, q1))
 }
 
 /// Random sequential placement of non-overlapping rods (length 1..2, diameter `d`) in a
@@ -77,17 +63,9 @@ pub fn colony(n: usize, radius: f64, d: f64, seed: u64) -> Vec<RodShape> {
         let (x, y) = (r * phi.cos(), r * phi.sin());
         let theta = director(x, y, 0.3 * radius) + 0.12 * rng.normal();
         let length = 1.0 + rng.uniform();
-        let rod = RodShape {
-            x,
-            y,
-            theta,
-            length,
-        };
+        let rod = RodShape { x, y, theta, length };
         let (a, b) = rod.axis(d);
-        let (ci, cj) = (
-            ((x + radius) / cell) as usize,
-            ((y + radius) / cell) as usize,
-        );
+        let (ci, cj) = (((x + radius) / cell) as usize, ((y + radius) / cell) as usize);
         let mut ok = true;
         'n: for gi in ci.saturating_sub(1)..(ci + 2).min(m) {
             for gj in cj.saturating_sub(1)..(cj + 2).min(m) {
@@ -118,12 +96,7 @@ pub fn random_rods(n: usize, radius: f64, seed: u64) -> Vec<RodShape> {
         .map(|_| {
             let r = radius * rng.uniform().sqrt();
             let phi = 2.0 * PI * rng.uniform();
-            RodShape {
-                x: r * phi.cos(),
-                y: r * phi.sin(),
-                theta: PI * rng.uniform(),
-                length: 1.0 + rng.uniform(),
-            }
+            RodShape { x: r * phi.cos(), y: r * phi.sin(), theta: PI * rng.uniform(), length: 1.0 + rng.uniform() }
         })
         .collect()
 }

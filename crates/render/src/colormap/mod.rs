@@ -56,11 +56,7 @@ impl ColorMap {
         if t.is_nan() {
             return Color::TRANSPARENT;
         }
-        let t = if self.is_cyclic() {
-            t.rem_euclid(1.0)
-        } else {
-            t.clamp(0.0, 1.0)
-        };
+        let t = if self.is_cyclic() { t.rem_euclid(1.0) } else { t.clamp(0.0, 1.0) };
         let [r, g, b] = self.at_unit(t);
         Color::from_unit(r, g, b)
     }
@@ -116,10 +112,7 @@ impl Norm {
 
     /// Symmetric limits [−max|v|, max|v|] over the finite values of `data`.
     pub fn symmetric_from_data(data: &[f64]) -> Norm {
-        let m = data
-            .iter()
-            .filter(|v| v.is_finite())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let m = data.iter().filter(|v| v.is_finite()).fold(0.0f64, |m, v| m.max(v.abs()));
         Norm::symmetric(if m > 0.0 { m } else { 1.0 })
     }
 
@@ -153,12 +146,10 @@ impl ScalarMap {
 
 /// (min, max) of the finite values, None when there are none.
 pub fn finite_range(data: &[f64]) -> Option<(f64, f64)> {
-    data.iter()
-        .filter(|v| v.is_finite())
-        .fold(None, |acc, &v| match acc {
-            None => Some((v, v)),
-            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-        })
+    data.iter().filter(|v| v.is_finite()).fold(None, |acc, &v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
 }
 
 #[cfg(test)]
@@ -172,38 +163,14 @@ mod tests {
     #[test]
     fn endpoints_match_published_tables() {
         // Values from matplotlib _cm_listed.py and cmocean rgb files.
-        assert!(close(
-            ColorMap::Viridis.at_unit(0.0),
-            [0.267004, 0.004874, 0.329415]
-        ));
-        assert!(close(
-            ColorMap::Viridis.at_unit(1.0),
-            [0.993248, 0.906157, 0.143936]
-        ));
-        assert!(close(
-            ColorMap::Cividis.at_unit(0.0),
-            [0.0, 0.135112, 0.304751]
-        ));
-        assert!(close(
-            ColorMap::Cividis.at_unit(1.0),
-            [0.995737, 0.909344, 0.217772]
-        ));
-        assert!(close(
-            ColorMap::Twilight.at_unit(0.0),
-            [0.885750, 0.850009, 0.887974]
-        ));
-        assert!(close(
-            ColorMap::Phase.at_unit(0.0),
-            [0.658308, 0.469939, 0.049413]
-        ));
-        assert!(close(
-            ColorMap::Balance.at_unit(0.0),
-            [0.093176, 0.111173, 0.261512]
-        ));
-        assert!(close(
-            ColorMap::Balance.at_unit(1.0),
-            [0.236056, 0.035297, 0.069437]
-        ));
+        assert!(close(ColorMap::Viridis.at_unit(0.0), [0.267004, 0.004874, 0.329415]));
+        assert!(close(ColorMap::Viridis.at_unit(1.0), [0.993248, 0.906157, 0.143936]));
+        assert!(close(ColorMap::Cividis.at_unit(0.0), [0.0, 0.135112, 0.304751]));
+        assert!(close(ColorMap::Cividis.at_unit(1.0), [0.995737, 0.909344, 0.217772]));
+        assert!(close(ColorMap::Twilight.at_unit(0.0), [0.885750, 0.850009, 0.887974]));
+        assert!(close(ColorMap::Phase.at_unit(0.0), [0.658308, 0.469939, 0.049413]));
+        assert!(close(ColorMap::Balance.at_unit(0.0), [0.093176, 0.111173, 0.261512]));
+        assert!(close(ColorMap::Balance.at_unit(1.0), [0.236056, 0.035297, 0.069437]));
         assert_eq!(ColorMap::Twilight.table().len(), 510);
     }
 
@@ -220,18 +187,12 @@ mod tests {
     fn cyclic_maps_wrap() {
         for map in [ColorMap::Phase, ColorMap::Twilight] {
             assert_eq!(orientation_color(map, 0.0), orientation_color(map, PI));
-            assert_eq!(
-                orientation_color(map, -0.4),
-                orientation_color(map, PI - 0.4)
-            );
+            assert_eq!(orientation_color(map, -0.4), orientation_color(map, PI - 0.4));
             // The closed table makes the colour continuous across the seam.
             let a = orientation_color(map, 1e-9);
             let b = orientation_color(map, PI - 1e-9);
             let d = |x: u8, y: u8| (x as i32 - y as i32).abs();
-            assert!(
-                d(a.r, b.r) <= 1 && d(a.g, b.g) <= 1 && d(a.b, b.b) <= 1,
-                "{a:?} vs {b:?}"
-            );
+            assert!(d(a.r, b.r) <= 1 && d(a.g, b.g) <= 1 && d(a.b, b.b) <= 1, "{a:?} vs {b:?}");
         }
         // Non-cyclic maps clamp instead.
         assert_eq!(ColorMap::Viridis.at(1.5), ColorMap::Viridis.at(1.0));

@@ -23,13 +23,7 @@ pub struct Colorbar {
 
 impl Colorbar {
     pub fn new(map: ScalarMap, label: &str) -> Colorbar {
-        Colorbar {
-            map,
-            label: label.to_string(),
-            font_pt: 10.0,
-            width_pt: 11.0,
-            ticks: None,
-        }
+        Colorbar { map, label: label.to_string(), font_pt: 10.0, width_pt: 11.0, ticks: None }
     }
 
     /// Use explicit ticks.
@@ -54,33 +48,17 @@ impl Colorbar {
 
     fn scale(&self) -> Scale {
         let (lo, hi) = (self.map.norm.lo, self.map.norm.hi);
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 0.5, lo + 0.5)
-        };
-        Scale {
-            kind: ScaleKind::Linear,
-            lo,
-            hi,
-        }
+        let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+        Scale { kind: ScaleKind::Linear, lo, hi }
     }
 
     /// Total width (px) the bar, its ticks and label need.
     pub fn total_width(&self, d: &Drawing) -> f64 {
         let fs = d.pt(self.font_pt);
         let m = metrics();
-        let widest = self
-            .tick_list()
-            .iter()
-            .filter_map(|t| t.1.as_ref())
-            .map(|l| text_width(l, fs))
-            .fold(0.0, f64::max);
-        let label = if self.label.is_empty() {
-            0.0
-        } else {
-            d.pt(3.5) + 1.1 * fs * (m.ascender + m.descender)
-        };
+        let widest =
+            self.tick_list().iter().filter_map(|t| t.1.as_ref()).map(|l| text_width(l, fs)).fold(0.0, f64::max);
+        let label = if self.label.is_empty() { 0.0 } else { d.pt(3.5) + 1.1 * fs * (m.ascender + m.descender) };
         d.pt(8.0) + d.pt(self.width_pt) + d.pt(3.5) * 2.0 + widest + label
     }
 
@@ -97,31 +75,16 @@ impl Colorbar {
             let c = self.map.color(v);
             rgba.extend_from_slice(&[c.r, c.g, c.b, 255]);
         }
-        d.image(
-            bar,
-            Image {
-                width: 1,
-                height: n as u32,
-                rgba,
-                smooth: true,
-            },
-        )?;
+        d.image(bar, Image { width: 1, height: n as u32, rgba, smooth: true })?;
         let axis = StrokeStyle::solid(Color::BLACK, d.pt(0.8));
         d.stroke(Path::rect(bar), axis.clone());
         let mut widest: f64 = 0.0;
         for (value, label) in self.tick_list() {
             let y = bar.y1 - sc.frac(value) * bar.height();
-            d.stroke(
-                Path::polyline(&[pt(bar.x1, y), pt(bar.x1 + tick, y)]),
-                axis.clone(),
-            );
+            d.stroke(Path::polyline(&[pt(bar.x1, y), pt(bar.x1 + tick, y)]), axis.clone());
             if let Some(l) = &label {
                 widest = widest.max(text_width(l, fs));
-                d.text(
-                    pt(bar.x1 + tick + pad, y),
-                    l,
-                    TextStyle::new(fs).align(HAlign::Left, VAlign::Middle),
-                );
+                d.text(pt(bar.x1 + tick + pad, y), l, TextStyle::new(fs).align(HAlign::Left, VAlign::Middle));
             }
         }
         if !self.label.is_empty() {
@@ -131,9 +94,7 @@ impl Colorbar {
             d.text(
                 pt(x, bar.center().y),
                 &self.label,
-                TextStyle::new(ls)
-                    .align(HAlign::Center, VAlign::Baseline)
-                    .rotated(90.0),
+                TextStyle::new(ls).align(HAlign::Center, VAlign::Baseline).rotated(90.0),
             );
         }
         Ok(())
@@ -143,12 +104,7 @@ impl Colorbar {
 impl Axes {
     /// Render the axes into `outer` leaving room on the right for `bar`, then draw the bar
     /// alongside the plot area.
-    pub fn render_with_colorbar(
-        &self,
-        d: &mut Drawing,
-        outer: Rect,
-        bar: &Colorbar,
-    ) -> Result<Frame, RenderError> {
+    pub fn render_with_colorbar(&self, d: &mut Drawing, outer: Rect, bar: &Colorbar) -> Result<Frame, RenderError> {
         let w = bar.total_width(d);
         let frame = self.render(d, outer.inset(0.0, 0.0, w, 0.0))?;
         bar.draw(d, frame.plot)?;

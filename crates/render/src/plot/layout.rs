@@ -12,12 +12,7 @@ pub fn grid(outer: Rect, rows: usize, cols: usize, gap: f64) -> Vec<Rect> {
     (0..rows)
         .flat_map(|r| (0..cols).map(move |c| (r, c)))
         .map(|(r, c)| {
-            Rect::xywh(
-                outer.x0 + c as f64 * (w + gap),
-                outer.y0 + r as f64 * (h + gap),
-                w.max(0.0),
-                h.max(0.0),
-            )
+            Rect::xywh(outer.x0 + c as f64 * (w + gap), outer.y0 + r as f64 * (h + gap), w.max(0.0), h.max(0.0))
         })
         .collect()
 }
@@ -25,11 +20,7 @@ pub fn grid(outer: Rect, rows: usize, cols: usize, gap: f64) -> Vec<Rect> {
 /// Panel letter such as "(a)" at the top-left corner of a panel cell, 12 pt.
 pub fn panel_label(d: &mut Drawing, cell: Rect, label: &str) {
     let size = d.pt(12.0);
-    d.text(
-        pt(cell.x0 + d.pt(2.0), cell.y0 + d.pt(2.0)),
-        label,
-        TextStyle::new(size).align(HAlign::Left, VAlign::Top),
-    );
+    d.text(pt(cell.x0 + d.pt(2.0), cell.y0 + d.pt(2.0)), label, TextStyle::new(size).align(HAlign::Left, VAlign::Top));
 }
 
 #[cfg(test)]

@@ -20,24 +20,11 @@ pub(super) struct LegendEntry {
 }
 
 /// Draw the legend in `corner` of the plot area; `fs` is the text size in pixels.
-pub(super) fn draw_legend(
-    d: &mut Drawing,
-    plot: Rect,
-    entries: &[LegendEntry],
-    corner: Corner,
-    fs: f64,
-) {
+pub(super) fn draw_legend(d: &mut Drawing, plot: Rect, entries: &[LegendEntry], corner: Corner, fs: f64) {
     let pad = 0.6 * fs;
     let row = 1.45 * fs;
     let sw = 2.2 * fs;
-    let w = pad
-        + sw
-        + 0.6 * fs
-        + entries
-            .iter()
-            .map(|e| text_width(&e.label, fs))
-            .fold(0.0, f64::max)
-        + pad;
+    let w = pad + sw + 0.6 * fs + entries.iter().map(|e| text_width(&e.label, fs)).fold(0.0, f64::max) + pad;
     let h = 2.0 * (0.5 * pad) + row * entries.len() as f64;
     let gap = 0.6 * fs;
     let x0 = match corner {
@@ -50,10 +37,7 @@ pub(super) fn draw_legend(
     };
     let b = Rect::xywh(x0, y0, w, h);
     d.fill(Path::rect(b), Color::rgba(255, 255, 255, 220));
-    d.stroke(
-        Path::rect(b),
-        StrokeStyle::solid(Color::rgb(190, 190, 190), d.pt(0.6)),
-    );
+    d.stroke(Path::rect(b), StrokeStyle::solid(Color::rgb(190, 190, 190), d.pt(0.6)));
     for (k, e) in entries.iter().enumerate() {
         let cy = y0 + 0.5 * pad + (k as f64 + 0.5) * row;
         let (sx0, sx1) = (x0 + pad, x0 + pad + sw);
@@ -78,10 +62,6 @@ pub(super) fn draw_legend(
                 draw_arrow(d, pt(sx0, cy), pt(sx1, cy), w, *c)
             }
         }
-        d.text(
-            pt(sx1 + 0.6 * fs, cy),
-            &e.label,
-            TextStyle::new(fs).align(HAlign::Left, VAlign::Middle),
-        );
+        d.text(pt(sx1 + 0.6 * fs, cy), &e.label, TextStyle::new(fs).align(HAlign::Left, VAlign::Middle));
     }
 }

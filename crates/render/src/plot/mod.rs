@@ -48,12 +48,7 @@ pub struct HeatGrid {
 
 impl HeatGrid {
     /// Grid with validation: values.len() = nx·ny, non-empty extent.
-    pub fn new(
-        nx: usize,
-        ny: usize,
-        extent: (f64, f64, f64, f64),
-        values: Vec<f64>,
-    ) -> Result<HeatGrid, RenderError> {
+    pub fn new(nx: usize, ny: usize, extent: (f64, f64, f64, f64), values: Vec<f64>) -> Result<HeatGrid, RenderError> {
         if values.len() != nx * ny || nx == 0 || ny == 0 {
             return Err(RenderError::LengthMismatch {
                 what: "heat grid values (nx·ny)",
@@ -63,29 +58,15 @@ impl HeatGrid {
         }
         let (x0, x1, y0, y1) = extent;
         if !(x1 > x0 && y1 > y0) {
-            return Err(RenderError::InvalidArgument {
-                what: "heat grid extent",
-                why: format!("{extent:?} is empty"),
-            });
+            return Err(RenderError::InvalidArgument { what: "heat grid extent", why: format!("{extent:?} is empty") });
         }
-        Ok(HeatGrid {
-            nx,
-            ny,
-            x0,
-            x1,
-            y0,
-            y1,
-            values,
-        })
+        Ok(HeatGrid { nx, ny, x0, x1, y0, y1, values })
     }
     /// Centre of cell (i, j).
     pub fn cell_center(&self, i: usize, j: usize) -> (f64, f64) {
         let dx = (self.x1 - self.x0) / self.nx as f64;
         let dy = (self.y1 - self.y0) / self.ny as f64;
-        (
-            self.x0 + (i as f64 + 0.5) * dx,
-            self.y0 + (j as f64 + 0.5) * dy,
-        )
+        (self.x0 + (i as f64 + 0.5) * dx, self.y0 + (j as f64 + 0.5) * dy)
     }
 }
 
@@ -214,11 +195,7 @@ impl Default for Axes {
 
 fn check_len(what: &'static str, a: usize, b: usize) -> Result<(), RenderError> {
     if a != b {
-        return Err(RenderError::LengthMismatch {
-            what,
-            expected: a,
-            got: b,
-        });
+        return Err(RenderError::LengthMismatch { what, expected: a, got: b });
     }
     Ok(())
 }
@@ -230,14 +207,8 @@ impl Axes {
             title: String::new(),
             xlabel: String::new(),
             ylabel: String::new(),
-            x: AxisSpec {
-                kind: ScaleKind::Linear,
-                lim: None,
-            },
-            y: AxisSpec {
-                kind: ScaleKind::Linear,
-                lim: None,
-            },
+            x: AxisSpec { kind: ScaleKind::Linear, lim: None },
+            y: AxisSpec { kind: ScaleKind::Linear, lim: None },
             equal_aspect: false,
             legend: Some(Corner::UpperRight),
             font_pt: 10.0,
@@ -296,32 +267,14 @@ impl Axes {
     }
 
     /// Line (polyline, e.g. a trajectory) through the points; NaN values break the line.
-    pub fn line(
-        &mut self,
-        xs: &[f64],
-        ys: &[f64],
-        spec: LineSpec,
-    ) -> Result<&mut Self, RenderError> {
+    pub fn line(&mut self, xs: &[f64], ys: &[f64], spec: LineSpec) -> Result<&mut Self, RenderError> {
         check_len("line ys", xs.len(), ys.len())?;
-        self.series.push(Series::Line {
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            spec,
-        });
+        self.series.push(Series::Line { xs: xs.to_vec(), ys: ys.to_vec(), spec });
         Ok(self)
     }
-    pub fn scatter(
-        &mut self,
-        xs: &[f64],
-        ys: &[f64],
-        spec: MarkerSpec,
-    ) -> Result<&mut Self, RenderError> {
+    pub fn scatter(&mut self, xs: &[f64], ys: &[f64], spec: MarkerSpec) -> Result<&mut Self, RenderError> {
         check_len("scatter ys", xs.len(), ys.len())?;
-        self.series.push(Series::Scatter {
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            spec,
-        });
+        self.series.push(Series::Scatter { xs: xs.to_vec(), ys: ys.to_vec(), spec });
         Ok(self)
     }
     /// Markers with symmetric vertical error bars y ± yerr.
@@ -334,31 +287,13 @@ impl Axes {
     ) -> Result<&mut Self, RenderError> {
         check_len("errorbar ys", xs.len(), ys.len())?;
         check_len("errorbar yerr", xs.len(), yerr.len())?;
-        self.series.push(Series::ErrorBars {
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            yerr: yerr.to_vec(),
-            spec,
-        });
+        self.series.push(Series::ErrorBars { xs: xs.to_vec(), ys: ys.to_vec(), yerr: yerr.to_vec(), spec });
         Ok(self)
     }
     /// Bars between consecutive `edges` (edges.len() = counts.len() + 1), see [`histogram`].
-    pub fn hist(
-        &mut self,
-        edges: &[f64],
-        counts: &[f64],
-        spec: HistSpec,
-    ) -> Result<&mut Self, RenderError> {
-        check_len(
-            "histogram edges (counts + 1)",
-            counts.len() + 1,
-            edges.len(),
-        )?;
-        self.series.push(Series::Hist {
-            edges: edges.to_vec(),
-            counts: counts.to_vec(),
-            spec,
-        });
+    pub fn hist(&mut self, edges: &[f64], counts: &[f64], spec: HistSpec) -> Result<&mut Self, RenderError> {
+        check_len("histogram edges (counts + 1)", counts.len() + 1, edges.len())?;
+        self.series.push(Series::Hist { edges: edges.to_vec(), counts: counts.to_vec(), spec });
         Ok(self)
     }
     /// Vertical line at x across the plot (e.g. a mean).
@@ -386,13 +321,7 @@ impl Axes {
     ) -> Result<&mut Self, RenderError> {
         check_len("segment ys", xs.len(), ys.len())?;
         check_len("segment angles", xs.len(), angles.len())?;
-        self.series.push(Series::Segments {
-            xs: xs.to_vec(),
-            ys: ys.to_vec(),
-            angles: angles.to_vec(),
-            length,
-            spec,
-        });
+        self.series.push(Series::Segments { xs: xs.to_vec(), ys: ys.to_vec(), angles: angles.to_vec(), length, spec });
         Ok(self)
     }
     /// Quiver arrows from (x, y) to (x + scale·u, y + scale·v) in data units.
@@ -449,33 +378,17 @@ impl Axes {
         if let SeriesRodColors::PerRod(c) = &colors {
             check_len("rod colours", rods.len(), c.len())?;
         }
-        self.series.push(Series::Rods {
-            rods: rods.to_vec(),
-            diameter,
-            colors,
-        });
+        self.series.push(Series::Rods { rods: rods.to_vec(), diameter, colors });
         Ok(self)
     }
     /// Rectangle outline in data coordinates (e.g. the zoom box of an inset).
     pub fn rect(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, spec: LineSpec) -> &mut Self {
-        self.series.push(Series::Rect {
-            x0: x0.min(x1),
-            y0: y0.min(y1),
-            x1: x0.max(x1),
-            y1: y0.max(y1),
-            spec,
-        });
+        self.series.push(Series::Rect { x0: x0.min(x1), y0: y0.min(y1), x1: x0.max(x1), y1: y0.max(y1), spec });
         self
     }
     /// Text at a data point (size in pt).
     pub fn text(&mut self, x: f64, y: f64, text: &str, size_pt: f64, color: Color) -> &mut Self {
-        self.series.push(Series::Text {
-            x,
-            y,
-            text: text.to_string(),
-            size: size_pt,
-            color,
-        });
+        self.series.push(Series::Text { x, y, text: text.to_string(), size: size_pt, color });
         self
     }
 }

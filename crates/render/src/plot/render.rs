@@ -21,24 +21,11 @@ pub struct Margins {
 
 /// Draw several axes into `cells` with the same margins (the largest each side needs), so
 /// plot areas of a row or grid of panels line up.
-pub fn render_aligned(
-    d: &mut Drawing,
-    axes: &[&Axes],
-    cells: &[Rect],
-) -> Result<Vec<Frame>, RenderError> {
+pub fn render_aligned(d: &mut Drawing, axes: &[&Axes], cells: &[Rect]) -> Result<Vec<Frame>, RenderError> {
     if axes.len() != cells.len() {
-        return Err(RenderError::LengthMismatch {
-            what: "panel cells",
-            expected: axes.len(),
-            got: cells.len(),
-        });
+        return Err(RenderError::LengthMismatch { what: "panel cells", expected: axes.len(), got: cells.len() });
     }
-    let mut m = Margins {
-        left: 0.0,
-        top: 0.0,
-        right: 0.0,
-        bottom: 0.0,
-    };
+    let mut m = Margins { left: 0.0, top: 0.0, right: 0.0, bottom: 0.0 };
     for a in axes {
         let k = a.margins(d)?;
         m = Margins {
@@ -48,10 +35,7 @@ pub fn render_aligned(
             bottom: m.bottom.max(k.bottom),
         };
     }
-    axes.iter()
-        .zip(cells)
-        .map(|(a, c)| a.render_at(d, c.inset(m.left, m.top, m.right, m.bottom)))
-        .collect()
+    axes.iter().zip(cells).map(|(a, c)| a.render_at(d, c.inset(m.left, m.top, m.right, m.bottom))).collect()
 }
 
 /// Where an [`Axes`] was drawn: the plot area in pixels and the two scales.
@@ -65,10 +49,7 @@ pub struct Frame {
 impl Frame {
     /// Pixel position of data point (x, y) (y up in data, down in pixels).
     pub fn to_px(&self, x: f64, y: f64) -> Point {
-        pt(
-            self.plot.x0 + self.x.frac(x) * self.plot.width(),
-            self.plot.y1 - self.y.frac(y) * self.plot.height(),
-        )
+        pt(self.plot.x0 + self.x.frac(x) * self.plot.width(), self.plot.y1 - self.y.frac(y) * self.plot.height())
     }
 
     /// Pixels per data unit along x (meaningful for linear axes).
@@ -79,12 +60,7 @@ impl Frame {
     /// A rectangle in axes fractions (0..1 from the bottom-left of the plot area), for insets.
     pub fn inset(&self, fx0: f64, fy0: f64, fx1: f64, fy1: f64) -> Rect {
         let p = &self.plot;
-        Rect::new(
-            p.x0 + fx0 * p.width(),
-            p.y1 - fy0 * p.height(),
-            p.x0 + fx1 * p.width(),
-            p.y1 - fy1 * p.height(),
-        )
+        Rect::new(p.x0 + fx0 * p.width(), p.y1 - fy0 * p.height(), p.x0 + fx1 * p.width(), p.y1 - fy1 * p.height())
     }
 
     /// Mark the data region shown by `inset` with a box on these axes and join the two
@@ -95,18 +71,9 @@ impl Frame {
         let region = Rect::new(a.x, a.y, b.x, b.y);
         let st = StrokeStyle::solid(color, d.pt(0.8));
         d.stroke(Path::rect(region), st.clone());
-        let corners = |r: &Rect| {
-            [
-                pt(r.x0, r.y0),
-                pt(r.x1, r.y0),
-                pt(r.x0, r.y1),
-                pt(r.x1, r.y1),
-            ]
-        };
+        let corners = |r: &Rect| [pt(r.x0, r.y0), pt(r.x1, r.y0), pt(r.x0, r.y1), pt(r.x1, r.y1)];
         let (rc, ic) = (corners(&region), corners(&inset.plot));
-        let mut pairs: Vec<(f64, usize)> = (0..4)
-            .map(|k| ((rc[k].x - ic[k].x).hypot(rc[k].y - ic[k].y), k))
-            .collect();
+        let mut pairs: Vec<(f64, usize)> = (0..4).map(|k| ((rc[k].x - ic[k].x).hypot(rc[k].y - ic[k].y), k)).collect();
         pairs.sort_by(|p, q| p.0.total_cmp(&q.0));
         for &(_, k) in &pairs[..2] {
             d.stroke(Path::polyline(&[rc[k], ic[k]]), st.clone());
@@ -149,17 +116,10 @@ fn marker_path(m: Marker, p: Point, size: f64) -> Path {
     let r = 0.5 * size;
     match m {
         Marker::Circle => Path::circle(p, r),
-        Marker::Square => Path::rect(Rect::new(
-            p.x - 0.85 * r,
-            p.y - 0.85 * r,
-            p.x + 0.85 * r,
-            p.y + 0.85 * r,
-        )),
-        Marker::Triangle => Path::polygon(&[
-            pt(p.x, p.y - r),
-            pt(p.x + 0.87 * r, p.y + 0.5 * r),
-            pt(p.x - 0.87 * r, p.y + 0.5 * r),
-        ]),
+        Marker::Square => Path::rect(Rect::new(p.x - 0.85 * r, p.y - 0.85 * r, p.x + 0.85 * r, p.y + 0.85 * r)),
+        Marker::Triangle => {
+            Path::polygon(&[pt(p.x, p.y - r), pt(p.x + 0.87 * r, p.y + 0.5 * r), pt(p.x - 0.87 * r, p.y + 0.5 * r)])
+        }
         Marker::Cross => Path::new(), // stroked, see draw_marker
     }
 }
@@ -169,14 +129,8 @@ pub(super) fn draw_marker(d: &mut Drawing, spec: &MarkerSpec, p: Point) {
     if spec.marker == Marker::Cross {
         let r = 0.5 * size;
         let st = StrokeStyle::solid(spec.color, d.pt(1.2));
-        d.stroke(
-            Path::polyline(&[pt(p.x - r, p.y - r), pt(p.x + r, p.y + r)]),
-            st.clone(),
-        );
-        d.stroke(
-            Path::polyline(&[pt(p.x - r, p.y + r), pt(p.x + r, p.y - r)]),
-            st,
-        );
+        d.stroke(Path::polyline(&[pt(p.x - r, p.y - r), pt(p.x + r, p.y + r)]), st.clone());
+        d.stroke(Path::polyline(&[pt(p.x - r, p.y + r), pt(p.x + r, p.y - r)]), st);
     } else {
         d.fill(marker_path(spec.marker, p, size), spec.color);
     }
@@ -195,14 +149,7 @@ pub(super) fn draw_arrow(d: &mut Drawing, a: Point, b: Point, w: f64, color: Col
     let hw = 1.8 * w * hl / (4.5 * w);
     let base = pt(b.x - hl * ux, b.y - hl * uy);
     d.stroke(Path::polyline(&[a, base]), StrokeStyle::solid(color, w));
-    d.fill(
-        Path::polygon(&[
-            b,
-            pt(base.x - hw * uy, base.y + hw * ux),
-            pt(base.x + hw * uy, base.y - hw * ux),
-        ]),
-        color,
-    );
+    d.fill(Path::polygon(&[b, pt(base.x - hw * uy, base.y + hw * ux), pt(base.x + hw * uy, base.y - hw * ux)]), color);
 }
 
 impl Axes {
@@ -212,9 +159,7 @@ impl Axes {
         let (mut tight, mut hist) = (false, false);
         for s in &self.series {
             match s {
-                Series::Line { xs, ys, .. }
-                | Series::Scatter { xs, ys, .. }
-                | Series::Headings { xs, ys, .. } => {
+                Series::Line { xs, ys, .. } | Series::Scatter { xs, ys, .. } | Series::Headings { xs, ys, .. } => {
                     xs.iter().for_each(|&v| ex.add(v, kx));
                     ys.iter().for_each(|&v| ey.add(v, ky));
                 }
@@ -250,14 +195,7 @@ impl Axes {
                         ey.add(v + 0.5 * length, ky)
                     });
                 }
-                Series::Quiver {
-                    xs,
-                    ys,
-                    us,
-                    vs,
-                    scale,
-                    ..
-                } => {
+                Series::Quiver { xs, ys, us, vs, scale, .. } => {
                     for i in 0..xs.len() {
                         ex.add(xs[i], kx);
                         ex.add(xs[i] + scale * us[i], kx);
@@ -292,45 +230,31 @@ impl Axes {
     fn scales(&self) -> Result<(Scale, Scale), RenderError> {
         let (ex, ey, tight, hist) = self.extents();
         let margin = if tight { 0.0 } else { 0.05 };
-        let make = |spec: &super::AxisSpec,
-                    e: &Extent,
-                    sticky_zero: bool,
-                    name: &'static str|
-         -> Result<Scale, RenderError> {
-            let (lo, hi) = match spec.lim {
-                Some(l) => l,
-                None if e.any => {
-                    let (mut lo, hi) = auto_limits(spec.kind, e.lo, e.hi, margin);
-                    if sticky_zero && spec.kind == ScaleKind::Linear && e.lo == 0.0 {
-                        lo = 0.0;
+        let make =
+            |spec: &super::AxisSpec, e: &Extent, sticky_zero: bool, name: &'static str| -> Result<Scale, RenderError> {
+                let (lo, hi) = match spec.lim {
+                    Some(l) => l,
+                    None if e.any => {
+                        let (mut lo, hi) = auto_limits(spec.kind, e.lo, e.hi, margin);
+                        if sticky_zero && spec.kind == ScaleKind::Linear && e.lo == 0.0 {
+                            lo = 0.0;
+                        }
+                        (lo, hi)
                     }
-                    (lo, hi)
+                    None => match spec.kind {
+                        ScaleKind::Linear => (0.0, 1.0),
+                        ScaleKind::Log => (1.0, 10.0),
+                    },
+                };
+                if !(lo.is_finite() && hi.is_finite() && hi > lo) || (spec.kind == ScaleKind::Log && lo <= 0.0) {
+                    return Err(RenderError::InvalidArgument {
+                        what: name,
+                        why: format!("limits [{lo}, {hi}] are empty, inverted or not positive on a log axis"),
+                    });
                 }
-                None => match spec.kind {
-                    ScaleKind::Linear => (0.0, 1.0),
-                    ScaleKind::Log => (1.0, 10.0),
-                },
+                Ok(Scale { kind: spec.kind, lo, hi })
             };
-            if !(lo.is_finite() && hi.is_finite() && hi > lo)
-                || (spec.kind == ScaleKind::Log && lo <= 0.0)
-            {
-                return Err(RenderError::InvalidArgument {
-                    what: name,
-                    why: format!(
-                        "limits [{lo}, {hi}] are empty, inverted or not positive on a log axis"
-                    ),
-                });
-            }
-            Ok(Scale {
-                kind: spec.kind,
-                lo,
-                hi,
-            })
-        };
-        Ok((
-            make(&self.x, &ex, false, "x axis limits")?,
-            make(&self.y, &ey, hist, "y axis limits")?,
-        ))
+        Ok((make(&self.x, &ex, false, "x axis limits")?, make(&self.y, &ey, hist, "y axis limits")?))
     }
 
     /// [`Axes::render`] into the whole drawing.
@@ -350,64 +274,29 @@ impl Axes {
         let m = metrics();
         let (xt, yt) = (xs.ticks(), ys.ticks());
         let label_w = |t: &[super::scale::Tick]| {
-            t.iter()
-                .filter_map(|t| t.label.as_ref())
-                .map(|l| text_width(l, fs))
-                .fold(0.0, f64::max)
+            t.iter().filter_map(|t| t.label.as_ref()).map(|l| text_width(l, fs)).fold(0.0, f64::max)
         };
         let (left, bottom, top, right) = if self.show_axes {
             let left = pad
                 + tick
                 + pad
                 + label_w(&yt)
-                + if self.ylabel.is_empty() {
-                    0.0
-                } else {
-                    pad + ls * (m.ascender + m.descender)
-                };
+                + if self.ylabel.is_empty() { 0.0 } else { pad + ls * (m.ascender + m.descender) };
             let bottom = tick
                 + pad
                 + fs * (m.cap_height + m.descender)
                 + pad
-                + if self.xlabel.is_empty() {
-                    0.0
-                } else {
-                    ls * (m.ascender + m.descender)
-                };
+                + if self.xlabel.is_empty() { 0.0 } else { ls * (m.ascender + m.descender) };
             // room for the top y tick label (half a cap height) and for the last x label
-            let top = if self.title.is_empty() {
-                pad + 0.5 * fs
-            } else {
-                1.2 * fs * (m.ascender + m.descender) + pad
-            };
-            let last_x = xt
-                .iter()
-                .rev()
-                .find_map(|t| t.label.as_ref().map(|l| (t.value, text_width(l, fs))));
-            let right = last_x
-                .map(|(v, w)| {
-                    if xs.frac(v) > 0.98 {
-                        0.5 * w + pad
-                    } else {
-                        pad
-                    }
-                })
-                .unwrap_or(pad);
+            let top = if self.title.is_empty() { pad + 0.5 * fs } else { 1.2 * fs * (m.ascender + m.descender) + pad };
+            let last_x = xt.iter().rev().find_map(|t| t.label.as_ref().map(|l| (t.value, text_width(l, fs))));
+            let right = last_x.map(|(v, w)| if xs.frac(v) > 0.98 { 0.5 * w + pad } else { pad }).unwrap_or(pad);
             (left, bottom, top, right.max(pad))
         } else {
-            let top = if self.title.is_empty() {
-                0.0
-            } else {
-                1.2 * fs * (m.ascender + m.descender) + pad
-            };
+            let top = if self.title.is_empty() { 0.0 } else { 1.2 * fs * (m.ascender + m.descender) + pad };
             (0.0, 0.0, top, 0.0)
         };
-        Ok(Margins {
-            left,
-            top,
-            right,
-            bottom,
-        })
+        Ok(Margins { left, top, right, bottom })
     }
 
     /// Lay out and draw the axes into `outer` (which includes room for tick labels, axis
@@ -466,44 +355,26 @@ impl Axes {
         for t in f.x.ticks() {
             let x = f.to_px(t.value, f.y.lo).x;
             let len = if t.label.is_some() { tick } else { minor };
-            d.stroke(
-                Path::polyline(&[pt(x, p.y1), pt(x, p.y1 + len)]),
-                axis.clone(),
-            );
+            d.stroke(Path::polyline(&[pt(x, p.y1), pt(x, p.y1 + len)]), axis.clone());
             if let Some(l) = &t.label {
-                d.text(
-                    pt(x, p.y1 + tick + pad),
-                    l,
-                    st.align(HAlign::Center, VAlign::Top),
-                );
+                d.text(pt(x, p.y1 + tick + pad), l, st.align(HAlign::Center, VAlign::Top));
             }
         }
         let mut widest: f64 = 0.0;
         for t in f.y.ticks() {
             let y = f.to_px(f.x.lo, t.value).y;
             let len = if t.label.is_some() { tick } else { minor };
-            d.stroke(
-                Path::polyline(&[pt(p.x0 - len, y), pt(p.x0, y)]),
-                axis.clone(),
-            );
+            d.stroke(Path::polyline(&[pt(p.x0 - len, y), pt(p.x0, y)]), axis.clone());
             if let Some(l) = &t.label {
                 widest = widest.max(text_width(l, fs));
-                d.text(
-                    pt(p.x0 - tick - pad, y),
-                    l,
-                    st.align(HAlign::Right, VAlign::Middle),
-                );
+                d.text(pt(p.x0 - tick - pad, y), l, st.align(HAlign::Right, VAlign::Middle));
             }
         }
         let m = metrics();
         let ls = 1.1 * fs;
         if !self.xlabel.is_empty() {
             let y = p.y1 + tick + pad + fs * (m.cap_height + m.descender) + pad;
-            d.text(
-                pt(p.center().x, y),
-                &self.xlabel,
-                TextStyle::new(ls).align(HAlign::Center, VAlign::Top),
-            );
+            d.text(pt(p.center().x, y), &self.xlabel, TextStyle::new(ls).align(HAlign::Center, VAlign::Top));
         }
         if !self.ylabel.is_empty() {
             // rotated 90°: the glyphs' ascender side faces left, the descender side right,
@@ -512,9 +383,7 @@ impl Axes {
             d.text(
                 pt(x, p.center().y),
                 &self.ylabel,
-                TextStyle::new(ls)
-                    .align(HAlign::Center, VAlign::Baseline)
-                    .rotated(90.0),
+                TextStyle::new(ls).align(HAlign::Center, VAlign::Baseline).rotated(90.0),
             );
         }
     }
@@ -541,10 +410,7 @@ impl Axes {
                 }
                 d.stroke(Path::polyline(&run), st);
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Line(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Line(spec.clone()) });
                 }
             }
             Series::Scatter { xs, ys, spec } => {
@@ -554,10 +420,7 @@ impl Axes {
                     }
                 }
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Marker(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Marker(spec.clone()) });
                 }
             }
             Series::ErrorBars { xs, ys, yerr, spec } => {
@@ -574,31 +437,17 @@ impl Axes {
                     if e > 0.0 {
                         d.stroke(Path::polyline(&[a, b]), st.clone());
                         for q in [a, b] {
-                            d.stroke(
-                                Path::polyline(&[pt(q.x - cap, q.y), pt(q.x + cap, q.y)]),
-                                st.clone(),
-                            );
+                            d.stroke(Path::polyline(&[pt(q.x - cap, q.y), pt(q.x + cap, q.y)]), st.clone());
                         }
                     }
                     draw_marker(d, spec, f.to_px(x, y));
                 }
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Marker(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Marker(spec.clone()) });
                 }
             }
-            Series::Hist {
-                edges,
-                counts,
-                spec,
-            } => {
-                let base = if f.y.kind == ScaleKind::Log {
-                    f.y.lo
-                } else {
-                    0.0
-                };
+            Series::Hist { edges, counts, spec } => {
+                let base = if f.y.kind == ScaleKind::Log { f.y.lo } else { 0.0 };
                 let mut outline = Vec::new();
                 for (k, &c) in counts.iter().enumerate() {
                     let (x0, x1) = (edges[k], edges[k + 1]);
@@ -621,40 +470,25 @@ impl Axes {
                     d.stroke(Path::polyline(&outline), StrokeStyle::solid(e, d.pt(1.0)));
                 }
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Patch(spec.fill, spec.edge),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Patch(spec.fill, spec.edge) });
                 }
             }
             Series::VLine { x, spec } => {
                 if f.x.valid(*x) {
                     let px = f.to_px(*x, f.y.lo).x;
-                    d.stroke(
-                        Path::polyline(&[pt(px, f.plot.y0), pt(px, f.plot.y1)]),
-                        stroke_of(d, spec),
-                    );
+                    d.stroke(Path::polyline(&[pt(px, f.plot.y0), pt(px, f.plot.y1)]), stroke_of(d, spec));
                 }
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Line(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Line(spec.clone()) });
                 }
             }
             Series::HLine { y, spec } => {
                 if f.y.valid(*y) {
                     let py = f.to_px(f.x.lo, *y).y;
-                    d.stroke(
-                        Path::polyline(&[pt(f.plot.x0, py), pt(f.plot.x1, py)]),
-                        stroke_of(d, spec),
-                    );
+                    d.stroke(Path::polyline(&[pt(f.plot.x0, py), pt(f.plot.x1, py)]), stroke_of(d, spec));
                 }
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Line(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Line(spec.clone()) });
                 }
             }
             Series::Heatmap { grid, map } => {
@@ -668,21 +502,10 @@ impl Axes {
                 let (a, b) = (f.to_px(grid.x0, grid.y0), f.to_px(grid.x1, grid.y1));
                 d.image(
                     Rect::new(a.x, a.y, b.x, b.y),
-                    Image {
-                        width: grid.nx as u32,
-                        height: grid.ny as u32,
-                        rgba,
-                        smooth: false,
-                    },
+                    Image { width: grid.nx as u32, height: grid.ny as u32, rgba, smooth: false },
                 )?;
             }
-            Series::Segments {
-                xs,
-                ys,
-                angles,
-                length,
-                spec,
-            } => {
+            Series::Segments { xs, ys, angles, length, spec } => {
                 let st = stroke_of(d, spec).with_cap(crate::drawing::LineCap::Round);
                 let h = 0.5 * length;
                 // one path with many sub-paths keeps the SVG small
@@ -691,26 +514,15 @@ impl Axes {
                     let (s, c) = angles[i].sin_cos();
                     let (x, y) = (xs[i], ys[i]);
                     if ok(x, y) && angles[i].is_finite() {
-                        path.move_to(f.to_px(x - h * c, y - h * s))
-                            .line_to(f.to_px(x + h * c, y + h * s));
+                        path.move_to(f.to_px(x - h * c, y - h * s)).line_to(f.to_px(x + h * c, y + h * s));
                     }
                 }
                 d.stroke(path, st);
                 if let Some(l) = &spec.label {
-                    legend.push(LegendEntry {
-                        label: l.clone(),
-                        swatch: Swatch::Line(spec.clone()),
-                    });
+                    legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Line(spec.clone()) });
                 }
             }
-            Series::Quiver {
-                xs,
-                ys,
-                us,
-                vs,
-                scale,
-                spec,
-            } => {
+            Series::Quiver { xs, ys, us, vs, scale, spec } => {
                 let w = d.pt(spec.width);
                 for i in 0..xs.len() {
                     let (x, y) = (xs[i], ys[i]);
@@ -721,13 +533,7 @@ impl Axes {
                 }
                 push_arrow_legend(legend, spec);
             }
-            Series::Headings {
-                xs,
-                ys,
-                angles,
-                length,
-                spec,
-            } => {
+            Series::Headings { xs, ys, angles, length, spec } => {
                 let (w, h) = (d.pt(spec.width), 0.5 * d.pt(*length));
                 for i in 0..xs.len() {
                     if !(ok(xs[i], ys[i]) && angles[i].is_finite()) {
@@ -737,21 +543,11 @@ impl Axes {
                     // data-frame angle → pixel direction (y flips)
                     let (s, co) = angles[i].sin_cos();
                     let (ux, uy) = (co, -s);
-                    draw_arrow(
-                        d,
-                        pt(c.x - h * ux, c.y - h * uy),
-                        pt(c.x + h * ux, c.y + h * uy),
-                        w,
-                        spec.color,
-                    );
+                    draw_arrow(d, pt(c.x - h * ux, c.y - h * uy), pt(c.x + h * ux, c.y + h * uy), w, spec.color);
                 }
                 push_arrow_legend(legend, spec);
             }
-            Series::Rods {
-                rods,
-                diameter,
-                colors,
-            } => {
+            Series::Rods { rods, diameter, colors } => {
                 let view = View {
                     world_center: pt(0.5 * (f.x.lo + f.x.hi), 0.5 * (f.y.lo + f.y.hi)),
                     center: f.plot.center(),
@@ -764,33 +560,16 @@ impl Axes {
                 };
                 draw_colony(d, rods, *diameter, &c, &view)?;
             }
-            Series::Rect {
-                x0,
-                y0,
-                x1,
-                y1,
-                spec,
-            } => {
+            Series::Rect { x0, y0, x1, y1, spec } => {
                 let (a, b) = (f.to_px(*x0, *y0), f.to_px(*x1, *y1));
-                d.stroke(
-                    Path::rect(Rect::new(a.x, a.y, b.x, b.y)),
-                    stroke_of(d, spec),
-                );
+                d.stroke(Path::rect(Rect::new(a.x, a.y, b.x, b.y)), stroke_of(d, spec));
             }
-            Series::Text {
-                x,
-                y,
-                text,
-                size,
-                color,
-            } => {
+            Series::Text { x, y, text, size, color } => {
                 if ok(*x, *y) {
                     d.text(
                         f.to_px(*x, *y),
                         text,
-                        TextStyle::new(d.pt(*size))
-                            .color(*color)
-                            .align(HAlign::Center, VAlign::Middle),
+                        TextStyle::new(d.pt(*size)).color(*color).align(HAlign::Center, VAlign::Middle),
                     );
                 }
             }
@@ -801,9 +580,6 @@ impl Axes {
 
 fn push_arrow_legend(legend: &mut Vec<LegendEntry>, spec: &ArrowSpec) {
     if let Some(l) = &spec.label {
-        legend.push(LegendEntry {
-            label: l.clone(),
-            swatch: Swatch::Arrow(spec.color, spec.width),
-        });
+        legend.push(LegendEntry { label: l.clone(), swatch: Swatch::Arrow(spec.color, spec.width) });
     }
 }

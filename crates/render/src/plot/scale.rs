@@ -55,20 +55,13 @@ impl Scale {
                 let last = (self.hi / step + 1e-9).floor() as i64;
                 (first..=last)
                     .map(|k| k as f64 * step)
-                    .map(|v| Tick {
-                        value: v,
-                        label: Some(format_value(v, step)),
-                    })
+                    .map(|v| Tick { value: v, label: Some(format_value(v, step)) })
                     .collect()
             }
             ScaleKind::Log => {
-                let (a, b) = (
-                    self.lo.log10().floor() as i32,
-                    self.hi.log10().ceil() as i32,
-                );
-                let decades = (a..=b)
-                    .filter(|&e| 10f64.powi(e) >= self.lo - eps && 10f64.powi(e) <= self.hi + eps)
-                    .count();
+                let (a, b) = (self.lo.log10().floor() as i32, self.hi.log10().ceil() as i32);
+                let decades =
+                    (a..=b).filter(|&e| 10f64.powi(e) >= self.lo - eps && 10f64.powi(e) <= self.hi + eps).count();
                 let mut t = Vec::new();
                 for e in a..=b {
                     for k in 1..10 {
@@ -192,18 +185,10 @@ mod tests {
 
     #[test]
     fn linear_ticks_and_labels() {
-        let s = Scale {
-            kind: ScaleKind::Linear,
-            lo: -0.05,
-            hi: 1.05,
-        };
+        let s = Scale { kind: ScaleKind::Linear, lo: -0.05, hi: 1.05 };
         let t: Vec<String> = s.ticks().into_iter().map(|t| t.label.unwrap()).collect();
         assert_eq!(t, ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
-        let s = Scale {
-            kind: ScaleKind::Linear,
-            lo: -12.0,
-            hi: 12.0,
-        };
+        let s = Scale { kind: ScaleKind::Linear, lo: -12.0, hi: 12.0 };
         let t: Vec<String> = s.ticks().into_iter().map(|t| t.label.unwrap()).collect();
         assert_eq!(t, ["−10", "−5", "0", "5", "10"]);
         assert_eq!(s.frac(0.0), 0.5);
@@ -211,11 +196,7 @@ mod tests {
 
     #[test]
     fn log_ticks_decades_and_fraction() {
-        let s = Scale {
-            kind: ScaleKind::Log,
-            lo: 0.01,
-            hi: 100.0,
-        };
+        let s = Scale { kind: ScaleKind::Log, lo: 0.01, hi: 100.0 };
         assert!((s.frac(10.0) - 0.75).abs() < 1e-12);
         assert!(s.frac(-1.0).is_nan());
         let t = s.ticks();
@@ -223,21 +204,14 @@ mod tests {
         assert_eq!(labels, ["10⁻²", "10⁻¹", "10⁰", "10¹", "10²"]);
         assert_eq!(t.len(), 4 * 9 + 1); // 9 ticks per decade plus the last decade
                                         // under two decades: 2 and 5 labelled too
-        let s = Scale {
-            kind: ScaleKind::Log,
-            lo: 1.5,
-            hi: 60.0,
-        };
+        let s = Scale { kind: ScaleKind::Log, lo: 1.5, hi: 60.0 };
         let labels: Vec<String> = s.ticks().into_iter().filter_map(|t| t.label).collect();
         assert_eq!(labels, ["2", "5", "10¹", "20", "50"]);
     }
 
     #[test]
     fn limits_and_formatting() {
-        assert_eq!(
-            auto_limits(ScaleKind::Linear, 0.0, 10.0, 0.05),
-            (-0.5, 10.5)
-        );
+        assert_eq!(auto_limits(ScaleKind::Linear, 0.0, 10.0, 0.05), (-0.5, 10.5));
         let (a, b) = auto_limits(ScaleKind::Log, 1.0, 100.0, 0.05);
         assert!((a.log10() + 0.1).abs() < 1e-12 && (b.log10() - 2.1).abs() < 1e-12);
         assert_eq!(auto_limits(ScaleKind::Linear, 3.0, 3.0, 0.05), (2.7, 3.3));

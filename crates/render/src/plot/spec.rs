@@ -14,12 +14,7 @@ pub struct LineSpec {
 impl LineSpec {
     /// Solid 1.5 pt line.
     pub fn new(color: Color) -> LineSpec {
-        LineSpec {
-            color,
-            width: 1.5,
-            dash: None,
-            label: None,
-        }
+        LineSpec { color, width: 1.5, dash: None, label: None }
     }
     pub fn width(mut self, pt: f64) -> LineSpec {
         self.width = pt;
@@ -62,12 +57,7 @@ pub struct MarkerSpec {
 impl MarkerSpec {
     /// 5 pt circles.
     pub fn new(color: Color) -> MarkerSpec {
-        MarkerSpec {
-            marker: Marker::Circle,
-            size: 5.0,
-            color,
-            label: None,
-        }
+        MarkerSpec { marker: Marker::Circle, size: 5.0, color, label: None }
     }
     pub fn marker(mut self, m: Marker) -> MarkerSpec {
         self.marker = m;
@@ -95,11 +85,7 @@ impl HistSpec {
     /// Translucent fill (alpha 0.55) with an opaque edge in the same colour, so two
     /// overlapping histograms stay readable.
     pub fn new(color: Color) -> HistSpec {
-        HistSpec {
-            fill: color.with_alpha(0.55),
-            edge: Some(color),
-            label: None,
-        }
+        HistSpec { fill: color.with_alpha(0.55), edge: Some(color), label: None }
     }
     pub fn label(mut self, s: &str) -> HistSpec {
         self.label = Some(s.to_string());
@@ -117,11 +103,7 @@ pub struct ArrowSpec {
 
 impl ArrowSpec {
     pub fn new(color: Color) -> ArrowSpec {
-        ArrowSpec {
-            color,
-            width: 1.0,
-            label: None,
-        }
+        ArrowSpec { color, width: 1.0, label: None }
     }
     pub fn width(mut self, pt: f64) -> ArrowSpec {
         self.width = pt;

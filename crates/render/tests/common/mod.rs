@@ -12,10 +12,7 @@ pub fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>, Option<u32>) {
     let px = &buf[..info.buffer_size()];
     let rgba = match info.color_type {
         png::ColorType::Rgba => px.to_vec(),
-        png::ColorType::Rgb => px
-            .chunks_exact(3)
-            .flat_map(|c| [c[0], c[1], c[2], 255])
-            .collect(),
+        png::ColorType::Rgb => px.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 255]).collect(),
         other => panic!("unexpected colour type {other:?}"),
     };
     (info.width, info.height, rgba, ppm)
@@ -30,10 +27,7 @@ pub fn xml_elements(s: &str) -> Result<Vec<String>, String> {
     while let Some(i) = rest.find('<') {
         let text = &rest[..i];
         if text.contains('>') {
-            return Err(format!(
-                "stray '>' in text near {:?}",
-                &text[..text.len().min(40)]
-            ));
+            return Err(format!("stray '>' in text near {:?}", &text[..text.len().min(40)]));
         }
         rest = &rest[i..];
         let end = rest.find('>').ok_or("unterminated tag")?;
@@ -43,9 +37,7 @@ pub fn xml_elements(s: &str) -> Result<Vec<String>, String> {
             continue;
         }
         if let Some(name) = tag.strip_prefix('/') {
-            let open = stack
-                .pop()
-                .ok_or(format!("closing </{name}> without opening"))?;
+            let open = stack.pop().ok_or(format!("closing </{name}> without opening"))?;
             if open != name.trim() {
                 return Err(format!("</{name}> closes <{open}>"));
             }
@@ -60,9 +52,7 @@ pub fn xml_elements(s: &str) -> Result<Vec<String>, String> {
         // attributes: name="value" pairs
         let mut attrs = body[name.len()..].trim();
         while !attrs.is_empty() {
-            let eq = attrs
-                .find('=')
-                .ok_or(format!("attribute without value in <{name}>"))?;
+            let eq = attrs.find('=').ok_or(format!("attribute without value in <{name}>"))?;
             let after = attrs[eq + 1..].trim_start();
             let q = after.chars().next().ok_or("missing quote")?;
             if q != '"' && q != '\'' {

@@ -31,12 +31,17 @@ impl Integrator for ExplicitEuler {
         let d0 = ctx.law.d0;
         let n = c.len();
         // velocities (ζ = 1)
-        c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {
-            let l = c.length[i];
-            *vx = f.fx[i] / l;
-            *vy = f.fy[i] / l;
-            *om = 12.0 * f.torque[i] / (l * l * l);
-        });
+        c.vx.par_iter_mut()
+            .zip(c.vy.par_iter_mut())
+            .zip(c.omega.par_iter_mut())
+            .with_min_len(MIN_CHUNK)
+            .enumerate()
+            .for_each(|(i, ((vx, vy), om))| {
+                let l = c.length[i];
+                *vx = f.fx[i] / l;
+                *vy = f.fy[i] / l;
+                *om = 12.0 * f.torque[i] / (l * l * l);
+            });
         let max_rate = f.relax_rate.par_iter().with_min_len(MIN_CHUNK).cloned().reduce(|| 0.0, f64::max);
         let max_speed = (0..n)
             .into_par_iter()
@@ -55,11 +60,16 @@ impl Integrator for ExplicitEuler {
             dt = dt.min(p.max_displacement * d0 / max_speed);
         }
         let (vx, vy, om) = (&c.vx, &c.vy, &c.omega);
-        c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(MIN_CHUNK).enumerate().for_each(|(i, ((x, y), t))| {
-            *x += vx[i] * dt;
-            *y += vy[i] * dt;
-            *t += om[i] * dt;
-        });
+        c.x.par_iter_mut()
+            .zip(c.y.par_iter_mut())
+            .zip(c.theta.par_iter_mut())
+            .with_min_len(MIN_CHUNK)
+            .enumerate()
+            .for_each(|(i, ((x, y), t))| {
+                *x += vx[i] * dt;
+                *y += vy[i] * dt;
+                *t += om[i] * dt;
+            });
         dt
     }
 }

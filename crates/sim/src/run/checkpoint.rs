@@ -40,7 +40,14 @@ pub struct Checkpoint {
 impl Checkpoint {
     pub fn stats(&self) -> Stats {
         // refreshes are a diagnostic of the session only (not in the checkpoint)
-        Stats { steps: self.steps, rebuilds: self.rebuilds, refreshes: 0, divisions: self.divisions, pair_evaluations: self.pair_evaluations, last_dt: 0.0 }
+        Stats {
+            steps: self.steps,
+            rebuilds: self.rebuilds,
+            refreshes: 0,
+            divisions: self.divisions,
+            pair_evaluations: self.pair_evaluations,
+            last_dt: 0.0,
+        }
     }
 }
 

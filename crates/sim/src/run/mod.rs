@@ -34,7 +34,9 @@ pub enum RunError {
     Checkpoint(#[from] CheckpointError),
     #[error(transparent)]
     Initial(#[from] InitialError),
-    #[error("numerical failure: {0} (the trajectory ends with the last good frame; the failing state is in failure.gsd)")]
+    #[error(
+        "numerical failure: {0} (the trajectory ends with the last good frame; the failing state is in failure.gsd)"
+    )]
     Sim(#[from] SimError),
 }
 
@@ -96,11 +98,32 @@ struct Driver<'p> {
 /// Start a fresh run in `out` (which must exist and hold no run) from `state`
 /// (see [`crate::initial::initial_state`]; building it first lets a caller
 /// reject a bad initial condition before anything is written).
-pub fn start(params: Params, state: State, out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
+pub fn start(
+    params: Params,
+    state: State,
+    out: &Path,
+    progress: &mut (dyn FnMut(&Progress) + Send),
+) -> Result<RunSummary, RunError> {
     let gsd_path = out.join(TRAJECTORY);
-    let gsd = GsdWriter::create(&gsd_path, &format!("colony {}", env!("CARGO_PKG_VERSION")), hoomd::SCHEMA, hoomd::SCHEMA_VERSION)?;
+    let gsd = GsdWriter::create(
+        &gsd_path,
+        &format!("colony {}", env!("CARGO_PKG_VERSION")),
+        hoomd::SCHEMA,
+        hoomd::SCHEMA_VERSION,
+    )?;
     let sim = Simulation::new(params, state);
-    let d = Driver { sim, out: out.to_path_buf(), gsd, frames_written: 0, frame_index: 0, wall_before: 0.0, session: Instant::now(), session_steps0: 0, start_time: rfc3339(SystemTime::now()), progress };
+    let d = Driver {
+        sim,
+        out: out.to_path_buf(),
+        gsd,
+        frames_written: 0,
+        frame_index: 0,
+        wall_before: 0.0,
+        session: Instant::now(),
+        session_steps0: 0,
+        start_time: rfc3339(SystemTime::now()),
+        progress,
+    };
     d.run(true)
 }
 
@@ -237,7 +260,8 @@ impl Driver<'_> {
         };
         let ckp = self.out.join(CHECKPOINT);
         checkpoint::save(&ckp, &ck).map_err(io_err(&ckp))?;
-        let (status, reason) = if complete { ("complete", self.done().unwrap_or_default()) } else { ("running", String::new()) };
+        let (status, reason) =
+            if complete { ("complete", self.done().unwrap_or_default()) } else { ("running", String::new()) };
         self.write_run_json(&self.summary(status, reason, None))
     }
 

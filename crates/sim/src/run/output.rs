@@ -44,10 +44,22 @@ pub fn hoomd_frame(state: &State, params: &Params) -> HoomdFrame {
         log_particles: vec![
             ("length".into(), LogArray::F32 { m: 1, data: c.length.iter().map(|&v| v as f32).collect() }),
             ("cell_id".into(), LogArray::I64 { m: 1, data: c.id.iter().map(|&v| v as i64).collect() }),
-            ("parent_id".into(), LogArray::I64 { m: 1, data: c.id.iter().map(|&v| lin.get(v).parent.map_or(-1, |p| p as i64)).collect() }),
-            ("generation".into(), LogArray::I32 { m: 1, data: c.id.iter().map(|&v| lin.get(v).generation as i32).collect() }),
+            (
+                "parent_id".into(),
+                LogArray::I64 {
+                    m: 1,
+                    data: c.id.iter().map(|&v| lin.get(v).parent.map_or(-1, |p| p as i64)).collect(),
+                },
+            ),
+            (
+                "generation".into(),
+                LogArray::I32 { m: 1, data: c.id.iter().map(|&v| lin.get(v).generation as i32).collect() },
+            ),
             ("growth_rate".into(), LogArray::F32 { m: 1, data: c.growth_rate.iter().map(|&v| v as f32).collect() }),
-            ("velocity".into(), LogArray::F32 { m: 2, data: (0..n).flat_map(|i| [c.vx[i] as f32, c.vy[i] as f32]).collect() }),
+            (
+                "velocity".into(),
+                LogArray::F32 { m: 2, data: (0..n).flat_map(|i| [c.vx[i] as f32, c.vy[i] as f32]).collect() },
+            ),
             ("angular_velocity".into(), LogArray::F32 { m: 1, data: c.omega.iter().map(|&v| v as f32).collect() }),
         ],
         log_scalars: vec![("time".into(), LogArray::F64 { m: 1, data: vec![state.time] })],
@@ -57,7 +69,10 @@ pub fn hoomd_frame(state: &State, params: &Params) -> HoomdFrame {
 /// Write `bytes` to `path` atomically: a temporary file in the same directory,
 /// synced, then renamed over the target (and the directory synced), so a
 /// reader sees the old file or the new one, never a torn one.
-pub fn write_atomic(path: &Path, write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>) -> std::io::Result<()> {
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let tmp = dir.join(format!(".{}.tmp", path.file_name().unwrap().to_string_lossy()));
     {

@@ -73,7 +73,8 @@ pub fn text(o: &Output) -> String {
 }
 
 /// The standard test manifest body: 2 aspect ratios × 2 seeds (+ optional more), analysis on.
-pub const AXES_2X2: &str = "analyze = true\n[base]\nmax_cells = 50\n[axes]\naspect_ratio = [2.0, 10.0]\nseed = [1, 2]\n";
+pub const AXES_2X2: &str =
+    "analyze = true\n[base]\nmax_cells = 50\n[axes]\naspect_ratio = [2.0, 10.0]\nseed = [1, 2]\n";
 
 /// Contents (lossy UTF-8) of every file under `dir`, by relative path (for comparing output trees).
 pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, String> {
@@ -84,7 +85,10 @@ pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, String> {
             if p.is_dir() {
                 walk(base, &p, out);
             } else {
-                out.insert(p.strip_prefix(base).unwrap().display().to_string(), String::from_utf8_lossy(&std::fs::read(&p).unwrap()).into_owned());
+                out.insert(
+                    p.strip_prefix(base).unwrap().display().to_string(),
+                    String::from_utf8_lossy(&std::fs::read(&p).unwrap()).into_owned(),
+                );
             }
         }
     }

@@ -44,11 +44,11 @@ pub mod system;
 
 use super::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
-use crate::forces::ContactLaw;
-use crate::neighbor::VerletList;
 use crate::contact::RodGeom;
+use crate::forces::ContactLaw;
 use crate::geometry::closest_points_segment_segment;
-use linalg::{det_max, dot, V3, CHUNK};
+use crate::neighbor::VerletList;
+use linalg::{det_max, dot, CHUNK, V3};
 use operator::BlockMatrix;
 use rayon::prelude::*;
 use system::Evaluation;
@@ -180,11 +180,13 @@ fn read_q(c: &Colony, q: &mut Vec<V3>) {
 }
 
 fn write_q(c: &mut Colony, q: &[V3]) {
-    c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, ((x, y), t))| {
-        *x = q[i][0];
-        *y = q[i][1];
-        *t = q[i][2];
-    });
+    c.x.par_iter_mut().zip(c.y.par_iter_mut()).zip(c.theta.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(
+        |(i, ((x, y), t))| {
+            *x = q[i][0];
+            *y = q[i][1];
+            *t = q[i][2];
+        },
+    );
 }
 
 /// Apply a permutation (new k holds old perm[k]) to a per-cell array.
@@ -256,7 +258,14 @@ impl BackwardEuler {
     /// their budget: refresh just those when they are few (no re-sort, so no permutation),
     /// otherwise — or when the list is stale — rebuild it and permute the solver's buffers.
     /// Returns whether it was a refresh (the pairs listed before kept their index).
-    fn update_list(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) -> bool {
+    fn update_list(
+        &mut self,
+        c: &mut Colony,
+        list: &mut VerletList,
+        law: ContactLaw,
+        skin: f64,
+        moved: &[usize],
+    ) -> bool {
         if !moved.is_empty() && list.refresh_cells(c, law.d0, moved) {
             self.stats.refreshes += 1;
             true
@@ -292,7 +301,11 @@ impl BackwardEuler {
     fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Result<f64, Vec<usize>> {
         let (q, p) = (&self.q, &self.p);
         self.qt.resize(q.len(), [0.0; 3]);
-        self.qt.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
+        self.qt
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
         write_q(c, &self.qt);
         if list.needs_rebuild(c, law.d0) {
             return Err(list.moved_cells(c, law.d0));
@@ -353,14 +366,29 @@ impl BackwardEuler {
     /// running another global Newton iteration, which spends a whole CG solve and line
     /// search on a residual held by a few hundred cells. The convergence test that follows
     /// is unchanged, so the solution meets the same tolerance. Returns whether it ran.
-    fn finish_locally(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) -> bool {
+    fn finish_locally(
+        &mut self,
+        c: &mut Colony,
+        list: &mut VerletList,
+        law: ContactLaw,
+        skin: f64,
+        target: f64,
+    ) -> bool {
         let limit = FINISH_FACTOR * target;
         let n = self.r.len();
         let [bulk, n_hot] = linalg::det_sums(n, |i| {
             let m = self.cell_residual(c, i);
-            if m > limit { [0.0, 1.0] } else { [m * m, 0.0] }
+            if m > limit {
+                [0.0, 1.0]
+            } else {
+                [m * m, 0.0]
+            }
         });
-        if n == 0 || n_hot == 0.0 || n_hot > FINISH_MAX_SHARE * n as f64 || bulk + n_hot * target * target > n as f64 * target * target {
+        if n == 0
+            || n_hot == 0.0
+            || n_hot > FINISH_MAX_SHARE * n as f64
+            || bulk + n_hot * target * target > n as f64 * target * target
+        {
             return false;
         }
         let hot = self.cells_above(c, limit);
@@ -372,12 +400,22 @@ impl BackwardEuler {
     /// Relax the cells `hot` one at a time ([`relax::relax_cells`]) until each residual is below
     /// `to` (pushing on the neighbours whose residual rises above `spread`); then gather the
     /// forces and the residual again.
-    fn relax_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, hot: &[usize], to: f64, spread: f64) {
+    fn relax_cells(
+        &mut self,
+        c: &mut Colony,
+        list: &mut VerletList,
+        law: ContactLaw,
+        skin: f64,
+        hot: &[usize],
+        to: f64,
+        spread: f64,
+    ) {
         if hot.is_empty() {
             return;
         }
         let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
-        self.stats.local_moves += relax::relax_cells(&mut self.cur, list, law, &mut lp, hot, to, spread, MAX_MOVE * law.d0) as u64;
+        self.stats.local_moves +=
+            relax::relax_cells(&mut self.cur, list, law, &mut lp, hot, to, spread, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
         self.cur.gather_forces(list);
         write_q(c, &self.q);
@@ -395,7 +433,10 @@ impl BackwardEuler {
         let bad = |i: usize| !(q[i].iter().chain(ev.force[i].iter()).all(|v| v.is_finite()));
         let non_finite = (0..q.len()).into_par_iter().with_min_len(CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
         let max_overlap = ev.max_overlap();
-        let deepest = (0..ev.pairs.len()).into_par_iter().with_min_len(CHUNK).find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
+        let deepest = (0..ev.pairs.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
         let pair = deepest.map(|k| list.pairs[k].map(|i| c.id[i as usize]));
         ContactCheck { max_overlap, pair, non_finite }
     }
@@ -428,22 +469,38 @@ impl BackwardEuler {
     /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in `c`).
     fn overlap_along(&self, c: &Colony, list: &VerletList, law: ContactLaw, k: usize, s: f64) -> f64 {
         let (q, p) = (&self.q, &self.p);
-        let at = |i: usize| RodGeom::new(q[i][0] + s * p[i][0], q[i][1] + s * p[i][1], q[i][2] + s * p[i][2], c.length[i], law.d0);
+        let at = |i: usize| {
+            RodGeom::new(q[i][0] + s * p[i][0], q[i][1] + s * p[i][1], q[i][2] + s * p[i][2], c.length[i], law.d0)
+        };
         let [i, j] = list.pairs[k].map(|v| v as usize);
         let (gi, gj) = (at(i), at(j));
-        law.d0 - closest_points_segment_segment(gi.center, gi.axis, gi.half_backbone, gj.center, gj.axis, gj.half_backbone).dist2.sqrt()
+        law.d0
+            - closest_points_segment_segment(gi.center, gi.axis, gi.half_backbone, gj.center, gj.axis, gj.half_backbone)
+                .dist2
+                .sqrt()
     }
 
     /// Scale the update of the two cells of every pair (k, target) to the fraction of α·p at
     /// which the pair's overlap reaches its target (bisection; a cell in several pairs takes
     /// the smallest). The update before is kept in `newton_p`. Returns the cells scaled.
-    fn hold_pairs(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, alpha: f64, targets: &[(usize, f64)]) -> usize {
+    fn hold_pairs(
+        &mut self,
+        c: &Colony,
+        list: &VerletList,
+        law: ContactLaw,
+        alpha: f64,
+        targets: &[(usize, f64)],
+    ) -> usize {
         let mut scale: Vec<(usize, f64)> = Vec::with_capacity(2 * targets.len());
         for &(k, target) in targets {
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..16 {
                 let mid = 0.5 * (lo + hi);
-                if self.overlap_along(c, list, law, k, mid * alpha) < target { lo = mid } else { hi = mid }
+                if self.overlap_along(c, list, law, k, mid * alpha) < target {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             let [i, j] = list.pairs[k].map(|v| v as usize);
             scale.push((i, hi));
@@ -463,7 +520,15 @@ impl BackwardEuler {
     /// Minimise Φ from the configuration in `c`; returns (converged, iterations used: Newton
     /// iterations plus local finishes, which the step control counts alike)
     /// (see the module documentation). On return `c` holds the last accepted iterate.
-    fn solve(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, tol: f64, max_it: u64) -> (bool, u64) {
+    fn solve(
+        &mut self,
+        c: &mut Colony,
+        list: &mut VerletList,
+        law: ContactLaw,
+        skin: f64,
+        tol: f64,
+        max_it: u64,
+    ) -> (bool, u64) {
         self.evaluate_here(c, list, law, skin);
         // the explicit predictor pushed rods deep into each other (a rod that moved fast
         // in the last step, often one a local relaxation moved): put the cells of those
@@ -480,7 +545,12 @@ impl BackwardEuler {
                 self.evaluate_here(c, list, law, skin);
                 continue;
             }
-            let deep: Vec<[u32; 2]> = (0..list.pairs.len()).into_par_iter().with_min_len(CHUNK).filter(|&k| self.cur.pairs[k].overlap > limit).map(|k| list.pairs[k]).collect();
+            let deep: Vec<[u32; 2]> = (0..list.pairs.len())
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .filter(|&k| self.cur.pairs[k].overlap > limit)
+                .map(|k| list.pairs[k])
+                .collect();
             let mut back: Vec<usize> = deep.into_iter().flatten().map(|i| i as usize).collect();
             back.sort_unstable();
             back.dedup();
@@ -681,13 +751,19 @@ impl Integrator for BackwardEuler {
             // growth (same arithmetic as division::grow), mobility and predictor
             let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
             self.m_inv_dt.resize(n, [0.0; 3]);
-            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, (l, m))| {
-                let mut li = ln[i];
-                li += c.growth_rate[i] * dt;
-                *l = li;
-                *m = [li / dt, li / dt, li * li * li / (12.0 * dt)];
-            });
-            let pred: Vec<V3> = (0..n).into_par_iter().with_min_len(CHUNK).map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]).collect();
+            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(
+                |(i, (l, m))| {
+                    let mut li = ln[i];
+                    li += c.growth_rate[i] * dt;
+                    *l = li;
+                    *m = [li / dt, li / dt, li * li * li / (12.0 * dt)];
+                },
+            );
+            let pred: Vec<V3> = (0..n)
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]])
+                .collect();
             write_q(c, &pred);
             let (ok, its) = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
             newton = its;
@@ -706,11 +782,16 @@ impl Integrator for BackwardEuler {
         self.last_check = self.contact_check(c, list);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
-        c.vx.par_iter_mut().zip(c.vy.par_iter_mut()).zip(c.omega.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(|(i, ((vx, vy), om))| {
-            *vx = (q[i][0] - qn[i][0]) / dt;
-            *vy = (q[i][1] - qn[i][1]) / dt;
-            *om = (q[i][2] - qn[i][2]) / dt;
-        });
+        c.vx.par_iter_mut()
+            .zip(c.vy.par_iter_mut())
+            .zip(c.omega.par_iter_mut())
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, ((vx, vy), om))| {
+                *vx = (q[i][0] - qn[i][0]) / dt;
+                *vy = (q[i][1] - qn[i][1]) / dt;
+                *om = (q[i][2] - qn[i][2]) / dt;
+            });
         dt
     }
 }

@@ -21,7 +21,7 @@
 //! working set); measured from a 16,384-rod state to 17,500 rods, the whole run took
 //! 3.89 s instead of 4.54 s (medians of three, BENCHMARKS.md).
 
-use super::linalg::{dot3, V3, BLOCK};
+use super::linalg::{dot3, BLOCK, V3};
 use super::system::PairBlock;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
@@ -56,7 +56,11 @@ pub fn inverse_sym3(m: &[f64; 6]) -> [f64; 6] {
 
 #[inline]
 fn sym_mul(m: &[f64; 6], x: &V3) -> V3 {
-    [m[0] * x[0] + m[1] * x[1] + m[2] * x[2], m[1] * x[0] + m[3] * x[1] + m[4] * x[2], m[2] * x[0] + m[4] * x[1] + m[5] * x[2]]
+    [
+        m[0] * x[0] + m[1] * x[1] + m[2] * x[2],
+        m[1] * x[0] + m[3] * x[1] + m[4] * x[2],
+        m[2] * x[0] + m[4] * x[1] + m[5] * x[2],
+    ]
 }
 
 /// Sum of per-block partial results in block order.
@@ -82,7 +86,11 @@ impl BlockMatrix {
         let entries = |i: usize| list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize].iter();
         self.row_start.resize(n + 1, 0);
         self.row_start[0] = 0;
-        self.row_start[1..].par_iter_mut().with_min_len(BLOCK).enumerate().for_each(|(i, len)| *len = entries(i).filter(|&&e| pairs[(e >> 1) as usize].touching).count() as u32);
+        self.row_start[1..]
+            .par_iter_mut()
+            .with_min_len(BLOCK)
+            .enumerate()
+            .for_each(|(i, len)| *len = entries(i).filter(|&&e| pairs[(e >> 1) as usize].touching).count() as u32);
         for i in 0..n {
             self.row_start[i + 1] += self.row_start[i];
         }
@@ -162,7 +170,14 @@ impl BlockMatrix {
     /// Preconditioned CG for A·x = b from x = 0, stopped when ‖residual‖ ≤ `relative`·‖b‖,
     /// after `max_iterations`, or at a direction of non-positive curvature (rounding only,
     /// for a positive definite A). `work` holds the four scratch vectors. Returns the iterations.
-    pub fn solve(&self, b: &[V3], x: &mut Vec<V3>, relative: f64, max_iterations: usize, work: &mut [Vec<V3>; 4]) -> usize {
+    pub fn solve(
+        &self,
+        b: &[V3],
+        x: &mut Vec<V3>,
+        relative: f64,
+        max_iterations: usize,
+        work: &mut [Vec<V3>; 4],
+    ) -> usize {
         let n = b.len();
         x.clear();
         x.resize(n, [0.0; 3]);

@@ -42,7 +42,7 @@
 //! iterations from 304 to 169 and the steps from 92 to 51 (the step control lengthens
 //! the steps when Newton converges sooner), for 3.6× the local moves.
 
-use super::linalg::{dot3, V3, CHUNK};
+use super::linalg::{dot3, CHUNK, V3};
 use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
 use crate::contact::RodGeom;
@@ -132,7 +132,14 @@ impl Shared {
 
     /// Relax cell i (up to LOCAL_ITERATIONS local Newton moves, see the module
     /// documentation); returns the moves accepted.
-    unsafe fn relax_one(&self, f: &Fixed<'_>, i: usize, target: f64, max_move: f64, trial: &mut Vec<(usize, PairTerm, PairBlock)>) -> usize {
+    unsafe fn relax_one(
+        &self,
+        f: &Fixed<'_>,
+        i: usize,
+        target: f64,
+        max_move: f64,
+        trial: &mut Vec<(usize, PairTerm, PairBlock)>,
+    ) -> usize {
         let mut moves = 0;
         let l = f.length[i];
         for _ in 0..LOCAL_ITERATIONS {
@@ -176,7 +183,11 @@ impl Shared {
                 for &e in f.list.neighbours(i) {
                     let k = (e >> 1) as usize;
                     let [a, b] = f.list.pairs[k];
-                    let (ga, gb) = if a as usize == i { (&g, &*self.geom.add(b as usize)) } else { (&*self.geom.add(a as usize), &g) };
+                    let (ga, gb) = if a as usize == i {
+                        (&g, &*self.geom.add(b as usize))
+                    } else {
+                        (&*self.geom.add(a as usize), &g)
+                    };
                     let mut blk = PairBlock::default();
                     let t = pair_term(ga, gb, f.law, &mut blk);
                     e1 += t.energy;
@@ -260,7 +271,16 @@ struct Band {
 /// its queue in order; a push to a cell of another band waits for that band's next
 /// phase. Bands two apart share no pair, so what each band does does not depend on the
 /// others running beside it.
-pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &mut LocalProblem<'_>, hot: &[usize], target: f64, spread: f64, max_move: f64) -> usize {
+pub fn relax_cells(
+    ev: &mut Evaluation,
+    list: &VerletList,
+    law: ContactLaw,
+    p: &mut LocalProblem<'_>,
+    hot: &[usize],
+    target: f64,
+    spread: f64,
+    max_move: f64,
+) -> usize {
     if hot.is_empty() {
         return 0;
     }
@@ -277,14 +297,22 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
     for st in &mut bands {
         st.budget = QUEUE_BUDGET * st.queue.len() + 16;
     }
-    let shared = Shared { q: p.q.as_mut_ptr(), geom: ev.geom.as_mut_ptr(), pairs: ev.pairs.as_mut_ptr(), blocks: ev.blocks.as_mut_ptr(), queued: queued.as_mut_ptr() };
+    let shared = Shared {
+        q: p.q.as_mut_ptr(),
+        geom: ev.geom.as_mut_ptr(),
+        pairs: ev.pairs.as_mut_ptr(),
+        blocks: ev.blocks.as_mut_ptr(),
+        queued: queued.as_mut_ptr(),
+    };
     let fixed = Fixed { list, law, qn: p.qn, m_inv_dt: p.m_inv_dt, length: p.length, band: &band };
     for phase in 0..MAX_PHASES {
         let parity = phase % 2;
-        bands.par_iter_mut().enumerate().filter(|(b, st)| b % 2 == parity && !st.queue.is_empty()).for_each(|(b, st)| {
-            // SAFETY: see [`Shared`]; bands of one parity are two apart
-            unsafe { shared.run_band(&fixed, b as u32, st, target, spread, max_move) }
-        });
+        bands.par_iter_mut().enumerate().filter(|(b, st)| b % 2 == parity && !st.queue.is_empty()).for_each(
+            |(b, st)| {
+                // SAFETY: see [`Shared`]; bands of one parity are two apart
+                unsafe { shared.run_band(&fixed, b as u32, st, target, spread, max_move) }
+            },
+        );
         // pass the pushes across band borders on, in band order
         let outboxes: Vec<Vec<usize>> = bands.iter_mut().map(|st| std::mem::take(&mut st.outbox)).collect();
         for j in outboxes.into_iter().flatten() {
@@ -307,18 +335,36 @@ pub fn relax_cells(ev: &mut Evaluation, list: &VerletList, law: ContactLaw, p: &
 /// non-finite centre).
 fn bands(ev: &Evaluation, list: &VerletList, n: usize) -> Vec<u32> {
     let g = &ev.geom;
-    let reach = list.pairs.par_iter().with_min_len(CHUNK).map(|&[a, b]| {
-        let (ca, cb) = (g[a as usize].center, g[b as usize].center);
-        ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
-    }).reduce(|| 0.0, f64::max);
-    let (y_min, y_max) = g[..n].par_iter().with_min_len(CHUNK).map(|r| (r.center[1], r.center[1])).reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+    let reach = list
+        .pairs
+        .par_iter()
+        .with_min_len(CHUNK)
+        .map(|&[a, b]| {
+            let (ca, cb) = (g[a as usize].center, g[b as usize].center);
+            ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt()
+        })
+        .reduce(|| 0.0, f64::max);
+    let (y_min, y_max) = g[..n]
+        .par_iter()
+        .with_min_len(CHUNK)
+        .map(|r| (r.center[1], r.center[1]))
+        .reduce(|| (f64::INFINITY, f64::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     if !(reach > 0.0 && reach.is_finite() && y_min.is_finite() && y_max.is_finite()) {
         return vec![0; n];
     }
     let w = (reach * (1.0 + 1e-9) + 1e-12).max((y_max - y_min) / MAX_BANDS as f64);
-    let band: Vec<u32> = g[..n].par_iter().with_min_len(CHUNK).map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32).collect();
-    let spans = list.pairs.par_iter().with_min_len(CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
-    if spans { vec![0; n] } else { band }
+    let band: Vec<u32> = g[..n]
+        .par_iter()
+        .with_min_len(CHUNK)
+        .map(|r| ((r.center[1] - y_min) / w).min(u32::MAX as f64 / 2.0) as u32)
+        .collect();
+    let spans =
+        list.pairs.par_iter().with_min_len(CHUNK).any(|&[a, b]| band[a as usize].abs_diff(band[b as usize]) > 1);
+    if spans {
+        vec![0; n]
+    } else {
+        band
+    }
 }
 
 #[cfg(test)]
@@ -383,7 +429,11 @@ mod tests {
         assert!(residual(lo) > 0.0 && residual(hi) < 0.0);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if residual(mid) > 0.0 { lo = mid } else { hi = mid }
+            if residual(mid) > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         let y = p.q[i][1];
         assert!((y - lo).abs() < 1e-9, "relaxed y {y} vs force balance {lo}");
@@ -403,7 +453,9 @@ mod tests {
     /// nothing passed on (spread = ∞) only the middle rod moves.
     #[test]
     fn a_moved_cell_passes_its_push_to_its_neighbours() {
-        let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..3).map(|i| inertia(p, i)).sum::<f64>();
+        let phi = |ev: &Evaluation, p: &LocalProblem<'_>| {
+            ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..3).map(|i| inertia(p, i)).sum::<f64>()
+        };
         let k = law().f0_sqrt_d0;
         let target = 1e-6 * k * (0.01f64).powf(1.5);
         for (spread, others_move) in [(f64::INFINITY, false), (target, true)] {
@@ -454,7 +506,9 @@ mod tests {
             let qn = q.clone();
             let m_inv_dt = vec![[2.0e3, 2.0e3, 2.0e3 / 12.0]; c.len()];
             let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
-            let phi = |ev: &Evaluation, p: &LocalProblem<'_>| ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..c.len()).map(|i| inertia(p, i)).sum::<f64>();
+            let phi = |ev: &Evaluation, p: &LocalProblem<'_>| {
+                ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..c.len()).map(|i| inertia(p, i)).sum::<f64>()
+            };
             let phi0 = phi(&ev, &p);
             let hot: Vec<usize> = (0..c.len()).collect();
             let target = 1e-6 * law().f0_sqrt_d0 * (0.01f64).powf(1.5);

@@ -19,7 +19,7 @@
 //! (pairs in parallel, stored by pair index; then every cell gathers its pairs in
 //! increasing pair index), so results are bit-identical for any thread count.
 
-use super::linalg::{det_sum, det_sums, V3, CHUNK};
+use super::linalg::{det_sum, det_sums, CHUNK, V3};
 use crate::colony::Colony;
 use crate::contact::RodGeom;
 use crate::contact_smoothed::{smoothed_contact, PairContact};
@@ -86,7 +86,12 @@ impl PairTerm {
     /// The terms of one pair's contact (all zero when not touching).
     pub fn from_contact(pc: &PairContact) -> PairTerm {
         if pc.overlap > 0.0 {
-            PairTerm { f: pc.f, energy: pc.energy, force: (pc.f[0] * pc.f[0] + pc.f[1] * pc.f[1]).sqrt(), overlap: pc.overlap }
+            PairTerm {
+                f: pc.f,
+                energy: pc.energy,
+                force: (pc.f[0] * pc.f[0] + pc.f[1] * pc.f[1]).sqrt(),
+                overlap: pc.overlap,
+            }
         } else {
             PairTerm::default()
         }
@@ -115,7 +120,12 @@ impl PairBlock {
                 }
             }
         }
-        PairBlock { ii: ii.map(|v| v as f32), ij: ij.map(|v| v as f32), jj: jj.map(|v| v as f32), touching: pc.n_terms > 0 }
+        PairBlock {
+            ii: ii.map(|v| v as f32),
+            ij: ij.map(|v| v as f32),
+            jj: jj.map(|v| v as f32),
+            touching: pc.n_terms > 0,
+        }
     }
 }
 
@@ -141,7 +151,11 @@ impl Evaluation {
     fn geometry(&mut self, c: &Colony, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
-        self.geom.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        self.geom
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
     }
 
     /// Evaluate energies, forces and Gauss–Newton blocks of every pair of `list` on the
@@ -160,9 +174,14 @@ impl Evaluation {
         let geom = &self.geom;
         self.pairs.resize(list.pairs.len(), PairTerm::default());
         self.blocks.resize(list.pairs.len(), PairBlock::default());
-        self.pairs[from..].par_iter_mut().with_min_len(CHUNK).zip(self.blocks[from..].par_iter_mut()).zip(list.pairs[from..].par_iter()).for_each(|((out, blk), p)| {
-            *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law, blk);
-        });
+        self.pairs[from..]
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .zip(self.blocks[from..].par_iter_mut())
+            .zip(list.pairs[from..].par_iter())
+            .for_each(|((out, blk), p)| {
+                *out = pair_term(&geom[p[0] as usize], &geom[p[1] as usize], law, blk);
+            });
         self.gather_forces(list);
     }
 
@@ -368,7 +387,11 @@ mod tests {
             // (a block is valid where touching; a pair that stopped touching keeps its old numbers)
             assert_eq!(e.blocks[k].touching, fresh.blocks[k].touching, "pair {k}");
             if fresh.blocks[k].touching {
-                assert_eq!((e.blocks[k].ii, e.blocks[k].ij, e.blocks[k].jj), (fresh.blocks[k].ii, fresh.blocks[k].ij, fresh.blocks[k].jj), "pair {k}");
+                assert_eq!(
+                    (e.blocks[k].ii, e.blocks[k].ij, e.blocks[k].jj),
+                    (fresh.blocks[k].ii, fresh.blocks[k].ij, fresh.blocks[k].jj),
+                    "pair {k}"
+                );
             }
         }
         assert_eq!(e.force, fresh.force);
@@ -420,13 +443,21 @@ mod tests {
         let mut c = Colony::default();
         for i in 0..60u64 {
             let u = |k| uniform(3, i, Purpose::Initial, k);
-            c.push((i % 6) as f64 * 0.6 + 0.05 * u(0), (i / 6) as f64 * 0.093 + 0.004 * u(1), 0.06 * (u(2) - 0.5), 0.6 + 0.2 * u(3), 0.0, i);
+            c.push(
+                (i % 6) as f64 * 0.6 + 0.05 * u(0),
+                (i / 6) as f64 * 0.093 + 0.004 * u(1),
+                0.06 * (u(2) - 0.5),
+                0.6 + 0.2 * u(3),
+                0.0,
+                i,
+            );
         }
         let (e, vl) = eval(&mut c, law);
         assert!(e.contacts > 60, "{}", e.contacts);
         let n = c.len();
         let m: Vec<V3> = (0..n).map(|i| [1.0 + i as f64, 2.0, 0.5]).collect();
-        let v: Vec<V3> = (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
+        let v: Vec<V3> =
+            (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
         let mut a = BlockMatrix::default();
         a.assemble(&vl, &e.blocks, &m);
         let mut got = vec![[0.0; 3]; n];

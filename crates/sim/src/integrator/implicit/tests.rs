@@ -9,7 +9,12 @@ use crate::params::{IntegratorKind, Params};
 use crate::rng::{uniform, Purpose};
 
 fn setup(d0: f64) -> (Params, ContactLaw) {
-    let p = Params { aspect_ratio: 1.0 / d0, integrator: IntegratorKind::Implicit, implicit_tolerance: 1e-4, ..Params::default() };
+    let p = Params {
+        aspect_ratio: 1.0 / d0,
+        integrator: IntegratorKind::Implicit,
+        implicit_tolerance: 1e-4,
+        ..Params::default()
+    };
     let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt(), phi_c: p.blend_angle() };
     (p, law)
 }
@@ -26,7 +31,8 @@ fn advance(integ: &mut dyn Integrator, c: &mut Colony, p: &Params, law: ContactL
         }
         forces.compute(c, &list, law);
         let limit = dt.min(t_end - t);
-        let ctx = StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p, step_scale: &mut scale };
+        let ctx =
+            StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p, step_scale: &mut scale };
         let taken = integ.step(ctx, limit);
         t = if taken >= limit { t + limit } else { t + taken };
     }
@@ -50,7 +56,11 @@ fn one_step_matches_the_scalar_backward_euler_root() {
     let (mut lo, mut hi) = (gap0, d0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 { hi = mid } else { lo = mid }
+        if f(mid) > 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
     }
     let want = 0.5 * (lo + hi);
     let (iy0, iy1) = if c.id[0] == 0 { (0, 1) } else { (1, 0) };
@@ -69,7 +79,14 @@ fn jammed(n: usize, seed: u64) -> Colony {
     for i in 0..n {
         let u = |k| uniform(seed, i as u64, Purpose::Initial, k);
         let (gx, gy) = ((i % side) as f64, (i / side) as f64);
-        c.push(gx * 0.75 + 0.05 * u(0), gy * 0.095 + 0.005 * u(1), 0.05 * (u(2) - 0.5), 0.7 + 0.1 * u(3), 0.0, i as u64);
+        c.push(
+            gx * 0.75 + 0.05 * u(0),
+            gy * 0.095 + 0.005 * u(1),
+            0.05 * (u(2) - 0.5),
+            0.7 + 0.1 * u(3),
+            0.0,
+            i as u64,
+        );
     }
     c
 }
@@ -102,7 +119,11 @@ fn converges_to_the_explicit_reference_as_the_step_shrinks() {
     let err = |steps: usize| {
         let mut c = crossed();
         advance(&mut BackwardEuler::default(), &mut c, &p, law, t_end, t_end / steps as f64);
-        let e: Vec<[f64; 3]> = by_id(&c).iter().zip(&r).map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs(), (a[2] - b[2]).abs()]).collect();
+        let e: Vec<[f64; 3]> = by_id(&c)
+            .iter()
+            .zip(&r)
+            .map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs(), (a[2] - b[2]).abs()])
+            .collect();
         e.iter().map(|v| v[0].max(v[1]).max(0.4 * v[2])).fold(0.0, f64::max)
     };
     let (e1, e4, e16) = (err(1), err(4), err(16));
@@ -157,7 +178,14 @@ fn step_control_aims_at_the_target_iterations() {
 fn step_control_is_carried_by_the_state() {
     use crate::initial::initial_state;
     use crate::Simulation;
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 4, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 5.0,
+        max_cells: 1 << 30,
+        max_time: 1e9,
+        seed: 4,
+        ..Params::default()
+    };
     let mut a = Simulation::new(p.clone(), initial_state(&p).unwrap());
     while !(a.num_cells() >= 150 && a.state.step_scale < 0.9) {
         assert!(a.num_cells() < 600, "the step control never shortened the step");
@@ -188,7 +216,13 @@ fn step_control_is_carried_by_the_state() {
 fn grows_two_thousand_rods_without_crossing() {
     use crate::initial::initial_state;
     use crate::Simulation;
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 30, max_time: 1e9, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 10.0,
+        max_cells: 1 << 30,
+        max_time: 1e9,
+        ..Params::default()
+    };
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     let mut deepest: f64 = 0.0;
     while sim.num_cells() < 2000 {
@@ -210,7 +244,14 @@ fn refreshed_list_holds_every_contact_while_growing() {
     use crate::geometry::closest_points_segment_segment;
     use crate::initial::initial_state;
     use crate::Simulation;
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 6, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 5.0,
+        max_cells: 1 << 30,
+        max_time: 1e9,
+        seed: 6,
+        ..Params::default()
+    };
     let d0 = p.diameter();
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     let mut checked = 0;
@@ -230,16 +271,32 @@ fn refreshed_list_holds_every_contact_while_growing() {
                 if dx * dx + dy * dy >= r * r {
                     continue;
                 }
-                let cp = closest_points_segment_segment([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], half(i), [c.x[j], c.y[j]], [c.theta[j].cos(), c.theta[j].sin()], half(j));
+                let cp = closest_points_segment_segment(
+                    [c.x[i], c.y[i]],
+                    [c.theta[i].cos(), c.theta[i].sin()],
+                    half(i),
+                    [c.x[j], c.y[j]],
+                    [c.theta[j].cos(), c.theta[j].sin()],
+                    half(j),
+                );
                 if cp.dist2 < d0 * d0 {
-                    assert!(listed.binary_search(&[i as u32, j as u32]).is_ok(), "step {}: touching pair ({i}, {j}) not in the list", sim.state.step);
+                    assert!(
+                        listed.binary_search(&[i as u32, j as u32]).is_ok(),
+                        "step {}: touching pair ({i}, {j}) not in the list",
+                        sim.state.step
+                    );
                     checked += 1;
                 }
             }
         }
     }
     assert!(checked > 100_000, "{checked}");
-    assert!(sim.stats.refreshes > 2 * sim.stats.rebuilds, "refreshes {} rebuilds {}", sim.stats.refreshes, sim.stats.rebuilds);
+    assert!(
+        sim.stats.refreshes > 2 * sim.stats.rebuilds,
+        "refreshes {} rebuilds {}",
+        sim.stats.refreshes,
+        sim.stats.rebuilds
+    );
 }
 
 /// The simulation's failure check on an implicit run reads the integrator's final
@@ -252,14 +309,23 @@ fn failure_check_reports_the_deepest_pair_of_the_final_configuration() {
     use crate::contact::{hertz_contact, RodGeom};
     use crate::initial::initial_state;
     use crate::{SimError, Simulation};
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 5.0, max_cells: 1 << 30, max_time: 1e9, seed: 3, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 5.0,
+        max_cells: 1 << 30,
+        max_time: 1e9,
+        seed: 3,
+        ..Params::default()
+    };
     let d0 = p.diameter();
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     while sim.num_cells() < 200 {
         sim.step(1.0).expect("implicit growth failed");
     }
     sim.params.max_overlap = 1e-4;
-    let Err(SimError::Overlap { a, b, overlap, limit, .. }) = sim.step(1.0) else { panic!("the step should fail its overlap check") };
+    let Err(SimError::Overlap { a, b, overlap, limit, .. }) = sim.step(1.0) else {
+        panic!("the step should fail its overlap check")
+    };
     assert_eq!(limit, 1e-4 * d0);
     let c = &sim.state.colony;
     let f0_sqrt_d0 = p.f0() * d0.sqrt();
@@ -327,7 +393,14 @@ fn an_update_into_an_unseen_contact_is_held_at_the_mean_overlap() {
 fn a_solve_finished_locally_meets_the_tolerance() {
     use crate::initial::initial_state;
     use crate::Simulation;
-    let p = Params { integrator: IntegratorKind::Implicit, aspect_ratio: 10.0, max_cells: 1 << 30, max_time: 1e9, seed: 4, ..Params::default() };
+    let p = Params {
+        integrator: IntegratorKind::Implicit,
+        aspect_ratio: 10.0,
+        max_cells: 1 << 30,
+        max_time: 1e9,
+        seed: 4,
+        ..Params::default()
+    };
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     while sim.num_cells() < 600 {
         sim.step(1.0).expect("implicit growth failed");
@@ -342,7 +415,17 @@ fn a_solve_finished_locally_meets_the_tolerance() {
         forces.compute(&c, &list, law);
         let before = c.clone();
         let finishes = be.stats.local_finishes;
-        let dt = be.step(StepContext { colony: &mut c, list: &mut list, forces: &mut forces, law, params: &p, step_scale: &mut scale }, 1.0);
+        let dt = be.step(
+            StepContext {
+                colony: &mut c,
+                list: &mut list,
+                forces: &mut forces,
+                law,
+                params: &p,
+                step_scale: &mut scale,
+            },
+            1.0,
+        );
         assert_eq!(be.stats.unconverged, 0);
         // (a rebuild may reorder the cells: match them by id)
         let mut fresh = VerletList::default();
