@@ -14,7 +14,7 @@
 //! The contact stiffness k = dF/dh = (3/2) F0 √d0 √h is returned for the
 //! explicit integrator's stability bound.
 
-use crate::geometry::{closest_points_segment_segment, cross, Vec2};
+use colony_geometry::{closest_points_segment_segment, cross, Vec2};
 
 /// A rod as the contact law sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]

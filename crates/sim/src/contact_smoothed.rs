@@ -32,7 +32,7 @@
 //! their weights, and a relative-rotation term bounding the blend's curvature.
 
 use crate::contact::{hertz_contact, RodGeom};
-use crate::geometry::{closest_point_on_segment, cross, dot, Vec2};
+use colony_geometry::{closest_point_on_segment, cross, dot, Vec2};
 
 /// One rank-one term k·g gᵀ of the pair's Gauss–Newton Hessian, in the pair's
 /// generalised coordinates (x_i, y_i, θ_i, x_j, y_j, θ_j): g = −∇h, k = weight·u''(h).

@@ -150,8 +150,8 @@ impl Forces {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::cross;
     use crate::rng::{uniform, Purpose};
+    use colony_geometry::cross;
 
     fn dense_colony(n: usize) -> Colony {
         // rods on a jittered lattice denser than contact: many overlaps

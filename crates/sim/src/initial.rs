@@ -2,9 +2,9 @@
 
 use crate::colony::{LineageRecord, State};
 use crate::division::newborn_growth_rate;
-use crate::geometry::closest_points_segment_segment;
 use crate::params::{InitialKind, Params};
 use crate::rng::{uniform, Purpose};
+use colony_geometry::closest_points_segment_segment;
 use std::path::Path;
 
 /// A problem with the initial condition.

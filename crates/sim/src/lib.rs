@@ -4,7 +4,7 @@
 //! Data model: [`colony::State`] (live cells as arrays + the lineage + time) is
 //! advanced by [`simulation::Simulation::step`], an explicit pipeline of
 //! neighbour list → forces → integrator → growth → division. The physics is in
-//! [`contact`] and [`geometry`]; the numerics in [`neighbor`], [`forces`] and
+//! [`contact`] and [`colony_geometry`]; the numerics in [`neighbor`], [`forces`] and
 //! [`integrator`]; randomness in [`rng`] (counter-based, keyed by seed, cell id and purpose).
 //! See docs/MODEL.md for the equations and every modelling choice.
 
@@ -13,7 +13,6 @@ pub mod contact;
 pub mod contact_smoothed;
 pub mod division;
 pub mod forces;
-pub mod geometry;
 pub mod initial;
 pub mod integrator;
 pub mod neighbor;

@@ -14,7 +14,7 @@
 //! full search (measured from a 16,384-rod state: one rebuild ≈ 8 ms on 2 threads).
 
 use crate::colony::Colony;
-use crate::geometry::closest_points_segment_segment;
+use colony_geometry::closest_points_segment_segment;
 use rayon::prelude::*;
 
 /// The pair list and what is needed to know when it expires.

@@ -241,9 +241,9 @@ fn grows_two_thousand_rods_without_crossing() {
 /// than rebuilt most of the time.
 #[test]
 fn refreshed_list_holds_every_contact_while_growing() {
-    use crate::geometry::closest_points_segment_segment;
     use crate::initial::initial_state;
     use crate::Simulation;
+    use colony_geometry::closest_points_segment_segment;
     let p = Params {
         integrator: IntegratorKind::Implicit,
         aspect_ratio: 5.0,

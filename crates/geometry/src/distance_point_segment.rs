@@ -3,7 +3,7 @@
 //! Behaviour: the segment is {c + t·u : |t| ≤ h} (centre, unit direction, half
 //! length, as for rod backbones); the closest point has t = clamp(u·(p − c), −h, h).
 
-use super::{dot, sub, Vec2};
+use crate::{dot, sub, Vec2};
 
 /// Closest point of a segment to a point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,7 +20,7 @@ pub struct PointSegmentClosest {
 ///
 /// Example:
 /// ```
-/// use colony_sim::geometry::closest_point_on_segment;
+/// use colony_geometry::closest_point_on_segment;
 /// let c = closest_point_on_segment([2.0, 1.0], [0.0, 0.0], [1.0, 0.0], 1.0);
 /// assert_eq!(c.q, [1.0, 0.0]); // beyond the end: the end itself
 /// assert!((c.dist2 - 2.0).abs() < 1e-12);

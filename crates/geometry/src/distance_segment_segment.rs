@@ -9,7 +9,7 @@
 //! picks the midpoint of the overlapping parameter interval, which makes the
 //! contact point (and therefore the torque) symmetric for side-by-side rods.
 
-use super::{dot, sub, Vec2};
+use crate::{dot, sub, Vec2};
 
 /// Closest points between two segments.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,7 +45,7 @@ fn clamp(v: f64, lo: f64, hi: f64) -> f64 {
 ///
 /// Example:
 /// ```
-/// use colony_sim::geometry::closest_points_segment_segment;
+/// use colony_geometry::closest_points_segment_segment;
 /// // two parallel horizontal segments one unit apart
 /// let c = closest_points_segment_segment([0.0, 0.0], [1.0, 0.0], 1.0, [0.5, 1.0], [1.0, 0.0], 1.0);
 /// assert!((c.dist2 - 1.0).abs() < 1e-12);
