@@ -25,8 +25,9 @@
 //! each end of a contact line where it meets the colony edge (squares with a
 //! corner outside the colony are skipped).
 
-use crate::neighbors::{backbone, point_segment_distance};
+use crate::neighbors::backbone;
 use crate::snapshot::Snapshot;
+use colony_geometry::distance_point_segment;
 use serde::Serialize;
 
 /// Contact line and areas of a two-colour frame.
@@ -102,10 +103,10 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
     let bbs: Vec<_> = (0..snap.rods.len()).map(|i| backbone(snap, i)).collect();
     let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
     for &(a, b) in &bbs {
-        x0 = x0.min(a.0.min(b.0));
-        y0 = y0.min(a.1.min(b.1));
-        x1 = x1.max(a.0.max(b.0));
-        y1 = y1.max(a.1.max(b.1));
+        x0 = x0.min(a[0].min(b[0]));
+        y0 = y0.min(a[1].min(b[1]));
+        x1 = x1.max(a[0].max(b[0]));
+        y1 = y1.max(a[1].max(b[1]));
     }
     let (x0, y0) = (x0 - cap, y0 - cap);
     let nx = ((x1 + cap - x0) / h).ceil() as usize + 1;
@@ -116,15 +117,15 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
     let mut dist = [vec![cap as f32; nx * ny], vec![cap as f32; nx * ny]];
     for (&(a, b), &lab) in bbs.iter().zip(labels) {
         let buf = &mut dist[lab as usize];
-        let i_lo = ((a.0.min(b.0) - cap - x0) / h).floor().max(0.0) as usize;
-        let i_hi = (((a.0.max(b.0) + cap - x0) / h).ceil() as usize).min(nx - 1);
-        let j_lo = ((a.1.min(b.1) - cap - y0) / h).floor().max(0.0) as usize;
-        let j_hi = (((a.1.max(b.1) + cap - y0) / h).ceil() as usize).min(ny - 1);
+        let i_lo = ((a[0].min(b[0]) - cap - x0) / h).floor().max(0.0) as usize;
+        let i_hi = (((a[0].max(b[0]) + cap - x0) / h).ceil() as usize).min(nx - 1);
+        let j_lo = ((a[1].min(b[1]) - cap - y0) / h).floor().max(0.0) as usize;
+        let j_hi = (((a[1].max(b[1]) + cap - y0) / h).ceil() as usize).min(ny - 1);
         for j in j_lo..=j_hi {
             let y = y0 + j as f64 * h;
             let row = &mut buf[j * nx..(j + 1) * nx];
             for (i, slot) in row.iter_mut().enumerate().take(i_hi + 1).skip(i_lo) {
-                let d = point_segment_distance((x0 + i as f64 * h, y), a, b) as f32;
+                let d = distance_point_segment([x0 + i as f64 * h, y], a, b) as f32;
                 if d < *slot {
                     *slot = d;
                 }

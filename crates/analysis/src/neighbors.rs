@@ -5,6 +5,7 @@
 //! the order the cells were visited in.
 
 use crate::snapshot::Snapshot;
+use colony_geometry::{distance_segment_segment, Vec2};
 
 /// Why a neighbour query was refused.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -178,61 +179,17 @@ impl Grid {
     }
 }
 
-/// Shortest distance between segments [p0, p1] and [q0, q1] in the plane.
-///
-/// Exact: two segments that do not cross are closest at an endpoint of one of
-/// them, so the answer is 0 when they properly intersect and otherwise the
-/// minimum of the four endpoint-to-segment distances. Degenerate (zero-length)
-/// segments are points and need no special case.
-///
-/// # Example
-/// ```
-/// use colony_analysis::neighbors::segment_distance;
-/// // Parallel unit segments one apart.
-/// let d = segment_distance((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0));
-/// assert!((d - 1.0).abs() < 1e-12);
-/// // Crossing segments.
-/// assert_eq!(segment_distance((-1.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.0, 1.0)), 0.0);
-/// ```
-pub fn segment_distance(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64)) -> f64 {
-    if segments_cross(p0, p1, q0, q1) {
-        return 0.0;
-    }
-    point_segment_distance(p0, q0, q1)
-        .min(point_segment_distance(p1, q0, q1))
-        .min(point_segment_distance(q0, p0, p1))
-        .min(point_segment_distance(q1, p0, p1))
-}
-
-/// Distance from point `p` to segment [a, b].
-pub fn point_segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 { (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    ((p.0 - a.0 - t * dx).powi(2) + (p.1 - a.1 - t * dy).powi(2)).sqrt()
-}
-
-/// True when the segments cross at a single interior point (strict sign
-/// changes); touching and collinear cases are left to the endpoint distances,
-/// which then give 0 anyway.
-fn segments_cross(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64)) -> bool {
-    let orient = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
-    let (d1, d2) = (orient(q0, q1, p0), orient(q0, q1, p1));
-    let (d3, d4) = (orient(p0, p1, q0), orient(p0, p1, q1));
-    d1 * d2 < 0.0 && d3 * d4 < 0.0
-}
-
 /// Backbone (the segment between the two cap centres) of rod `i`: half-length
-/// max(0, (length − d0)/2) along the axis.
-pub fn backbone(snap: &Snapshot, i: usize) -> ((f64, f64), (f64, f64)) {
+/// max(0, (length − d0)/2) along the axis, as its two endpoints.
+pub fn backbone(snap: &Snapshot, i: usize) -> (Vec2, Vec2) {
     let r = &snap.rods[i];
     let h = 0.5 * (r.length - snap.diameter).max(0.0);
     let (c, s) = r.axis();
-    ((r.x - h * c, r.y - h * s), (r.x + h * c, r.y + h * s))
+    ([r.x - h * c, r.y - h * s], [r.x + h * c, r.y + h * s])
 }
 
-/// Pairs of rods in contact: backbone–backbone distance < d0 + `tolerance`
-/// (spherocylinders of diameter d0 overlap when that distance is < d0).
+/// Pairs of rods in contact: backbone–backbone distance
+/// ([`colony_geometry::distance_segment_segment`]) < d0 + `tolerance` (spherocylinders of diameter d0 overlap when that distance is < d0).
 /// Sorted (i, j), i < j. Candidates come from [`pairs_within`] on the centres
 /// with radius 2·h_max + d0 + tolerance, h_max the largest backbone half-length.
 ///
@@ -257,7 +214,7 @@ pub fn touching_pairs(snap: &Snapshot, tolerance: f64) -> Result<Vec<(u32, u32)>
         .into_iter()
         .filter(|&(i, j, _)| {
             let (a, b) = (bb[i as usize], bb[j as usize]);
-            segment_distance(a.0, a.1, b.0, b.1) < reach
+            distance_segment_segment(a.0, a.1, b.0, b.1) < reach
         })
         .map(|(i, j, _)| (i, j))
         .collect())

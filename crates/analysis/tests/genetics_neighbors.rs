@@ -1,10 +1,10 @@
-//! Cell-list neighbours against brute force; segment distance against dense
-//! sampling; touching pairs on a hand-counted arrangement.
+//! Cell-list neighbours against brute force; touching pairs on a hand-counted
+//! arrangement. (The segment distance and its test against dense sampling live
+//! in colony-geometry: `distance_segment_segment`.)
 
 use colony_analysis::alleles::unit_f64;
-use colony_analysis::neighbors::{pairs_within, segment_distance, touching_pairs, NeighborError, NeighborList};
+use colony_analysis::neighbors::{pairs_within, touching_pairs, NeighborError, NeighborList};
 use colony_analysis::{Rod, Snapshot};
-use proptest::prelude::*;
 
 fn random_points(n: usize, seed: u64, scale: f64) -> Vec<(f64, f64)> {
     (0..n as u64).map(|i| (scale * unit_f64(seed ^ (2 * i)), scale * unit_f64(seed ^ (2 * i + 1)).powi(3))).collect()
@@ -64,44 +64,6 @@ fn bad_inputs_are_errors() {
     assert!(matches!(pairs_within(&[(0.0, f64::NAN)], 1.0), Err(NeighborError::NonFinite { index: 0, .. })));
     let s = Snapshot::new(vec![Rod::new(0.0, 0.0, 0.0, 1.0)], 0.1, 0.0);
     assert_eq!(touching_pairs(&s, -1.0), Err(NeighborError::BadTolerance(-1.0)));
-}
-
-/// Minimum over a dense sampling of both segments: an upper bound on the true
-/// distance that converges to it from above as O(spacing).
-fn sampled(p0: (f64, f64), p1: (f64, f64), q0: (f64, f64), q1: (f64, f64), m: usize) -> f64 {
-    let at = |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
-    let mut best = f64::MAX;
-    for i in 0..=m {
-        let a = at(p0, p1, i as f64 / m as f64);
-        for j in 0..=m {
-            let b = at(q0, q1, j as f64 / m as f64);
-            best = best.min(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
-        }
-    }
-    best
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(200) })]
-    #[test]
-    fn segment_distance_matches_sampling(c in prop::array::uniform8(-2.0f64..2.0), degenerate in 0usize..3) {
-        let p0 = (c[0], c[1]);
-        let mut p1 = (c[2], c[3]);
-        let q0 = (c[4], c[5]);
-        let mut q1 = (c[6], c[7]);
-        if degenerate == 1 { p1 = p0; }
-        if degenerate == 2 { q1 = q0; p1 = (p0.0 + 1e-9, p0.1); }
-        let m = 400;
-        let d = segment_distance(p0, p1, q0, q1);
-        let s = sampled(p0, p1, q0, q1, m);
-        // Sampling overestimates by at most half the larger sample spacing on each segment.
-        let lp = ((p1.0 - p0.0).powi(2) + (p1.1 - p0.1).powi(2)).sqrt();
-        let lq = ((q1.0 - q0.0).powi(2) + (q1.1 - q0.1).powi(2)).sqrt();
-        let slack = 0.5 * (lp + lq) / m as f64 + 1e-12;
-        prop_assert!(d <= s + 1e-12, "exact {d} above sampled {s}");
-        prop_assert!(s - d <= slack, "exact {d}, sampled {s}, slack {slack}");
-        prop_assert!((segment_distance(q1, q0, p0, p1) - d).abs() < 1e-12, "not symmetric");
-    }
 }
 
 #[test]

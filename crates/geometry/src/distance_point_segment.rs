@@ -1,7 +1,10 @@
-//! Closest point on a 2D segment to a point.
+//! Point–segment queries in 2D.
 //!
-//! Behaviour: the segment is {c + t·u : |t| ≤ h} (centre, unit direction, half
-//! length, as for rod backbones); the closest point has t = clamp(u·(p − c), −h, h).
+//! Behaviour: [`closest_point_on_segment`] takes the segment in centre form
+//! {c + t·u : |t| ≤ h} (centre, unit direction, half length, as for rod
+//! backbones in the engine); the closest point has t = clamp(u·(p − c), −h, h).
+//! [`distance_point_segment`] takes it in endpoint form [a, b] (as the analysis
+//! stores backbones) and returns the distance only.
 
 use crate::{dot, sub, Vec2};
 
@@ -33,6 +36,22 @@ pub fn closest_point_on_segment(p: Vec2, c: Vec2, u: Vec2, h: f64) -> PointSegme
     PointSegmentClosest { q, t, dist2: dot(d, d) }
 }
 
+/// Distance from point `p` to the segment [a, b] (a point when `a == b`).
+///
+/// Example:
+/// ```
+/// use colony_geometry::distance_point_segment;
+/// assert_eq!(distance_point_segment([0.5, 2.0], [0.0, 0.0], [1.0, 0.0]), 2.0);
+/// assert_eq!(distance_point_segment([4.0, 4.0], [1.0, 0.0], [1.0, 0.0]), 5.0); // a point
+/// ```
+#[inline]
+pub fn distance_point_segment(p: Vec2, a: Vec2, b: Vec2) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    ((p[0] - a[0] - t * dx).powi(2) + (p[1] - a[1] - t * dy).powi(2)).sqrt()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -52,6 +71,16 @@ mod tests {
             prop_assert!(got.dist2 <= best + 1e-12);
             prop_assert!(got.dist2.sqrt() >= best.sqrt() - 2.0 * h / n as f64 - 1e-12);
             prop_assert!(got.t.abs() <= h);
+        }
+
+        /// The endpoint form gives the same distance as the centre form.
+        #[test]
+        fn endpoint_form_agrees(px in -2.0..2.0f64, py in -2.0..2.0f64, a in 0.0..6.3f64, h in 0.0..1.0f64) {
+            let (c, u) = ([0.1, -0.2], [a.cos(), a.sin()]);
+            let centre = closest_point_on_segment([px, py], c, u, h).dist2.sqrt();
+            let ends = ([c[0] - h * u[0], c[1] - h * u[1]], [c[0] + h * u[0], c[1] + h * u[1]]);
+            let d = distance_point_segment([px, py], ends.0, ends.1);
+            prop_assert!((d - centre).abs() <= 1e-12, "endpoint form {} centre form {}", d, centre);
         }
     }
 }

@@ -1,15 +1,21 @@
-//! Closest points between two 2D segments.
+//! Segment–segment queries in 2D: closest points (centre form, the engine's
+//! contact geometry) and distance (endpoint form, the analysis' touching pairs).
 //!
-//! Behaviour: segments are given by centre, unit direction and half length
-//! (the rod backbone: half length = max(l − d0, 0)/2). The result is the pair
-//! of closest points and their separation. The algorithm is the clamped
-//! parametric one of Ericson, *Real-Time Collision Detection* §5.1.9, written
-//! in centre/half-length form so that zero-length backbones (disks) and
-//! parallel or collinear backbones need no special geometry: the parallel case
-//! picks the midpoint of the overlapping parameter interval, which makes the
-//! contact point (and therefore the torque) symmetric for side-by-side rods.
+//! Behaviour of [`closest_points_segment_segment`]: segments are given by
+//! centre, unit direction and half length (the rod backbone: half length =
+//! max(l − d0, 0)/2). The result is the pair of closest points and their
+//! separation. The algorithm is the clamped parametric one of Ericson,
+//! *Real-Time Collision Detection* §5.1.9, written in centre/half-length form
+//! so that zero-length backbones (disks) and parallel or collinear backbones
+//! need no special geometry: the parallel case picks the midpoint of the
+//! overlapping parameter interval, which makes the contact point (and
+//! therefore the torque) symmetric for side-by-side rods.
+//!
+//! Behaviour of [`distance_segment_segment`]: segments are given by their
+//! endpoints; 0 when they cross, otherwise the least endpoint-to-segment
+//! distance. The two do not agree bit for bit (crate documentation).
 
-use crate::{dot, sub, Vec2};
+use crate::{distance_point_segment, dot, sub, Vec2};
 
 /// Closest points between two segments.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -103,6 +109,45 @@ fn finish(c1: Vec2, u1: Vec2, c2: Vec2, u2: Vec2, s: f64, t: f64) -> SegmentClos
     SegmentClosest { p1, p2, s, t, dist2: dot(dv, dv) }
 }
 
+/// Shortest distance between segments [p0, p1] and [q0, q1] in the plane.
+///
+/// Exact: two segments that do not cross are closest at an endpoint of one of
+/// them, so the answer is 0 when they properly intersect and otherwise the
+/// minimum of the four endpoint-to-segment distances. Degenerate (zero-length)
+/// segments are points and need no special case. Not bit-identical to
+/// [`closest_points_segment_segment`] (see the crate documentation).
+///
+/// Example:
+/// ```
+/// use colony_geometry::distance_segment_segment;
+/// // Parallel unit segments one apart.
+/// let d = distance_segment_segment([0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]);
+/// assert!((d - 1.0).abs() < 1e-12);
+/// // Crossing segments.
+/// assert_eq!(distance_segment_segment([-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]), 0.0);
+/// ```
+#[inline]
+pub fn distance_segment_segment(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> f64 {
+    if segments_cross(p0, p1, q0, q1) {
+        return 0.0;
+    }
+    distance_point_segment(p0, q0, q1)
+        .min(distance_point_segment(p1, q0, q1))
+        .min(distance_point_segment(q0, p0, p1))
+        .min(distance_point_segment(q1, p0, p1))
+}
+
+/// True when the segments cross at a single interior point (strict sign
+/// changes); touching and collinear cases are left to the endpoint distances,
+/// which then give 0 anyway.
+#[inline]
+fn segments_cross(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2) -> bool {
+    let orient = |a: Vec2, b: Vec2, c: Vec2| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let (d1, d2) = (orient(q0, q1, p0), orient(q0, q1, p1));
+    let (d3, d4) = (orient(p0, p1, q0), orient(p0, p1, q1));
+    d1 * d2 < 0.0 && d3 * d4 < 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,5 +230,78 @@ mod tests {
         let c = closest_points_segment_segment([0.0, 1.0], [1.0, 0.0], 0.0, [0.0, 0.0], [1.0, 0.0], 2.0);
         assert!((c.dist2 - 1.0).abs() < 1e-12);
         assert_eq!(c.p2, [0.0, 0.0]);
+    }
+
+    /// Minimum over a dense sampling of both segments (endpoint form): an upper
+    /// bound on the true distance that converges to it from above as O(spacing).
+    fn sampled(p0: Vec2, p1: Vec2, q0: Vec2, q1: Vec2, m: usize) -> f64 {
+        let at = |a: Vec2, b: Vec2, t: f64| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        let mut best = f64::MAX;
+        for i in 0..=m {
+            let a = at(p0, p1, i as f64 / m as f64);
+            for j in 0..=m {
+                let b = at(q0, q1, j as f64 / m as f64);
+                best = best.min(((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt());
+            }
+        }
+        best
+    }
+
+    /// Endpoints of the centre-form segment (c, u, h).
+    fn ends(c: Vec2, u: Vec2, h: f64) -> (Vec2, Vec2) {
+        ([c[0] - h * u[0], c[1] - h * u[1]], [c[0] + h * u[0], c[1] + h * u[1]])
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(200) })]
+        #[test]
+        fn distance_segment_segment_matches_sampling(c in prop::array::uniform8(-2.0f64..2.0), degenerate in 0usize..3) {
+            let p0 = [c[0], c[1]];
+            let mut p1 = [c[2], c[3]];
+            let q0 = [c[4], c[5]];
+            let mut q1 = [c[6], c[7]];
+            if degenerate == 1 { p1 = p0; }
+            if degenerate == 2 { q1 = q0; p1 = [p0[0] + 1e-9, p0[1]]; }
+            let m = 400;
+            let d = distance_segment_segment(p0, p1, q0, q1);
+            let s = sampled(p0, p1, q0, q1, m);
+            // Sampling overestimates by at most half the larger sample spacing on each segment.
+            let lp = ((p1[0] - p0[0]).powi(2) + (p1[1] - p0[1]).powi(2)).sqrt();
+            let lq = ((q1[0] - q0[0]).powi(2) + (q1[1] - q0[1]).powi(2)).sqrt();
+            let slack = 0.5 * (lp + lq) / m as f64 + 1e-12;
+            prop_assert!(d <= s + 1e-12, "exact {d} above sampled {s}");
+            prop_assert!(s - d <= slack, "exact {d}, sampled {s}, slack {slack}");
+            prop_assert!((distance_segment_segment(q1, q0, p0, p1) - d).abs() < 1e-12, "not symmetric");
+        }
+
+        /// Away from near-parallel pairs the two forms give the same distance up to rounding.
+        #[test]
+        fn endpoint_and_centre_forms_agree(x1 in -1.0..1.0f64, y1 in -1.0..1.0f64, a1 in 0.0..6.3f64, h1 in 0.0..0.6f64,
+                                           x2 in -1.0..1.0f64, y2 in -1.0..1.0f64, a2 in 0.0..6.3f64, h2 in 0.0..0.6f64,
+                                           parallel in proptest::bool::weighted(0.2)) {
+            let a2 = if parallel { a1 + if x2 > 0.0 { 0.0 } else { std::f64::consts::PI } } else { a2 };
+            let (u1, u2) = ([a1.cos(), a1.sin()], [a2.cos(), a2.sin()]);
+            let centre = closest_points_segment_segment([x1, y1], u1, h1, [x2, y2], u2, h2).dist2.sqrt();
+            let (e1, e2) = (ends([x1, y1], u1, h1), ends([x2, y2], u2, h2));
+            let d = distance_segment_segment(e1.0, e1.1, e2.0, e2.1);
+            let near_parallel = !parallel && (1.0 - dot(u1, u2).powi(2)) < 1e-10;
+            prop_assume!(!near_parallel);
+            prop_assert!((d - centre).abs() <= 1e-12, "endpoint form {} centre form {}", d, centre);
+        }
+    }
+
+    /// The documented difference: for nearly parallel segments (|u1 × u2|² < 1e-12)
+    /// the centre form takes the middle of the overlap, which is off the crossing
+    /// point, while the endpoint form sees the crossing and returns 0.
+    #[test]
+    fn near_parallel_crossing() {
+        let angle = 1e-7f64;
+        let (c2, u2) = ([0.5, 0.0], [angle.cos(), angle.sin()]);
+        let centre = closest_points_segment_segment([0.0, 0.0], [1.0, 0.0], 1.0, c2, u2, 1.0);
+        let e2 = ends(c2, u2, 1.0);
+        assert_eq!(distance_segment_segment([-1.0, 0.0], [1.0, 0.0], e2.0, e2.1), 0.0);
+        // s = 0.25 (middle of the overlap [−0.5, 1]), t ≈ −0.25: |p1 − p2| ≈ 0.25·angle
+        assert!((centre.s - 0.25).abs() < 1e-12);
+        assert!((centre.dist2.sqrt() - 0.25 * angle).abs() < 1e-12 * angle);
     }
 }
