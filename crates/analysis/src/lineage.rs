@@ -12,29 +12,13 @@
 //! from its root (founders have depth 0).
 
 use crate::snapshot::Snapshot;
-use crate::table::{header, records, Cell, TableError};
+use crate::table::TableError;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// One row of the simulation's lineage CSV. Fields a rod table cannot give are `None`.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct LineageRecord {
-    pub cell_id: u64,
-    /// `None` for a founder.
-    pub parent_id: Option<u64>,
-    pub birth_time: Option<f64>,
-    /// `None` while the cell is alive.
-    pub division_time: Option<f64>,
-    pub generation: Option<u64>,
-    pub growth_rate: Option<f64>,
-}
-
-impl LineageRecord {
-    /// A record with only identity and parent.
-    pub fn new(cell_id: u64, parent_id: Option<u64>) -> Self {
-        LineageRecord { cell_id, parent_id, birth_time: None, division_time: None, generation: None, growth_rate: None }
-    }
-}
+/// One row of the simulation's lineage CSV (colony-format's row). Fields a rod table cannot
+/// give are `None`.
+pub use colony_format::LineageRow as LineageRecord;
 
 /// Why a lineage was rejected. `origin` is a file name or "rod table"; `line`
 /// is the 1-based CSV line when known.
@@ -249,41 +233,6 @@ pub fn read_lineage_csv(path: &Path) -> Result<Lineage, LineageError> {
 /// assert!(parse_lineage_csv("cell_id,parent_id\n1,7\n", "lineage.csv").is_err());
 /// ```
 pub fn parse_lineage_csv(text: &str, file: &str) -> Result<Lineage, LineageError> {
-    let mut recs = records(text);
-    let head = header(file, recs.next())?;
-    let need = |name: &str| {
-        head.find(name).ok_or_else(|| TableError::MissingColumn {
-            file: file.into(),
-            line: head.line,
-            column: name.into(),
-        })
-    };
-    let (cid, cpar) = (need("cell_id")?, need("parent_id")?);
-    let (cb, cd, cg, cr) =
-        (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
-    let mut out = Vec::new();
-    let mut lines = Vec::new();
-    for (line, fields) in recs {
-        if fields.len() != head.names.len() {
-            return Err(TableError::FieldCount {
-                file: file.into(),
-                line,
-                expected: head.names.len(),
-                found: fields.len(),
-            }
-            .into());
-        }
-        let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
-        let real = |c: Option<usize>| c.map(|c| cell(c).real_or_empty()).transpose().map(Option::flatten);
-        out.push(LineageRecord {
-            cell_id: cell(cid).uint()?,
-            parent_id: cell(cpar).uint_or_none()?,
-            birth_time: real(cb)?,
-            division_time: real(cd)?,
-            generation: cg.map(|c| cell(c).uint()).transpose()?,
-            growth_rate: real(cr)?,
-        });
-        lines.push(line);
-    }
+    let (out, lines) = colony_format::lineage::parse_csv(text, file)?;
     Lineage::from_records(out, MissingParents::Error, file, Some(&lines))
 }

@@ -130,7 +130,7 @@ pub fn write_outputs(a: &Analysis, out: &Path) -> Result<(), AnalyzeError> {
     write_file(&out.join("params.json"), |w| writeln!(w, "{params}"))?;
     let summary =
         serde_json::to_string_pretty(&Value::Object(summary(a))).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
-    write_file(&out.join("summary.json"), |w| writeln!(w, "{summary}"))
+    write_file(&out.join(colony_format::layout::SUMMARY), |w| writeln!(w, "{summary}"))
 }
 
 /// The histograms of one charge with their file-name stems (v·p only for +1/2).

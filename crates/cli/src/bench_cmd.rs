@@ -88,7 +88,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     p.validate().map_err(|e| crate::UsageError(e.to_string()))?;
     println!(
         "colony bench — {} — aspect ratio {a}, stiffness ratio {:e}",
-        colony_sim::run::output::rfc3339(std::time::SystemTime::now()),
+        colony_format::run_json::rfc3339(std::time::SystemTime::now()),
         p.stiffness_ratio
     );
     let mut srows = Vec::new();

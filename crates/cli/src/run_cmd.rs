@@ -5,8 +5,9 @@ use crate::progress::Reporter;
 use crate::UsageError;
 use anyhow::{Context, Result};
 use clap::{Arg, ArgAction, ArgMatches, Command};
+use colony_format::layout::{CHECKPOINT, RUN_FILES};
 use colony_sim::params::{Params, FIELDS};
-use colony_sim::run::{self, output};
+use colony_sim::run;
 use std::path::{Path, PathBuf};
 
 pub const DEFAULT_OUT: &str = "runs/default";
@@ -119,7 +120,6 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
 }
 
 fn prepare_out(out: &Path, force: bool) -> Result<()> {
-    let outputs = [output::TRAJECTORY, output::LINEAGE, output::RUN_JSON, output::CHECKPOINT, output::FAILURE_GSD];
     if out.exists() {
         if !out.is_dir() {
             return Err(UsageError(format!("--out {} exists and is not a directory", out.display())).into());
@@ -132,7 +132,7 @@ fn prepare_out(out: &Path, force: bool) -> Result<()> {
             ))
             .into());
         }
-        for f in outputs {
+        for f in RUN_FILES {
             let p = out.join(f);
             if p.exists() {
                 std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
@@ -153,11 +153,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         }
     };
     let summary = if let Some(dir) = m.get_one::<PathBuf>("resume") {
-        if !dir.join(output::CHECKPOINT).exists() {
+        if !dir.join(CHECKPOINT).exists() {
             return Err(UsageError(format!(
                 "--resume {}: no {} there (not a colony run directory?)",
                 dir.display(),
-                output::CHECKPOINT
+                CHECKPOINT
             ))
             .into());
         }

@@ -23,7 +23,18 @@ const RUNS: &[(&str, &[&str])] = &[
     ("explicit_single", &["--aspect-ratio", "5", "--max-cells", "100", "--frame-interval", "0.1", "--seed", "3"]),
     (
         "implicit_single",
-        &["--integrator", "implicit", "--aspect-ratio", "10", "--max-cells", "400", "--frame-interval", "0.1", "--seed", "2"],
+        &[
+            "--integrator",
+            "implicit",
+            "--aspect-ratio",
+            "10",
+            "--max-cells",
+            "400",
+            "--frame-interval",
+            "0.1",
+            "--seed",
+            "2",
+        ],
     ),
     (
         "explicit_plus",

@@ -87,7 +87,7 @@ fn table(rows: &[(String, String)]) -> String {
 
 fn params_rows(c: &RunContext) -> Vec<(String, String)> {
     let mut rows = vec![("directory".to_string(), c.run.dir.display().to_string())];
-    if let Some(j) = &c.run.run_json {
+    if let Some(j) = c.run.run_json.as_ref().map(|r| serde_json::to_value(r).expect("run.json serializes")) {
         for key in
             ["colony_version", "status", "stop_reason", "seed", "integrator", "wall_time_s", "steps", "divisions"]
         {

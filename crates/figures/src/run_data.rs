@@ -1,31 +1,28 @@
 //! A `colony run` directory read for figures: `trajectory.gsd` (frames on demand, so a
 //! 25,000-rod run with hundreds of frames is never all in memory), `lineage.csv`
 //! (optional: τ and alleles need it) and `run.json` (optional: parameters for labels).
-//!
-//! GSD layout (docs/GSD.md, hoomd schema): a rod at angle θ has orientation quaternion
-//! (cos θ/2, 0, 0, sin θ/2), so θ = 2·atan2(q_z, q_w); per-rod `log/particles/length`
-//! (tip to tip), `cell_id`, `parent_id` (−1 for a founder), `velocity` (N × 2) and the
-//! frame time `log/time`.
+//! Every file is read through colony-format (via colony-analysis's run reader), under the
+//! same validation as `colony analyze`.
 
 use crate::error::FiguresError;
 use colony_analysis::lineage::{read_lineage_csv, Lineage};
-use colony_analysis::{Rod, Snapshot};
-use colony_gsd::hoomd::{self, LogArray};
-use colony_gsd::GsdReader;
+use colony_analysis::run_dir::RunReader;
+use colony_analysis::Snapshot;
+use colony_format::{run_json, RunDir, RunJson};
 use std::path::{Path, PathBuf};
 
 /// One run directory, opened.
 pub struct RunData {
     pub dir: PathBuf,
     /// `run.json` when present.
-    pub run_json: Option<serde_json::Value>,
-    reader: GsdReader,
+    pub run_json: Option<RunJson>,
+    reader: RunReader,
     /// Time of each frame (l0/g); the frame index when a frame has no `log/time`.
     pub times: Vec<f64>,
     /// Number of rods in each frame.
     pub counts: Vec<usize>,
-    /// Rod diameter d0 (l0).
-    pub diameter: f64,
+    /// l0/d0: run.json's `aspect_ratio`, else 1/d0 of the first frame.
+    aspect_ratio: f64,
     lineage: Option<Lineage>,
     lineage_error: Option<String>,
 }
@@ -37,38 +34,24 @@ fn input(path: &Path, message: impl Into<String>) -> FiguresError {
 impl RunData {
     /// Open `dir`: it must hold `trajectory.gsd` with at least one frame.
     pub fn open(dir: &Path) -> Result<RunData, FiguresError> {
-        let gsd = dir.join("trajectory.gsd");
-        if !gsd.is_file() {
+        let run = RunDir::new(dir);
+        if !run.is_run() {
             return Err(FiguresError::Usage(format!(
-                "{} is not a colony run directory (no trajectory.gsd)",
-                dir.display()
+                "{} is not a colony run directory (no {})",
+                dir.display(),
+                colony_format::layout::TRAJECTORY
             )));
         }
-        let reader = GsdReader::open(&gsd)?;
+        let bad = |e: colony_analysis::run_dir::RunDirError| input(&run.trajectory(), e.to_string());
+        let reader = RunReader::open(dir).map_err(bad)?;
         let n = reader.frame_count();
-        if n == 0 {
-            return Err(input(&gsd, "the trajectory has no frames"));
-        }
-        let mut times = Vec::with_capacity(n as usize);
-        let mut counts = Vec::with_capacity(n as usize);
-        for k in 0..n {
-            let t = reader.read_chunk::<f64>(k, "log/time")?.and_then(|v| v.first().copied());
-            times.push(t.unwrap_or(k as f64));
-            let rows = reader
-                .find_chunk(k, "particles/position")
-                .or_else(|| reader.find_chunk(0, "particles/position"))
-                .map(|c| c.n as usize)
-                .unwrap_or(0);
-            counts.push(rows);
-        }
-        let run_json = match std::fs::read_to_string(dir.join("run.json")) {
-            Ok(text) => Some(
-                serde_json::from_str(&text)
-                    .map_err(|e| input(&dir.join("run.json"), format!("not valid JSON: {e}")))?,
-            ),
-            Err(_) => None,
+        let times = (0..n).map(|k| reader.time(k)).collect::<Result<Vec<_>, _>>().map_err(bad)?;
+        let counts = (0..n).map(|k| reader.particles(k)).collect::<Result<Vec<_>, _>>().map_err(bad)?;
+        let run_json = match run.run_json().is_file() {
+            true => Some(run_json::read(&run.run_json()).map_err(|e| input(&run.run_json(), e.to_string()))?),
+            false => None,
         };
-        let lin_path = dir.join("lineage.csv");
+        let lin_path = run.lineage();
         let (lineage, lineage_error) = if lin_path.is_file() {
             match read_lineage_csv(&lin_path) {
                 Ok(l) => (Some(l), None),
@@ -77,21 +60,12 @@ impl RunData {
         } else {
             (None, Some(format!("{} is missing", lin_path.display())))
         };
-        let diameter = run_json
-            .as_ref()
-            .and_then(|j: &serde_json::Value| j.pointer("/params/aspect_ratio")?.as_f64())
-            .filter(|a| *a >= 1.0)
-            .map(|a| 1.0 / a);
-        let mut run =
-            RunData { dir: dir.to_path_buf(), run_json, reader, times, counts, diameter: 0.1, lineage, lineage_error };
-        run.diameter = match diameter {
-            Some(d) => d,
-            None => {
-                let f = hoomd::read_frame(&run.reader, 0)?;
-                f.diameter.first().map(|&d| d as f64).filter(|d| *d > 0.0).unwrap_or(0.1)
-            }
+        let from_params = run_json.as_ref().and_then(|j| j.param("aspect_ratio")?.as_f64()).filter(|a| *a >= 1.0);
+        let aspect_ratio = match from_params {
+            Some(a) => a,
+            None => 1.0 / reader.snapshot(0).map_err(bad)?.diameter,
         };
-        Ok(run)
+        Ok(RunData { dir: dir.to_path_buf(), run_json, reader, times, counts, aspect_ratio, lineage, lineage_error })
     }
 
     pub fn frame_count(&self) -> usize {
@@ -99,11 +73,11 @@ impl RunData {
     }
     /// Aspect ratio l0/d0.
     pub fn aspect_ratio(&self) -> f64 {
-        1.0 / self.diameter
+        self.aspect_ratio
     }
     /// A parameter from run.json's `params` (e.g. "initial", "seed").
     pub fn param(&self, key: &str) -> Option<&serde_json::Value> {
-        self.run_json.as_ref()?.get("params")?.get(key)
+        self.run_json.as_ref()?.param(key)
     }
     /// The lineage, or a usage error saying why there is none.
     pub fn lineage(&self) -> Result<&Lineage, FiguresError> {
@@ -131,82 +105,12 @@ impl RunData {
 
     /// Frame `k` as an analysis snapshot.
     pub fn snapshot(&self, k: usize) -> Result<Snapshot, FiguresError> {
-        let f = hoomd::read_frame(&self.reader, k as u64)?;
-        let n = f.n();
-        let path = self.dir.join("trajectory.gsd");
-        let col = |name: &str| f.log_particles.iter().find(|(k, _)| k == name).map(|(_, a)| a);
-        let as_f64 = |a: &LogArray| -> Vec<f64> {
-            match a {
-                LogArray::F32 { data, .. } => data.iter().map(|&v| v as f64).collect(),
-                LogArray::F64 { data, .. } => data.clone(),
-                _ => Vec::new(),
-            }
-        };
-        let as_i64 = |a: &LogArray| -> Vec<i64> {
-            match a {
-                LogArray::I64 { data, .. } => data.clone(),
-                LogArray::I32 { data, .. } => data.iter().map(|&v| v as i64).collect(),
-                LogArray::U64 { data, .. } => data.iter().map(|&v| v as i64).collect(),
-                LogArray::U32 { data, .. } => data.iter().map(|&v| v as i64).collect(),
-                _ => Vec::new(),
-            }
-        };
-        let length = col("length").map(as_f64).unwrap_or_default();
-        let ids = col("cell_id").map(as_i64).unwrap_or_default();
-        let parents = col("parent_id").map(as_i64).unwrap_or_default();
-        let vel = col("velocity").map(as_f64).unwrap_or_default();
-        for (name, len, want) in [("length", length.len(), n), ("velocity", vel.len(), 2 * n)] {
-            if len != 0 && len != want {
-                return Err(input(&path, format!("frame {k}: log/particles/{name} has {len} values for {n} rods")));
-            }
-        }
-        let mut rods = Vec::with_capacity(n);
-        for i in 0..n {
-            let p = f.position[i];
-            let q = f.orientation.get(i).copied().unwrap_or([1.0, 0.0, 0.0, 0.0]);
-            let theta = 2.0 * (q[3] as f64).atan2(q[0] as f64);
-            let mut r = Rod::new(p[0] as f64, p[1] as f64, theta, length.get(i).copied().unwrap_or(1.0));
-            if !vel.is_empty() {
-                r.vx = vel[2 * i];
-                r.vy = vel[2 * i + 1];
-            }
-            r.id = ids.get(i).and_then(|&v| u64::try_from(v).ok());
-            r.parent = parents.get(i).and_then(|&v| u64::try_from(v).ok());
-            rods.push(r);
-        }
-        Ok(Snapshot::new(rods, self.diameter, self.times[k]))
+        self.reader.snapshot(k).map_err(|e| input(self.reader.path(), e.to_string()))
     }
 }
 
 /// How the command's DIR arguments are read: a run, several runs, or a sweep root whose
-/// runs lie in `tasks/*/run/`.
+/// runs lie in `tasks/*/run/` (colony-format's layout).
 pub fn discover_runs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FiguresError> {
-    let mut out = Vec::new();
-    for d in dirs {
-        if !d.is_dir() {
-            return Err(FiguresError::Usage(format!("{} is not a directory", d.display())));
-        }
-        if d.join("trajectory.gsd").is_file() {
-            out.push(d.clone());
-            continue;
-        }
-        let tasks = d.join("tasks");
-        let mut found: Vec<PathBuf> = match std::fs::read_dir(&tasks) {
-            Ok(rd) => rd
-                .filter_map(|e| e.ok())
-                .map(|e| e.path().join("run"))
-                .filter(|p| p.join("trajectory.gsd").is_file())
-                .collect(),
-            Err(_) => Vec::new(),
-        };
-        if found.is_empty() {
-            return Err(FiguresError::Usage(format!(
-                "{} holds neither a run (trajectory.gsd) nor a sweep (tasks/*/run/trajectory.gsd)",
-                d.display()
-            )));
-        }
-        found.sort();
-        out.extend(found);
-    }
-    Ok(out)
+    colony_format::layout::discover_runs(dirs).map_err(|e| FiguresError::Usage(e.to_string()))
 }

@@ -103,23 +103,23 @@ impl Lineage {
         self.records.push(rec);
     }
 
-    /// Write the lineage as CSV: `cell_id,parent_id,birth_time,division_time,generation,growth_rate`
-    /// (empty parent for founders, empty division time while alive). Floats use Rust's
-    /// shortest round-trip representation, so the file reproduces the values exactly.
-    pub fn write_csv<W: std::io::Write>(&self, mut w: W) -> std::io::Result<()> {
-        writeln!(w, "cell_id,parent_id,birth_time,division_time,generation,growth_rate")?;
-        for r in &self.records {
-            write!(w, "{},", r.id)?;
-            if let Some(p) = r.parent {
-                write!(w, "{p}")?;
-            }
-            write!(w, ",{:?},", r.birth_time)?;
-            if let Some(t) = r.division_time {
-                write!(w, "{t:?}")?;
-            }
-            writeln!(w, ",{},{:?}", r.generation, r.growth_rate)?;
+    /// Write the lineage as `lineage.csv` (colony-format's layout).
+    pub fn write_csv<W: std::io::Write>(&self, w: W) -> std::io::Result<()> {
+        colony_format::lineage::write_csv(w, self.records.iter().map(LineageRecord::row))
+    }
+}
+
+impl LineageRecord {
+    /// The record as a row of the lineage file.
+    pub fn row(&self) -> colony_format::LineageRow {
+        colony_format::LineageRow {
+            cell_id: self.id,
+            parent_id: self.parent,
+            birth_time: Some(self.birth_time),
+            division_time: self.division_time,
+            generation: Some(self.generation as u64),
+            growth_rate: Some(self.growth_rate),
         }
-        Ok(())
     }
 }
 

@@ -5,7 +5,8 @@ use crate::error::SweepError;
 use crate::fsutil::{create_dir_all, read_text, write_atomic};
 use crate::manifest::Manifest;
 use crate::plan::{expand, Task};
-use crate::task::{read_done, run_analysis, toml_to_json, Context, StageEnd, SUMMARY_FILE};
+use crate::task::task_run;
+use crate::task::{read_done, run_analysis, toml_to_json, Context, StageEnd};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -137,7 +138,7 @@ pub fn flatten_numeric(v: &serde_json::Value) -> BTreeMap<String, f64> {
 
 /// Reads one task's summary.
 pub fn read_summary(task: &Task) -> Result<RunRow, SweepError> {
-    let path = task.dir.join(SUMMARY_FILE);
+    let path = task_run(&task.dir).summary();
     let json: serde_json::Value = serde_json::from_str(&read_text(&path)?)
         .map_err(|e| SweepError::Json { path: path.clone(), message: e.to_string() })?;
     if !json.is_object() {
@@ -296,7 +297,7 @@ pub fn run_aggregate(ctx: &Context, m: &Manifest, analyze_missing: bool) -> Resu
             missing.push(task.index);
             continue;
         }
-        if !task.dir.join(SUMMARY_FILE).is_file() {
+        if !task_run(&task.dir).summary().is_file() {
             if !analyze_missing {
                 missing.push(task.index);
                 continue;

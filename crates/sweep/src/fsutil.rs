@@ -1,7 +1,6 @@
 //! Small file-system helpers: atomic writes and a content hash.
 
 use crate::error::SweepError;
-use std::io::Write;
 use std::path::Path;
 
 /// Writes `bytes` to `path` atomically: to a temporary file in the same directory, flushed to disk,
@@ -11,19 +10,7 @@ use std::path::Path;
 /// SIGKILL) sees either the old file, or no file, or the complete new one, never a partial one. This is
 /// what makes a completion marker trustworthy.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SweepError> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        SweepError::io("writing", path, e)
-    })
+    colony_format::fsutil::write_atomic_bytes(path, bytes).map_err(|e| SweepError::io("writing", path, e))
 }
 
 /// Reads a whole file as UTF-8 text, with the path in the error.
@@ -44,12 +31,7 @@ pub fn create_dir_all(path: &Path) -> Result<(), SweepError> {
 /// assert_eq!(colony_sweep::fnv1a_hex(b"a"), "af63dc4c8601ec8c");
 /// ```
 pub fn fnv1a_hex(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    colony_format::fsutil::fnv1a_hex(bytes)
 }
 
 #[cfg(test)]

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// File name of the lock inside a task directory.
-pub const LOCK_FILE: &str = "lock";
+pub const LOCK_FILE: &str = colony_format::layout::TASK_LOCK;
 
 /// Who holds a task.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

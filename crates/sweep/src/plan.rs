@@ -61,18 +61,13 @@ pub fn task(m: &Manifest, index: usize) -> Result<Task, SweepError> {
     for (k, v) in &params {
         set_dotted(&mut config, k, v.clone())?;
     }
-    let dir = m.root.join("tasks").join(format!("{index:0width$}", width = index_width(n)));
+    let dir = colony_format::layout::task_dir(&m.root, index, n);
     Ok(Task { index, params, config, dir })
 }
 
 /// All tasks in index order.
 pub fn expand(m: &Manifest) -> Result<Vec<Task>, SweepError> {
     (0..n_tasks(m)).map(|i| task(m, i)).collect()
-}
-
-/// Digits used for task directory names: at least 4, more for sweeps of 10,000 tasks or more.
-fn index_width(n: usize) -> usize {
-    n.saturating_sub(1).to_string().len().max(4)
 }
 
 /// A value as shown in tables and CSV: strings bare, everything else as TOML writes it.

@@ -25,22 +25,23 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use colony_format::layout;
 /// Config file of a task.
-pub const CONFIG_FILE: &str = "config.toml";
+pub const CONFIG_FILE: &str = layout::TASK_CONFIG;
 /// Log file of a task.
-pub const LOG_FILE: &str = "log.txt";
+pub const LOG_FILE: &str = layout::TASK_LOG;
 /// Completion marker.
-pub const DONE_FILE: &str = "done.json";
+pub const DONE_FILE: &str = layout::TASK_DONE;
 /// Failure marker.
-pub const FAILED_FILE: &str = "failed.json";
+pub const FAILED_FILE: &str = layout::TASK_FAILED;
 /// `colony run --out` directory, relative to the task directory.
-pub const RUN_DIR: &str = "run";
+pub const RUN_DIR: &str = layout::TASK_RUN;
 /// Files `colony run` must have produced for the task to count as complete.
-pub const RUN_OUTPUTS: [&str; 3] = ["run.json", "trajectory.gsd", "lineage.csv"];
-/// `colony analyze --out` directory, relative to the task directory.
-pub const ANALYSIS_DIR: &str = "run/analysis";
-/// The per-run measures written by `colony analyze`, relative to the task directory.
-pub const SUMMARY_FILE: &str = "run/analysis/summary.json";
+pub const RUN_OUTPUTS: [&str; 3] = layout::RUN_OUTPUTS;
+/// The run directory of the task in `task_dir` (its analysis and summary.json inside).
+pub fn task_run(task_dir: &Path) -> layout::RunDir {
+    layout::RunDir::new(task_dir.join(RUN_DIR))
+}
 
 /// How tasks are executed: which `colony` binary runs colonies, and which command line re-enters the
 /// sweep (used in generated SLURM scripts as `<driver...> task MANIFEST --index I`).
@@ -289,15 +290,15 @@ pub enum StageEnd {
 /// the task's log, and checks that `summary.json` exists.
 pub fn run_analysis(ctx: &Context, task: &Task) -> Result<StageEnd, SweepError> {
     let run_dir = task.dir.join(RUN_DIR);
-    let analysis = task.dir.join(ANALYSIS_DIR);
+    let analysis = task_run(&task.dir).analysis();
     let _ = std::fs::remove_dir_all(&analysis);
     let args: Vec<OsString> = vec!["analyze".into(), run_dir.into(), "--out".into(), analysis.into()];
     Ok(match stage(ctx, &task.dir.join(LOG_FILE), &args)? {
         ChildEnd::Stopped => StageEnd::Stopped,
         ChildEnd::Exited(s) if !s.success() => StageEnd::Failed { stage: "analyze".into(), reason: describe(&s) },
-        ChildEnd::Exited(_) if !task.dir.join(SUMMARY_FILE).is_file() => StageEnd::Failed {
+        ChildEnd::Exited(_) if !task_run(&task.dir).summary().is_file() => StageEnd::Failed {
             stage: "outputs".into(),
-            reason: format!("colony analyze exited 0 but {} is missing", task.dir.join(SUMMARY_FILE).display()),
+            reason: format!("colony analyze exited 0 but {} is missing", task_run(&task.dir).summary().display()),
         },
         ChildEnd::Exited(_) => StageEnd::Ok,
     })

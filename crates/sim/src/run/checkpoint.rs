@@ -13,10 +13,6 @@ use crate::simulation::Stats;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"COLONYCK";
-/// 2: State gained `step_scale` (the implicit step control).
-const FORMAT: u32 = 2;
-
 /// Everything a resumed run needs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
@@ -51,41 +47,40 @@ impl Checkpoint {
     }
 }
 
-/// A checkpoint that cannot be read.
+/// A checkpoint that cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
-    #[error("cannot read checkpoint {path}: {source}")]
-    Io { path: String, source: std::io::Error },
-    #[error("{path} is not a colony checkpoint (or was written by an incompatible version): {what}")]
-    Format { path: String, what: String },
+    #[error(transparent)]
+    Envelope(#[from] colony_format::CheckpointError),
+    #[error("{path}: the checkpoint's state cannot be decoded: {what}")]
+    Body { path: String, what: String },
+    #[error("{path}: {what}")]
+    Mismatch { path: String, what: String },
 }
 
-/// Write atomically (temporary file, sync, rename).
+/// Write atomically (temporary file, sync, rename), in colony-format's envelope.
 pub fn save(path: &Path, ck: &Checkpoint) -> std::io::Result<()> {
     let body = bincode::serialize(ck).map_err(|e| std::io::Error::other(e.to_string()))?;
-    super::output::write_atomic(path, |w| {
-        use std::io::Write;
-        w.write_all(MAGIC)?;
-        w.write_all(&FORMAT.to_le_bytes())?;
-        w.write_all(&(body.len() as u64).to_le_bytes())?;
-        w.write_all(&body)
-    })
+    colony_format::checkpoint::save(path, &params_hash(&ck.params), &body)
 }
 
+/// Read and verify: the envelope (format, length, checksum), then that the state's parameter
+/// table is the one the envelope names.
 pub fn load(path: &Path) -> Result<Checkpoint, CheckpointError> {
+    let env = colony_format::checkpoint::load(path)?;
     let ps = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| CheckpointError::Io { path: ps.clone(), source: e })?;
-    let fmt = |what: &str| CheckpointError::Format { path: ps.clone(), what: what.to_string() };
-    if bytes.len() < 20 || &bytes[..8] != MAGIC {
-        return Err(fmt("bad magic"));
+    let ck: Checkpoint =
+        bincode::deserialize(&env.body).map_err(|e| CheckpointError::Body { path: ps.clone(), what: e.to_string() })?;
+    if params_hash(&ck.params) != env.params_hash {
+        return Err(CheckpointError::Mismatch {
+            path: ps,
+            what: "the state's parameters do not match the checkpoint's parameter hash".into(),
+        });
     }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-    if version != FORMAT {
-        return Err(fmt(&format!("format {version}, expected {FORMAT}")));
-    }
-    let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap()) as usize;
-    if bytes.len() != 20 + len {
-        return Err(fmt("truncated"));
-    }
-    bincode::deserialize(&bytes[20..]).map_err(|e| fmt(&e.to_string()))
+    Ok(ck)
+}
+
+/// The parameter hash of run.json and the checkpoint envelope.
+pub fn params_hash(p: &Params) -> String {
+    colony_format::run_json::params_hash(p)
 }

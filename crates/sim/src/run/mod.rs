@@ -16,10 +16,11 @@ use crate::initial::InitialError;
 use crate::params::Params;
 use crate::simulation::{SimError, Simulation};
 use checkpoint::{Checkpoint, CheckpointError};
-use colony_gsd::hoomd;
+use colony_format::fsutil::write_atomic;
+use colony_format::layout::{CHECKPOINT, FAILURE_GSD, LINEAGE, RUN_JSON, TRAJECTORY};
+use colony_format::run_json::{self, rfc3339, RunJson, RunStatus, RUN_JSON_FORMAT};
+use colony_format::trajectory;
 use colony_gsd::{GsdError, GsdWriter};
-use output::*;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
 
@@ -58,29 +59,8 @@ pub struct Progress {
     pub last_dt: f64,
 }
 
-/// The end of a run, as written to run.json.
-#[derive(Clone, Debug, Serialize)]
-pub struct RunSummary {
-    pub colony_version: &'static str,
-    pub status: &'static str,
-    pub stop_reason: String,
-    pub params: Params,
-    pub seed: u64,
-    pub integrator: &'static str,
-    pub threads: usize,
-    pub start_time: String,
-    pub end_time: String,
-    pub wall_time_s: f64,
-    pub steps: u64,
-    pub cells: usize,
-    pub cells_ever: u64,
-    pub time: f64,
-    pub frames: u64,
-    pub divisions: u64,
-    pub neighbor_rebuilds: u64,
-    pub pair_evaluations: u64,
-    pub error: Option<String>,
-}
+/// The end of a run, as written to run.json (colony-format's typed run.json).
+pub type RunSummary = RunJson<Params>;
 
 struct Driver<'p> {
     sim: Simulation,
@@ -105,12 +85,7 @@ pub fn start(
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<RunSummary, RunError> {
     let gsd_path = out.join(TRAJECTORY);
-    let gsd = GsdWriter::create(
-        &gsd_path,
-        &format!("colony {}", env!("CARGO_PKG_VERSION")),
-        hoomd::SCHEMA,
-        hoomd::SCHEMA_VERSION,
-    )?;
+    let gsd = trajectory::create(&gsd_path, &format!("colony {}", env!("CARGO_PKG_VERSION")))?;
     let sim = Simulation::new(params, state);
     let d = Driver {
         sim,
@@ -129,7 +104,26 @@ pub fn start(
 
 /// Continue the run in `out` from its checkpoint. A complete run is left as it is.
 pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
-    let ck = checkpoint::load(&out.join(CHECKPOINT))?;
+    let ck_path = out.join(CHECKPOINT);
+    let ck = checkpoint::load(&ck_path)?;
+    let recorded = run_json::read::<Params>(&out.join(RUN_JSON)).ok();
+    if let Some(hash) = recorded.as_ref().and_then(|r| r.params_hash.as_ref()) {
+        if *hash != checkpoint::params_hash(&ck.params) {
+            return Err(CheckpointError::Mismatch {
+                path: ck_path.display().to_string(),
+                what: format!(
+                    "its parameters are not those of {RUN_JSON} in the same directory (copied from another run?)"
+                ),
+            }
+            .into());
+        }
+    }
+    if ck.complete {
+        // nothing to do, and nothing is rewritten
+        if let Some(r) = recorded.filter(|r| r.status == RunStatus::Complete) {
+            return Ok(RunSummary { stop_reason: "already complete".into(), ..r });
+        }
+    }
     let gsd_path = out.join(TRAJECTORY);
     colony_gsd::truncate_frames(&gsd_path, ck.frames_written)?;
     let gsd = GsdWriter::open_append(&gsd_path)?;
@@ -149,7 +143,7 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         progress,
     };
     if ck.complete {
-        return Ok(d.summary("complete", "already complete".into(), None));
+        return Ok(d.summary(RunStatus::Complete, "already complete".into(), None));
     }
     d.run(false)
 }
@@ -226,7 +220,7 @@ impl Driver<'_> {
             self.report();
         }
         let reason = self.done().unwrap_or_default();
-        Ok(self.summary("complete", reason, None))
+        Ok(self.summary(RunStatus::Complete, reason, None))
     }
 
     /// Rebuild the list (canonical memory order), check the state, commit a frame.
@@ -235,8 +229,8 @@ impl Driver<'_> {
         if let Err(e) = self.sim.refresh() {
             return Err(self.fail(e));
         }
-        let f = output::hoomd_frame(&self.sim.state, &self.sim.params);
-        hoomd::write_frame(&mut self.gsd, &f, self.frames_written == 0)?;
+        let f = output::cell_frame(&self.sim.state, &self.sim.params);
+        trajectory::write_frame(&mut self.gsd, &f, self.frames_written == 0)?;
         self.frames_written += 1;
         Ok(())
     }
@@ -260,44 +254,45 @@ impl Driver<'_> {
         };
         let ckp = self.out.join(CHECKPOINT);
         checkpoint::save(&ckp, &ck).map_err(io_err(&ckp))?;
-        let (status, reason) =
-            if complete { ("complete", self.done().unwrap_or_default()) } else { ("running", String::new()) };
+        let (status, reason) = if complete {
+            (RunStatus::Complete, self.done().unwrap_or_default())
+        } else {
+            (RunStatus::Running, String::new())
+        };
         self.write_run_json(&self.summary(status, reason, None))
     }
 
     fn write_run_json(&self, s: &RunSummary) -> Result<(), RunError> {
         let p = self.out.join(RUN_JSON);
-        write_atomic(&p, |w| {
-            serde_json::to_writer_pretty(&mut *w, s).map_err(std::io::Error::other)?;
-            use std::io::Write;
-            writeln!(w)
-        })
-        .map_err(io_err(&p))
+        run_json::write(&p, s).map_err(io_err(&p))
     }
 
     /// Record a numerical failure: failure.gsd holds the failing state, run.json the error.
     fn fail(&mut self, e: SimError) -> RunError {
         let fpath = self.out.join(FAILURE_GSD);
-        if let Ok(mut w) = GsdWriter::create(&fpath, "colony failure dump", hoomd::SCHEMA, hoomd::SCHEMA_VERSION) {
-            let _ = hoomd::write_frame(&mut w, &output::hoomd_frame(&self.sim.state, &self.sim.params), true);
+        if let Ok(mut w) = trajectory::create(&fpath, "colony failure dump") {
+            let _ = trajectory::write_frame(&mut w, &output::cell_frame(&self.sim.state, &self.sim.params), true);
         }
-        let s = self.summary("failed", "numerical failure".into(), Some(e.to_string()));
+        let s = self.summary(RunStatus::Failed, "numerical failure".into(), Some(e.to_string()));
         let _ = self.write_run_json(&s);
         RunError::Sim(e)
     }
 
-    fn summary(&self, status: &'static str, stop_reason: String, error: Option<String>) -> RunSummary {
+    fn summary(&self, status: RunStatus, stop_reason: String, error: Option<String>) -> RunSummary {
         let st = &self.sim.stats;
         RunSummary {
-            colony_version: env!("CARGO_PKG_VERSION"),
+            format_version: RUN_JSON_FORMAT,
+            colony_version: env!("CARGO_PKG_VERSION").into(),
             status,
             stop_reason,
             params: self.sim.params.clone(),
+            params_hash: Some(checkpoint::params_hash(&self.sim.params)),
             seed: self.sim.params.seed,
             integrator: match self.sim.params.integrator {
                 crate::params::IntegratorKind::Explicit => "explicit",
                 crate::params::IntegratorKind::Implicit => "implicit",
-            },
+            }
+            .into(),
             threads: rayon::current_num_threads(),
             start_time: self.start_time.clone(),
             end_time: rfc3339(SystemTime::now()),

@@ -1,0 +1,155 @@
+//! `lineage.csv`: every cell ever born, one row each.
+//!
+//! Header `cell_id,parent_id,birth_time,division_time,generation,growth_rate`; `parent_id`
+//! empty for a founder, `division_time` empty while the cell lives. Reals are written in
+//! Rust's shortest round-trip form, so the file reproduces the engine's f64 values exactly.
+//! The reader accepts the columns in any order and ignores extra ones; `cell_id` and
+//! `parent_id` are required, the others optional (a lineage from elsewhere may lack them).
+
+use crate::csv::{header, records, Cell, TableError};
+use std::io::Write;
+use std::path::Path;
+
+/// The header the engine writes.
+pub const HEADER: &str = "cell_id,parent_id,birth_time,division_time,generation,growth_rate";
+
+/// One cell of the lineage. Fields a source cannot give are `None`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LineageRow {
+    pub cell_id: u64,
+    /// `None` for a founder.
+    pub parent_id: Option<u64>,
+    pub birth_time: Option<f64>,
+    /// `None` while the cell is alive.
+    pub division_time: Option<f64>,
+    /// Divisions since the founder (founders: 0).
+    pub generation: Option<u64>,
+    pub growth_rate: Option<f64>,
+}
+
+impl LineageRow {
+    /// A row with only identity and parent.
+    pub fn new(cell_id: u64, parent_id: Option<u64>) -> Self {
+        LineageRow { cell_id, parent_id, birth_time: None, division_time: None, generation: None, growth_rate: None }
+    }
+}
+
+/// Writes the rows as `lineage.csv` (an absent optional value is an empty field).
+pub fn write_csv<W: Write>(mut w: W, rows: impl IntoIterator<Item = LineageRow>) -> std::io::Result<()> {
+    writeln!(w, "{HEADER}")?;
+    for r in rows {
+        write!(w, "{},", r.cell_id)?;
+        if let Some(p) = r.parent_id {
+            write!(w, "{p}")?;
+        }
+        write!(w, ",")?;
+        if let Some(t) = r.birth_time {
+            write!(w, "{t:?}")?;
+        }
+        write!(w, ",")?;
+        if let Some(t) = r.division_time {
+            write!(w, "{t:?}")?;
+        }
+        write!(w, ",")?;
+        if let Some(g) = r.generation {
+            write!(w, "{g}")?;
+        }
+        write!(w, ",")?;
+        if let Some(g) = r.growth_rate {
+            write!(w, "{g:?}")?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+/// The rows of a lineage file and the 1-based line of each (for error messages).
+pub fn read_csv(path: &Path) -> Result<(Vec<LineageRow>, Vec<usize>), TableError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| TableError::Io { file: file.clone(), source })?;
+    parse_csv(&text, &file)
+}
+
+/// [`read_csv`] of text; `file` names it in errors. A header without rows is an empty lineage.
+pub fn parse_csv(text: &str, file: &str) -> Result<(Vec<LineageRow>, Vec<usize>), TableError> {
+    let mut recs = records(text);
+    let head = header(file, recs.next())?;
+    let need = |name: &str| {
+        head.find(name).ok_or_else(|| TableError::MissingColumn {
+            file: file.into(),
+            line: head.line,
+            column: name.into(),
+        })
+    };
+    let (cid, cpar) = (need("cell_id")?, need("parent_id")?);
+    let (cb, cd, cg, cr) =
+        (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
+    let mut out = Vec::new();
+    let mut lines = Vec::new();
+    for (line, fields) in recs {
+        if fields.len() != head.names.len() {
+            return Err(TableError::FieldCount {
+                file: file.into(),
+                line,
+                expected: head.names.len(),
+                found: fields.len(),
+            });
+        }
+        let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
+        let real = |c: Option<usize>| c.map(|c| cell(c).real_or_empty()).transpose().map(Option::flatten);
+        out.push(LineageRow {
+            cell_id: cell(cid).uint()?,
+            parent_id: cell(cpar).uint_or_none()?,
+            birth_time: real(cb)?,
+            division_time: real(cd)?,
+            generation: cg.map(|c| cell(c).uint()).transpose()?,
+            growth_rate: real(cr)?,
+        });
+        lines.push(line);
+    }
+    Ok((out, lines))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(id: u64, parent: Option<u64>, birth: f64, div: Option<f64>, gen: u64, g: f64) -> LineageRow {
+        LineageRow {
+            cell_id: id,
+            parent_id: parent,
+            birth_time: Some(birth),
+            division_time: div,
+            generation: Some(gen),
+            growth_rate: Some(g),
+        }
+    }
+
+    #[test]
+    fn writes_the_documented_layout_and_reads_it_back_exactly() {
+        let rows = vec![row(0, None, 0.0, Some(0.7312), 0, 1.0 / 3.0), row(1, Some(0), 0.7312, None, 1, 0.1 + 0.2)];
+        let mut buf = Vec::new();
+        write_csv(&mut buf, rows.clone()).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        assert_eq!(text, format!("{HEADER}\n0,,0.0,0.7312,0,0.3333333333333333\n1,0,0.7312,,1,0.30000000000000004\n"));
+        let (back, lines) = parse_csv(&text, "lineage.csv").unwrap();
+        assert_eq!(back, rows);
+        assert_eq!(lines, vec![2, 3]);
+    }
+
+    #[test]
+    fn columns_in_any_order_extra_ignored_optional_missing() {
+        let (rows, _) = parse_csv("parent_id,extra,cell_id\n,x,4\n4,y,5\n", "l.csv").unwrap();
+        assert_eq!(rows, vec![LineageRow::new(4, None), LineageRow::new(5, Some(4))]);
+    }
+
+    #[test]
+    fn bad_input_names_file_line_and_column() {
+        let e = parse_csv("cell_id,parent_id\n0,\nx,0\n", "l.csv").unwrap_err().to_string();
+        assert!(e.contains("l.csv") && e.contains("line 3") && e.contains("cell_id"), "{e}");
+        let e = parse_csv("cell_id\n0\n", "l.csv").unwrap_err().to_string();
+        assert!(e.contains("parent_id"), "{e}");
+        let e = parse_csv("cell_id,parent_id,birth_time\n0,,nan\n", "l.csv").unwrap_err().to_string();
+        assert!(e.contains("not finite"), "{e}");
+    }
+}
