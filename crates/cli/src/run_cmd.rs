@@ -161,7 +161,11 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
             ))
             .into());
         }
-        run::resume(dir, &mut cb)?
+        // a checkpoint that fails its checks is bad input: the user named it
+        run::resume(dir, &mut cb).map_err(|e| match e {
+            run::RunError::Checkpoint(_) => anyhow::Error::new(UsageError(e.to_string())),
+            e => anyhow::Error::new(e),
+        })?
     } else {
         let params = params_from(m)?;
         // build the initial condition before touching the file system: a bad CSV writes nothing

@@ -101,7 +101,7 @@ fn params_rows(c: &RunContext) -> Vec<(String, String)> {
             }
         }
     } else {
-        rows.push(("run.json".into(), "missing".into()));
+        rows.push((colony_format::layout::RUN_JSON.into(), "missing".into()));
     }
     rows
 }

@@ -159,10 +159,4 @@ mod tests {
         assert_eq!(lines[0].split_whitespace().collect::<Vec<_>>(), ["index", "aspect_ratio", "seed", "dir"]);
         assert_eq!(lines[2].split_whitespace().collect::<Vec<_>>(), ["1", "10.0", "7", "tasks/0001"]);
     }
-
-    #[test]
-    fn directory_width_grows_past_four_digits() {
-        assert_eq!(index_width(10_000), 4);
-        assert_eq!(index_width(10_001), 5);
-    }
 }

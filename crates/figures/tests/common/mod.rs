@@ -86,10 +86,31 @@ pub fn write_run(dir: &Path, ar: f64) {
     }
     drop(w);
     std::fs::write(dir.join("lineage.csv"), lineage).unwrap();
-    let json = format!(
-        "{{\"status\":\"complete\",\"seed\":1,\"params\":{{\"aspect_ratio\":{ar},\"seed\":1,\"initial\":\"single\"}}}}"
-    );
-    std::fs::write(dir.join("run.json"), json).unwrap();
+    let params = serde_json::json!({ "aspect_ratio": ar, "seed": 1, "initial": "single" });
+    let run = colony_format::RunJson {
+        format_version: colony_format::RUN_JSON_FORMAT,
+        colony_version: "test".into(),
+        status: colony_format::run_json::RunStatus::Complete,
+        stop_reason: "synthetic".into(),
+        params_hash: Some(colony_format::run_json::params_hash(&params)),
+        params,
+        seed: 1,
+        integrator: "explicit".into(),
+        threads: 1,
+        start_time: String::new(),
+        end_time: String::new(),
+        wall_time_s: 0.0,
+        steps: 0,
+        cells: 0,
+        cells_ever: 0,
+        time: 0.0,
+        frames: FRAMES as u64,
+        divisions: 0,
+        neighbor_rebuilds: 0,
+        pair_evaluations: 0,
+        error: None,
+    };
+    colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
 }
 
 /// Width, height and pixels per metre (pHYs) of a PNG, decoding every pixel.
