@@ -87,7 +87,7 @@ fn table(rows: &[(String, String)]) -> String {
 
 fn params_rows(c: &RunContext) -> Vec<(String, String)> {
     let mut rows = vec![("directory".to_string(), c.run.dir.display().to_string())];
-    if let Some(j) = &c.run.run_json {
+    if let Some(j) = c.run.run_json.as_ref().map(|r| serde_json::to_value(r).expect("run.json serializes")) {
         for key in
             ["colony_version", "status", "stop_reason", "seed", "integrator", "wall_time_s", "steps", "divisions"]
         {
@@ -101,7 +101,7 @@ fn params_rows(c: &RunContext) -> Vec<(String, String)> {
             }
         }
     } else {
-        rows.push(("run.json".into(), "missing".into()));
+        rows.push((colony_format::layout::RUN_JSON.into(), "missing".into()));
     }
     rows
 }
