@@ -147,7 +147,7 @@ pub fn decode(f: &HoomdFrame, path: &Path, frame: u64) -> Result<CellFrame, Fram
     out.x.reserve(n);
     out.y.reserve(n);
     out.theta.reserve(n);
-    for i in 0..n {
+    for (i, &l) in length.iter().enumerate() {
         let [x, y, _] = f.position[i];
         let [w, _, _, z] = f.orientation[i];
         let (x, y) = (x as f64, y as f64);
@@ -157,7 +157,6 @@ pub fn decode(f: &HoomdFrame, path: &Path, frame: u64) -> Result<CellFrame, Fram
         if !(w.is_finite() && z.is_finite()) || (w == 0.0 && z == 0.0) {
             return Err(bad("particles/orientation", i, format!("(w, z) = ({w}, {z}) is not a rotation about z")));
         }
-        let l = length[i];
         if !(l.is_finite() && l > 0.0) {
             return Err(bad("log/particles/length", i, format!("{l} must be finite and > 0")));
         }

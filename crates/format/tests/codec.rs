@@ -109,7 +109,8 @@ fn set_log(h: &mut colony_gsd::hoomd::HoomdFrame, name: &str, a: LogArray) {
 fn damage_is_an_error_naming_the_chunk_and_particle() {
     let f = frame(4, 1.0);
     let err = |h: &colony_gsd::hoomd::HoomdFrame| decode(h, Path::new("runs/x/trajectory.gsd"), 7).unwrap_err();
-    let cases: Vec<(Box<dyn Fn(&mut colony_gsd::hoomd::HoomdFrame)>, &str)> = vec![
+    type Damage = Box<dyn Fn(&mut colony_gsd::hoomd::HoomdFrame)>;
+    let cases: Vec<(Damage, &str)> = vec![
         (Box::new(|h| h.log_particles.retain(|(k, _)| k != "length")), "chunk `log/particles/length` is missing"),
         (Box::new(|h| h.position[2][0] = f32::NAN), "chunk `particles/position`, particle 2"),
         (Box::new(|h| h.orientation[1] = [0.0; 4]), "chunk `particles/orientation`, particle 1"),
