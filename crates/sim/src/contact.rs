@@ -15,6 +15,26 @@
 //! explicit integrator's stability bound.
 
 use crate::geometry::{closest_points_segment_segment, cross, Vec2};
+use crate::params::Params;
+
+/// The constants of the contact law: the diameter, the Hertz prefactor and the blend
+/// angle of the smoothed torque.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactLaw {
+    pub d0: f64,
+    /// F0·√d0
+    pub f0_sqrt_d0: f64,
+    /// blend angle φ_c of the smoothed torque ([`crate::contact_smoothed`]); 0 = the seed's point law
+    pub phi_c: f64,
+}
+
+impl ContactLaw {
+    /// The law a run's parameters give.
+    pub fn of(params: &Params) -> ContactLaw {
+        let d0 = params.diameter();
+        ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt(), phi_c: params.blend_angle() }
+    }
+}
 
 /// A rod as the contact law sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]

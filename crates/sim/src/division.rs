@@ -1,6 +1,5 @@
-//! Growth and division.
+//! Division (growth is [`crate::growth`]'s).
 //!
-//! Growth: dl_i/dt = g_i, with g_i ~ U[g/2, 3g/2] drawn once per newborn cell.
 //! Division: a cell with l_i ≥ l0 is replaced by two daughters of length l_i/2
 //! (= l0/2 up to the overshoot g_i·Δt of the last step; halving l_i rather than
 //! setting l0/2 conserves total length exactly) centred at r_i ∓ (l_i/4)·e_i,
@@ -8,28 +7,16 @@
 //! Cells divide in increasing id order, so daughter ids are deterministic.
 
 use crate::colony::{LineageRecord, State};
+use crate::growth::newborn_growth_rate;
 use crate::params::Params;
 use crate::rng::{uniform, Purpose};
 
 /// The division length l0 (the unit of length).
 pub const L0: f64 = 1.0;
 
-/// Growth rate of a newborn cell: g·(1/2 + U), U ~ U[0,1), g = 1.
-pub fn newborn_growth_rate(seed: u64, id: u64) -> f64 {
-    0.5 + uniform(seed, id, Purpose::GrowthRate, 0)
-}
-
 /// Orientation perturbation of a newborn cell: η·(2U − 1).
 pub fn newborn_angle_kick(seed: u64, id: u64, noise: f64) -> f64 {
     noise * (2.0 * uniform(seed, id, Purpose::DivisionAngle, 0) - 1.0)
-}
-
-/// Advance every length by g_i·dt.
-pub fn grow(state: &mut State, dt: f64) {
-    let c = &mut state.colony;
-    for (l, g) in c.length.iter_mut().zip(&c.growth_rate) {
-        *l += g * dt;
-    }
 }
 
 /// Divide every cell with l ≥ l0. Returns the indices of the cells that divided (each
@@ -135,15 +122,6 @@ mod tests {
     }
 
     #[test]
-    fn growth_rates_are_uniform_on_half_to_three_halves() {
-        let n = 50_000;
-        let g: Vec<f64> = (0..n).map(|id| newborn_growth_rate(9, id)).collect();
-        assert!(g.iter().all(|&v| (0.5..1.5).contains(&v)));
-        let mean = g.iter().sum::<f64>() / n as f64;
-        assert!((mean - 1.0).abs() < 4.0 * (1.0f64 / 12.0).sqrt() / (n as f64).sqrt());
-    }
-
-    #[test]
     fn angle_kicks_are_bounded_by_the_noise() {
         let k: Vec<f64> = (0..10_000).map(|id| newborn_angle_kick(1, id, 0.05)).collect();
         assert!(k.iter().all(|v| v.abs() <= 0.05));
@@ -155,6 +133,7 @@ mod tests {
 mod growth_law_tests {
     use super::*;
     use crate::colony::State;
+    use crate::growth::grow;
 
     /// Root of the Euler–Lotka equation 2·E[exp(−λT)] = 1 for lifetimes T = (l0/2)/g,
     /// g ~ U[1/2, 3/2]: ∫_{1/2}^{3/2} exp(−λ/(2g)) dg = 1/2 (Simpson, bisection).
@@ -205,7 +184,7 @@ mod growth_law_tests {
         let mut samples = Vec::new();
         let mut s_state: &mut State = &mut s;
         while s_state.colony.len() < 200_000 {
-            grow(s_state, dt);
+            grow(&mut s_state.colony, dt);
             s_state.time += dt;
             divide_ready(s_state, &p);
             let n = s_state.colony.len();

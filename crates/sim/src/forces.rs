@@ -6,9 +6,10 @@
 //! sum has a fixed order, so the result is bit-identical for any thread count.
 
 use crate::colony::Colony;
-use crate::contact::{hertz_contact, Contact, RodGeom};
+use crate::contact::{hertz_contact, Contact, ContactLaw, RodGeom};
 use crate::contact_smoothed::smoothed_contact;
 use crate::neighbor::VerletList;
+use crate::parallel::MIN_CHUNK;
 use rayon::prelude::*;
 
 /// Forces, torques and the quantities the integrators need, per cell.
@@ -27,19 +28,6 @@ pub struct Forces {
     pub contacts: usize,
     pairs: Vec<Contact>,
     geom: Vec<RodGeom>,
-}
-
-/// Smallest chunk a parallel loop is split into: below this, thread hand-offs cost more than they save.
-pub const MIN_CHUNK: usize = 4096;
-
-/// Physical constants the contact law needs.
-#[derive(Clone, Copy, Debug)]
-pub struct ContactLaw {
-    pub d0: f64,
-    /// F0·√d0
-    pub f0_sqrt_d0: f64,
-    /// blend angle φ_c of the smoothed torque ([`crate::contact_smoothed`]); 0 = the seed's point law
-    pub phi_c: f64,
 }
 
 impl Forces {

@@ -1,8 +1,8 @@
 //! Initial conditions: one rod, an isolated ±1/2 defect, or a user's CSV.
 
 use crate::colony::{LineageRecord, State};
-use crate::division::newborn_growth_rate;
 use crate::geometry::closest_points_segment_segment;
+use crate::growth::newborn_growth_rate;
 use crate::params::{InitialKind, Params};
 use crate::rng::{uniform, Purpose};
 use std::path::Path;

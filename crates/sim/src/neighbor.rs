@@ -15,6 +15,7 @@
 
 use crate::colony::Colony;
 use crate::geometry::closest_points_segment_segment;
+use crate::parallel::MIN_CHUNK;
 use rayon::prelude::*;
 
 /// The pair list and what is needed to know when it expires.
@@ -88,7 +89,7 @@ impl VerletList {
             return true;
         }
         let lim = 0.5 * self.skin;
-        (0..c.len()).into_par_iter().with_min_len(crate::forces::MIN_CHUNK).any(|i| self.displacement(c, i, d0) > lim)
+        (0..c.len()).into_par_iter().with_min_len(MIN_CHUNK).any(|i| self.displacement(c, i, d0) > lim)
     }
 
     /// How far cell i has moved since its reference: |Δr| + |Δθ|·b + |Δb|, which bounds
@@ -108,11 +109,7 @@ impl VerletList {
             return Vec::new();
         }
         let lim = 0.5 * self.skin;
-        (0..c.len())
-            .into_par_iter()
-            .with_min_len(crate::forces::MIN_CHUNK)
-            .filter(|&i| self.displacement(c, i, d0) > lim)
-            .collect()
+        (0..c.len()).into_par_iter().with_min_len(MIN_CHUNK).filter(|&i| self.displacement(c, i, d0) > lim).collect()
     }
 
     /// Bring a valid list up to date after the cells `moved` (sorted, from
@@ -150,7 +147,7 @@ impl VerletList {
         // (squared: no square root per cell)
         let drift2 = (0..n)
             .into_par_iter()
-            .with_min_len(crate::forces::MIN_CHUNK)
+            .with_min_len(MIN_CHUNK)
             .map(|j| (c.x[j] - g.x[j]).powi(2) + (c.y[j] - g.y[j]).powi(2))
             .reduce(|| 0.0, f64::max);
         if !(drift2 <= g.w * g.w) {

@@ -4,12 +4,14 @@
 //! 1. neighbour list: rebuild (with spatial sort) if stale or a cell moved > skin/2;
 //! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
 //! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
-//! 4. growth l += g·dt (skipped when the integrator grows the cells inside its step), time += dt;
+//! 4. growth l += g·dt (`growth::grow`; skipped when the integrator grows the cells inside its step), time += dt;
 //! 5. division of every cell with l ≥ l0 (list marked stale if any divided).
 
 use crate::colony::State;
-use crate::division::{divide_ready, grow};
-use crate::forces::{ContactLaw, Forces};
+use crate::contact::ContactLaw;
+use crate::division::divide_ready;
+use crate::forces::Forces;
+use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::VerletList;
 use crate::params::Params;
@@ -50,8 +52,7 @@ pub struct Simulation {
 
 impl Simulation {
     pub fn new(params: Params, state: State) -> Simulation {
-        let d0 = params.diameter();
-        let law = ContactLaw { d0, f0_sqrt_d0: params.f0() * d0.sqrt(), phi_c: params.blend_angle() };
+        let law = ContactLaw::of(&params);
         let integrator = make_integrator(params.integrator);
         Simulation {
             params,
@@ -186,7 +187,7 @@ impl Simulation {
         let dt = self.integrator.step(ctx, dt_limit);
         self.forces_fresh = false;
         if !self.integrator.applies_growth() {
-            grow(&mut self.state, dt);
+            grow(&mut self.state.colony, dt);
         }
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;

@@ -23,8 +23,7 @@ use colony_analysis::neighbors::for_each_pair_within;
 use colony_analysis::order::{orientational_order, Curve, OrderParams};
 use colony_analysis::phylo::{tau_map, Phylo, TauParams};
 use colony_analysis::Snapshot;
-use colony_sim::contact::{hertz_contact, RodGeom};
-use colony_sim::forces::ContactLaw;
+use colony_sim::contact::{hertz_contact, ContactLaw, RodGeom};
 use colony_sim::Colony;
 
 /// Overlaps h/d0 of every touching pair (h = d0 − backbone distance > 0),

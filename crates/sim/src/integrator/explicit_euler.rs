@@ -13,7 +13,7 @@
 //!   starts at 0 because k ∝ √h, from being overshot in one step).
 
 use super::{Integrator, StepContext};
-use crate::forces::MIN_CHUNK;
+use crate::parallel::MIN_CHUNK;
 use rayon::prelude::*;
 
 /// Forward Euler with the step bounds above.

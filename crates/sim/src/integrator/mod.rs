@@ -13,7 +13,8 @@ pub use explicit_euler::ExplicitEuler;
 pub use implicit::BackwardEuler;
 
 use crate::colony::Colony;
-use crate::forces::{ContactLaw, Forces};
+use crate::contact::ContactLaw;
+use crate::forces::Forces;
 use crate::neighbor::VerletList;
 use crate::params::{IntegratorKind, Params};
 

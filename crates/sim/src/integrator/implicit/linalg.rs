@@ -14,7 +14,7 @@ pub type V3 = [f64; 3];
 pub const BLOCK: usize = 1024;
 
 /// Smallest chunk the solver's parallel loops are split into (cells or pairs). Smaller than
-/// [`crate::forces::MIN_CHUNK`], the explicit integrator's: a Newton iteration is a few dozen
+/// [`crate::parallel::MIN_CHUNK`], the explicit integrator's: a Newton iteration is a few dozen
 /// passes over the colony, run from a worker of the pool (`rayon::scope`, as `colony run`
 /// runs), so a split costs a join and no thread hand-off. From 1 to 4,096 rods on 2 threads,
 /// 12.6 / 13.5 s at 1,024 against 17.6 / 16.1 s at 4,096 (alternating runs); from a

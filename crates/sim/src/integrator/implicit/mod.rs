@@ -44,8 +44,7 @@ pub mod system;
 
 use super::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
-use crate::contact::RodGeom;
-use crate::forces::ContactLaw;
+use crate::contact::{ContactLaw, RodGeom};
 use crate::geometry::closest_points_segment_segment;
 use crate::neighbor::VerletList;
 use linalg::{det_max, dot, CHUNK, V3};
@@ -748,7 +747,7 @@ impl Integrator for BackwardEuler {
         let mut newton = 0;
         let mut retried = 0;
         for attempt in 0..=MAX_RETRIES {
-            // growth (same arithmetic as division::grow), mobility and predictor
+            // growth (same arithmetic as growth::grow), mobility and predictor
             let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
             self.m_inv_dt.resize(n, [0.0; 3]);
             c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(

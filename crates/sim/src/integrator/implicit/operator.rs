@@ -267,6 +267,18 @@ impl BlockMatrix {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::colony::Colony;
+    use crate::contact::{ContactLaw, RodGeom};
+    use crate::contact_smoothed::smoothed_contact;
+    use crate::integrator::implicit::system::Evaluation;
+
+    fn eval(c: &mut Colony, law: ContactLaw) -> (Evaluation, VerletList) {
+        let mut vl = VerletList::default();
+        vl.rebuild(c, law.d0, 0.05);
+        let mut e = Evaluation::default();
+        e.compute(c, &vl, law);
+        (e, vl)
+    }
 
     #[test]
     fn inverse_of_a_symmetric_block() {
@@ -276,6 +288,98 @@ mod tests {
             let y = sym_mul(&m, &sym_mul(&inv, e));
             for q in 0..3 {
                 assert!((y[q] - if q == k { 1.0 } else { 0.0 }).abs() < 1e-14, "{y:?}");
+            }
+        }
+    }
+
+    /// Along the contact normal the curvature term vanishes, so the Gauss–Newton
+    /// Hessian equals the true one there: compare H·v with the change of the force
+    /// under a small displacement v along the normal (two rods, one contact).
+    #[test]
+    fn gauss_newton_hessian_matches_the_normal_stiffness() {
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.0 };
+        let mut c = Colony::default();
+        c.push(0.0, 0.0, 0.0, 1.0, 0.0, 0);
+        c.push(0.0, 0.092, 0.0, 1.0, 0.0, 1);
+        let (e0, vl) = eval(&mut c, law);
+        assert_eq!(e0.contacts, 1);
+        // move rod 1 along +y (the normal): v = (0,0,0, 0,eps,0)
+        let eps = 1e-9;
+        let v = vec![[0.0; 3], [0.0, eps, 0.0]];
+        let zero = vec![[0.0; 3]; 2];
+        let mut hv = vec![[0.0; 3]; 2];
+        let mut a = BlockMatrix::default();
+        a.assemble(&vl, &e0.blocks, &zero);
+        a.apply(&v, &mut hv);
+        let mut c2 = c.clone();
+        c2.y[1] += eps;
+        let mut e1 = Evaluation::default();
+        e1.compute(&c2, &vl, law);
+        for i in 0..2 {
+            for k in 0..3 {
+                let df = -(e1.force[i][k] - e0.force[i][k]);
+                assert!((df - hv[i][k]).abs() < 1e-4 * hv[1][1].abs() + 1e-12, "{i} {k}: {df} vs {}", hv[i][k]);
+            }
+        }
+        // and the value is the Hertz stiffness (3/2) F0 √d0 √h times the displacement
+        let h: f64 = 0.1 - 0.092;
+        // (to the blocks' single precision)
+        assert!((hv[1][1] - 1.5 * law.f0_sqrt_d0 * h.sqrt() * eps).abs() < 1e-6 * hv[1][1].abs());
+    }
+
+    /// A·v cell by cell from the packed blocks equals the dense sum over pairs and
+    /// Hessian terms Σ_t k_t g_t (g_t·v_pair) plus the mass term (a jammed patch of
+    /// rods, nearly parallel so the blended terms are exercised).
+    #[test]
+    fn block_apply_equals_the_dense_sum_of_rank_one_terms() {
+        use crate::rng::{uniform, Purpose};
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.05 };
+        let mut c = Colony::default();
+        for i in 0..60u64 {
+            let u = |k| uniform(3, i, Purpose::Initial, k);
+            c.push(
+                (i % 6) as f64 * 0.6 + 0.05 * u(0),
+                (i / 6) as f64 * 0.093 + 0.004 * u(1),
+                0.06 * (u(2) - 0.5),
+                0.6 + 0.2 * u(3),
+                0.0,
+                i,
+            );
+        }
+        let (e, vl) = eval(&mut c, law);
+        assert!(e.contacts > 60, "{}", e.contacts);
+        let n = c.len();
+        let m: Vec<V3> = (0..n).map(|i| [1.0 + i as f64, 2.0, 0.5]).collect();
+        let v: Vec<V3> =
+            (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
+        let mut a = BlockMatrix::default();
+        a.assemble(&vl, &e.blocks, &m);
+        let mut got = vec![[0.0; 3]; n];
+        a.apply(&v, &mut got);
+        let mut want: Vec<V3> = (0..n).map(|i| [m[i][0] * v[i][0], m[i][1] * v[i][1], m[i][2] * v[i][2]]).collect();
+        let mut blended = 0;
+        for p in &vl.pairs {
+            let (i, j) = (p[0] as usize, p[1] as usize);
+            let ga = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0);
+            let gb = RodGeom::new(c.x[j], c.y[j], c.theta[j], c.length[j], law.d0);
+            let pc = smoothed_contact(&ga, &gb, law.f0_sqrt_d0, law.d0, law.phi_c);
+            blended += (pc.n_terms > 1) as usize;
+            let vp = [v[i][0], v[i][1], v[i][2], v[j][0], v[j][1], v[j][2]];
+            for t in &pc.terms[..pc.n_terms] {
+                let s = t.k * (0..6).map(|k| t.g[k] * vp[k]).sum::<f64>();
+                for k in 0..3 {
+                    want[i][k] += s * t.g[k];
+                    want[j][k] += s * t.g[3 + k];
+                }
+            }
+        }
+        assert!(blended > 20, "{blended}");
+        // to the single precision the blocks are stored in (a term missing or misplaced is off by
+        // far more than that)
+        let scale = want.iter().flatten().map(|x| x.abs()).fold(0.0, f64::max);
+        for i in 0..n {
+            for k in 0..3 {
+                assert!((got[i][k] - want[i][k]).abs() < 1e-6 * scale, "{i} {k}: {} vs {}", got[i][k], want[i][k]);
             }
         }
     }

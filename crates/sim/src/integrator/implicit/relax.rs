@@ -45,8 +45,7 @@
 use super::linalg::{dot3, CHUNK, V3};
 use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
-use crate::contact::RodGeom;
-use crate::forces::ContactLaw;
+use crate::contact::{ContactLaw, RodGeom};
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
 use std::collections::VecDeque;

@@ -2,7 +2,8 @@
 
 use super::BackwardEuler;
 use crate::colony::{Colony, State};
-use crate::forces::{ContactLaw, Forces};
+use crate::contact::ContactLaw;
+use crate::forces::Forces;
 use crate::integrator::{ExplicitEuler, Integrator, StepContext};
 use crate::neighbor::VerletList;
 use crate::params::{IntegratorKind, Params};
