@@ -12,6 +12,12 @@
 //! iterates: typically 1–20 of 16,000 rods), [`VerletList::refresh_cells`] adds
 //! their new pairs and resets just their references, without the sort and the
 //! full search (measured from a 16,384-rod state: one rebuild ≈ 8 ms on 2 threads).
+//!
+//! [`NeighborStage`] owns the list and the one policy for keeping it current, which
+//! the simulation (before each step, after divisions) and the implicit solver (at its
+//! iterates) both ask: current → nothing; a few cells left their budget → refresh just
+//! those, where the stage is set to refresh; otherwise → rebuild with the spatial sort,
+//! reporting the permutation so callers can carry it to per-cell data of their own.
 
 use crate::colony::Colony;
 use crate::geometry::closest_points_segment_segment;
@@ -288,7 +294,9 @@ impl VerletList {
     }
 
     /// Sort the colony spatially and rebuild the list. `skin` is an absolute length.
-    pub fn rebuild(&mut self, c: &mut Colony, d0: f64, skin: f64) {
+    /// Returns the permutation the sort applied to the cells: new index k holds the
+    /// cell that was at `perm[k]` ([`Colony::permute`]).
+    pub fn rebuild(&mut self, c: &mut Colony, d0: f64, skin: f64) -> Vec<u32> {
         let n = c.len();
         self.skin = skin;
         let max_len = c.length.iter().cloned().fold(0.0, f64::max);
@@ -380,6 +388,96 @@ impl VerletList {
         self.ref_theta = c.theta.clone();
         self.ref_half = half;
         self.valid = true;
+        perm
+    }
+}
+
+/// What [`NeighborStage`] did to bring the list up to date.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ListUpdate {
+    /// the list was current: nothing changed
+    Current,
+    /// the pairs of the few cells that left their budget were added
+    /// ([`VerletList::refresh_cells`]): the cell order is kept and every pair listed
+    /// before keeps its index
+    Refreshed,
+    /// rebuilt with the spatial sort, which reordered the cells: new index k holds the
+    /// cell that was at `perm[k]`; per-cell data kept outside the colony must follow
+    Rebuilt { perm: Vec<u32> },
+}
+
+/// The neighbour stage of the step pipeline: the Verlet list and the one policy that
+/// decides when it is refreshed for a few cells and when it is rebuilt.
+#[derive(Clone, Debug)]
+pub struct NeighborStage {
+    list: VerletList,
+    d0: f64,
+    /// the skin, an absolute length
+    skin: f64,
+    /// whether a few moved or divided cells may be refreshed instead of a rebuild (the
+    /// explicit reference keeps the full rebuilds its validated trajectories were made with)
+    refresh_locally: bool,
+}
+
+impl NeighborStage {
+    /// An empty (stale) list for rods of diameter `d0`, with an absolute `skin`.
+    pub fn new(d0: f64, skin: f64, refresh_locally: bool) -> NeighborStage {
+        NeighborStage { list: VerletList::default(), d0, skin, refresh_locally }
+    }
+
+    pub fn list(&self) -> &VerletList {
+        &self.list
+    }
+
+    /// True when the list may miss a contact at `c`: stale, or a cell moved more than skin/2.
+    pub fn is_stale(&self, c: &Colony) -> bool {
+        self.list.needs_rebuild(c, self.d0)
+    }
+
+    /// The cells that moved more than skin/2 since their reference ([`VerletList::moved_cells`]).
+    pub fn moved_cells(&self, c: &Colony) -> Vec<usize> {
+        self.list.moved_cells(c, self.d0)
+    }
+
+    /// Bring the list up to date at `c`: nothing when it is current; else refresh the
+    /// cells that left their budget, where this stage refreshes and they are few enough
+    /// ([`VerletList::refresh_cells`]); else rebuild.
+    pub fn update(&mut self, c: &mut Colony) -> ListUpdate {
+        if !self.is_stale(c) {
+            return ListUpdate::Current;
+        }
+        let moved = if self.refresh_locally { self.moved_cells(c) } else { Vec::new() };
+        self.update_for(c, &moved)
+    }
+
+    /// Bring the list up to date at `c` after the cells `moved` (sorted) left their budget
+    /// — found here, or at a configuration the caller has since left (the implicit solver's
+    /// trial point, the list then being updated at its accepted iterate): refresh those
+    /// where this stage refreshes and the refresh is local; else rebuild.
+    pub fn update_for(&mut self, c: &mut Colony, moved: &[usize]) -> ListUpdate {
+        if self.refresh_locally && !moved.is_empty() && self.list.refresh_cells(c, self.d0, moved) {
+            ListUpdate::Refreshed
+        } else {
+            ListUpdate::Rebuilt { perm: self.rebuild(c) }
+        }
+    }
+
+    /// Rebuild now, with the spatial sort; returns the permutation it applied ([`VerletList::rebuild`]).
+    pub fn rebuild(&mut self, c: &mut Colony) -> Vec<u32> {
+        self.list.rebuild(c, self.d0, self.skin)
+    }
+
+    /// After divisions (`mothers` sorted: the cells that became a daughter in place; the
+    /// new daughters appended): add their pairs where this stage refreshes and that is
+    /// local ([`VerletList::add_divided`]), returning true; otherwise mark the list stale,
+    /// so the next [`NeighborStage::update`] rebuilds it, and return false.
+    pub fn divided(&mut self, c: &Colony, mothers: &[usize]) -> bool {
+        if self.refresh_locally && self.list.add_divided(c, self.d0, mothers) {
+            true
+        } else {
+            self.list.invalidate();
+            false
+        }
     }
 }
 
@@ -647,5 +745,49 @@ mod tests {
         assert!(!vl.needs_rebuild(&c, d0));
         c.x[3] += 0.002;
         assert!(vl.needs_rebuild(&c, d0));
+    }
+
+    /// The permutation a rebuild returns is the one it applied: new index k holds the cell
+    /// (by id) that was at perm[k].
+    #[test]
+    fn rebuild_returns_the_permutation_it_applied() {
+        let mut c = random_colony(500, 5.0);
+        let before = c.clone();
+        let perm = VerletList::default().rebuild(&mut c, 0.1, 0.05);
+        assert_ne!(perm, (0..500).collect::<Vec<u32>>(), "the sort moved cells");
+        for (k, &old) in perm.iter().enumerate() {
+            assert_eq!((c.id[k], c.x[k]), (before.id[old as usize], before.x[old as usize]));
+        }
+    }
+
+    /// The stage's policy: current → nothing; a few cells out of their budget → refreshed
+    /// where the stage refreshes, rebuilt where it does not; after divisions, the daughters
+    /// added or the list marked stale.
+    #[test]
+    fn the_stage_refreshes_a_few_moved_cells_or_rebuilds() {
+        let (d0, skin) = (0.1, 0.05);
+        for refresh_locally in [true, false] {
+            let mut c = random_colony(900, 6.0);
+            let mut stage = NeighborStage::new(d0, skin, refresh_locally);
+            assert!(matches!(stage.update(&mut c), ListUpdate::Rebuilt { .. }), "an empty list is stale");
+            assert_eq!(stage.update(&mut c), ListUpdate::Current);
+            c.x[17] += 0.03;
+            assert_eq!(stage.moved_cells(&c), vec![17]);
+            let update = stage.update(&mut c);
+            if refresh_locally {
+                assert_eq!(update, ListUpdate::Refreshed);
+            } else {
+                assert!(matches!(update, ListUpdate::Rebuilt { .. }));
+            }
+            assert!(!stage.is_stale(&c));
+            // a cell divides as division::divide_ready does: first daughter in place, second appended
+            let i = 100;
+            let (x, y, th, l) = (c.x[i], c.y[i], c.theta[i], c.length[i]);
+            let (dx, dy) = (0.25 * l * th.cos(), 0.25 * l * th.sin());
+            (c.x[i], c.y[i], c.length[i]) = (x - dx, y - dy, 0.5 * l);
+            c.push(x + dx, y + dy, th, 0.5 * l, 1.0, 900);
+            assert_eq!(stage.divided(&c, &[i]), refresh_locally);
+            assert_eq!(stage.is_stale(&c), !refresh_locally);
+        }
     }
 }

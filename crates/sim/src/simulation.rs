@@ -1,11 +1,15 @@
 //! The explicit pipeline of one step (rapier style: plain state, explicit stages).
 //!
 //! step(dt_limit):
-//! 1. neighbour list: rebuild (with spatial sort) if stale or a cell moved > skin/2;
+//! 1. neighbour stage ([`NeighborStage::update`]): the list brought up to date if stale or a
+//!    cell moved > skin/2 (refreshed for a few cells where the integrator allows it, else
+//!    rebuilt with the spatial sort);
 //! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
 //! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
-//! 4. growth l += g·dt (`growth::grow`; skipped when the integrator grows the cells inside its step), time += dt;
-//! 5. division of every cell with l ≥ l0 (list marked stale if any divided).
+//! 4. growth stage [`crate::growth::grow`] (skipped when the integrator grows the cells
+//!    inside its step, with the same function), time += dt;
+//! 5. division of every cell with l ≥ l0; the neighbour stage adds the daughters' pairs or
+//!    marks the list stale ([`NeighborStage::divided`]).
 
 use crate::colony::State;
 use crate::contact::ContactLaw;
@@ -13,7 +17,7 @@ use crate::division::divide_ready;
 use crate::forces::Forces;
 use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
-use crate::neighbor::VerletList;
+use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
 use crate::params::Params;
 
 /// A numerical failure, with where and when it happened.
@@ -43,7 +47,7 @@ pub struct Simulation {
     pub params: Params,
     pub state: State,
     law: ContactLaw,
-    list: VerletList,
+    neighbors: NeighborStage,
     forces: Forces,
     forces_fresh: bool,
     integrator: Box<dyn Integrator>,
@@ -54,11 +58,12 @@ impl Simulation {
     pub fn new(params: Params, state: State) -> Simulation {
         let law = ContactLaw::of(&params);
         let integrator = make_integrator(params.integrator);
+        let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
         Simulation {
             params,
             state,
             law,
-            list: VerletList::default(),
+            neighbors,
             forces: Forces::default(),
             forces_fresh: false,
             integrator,
@@ -72,7 +77,7 @@ impl Simulation {
 
     /// The current neighbour list (for benchmarks and diagnostics).
     pub fn neighbor_list(&self) -> &VerletList {
-        &self.list
+        self.neighbors.list()
     }
 
     pub fn law(&self) -> ContactLaw {
@@ -89,37 +94,34 @@ impl Simulation {
     /// sum, is a function of the state at the frame alone: a run resumed from a
     /// checkpoint continues bit for bit.
     pub fn rebuild_neighbors(&mut self) {
-        self.list.rebuild(&mut self.state.colony, self.law.d0, self.params.skin * self.law.d0);
+        self.neighbors.rebuild(&mut self.state.colony);
         self.stats.rebuilds += 1;
         self.forces_fresh = false;
     }
 
     /// Make list and forces current and check the state; the forces are reused by the next step.
     pub fn refresh(&mut self) -> Result<&Forces, SimError> {
-        self.refresh_list();
+        self.update_list();
         if !self.forces_fresh {
-            self.forces.compute(&self.state.colony, &self.list, self.law);
-            self.stats.pair_evaluations += self.list.pairs.len() as u64;
+            self.forces.compute(&self.state.colony, self.neighbors.list(), self.law);
+            self.stats.pair_evaluations += self.neighbors.list().pairs.len() as u64;
             self.forces_fresh = true;
         }
         self.check()?;
         Ok(&self.forces)
     }
 
-    /// Make the neighbour list current: refreshed for a few moved cells where the
-    /// integrator allows it, rebuilt otherwise.
-    fn refresh_list(&mut self) {
-        if self.list.needs_rebuild(&self.state.colony, self.law.d0) {
-            let moved = if self.integrator.refreshes_list() {
-                self.list.moved_cells(&self.state.colony, self.law.d0)
-            } else {
-                Vec::new()
-            };
-            if !moved.is_empty() && self.list.refresh_cells(&self.state.colony, self.law.d0, &moved) {
+    /// Make the neighbour list current (the neighbour stage decides how) and count what it did.
+    fn update_list(&mut self) {
+        match self.neighbors.update(&mut self.state.colony) {
+            ListUpdate::Current => {}
+            ListUpdate::Refreshed => {
                 self.stats.refreshes += 1;
                 self.forces_fresh = false;
-            } else {
-                self.rebuild_neighbors();
+            }
+            ListUpdate::Rebuilt { .. } => {
+                self.stats.rebuilds += 1;
+                self.forces_fresh = false;
             }
         }
     }
@@ -174,11 +176,11 @@ impl Simulation {
             self.refresh()?;
         } else {
             // the list as `refresh` leaves it, so the trajectory is the same either way
-            self.refresh_list();
+            self.update_list();
         }
         let ctx = StepContext {
             colony: &mut self.state.colony,
-            list: &mut self.list,
+            neighbors: &mut self.neighbors,
             forces: &mut self.forces,
             law: self.law,
             params: &self.params,
@@ -197,10 +199,8 @@ impl Simulation {
         let mut mothers = divide_ready(&mut self.state, &self.params);
         if !mothers.is_empty() {
             mothers.sort_unstable();
-            if self.integrator.refreshes_list() && self.list.add_divided(&self.state.colony, self.law.d0, &mothers) {
+            if self.neighbors.divided(&self.state.colony, &mothers) {
                 self.stats.refreshes += 1;
-            } else {
-                self.list.invalidate();
             }
             self.stats.divisions += mothers.len() as u64;
         }

@@ -12,7 +12,7 @@
 //!   `max_displacement · d0` (this also keeps a new contact, whose stiffness
 //!   starts at 0 because k ∝ √h, from being overshot in one step).
 
-use super::{Integrator, StepContext};
+use super::step::{Integrator, StepContext};
 use crate::parallel::MIN_CHUNK;
 use rayon::prelude::*;
 

@@ -1,76 +1,29 @@
-//! Integrators of the overdamped mechanics, swappable behind one trait.
+//! Integrators of the overdamped mechanics, swappable behind one trait ([`step`]).
 //!
 //! An integrator advances positions and orientations by one step, given the
 //! forces on the current state (already computed and checked by the
-//! simulation), and returns the step it took. Growth and division are not its
-//! business: the simulation applies them explicitly between steps, so every
-//! integrator shares one growth law and one division rule.
+//! simulation, unless the integrator reports its own final contacts), and returns
+//! the step it took. It does not own the other stages of the pipeline:
+//! - the neighbour list is the neighbour stage's ([`crate::neighbor::NeighborStage`]):
+//!   current when the step starts; an integrator whose step moves the cells (the
+//!   implicit solver's iterates) asks the same stage to bring it up to date, and carries
+//!   the permutation of a rebuild to its own per-cell buffers;
+//! - growth is the growth stage's ([`crate::growth::grow`]): the simulation grows the
+//!   cells after the step, except for an integrator that grows them inside its step
+//!   ([`Integrator::applies_growth`]: backward Euler, which relaxes the mechanics against
+//!   the grown lengths) — and that calls the same function, so every integrator shares one
+//!   growth law;
+//! - division is the simulation's, after the step, for every integrator alike.
 
 pub mod explicit_euler;
 pub mod implicit;
+pub mod step;
 
 pub use explicit_euler::ExplicitEuler;
 pub use implicit::BackwardEuler;
+pub use step::{ContactCheck, Integrator, StepContext};
 
-use crate::colony::Colony;
-use crate::contact::ContactLaw;
-use crate::forces::Forces;
-use crate::neighbor::VerletList;
-use crate::params::{IntegratorKind, Params};
-
-/// What an integrator may touch during a step.
-pub struct StepContext<'a> {
-    pub colony: &'a mut Colony,
-    pub list: &'a mut VerletList,
-    /// forces on the current state (fresh)
-    pub forces: &'a mut Forces,
-    pub law: ContactLaw,
-    pub params: &'a Params,
-    /// the step control state carried between steps ([`crate::colony::State::step_scale`])
-    pub step_scale: &'a mut f64,
-}
-
-/// One mechanics step.
-pub trait Integrator: Send {
-    fn name(&self) -> &'static str;
-    /// Advance by at most `dt_limit`; store each cell's velocity and angular
-    /// velocity of this step in the colony; return the step taken (> 0).
-    fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64;
-    /// True when the integrator grows the cells itself (l += g·Δt inside its step,
-    /// so that it can relax the mechanics against the new lengths); the simulation
-    /// then skips its own growth stage.
-    fn applies_growth(&self) -> bool {
-        false
-    }
-    /// Whether the simulation may refresh the neighbour list for a few moved or divided
-    /// cells instead of rebuilding it (`VerletList::refresh_cells`). The explicit
-    /// reference keeps the full rebuilds its validated trajectories were made with.
-    fn refreshes_list(&self) -> bool {
-        false
-    }
-    /// Work counters for diagnostics and benchmarks (name, cumulative count).
-    fn diagnostics(&self) -> Vec<(&'static str, u64)> {
-        Vec::new()
-    }
-    /// The contacts of the configuration the last step ended on, from the integrator's
-    /// own final evaluation. An integrator that gives them does not need the forces on
-    /// the state before its step: the simulation then skips that evaluation and checks
-    /// these after the step instead (`None`: the simulation evaluates and checks the
-    /// forces before every step).
-    fn final_contacts(&self) -> Option<ContactCheck> {
-        None
-    }
-}
-
-/// What the simulation's failure check needs of one configuration (cells by id).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ContactCheck {
-    /// the deepest overlap h and the cells of that pair (None when nothing touches)
-    pub max_overlap: f64,
-    pub pair: Option<[u64; 2]>,
-    /// a cell with a non-finite force or position
-    pub non_finite: Option<u64>,
-}
+use crate::params::IntegratorKind;
 
 /// The integrator a run asks for.
 pub fn make_integrator(kind: IntegratorKind) -> Box<dyn Integrator> {

@@ -26,9 +26,15 @@
 //! before each line search the cells the update would carry into contacts the
 //! Gauss–Newton matrix does not see are held back at the colony's mean overlap.
 //!
-//! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt) so that the
-//! configuration after the step is relaxed against the lengths it is reported
-//! with; divisions stay explicit, after the step (the simulation does them).
+//! Growth is applied at the start of the step (l_{n+1} = l_n + g·Δt, by the growth
+//! stage's own [`crate::growth::grow`]) so that the configuration after the step is
+//! relaxed against the lengths it is reported with; divisions stay explicit, after the
+//! step (the simulation does them).
+//!
+//! The neighbour list is the neighbour stage's ([`NeighborStage`]): wherever an iterate
+//! may have left it, the solver asks the stage to bring it up to date and carries the
+//! permutation of a rebuild to its per-cell buffers (`BackwardEuler::take_update`).
+//! Everything a solve works on travels in one `SolveContext`.
 //!
 //! Step size: Δt = s·`implicit_growth_per_step`·d0 / max_i g_i, the accuracy bound
 //! (no cell grows more than that fraction of a diameter in one step) times a fraction
@@ -42,11 +48,12 @@ pub mod operator;
 pub mod relax;
 pub mod system;
 
-use super::{ContactCheck, Integrator, StepContext};
+use super::step::{ContactCheck, Integrator, StepContext};
 use crate::colony::Colony;
 use crate::contact::{ContactLaw, RodGeom};
 use crate::geometry::closest_points_segment_segment;
-use crate::neighbor::VerletList;
+use crate::growth::grow;
+use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
 use linalg::{det_max, dot, CHUNK, V3};
 use operator::BlockMatrix;
 use rayon::prelude::*;
@@ -188,24 +195,26 @@ fn write_q(c: &mut Colony, q: &[V3]) {
     );
 }
 
+/// What a solve works on: the colony (which holds the current iterate), the neighbour
+/// stage (asked to bring the list up to date wherever an iterate may have left it) and
+/// the contact law.
+struct SolveContext<'a> {
+    colony: &'a mut Colony,
+    neighbors: &'a mut NeighborStage,
+    law: ContactLaw,
+}
+
+impl SolveContext<'_> {
+    fn list(&self) -> &VerletList {
+        self.neighbors.list()
+    }
+}
+
 /// Apply a permutation (new k holds old perm[k]) to a per-cell array.
 fn permute<T: Copy>(v: &mut Vec<T>, perm: &[u32]) {
     if v.len() == perm.len() {
         *v = perm.iter().map(|&k| v[k as usize]).collect();
     }
-}
-
-/// Rebuild `list` at the configuration in `c` and return the permutation the
-/// spatial sort applied to the cells (recovered from the unique cell ids).
-fn rebuild(c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) -> Vec<u32> {
-    let old_ids = c.id.clone();
-    list.rebuild(c, law.d0, skin);
-    let max_id = old_ids.iter().cloned().max().unwrap_or(0) as usize;
-    let mut pos = vec![u32::MAX; max_id + 1];
-    for (k, &id) in old_ids.iter().enumerate() {
-        pos[id as usize] = k as u32;
-    }
-    c.id.iter().map(|&id| pos[id as usize]).collect()
 }
 
 impl BackwardEuler {
@@ -253,37 +262,30 @@ impl BackwardEuler {
         relax::cell_measure(&self.r[i], c.length[i])
     }
 
-    /// Bring the list up to date at the configuration in `c` after the cells `moved` left
-    /// their budget: refresh just those when they are few (no re-sort, so no permutation),
-    /// otherwise — or when the list is stale — rebuild it and permute the solver's buffers.
-    /// Returns whether it was a refresh (the pairs listed before kept their index).
-    fn update_list(
-        &mut self,
-        c: &mut Colony,
-        list: &mut VerletList,
-        law: ContactLaw,
-        skin: f64,
-        moved: &[usize],
-    ) -> bool {
-        if !moved.is_empty() && list.refresh_cells(c, law.d0, moved) {
-            self.stats.refreshes += 1;
-            true
-        } else {
-            let perm = rebuild(c, list, law, skin);
-            self.permute_all(&perm);
-            self.stats.rebuilds += 1;
-            false
+    /// Count what the neighbour stage did and carry a rebuild's permutation to the solver's
+    /// buffers. Returns whether the cells kept their order and every listed pair its index
+    /// (the list was current or refreshed), so the evaluation's terms stay valid.
+    fn take_update(&mut self, update: ListUpdate) -> bool {
+        match update {
+            ListUpdate::Current => true,
+            ListUpdate::Refreshed => {
+                self.stats.refreshes += 1;
+                true
+            }
+            ListUpdate::Rebuilt { perm } => {
+                self.permute_all(&perm);
+                self.stats.rebuilds += 1;
+                false
+            }
         }
     }
 
-    /// Evaluate at the configuration held by `c` (updating the list first if it has expired).
-    fn evaluate_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64) {
-        if list.needs_rebuild(c, law.d0) {
-            let moved = list.moved_cells(c, law.d0);
-            self.update_list(c, list, law, skin, &moved);
-        }
-        read_q(c, &mut self.q);
-        self.cur.compute(c, list, law);
+    /// Evaluate at the configuration held by the colony (updating the list first if it has expired).
+    fn evaluate_here(&mut self, ctx: &mut SolveContext<'_>) {
+        let update = ctx.neighbors.update(ctx.colony);
+        self.take_update(update);
+        read_q(ctx.colony, &mut self.q);
+        self.cur.compute(ctx.colony, ctx.list(), ctx.law);
         self.stats.evaluations += 1;
     }
 
@@ -295,9 +297,9 @@ impl BackwardEuler {
     }
 
     /// Φ(q + α·p) − Φ(q) with the trial evaluation left in `self.trial` and the trial
-    /// configuration in `c` and `self.qt`; Err(the cells that left their budget) when the
-    /// trial leaves the neighbour list.
-    fn trial(&mut self, c: &mut Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> Result<f64, Vec<usize>> {
+    /// configuration in the colony and `self.qt`; Err(the cells that left their budget) when
+    /// the trial leaves the neighbour list.
+    fn trial(&mut self, ctx: &mut SolveContext<'_>, alpha: f64) -> Result<f64, Vec<usize>> {
         let (q, p) = (&self.q, &self.p);
         self.qt.resize(q.len(), [0.0; 3]);
         self.qt
@@ -305,11 +307,11 @@ impl BackwardEuler {
             .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, t)| *t = [q[i][0] + alpha * p[i][0], q[i][1] + alpha * p[i][1], q[i][2] + alpha * p[i][2]]);
-        write_q(c, &self.qt);
-        if list.needs_rebuild(c, law.d0) {
-            return Err(list.moved_cells(c, law.d0));
+        write_q(ctx.colony, &self.qt);
+        if ctx.neighbors.is_stale(ctx.colony) {
+            return Err(ctx.neighbors.moved_cells(ctx.colony));
         }
-        self.trial.compute(c, list, law);
+        self.trial.compute(ctx.colony, ctx.list(), ctx.law);
         self.stats.evaluations += 1;
         // ΔΦ = ΔU + (1/2Δt)[2α pᵀM⁻¹(q − q_n) + α² pᵀM⁻¹p], summed pair by pair / cell by cell
         let (q, qn, m, p) = (&self.q, &self.qn, &self.m_inv_dt, &self.p);
@@ -330,17 +332,18 @@ impl BackwardEuler {
         self.residual();
     }
 
-    /// Update the list at the current iterate for the cells `moved` (see
-    /// [`BackwardEuler::update_list`]) and re-evaluate there.
-    fn relist_here(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, moved: &[usize]) {
-        write_q(c, &self.q);
-        let listed = list.pairs.len();
-        if self.update_list(c, list, law, skin, moved) {
+    /// Update the list at the current iterate for the cells `moved` ([`NeighborStage::update_for`])
+    /// and re-evaluate there.
+    fn relist_here(&mut self, ctx: &mut SolveContext<'_>, moved: &[usize]) {
+        write_q(ctx.colony, &self.q);
+        let listed = ctx.list().pairs.len();
+        let update = ctx.neighbors.update_for(ctx.colony, moved);
+        if self.take_update(update) {
             // same configuration, more pairs: evaluate only the new ones
-            self.cur.extend(list, law, listed);
+            self.cur.extend(ctx.list(), ctx.law, listed);
         } else {
-            read_q(c, &mut self.q);
-            self.cur.compute(c, list, law);
+            read_q(ctx.colony, &mut self.q);
+            self.cur.compute(ctx.colony, ctx.list(), ctx.law);
             self.stats.evaluations += 1;
         }
         self.residual();
@@ -348,9 +351,9 @@ impl BackwardEuler {
 
     /// Relax, one at a time ([`relax`]), the cells whose residual is above HOT_FACTOR × `target`
     /// (the rms target tol·f_ref), each down to RELAX_TO × `target`; then gather the forces and the residual again.
-    fn relax_hot_cells(&mut self, c: &mut Colony, list: &mut VerletList, law: ContactLaw, skin: f64, target: f64) {
-        let hot = self.cells_above(c, HOT_FACTOR * target);
-        self.relax_cells(c, list, law, skin, &hot, RELAX_TO * target, HOT_FACTOR * target);
+    fn relax_hot_cells(&mut self, ctx: &mut SolveContext<'_>, target: f64) {
+        let hot = self.cells_above(ctx.colony, HOT_FACTOR * target);
+        self.relax_cells(ctx, &hot, RELAX_TO * target, HOT_FACTOR * target);
     }
 
     /// The cells whose residual is above `limit`, in index order.
@@ -365,16 +368,10 @@ impl BackwardEuler {
     /// running another global Newton iteration, which spends a whole CG solve and line
     /// search on a residual held by a few hundred cells. The convergence test that follows
     /// is unchanged, so the solution meets the same tolerance. Returns whether it ran.
-    fn finish_locally(
-        &mut self,
-        c: &mut Colony,
-        list: &mut VerletList,
-        law: ContactLaw,
-        skin: f64,
-        target: f64,
-    ) -> bool {
+    fn finish_locally(&mut self, ctx: &mut SolveContext<'_>, target: f64) -> bool {
         let limit = FINISH_FACTOR * target;
         let n = self.r.len();
+        let c = &*ctx.colony;
         let [bulk, n_hot] = linalg::det_sums(n, |i| {
             let m = self.cell_residual(c, i);
             if m > limit {
@@ -392,42 +389,36 @@ impl BackwardEuler {
         }
         let hot = self.cells_above(c, limit);
         self.stats.local_finishes += 1;
-        self.relax_cells(c, list, law, skin, &hot, target, limit);
+        self.relax_cells(ctx, &hot, target, limit);
         true
     }
 
     /// Relax the cells `hot` one at a time ([`relax::relax_cells`]) until each residual is below
     /// `to` (pushing on the neighbours whose residual rises above `spread`); then gather the
     /// forces and the residual again.
-    fn relax_cells(
-        &mut self,
-        c: &mut Colony,
-        list: &mut VerletList,
-        law: ContactLaw,
-        skin: f64,
-        hot: &[usize],
-        to: f64,
-        spread: f64,
-    ) {
+    fn relax_cells(&mut self, ctx: &mut SolveContext<'_>, hot: &[usize], to: f64, spread: f64) {
         if hot.is_empty() {
             return;
         }
-        let mut lp = relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &c.length };
+        let (list, law) = (ctx.neighbors.list(), ctx.law);
+        let mut lp =
+            relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &ctx.colony.length };
         self.stats.local_moves +=
             relax::relax_cells(&mut self.cur, list, law, &mut lp, hot, to, spread, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
         self.cur.gather_forces(list);
-        write_q(c, &self.q);
-        if list.needs_rebuild(c, law.d0) {
-            let moved = list.moved_cells(c, law.d0);
-            self.relist_here(c, list, law, skin, &moved);
+        write_q(ctx.colony, &self.q);
+        if ctx.neighbors.is_stale(ctx.colony) {
+            let moved = ctx.neighbors.moved_cells(ctx.colony);
+            self.relist_here(ctx, &moved);
         } else {
             self.residual();
         }
     }
 
     /// The failure check's view of the current evaluation (at the iterate in `self.q`).
-    fn contact_check(&self, c: &Colony, list: &VerletList) -> ContactCheck {
+    fn contact_check(&self, ctx: &SolveContext<'_>) -> ContactCheck {
+        let (c, list) = (&*ctx.colony, ctx.list());
         let (ev, q) = (&self.cur, &self.q);
         let bad = |i: usize| !(q[i].iter().chain(ev.force[i].iter()).all(|v| v.is_finite()));
         let non_finite = (0..q.len()).into_par_iter().with_min_len(CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
@@ -446,14 +437,14 @@ impl BackwardEuler {
     /// back along the update, each to the fraction s of it at which the pair's overlap
     /// reaches the colony's mean overlap (or its trial overlap, if less): p_i ← s_i·p_i.
     /// Returns the number of cells held back.
-    fn hold_at_new_contacts(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, alpha: f64) -> usize {
+    fn hold_at_new_contacts(&mut self, ctx: &SolveContext<'_>, alpha: f64) -> usize {
         let cur = &self.cur.pairs;
         let new: Vec<(usize, f64)> = (0..cur.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .filter(|&k| cur[k].overlap <= 0.0)
             .filter_map(|k| {
-                let h = self.overlap_along(c, list, law, k, alpha);
+                let h = self.overlap_along(ctx, k, alpha);
                 (h > 0.0).then_some((k, h))
             })
             .collect();
@@ -462,11 +453,12 @@ impl BackwardEuler {
         }
         let h_mean = self.cur.mean_overlap();
         let targets: Vec<(usize, f64)> = new.into_iter().map(|(k, h)| (k, h_mean.min(h))).collect();
-        self.hold_pairs(c, list, law, alpha, &targets)
+        self.hold_pairs(ctx, alpha, &targets)
     }
 
-    /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in `c`).
-    fn overlap_along(&self, c: &Colony, list: &VerletList, law: ContactLaw, k: usize, s: f64) -> f64 {
+    /// The overlap of pair k at the fraction s of the update α·p (its two cells moved, lengths as in the colony).
+    fn overlap_along(&self, ctx: &SolveContext<'_>, k: usize, s: f64) -> f64 {
+        let (c, list, law) = (&*ctx.colony, ctx.list(), ctx.law);
         let (q, p) = (&self.q, &self.p);
         let at = |i: usize| {
             RodGeom::new(q[i][0] + s * p[i][0], q[i][1] + s * p[i][1], q[i][2] + s * p[i][2], c.length[i], law.d0)
@@ -482,26 +474,19 @@ impl BackwardEuler {
     /// Scale the update of the two cells of every pair (k, target) to the fraction of α·p at
     /// which the pair's overlap reaches its target (bisection; a cell in several pairs takes
     /// the smallest). The update before is kept in `newton_p`. Returns the cells scaled.
-    fn hold_pairs(
-        &mut self,
-        c: &Colony,
-        list: &VerletList,
-        law: ContactLaw,
-        alpha: f64,
-        targets: &[(usize, f64)],
-    ) -> usize {
+    fn hold_pairs(&mut self, ctx: &SolveContext<'_>, alpha: f64, targets: &[(usize, f64)]) -> usize {
         let mut scale: Vec<(usize, f64)> = Vec::with_capacity(2 * targets.len());
         for &(k, target) in targets {
             let (mut lo, mut hi) = (0.0, 1.0);
             for _ in 0..16 {
                 let mid = 0.5 * (lo + hi);
-                if self.overlap_along(c, list, law, k, mid * alpha) < target {
+                if self.overlap_along(ctx, k, mid * alpha) < target {
                     lo = mid
                 } else {
                     hi = mid
                 }
             }
-            let [i, j] = list.pairs[k].map(|v| v as usize);
+            let [i, j] = ctx.list().pairs[k].map(|v| v as usize);
             scale.push((i, hi));
             scale.push((j, hi));
         }
@@ -516,19 +501,12 @@ impl BackwardEuler {
         scale.len()
     }
 
-    /// Minimise Φ from the configuration in `c`; returns (converged, iterations used: Newton
+    /// Minimise Φ from the configuration in the colony; returns (converged, iterations used: Newton
     /// iterations plus local finishes, which the step control counts alike)
-    /// (see the module documentation). On return `c` holds the last accepted iterate.
-    fn solve(
-        &mut self,
-        c: &mut Colony,
-        list: &mut VerletList,
-        law: ContactLaw,
-        skin: f64,
-        tol: f64,
-        max_it: u64,
-    ) -> (bool, u64) {
-        self.evaluate_here(c, list, law, skin);
+    /// (see the module documentation). On return the colony holds the last accepted iterate.
+    fn solve(&mut self, ctx: &mut SolveContext<'_>, tol: f64, max_it: u64) -> (bool, u64) {
+        let law = ctx.law;
+        self.evaluate_here(ctx);
         // the explicit predictor pushed rods deep into each other (a rod that moved fast
         // in the last step, often one a local relaxation moved): put the cells of those
         // pairs back where they were, since a deep enough overlap (crossed backbones) has
@@ -540,10 +518,11 @@ impl BackwardEuler {
             }
             self.stats.predictor_rejected += 1;
             if round == PREDICTOR_ROUNDS {
-                write_q(c, &self.qn);
-                self.evaluate_here(c, list, law, skin);
+                write_q(ctx.colony, &self.qn);
+                self.evaluate_here(ctx);
                 continue;
             }
+            let list = ctx.list();
             let deep: Vec<[u32; 2]> = (0..list.pairs.len())
                 .into_par_iter()
                 .with_min_len(CHUNK)
@@ -553,21 +532,19 @@ impl BackwardEuler {
             let mut back: Vec<usize> = deep.into_iter().flatten().map(|i| i as usize).collect();
             back.sort_unstable();
             back.dedup();
+            let c = &mut *ctx.colony;
             for &i in &back {
                 (c.x[i], c.y[i], c.theta[i]) = (self.qn[i][0], self.qn[i][1], self.qn[i][2]);
                 self.q[i] = self.qn[i];
             }
             // only these cells changed: re-evaluate just their pairs, unless the list had to be rebuilt
-            let refreshed = !list.needs_rebuild(c, law.d0) || {
-                let moved = list.moved_cells(c, law.d0);
-                self.update_list(c, list, law, skin, &moved)
-            };
-            if refreshed {
-                self.cur.update_cells(c, list, law, &back);
+            let update = ctx.neighbors.update(ctx.colony);
+            if self.take_update(update) {
+                self.cur.update_cells(ctx.colony, ctx.list(), law, &back);
                 self.stats.partial_evaluations += 1;
             } else {
-                read_q(c, &mut self.q);
-                self.cur.compute(c, list, law);
+                read_q(ctx.colony, &mut self.q);
+                self.cur.compute(ctx.colony, ctx.list(), law);
                 self.stats.evaluations += 1;
             }
         }
@@ -576,28 +553,28 @@ impl BackwardEuler {
         let max_move = MAX_MOVE * law.d0;
         let mut finishes = 0;
         for it in 0..max_it {
-            self.relax_hot_cells(c, list, law, skin, tol * self.cur.mean_force.max(floor));
+            self.relax_hot_cells(ctx, tol * self.cur.mean_force.max(floor));
             let f_ref = self.cur.mean_force.max(floor);
-            let mut done = self.converged(c, tol, f_ref);
-            if !done && self.finish_locally(c, list, law, skin, tol * f_ref) {
+            let mut done = self.converged(ctx.colony, tol, f_ref);
+            if !done && self.finish_locally(ctx, tol * f_ref) {
                 finishes += 1;
-                done = self.converged(c, tol, f_ref);
+                done = self.converged(ctx.colony, tol, f_ref);
             }
             if done {
-                write_q(c, &self.q);
+                write_q(ctx.colony, &self.q);
                 return (true, it + finishes);
             }
             // update tolerance: tol times the overlap that carries the reference force
             let x_tol = tol * (f_ref / law.f0_sqrt_d0).powf(2.0 / 3.0);
             self.stats.newton_iterations += 1;
-            self.stats.cg_iterations += self.solve_direction(list) as u64;
-            let size = step_size(c, &self.p);
+            self.stats.cg_iterations += self.solve_direction(ctx.neighbors.list()) as u64;
+            let size = step_size(ctx.colony, &self.p);
             // a trust region in displacement: no backbone point moves more than MAX_MOVE·d0
             // per iteration (a longer step could carry a rod through another)
             let mut alpha = if size > max_move { max_move / size } else { 1.0 };
             // hold back the cells that the update would carry into contacts the Newton model
             // does not see (kept only while the update stays a descent direction)
-            let held = self.hold_at_new_contacts(c, list, law, alpha);
+            let held = self.hold_at_new_contacts(ctx, alpha);
             if held > 0 {
                 if dot(&self.r, &self.p) > 0.0 {
                     self.stats.held_cells += held as u64;
@@ -609,11 +586,11 @@ impl BackwardEuler {
             let mut accepted = None;
             while alpha * size > x_tol {
                 let slope = dot(&self.r, &self.p);
-                let d_phi = match self.trial(c, list, law, alpha) {
+                let d_phi = match self.trial(ctx, alpha) {
                     Ok(d_phi) => d_phi,
                     Err(moved) if !rebuilt => {
                         // update the list at the accepted iterate, so the energy change compares the same pair set
-                        self.relist_here(c, list, law, skin, &moved);
+                        self.relist_here(ctx, &moved);
                         rebuilt = true;
                         continue;
                     }
@@ -638,7 +615,7 @@ impl BackwardEuler {
             }
             let Some((mut total, better_than_model)) = accepted else {
                 // the iterates have stopped moving (a minimum within the update tolerance)
-                write_q(c, &self.q);
+                write_q(ctx.colony, &self.q);
                 self.stats.stalled += 1;
                 return (true, it + 1 + finishes);
             };
@@ -651,7 +628,7 @@ impl BackwardEuler {
                     if slope <= 0.0 || 2.0 * total * size > max_move {
                         break;
                     }
-                    match self.trial(c, list, law, total) {
+                    match self.trial(ctx, total) {
                         Ok(d_phi) if d_phi <= -ARMIJO * total * slope => {
                             self.accept();
                             self.stats.expansions += 1;
@@ -661,10 +638,10 @@ impl BackwardEuler {
                     }
                 }
             }
-            write_q(c, &self.q);
+            write_q(ctx.colony, &self.q);
         }
         let f_ref = self.cur.mean_force.max(floor);
-        (self.converged(c, tol, f_ref), max_it + finishes)
+        (self.converged(ctx.colony, tol, f_ref), max_it + finishes)
     }
 }
 
@@ -729,15 +706,14 @@ impl Integrator for BackwardEuler {
     }
 
     fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64 {
-        let c = ctx.colony;
-        let list = ctx.list;
-        let law = ctx.law;
         let p = ctx.params;
+        let step_scale = ctx.step_scale;
+        let mut ctx = SolveContext { colony: ctx.colony, neighbors: ctx.neighbors, law: ctx.law };
+        let c = &*ctx.colony;
         let n = c.len();
-        let skin = p.skin * law.d0;
         let g_max = det_max(n, |i| c.growth_rate[i]);
-        let bound = if g_max > 0.0 { p.implicit_growth_per_step * law.d0 / g_max } else { f64::INFINITY };
-        let scale = *ctx.step_scale;
+        let bound = if g_max > 0.0 { p.implicit_growth_per_step * ctx.law.d0 / g_max } else { f64::INFINITY };
+        let scale = *step_scale;
         let mut dt = dt_limit.min(scale * bound);
         read_q(c, &mut self.qn);
         self.ln.clone_from(&c.length);
@@ -747,24 +723,23 @@ impl Integrator for BackwardEuler {
         let mut newton = 0;
         let mut retried = 0;
         for attempt in 0..=MAX_RETRIES {
-            // growth (same arithmetic as growth::grow), mobility and predictor
-            let (qn, ln, v0) = (&self.qn, &self.ln, &self.v0);
+            // growth from the lengths at the start of the step (the growth stage's own
+            // function), then mobility and predictor
+            ctx.colony.length.clone_from(&self.ln);
+            grow(ctx.colony, dt);
+            let (qn, v0, length) = (&self.qn, &self.v0, &ctx.colony.length);
             self.m_inv_dt.resize(n, [0.0; 3]);
-            c.length.par_iter_mut().zip(self.m_inv_dt.par_iter_mut()).with_min_len(CHUNK).enumerate().for_each(
-                |(i, (l, m))| {
-                    let mut li = ln[i];
-                    li += c.growth_rate[i] * dt;
-                    *l = li;
-                    *m = [li / dt, li / dt, li * li * li / (12.0 * dt)];
-                },
-            );
+            self.m_inv_dt.par_iter_mut().with_min_len(CHUNK).enumerate().for_each(|(i, m)| {
+                let l = length[i];
+                *m = [l / dt, l / dt, l * l * l / (12.0 * dt)];
+            });
             let pred: Vec<V3> = (0..n)
                 .into_par_iter()
                 .with_min_len(CHUNK)
                 .map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]])
                 .collect();
-            write_q(c, &pred);
-            let (ok, its) = self.solve(c, list, law, skin, p.implicit_tolerance, p.implicit_max_iterations);
+            write_q(ctx.colony, &pred);
+            let (ok, its) = self.solve(&mut ctx, p.implicit_tolerance, p.implicit_max_iterations);
             newton = its;
             if ok || attempt == MAX_RETRIES {
                 if !ok {
@@ -774,13 +749,14 @@ impl Integrator for BackwardEuler {
             }
             self.stats.retries += 1;
             retried += 1;
-            write_q(c, &self.qn);
+            write_q(ctx.colony, &self.qn);
             dt *= 0.5;
         }
-        *ctx.step_scale = next_step_scale(scale, retried, newton);
-        self.last_check = self.contact_check(c, list);
+        *step_scale = next_step_scale(scale, retried, newton);
+        self.last_check = self.contact_check(&ctx);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
+        let c = &mut *ctx.colony;
         c.vx.par_iter_mut()
             .zip(c.vy.par_iter_mut())
             .zip(c.omega.par_iter_mut())

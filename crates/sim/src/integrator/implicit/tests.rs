@@ -5,7 +5,7 @@ use crate::colony::{Colony, State};
 use crate::contact::ContactLaw;
 use crate::forces::Forces;
 use crate::integrator::{ExplicitEuler, Integrator, StepContext};
-use crate::neighbor::VerletList;
+use crate::neighbor::{NeighborStage, VerletList};
 use crate::params::{IntegratorKind, Params};
 use crate::rng::{uniform, Purpose};
 
@@ -16,24 +16,30 @@ fn setup(d0: f64) -> (Params, ContactLaw) {
         implicit_tolerance: 1e-4,
         ..Params::default()
     };
-    let law = ContactLaw { d0, f0_sqrt_d0: p.f0() * d0.sqrt(), phi_c: p.blend_angle() };
+    let law = ContactLaw::of(&p);
     (p, law)
 }
 
 /// Advance `c` by `t_end` with `integ` in steps of at most `dt` (growth rates must be 0).
 fn advance(integ: &mut dyn Integrator, c: &mut Colony, p: &Params, law: ContactLaw, t_end: f64, dt: f64) {
-    let mut list = VerletList::default();
+    let mut neighbors = NeighborStage::new(law.d0, p.skin * law.d0, integ.refreshes_list());
     let mut forces = Forces::default();
     let mut t = 0.0;
     let mut scale = 1.0;
     while t < t_end {
-        if list.needs_rebuild(c, law.d0) {
-            list.rebuild(c, law.d0, p.skin * law.d0);
+        if neighbors.is_stale(c) {
+            neighbors.rebuild(c);
         }
-        forces.compute(c, &list, law);
+        forces.compute(c, neighbors.list(), law);
         let limit = dt.min(t_end - t);
-        let ctx =
-            StepContext { colony: c, list: &mut list, forces: &mut forces, law, params: p, step_scale: &mut scale };
+        let ctx = StepContext {
+            colony: c,
+            neighbors: &mut neighbors,
+            forces: &mut forces,
+            law,
+            params: p,
+            step_scale: &mut scale,
+        };
         let taken = integ.step(ctx, limit);
         t = if taken >= limit { t + limit } else { t + taken };
     }
@@ -361,25 +367,26 @@ fn an_update_into_an_unseen_contact_is_held_at_the_mean_overlap() {
     c.push(0.0, 0.12, 0.0, 1.0, 0.0, 0); // A: gap 0.02 above B
     c.push(0.0, 0.0, 0.0, 1.0, 0.0, 1); // B
     c.push(0.0, -0.09, 0.0, 1.0, 0.0, 2); // C: overlap 0.01 with B
-    let mut list = VerletList::default();
-    list.rebuild(&mut c, d0, p.skin * d0);
+    let mut neighbors = NeighborStage::new(d0, p.skin * d0, true);
+    neighbors.rebuild(&mut c);
     let mut be = BackwardEuler::default();
-    be.cur.compute(&c, &list, law);
+    be.cur.compute(&c, neighbors.list(), law);
     assert_eq!(be.cur.contacts, 1);
     super::read_q(&c, &mut be.q);
     let idx = |id: u64| c.id.iter().position(|&x| x == id).unwrap();
     let (a, b, cc) = (idx(0), idx(1), idx(2));
+    let ctx = super::SolveContext { colony: &mut c, neighbors: &mut neighbors, law };
     be.p = vec![[0.0; 3]; 3];
     be.p[a] = [0.0, -0.05, 0.0];
     be.p[cc] = [0.003, 0.0, 0.0];
-    let held = be.hold_at_new_contacts(&c, &list, law, 1.0);
+    let held = be.hold_at_new_contacts(&ctx, 1.0);
     assert_eq!(held, 2, "the two cells of the one new pair");
     assert!((be.p[a][1] / -0.05 - 0.6).abs() < 1e-4, "A keeps {} of its update", be.p[a][1] / -0.05);
     assert_eq!(be.p[b], [0.0; 3]);
     assert_eq!(be.p[cc], [0.003, 0.0, 0.0]);
     // an update that enters no new contact is left alone
     be.p[a] = [0.0, -0.01, 0.0];
-    assert_eq!(be.hold_at_new_contacts(&c, &list, law, 1.0), 0);
+    assert_eq!(be.hold_at_new_contacts(&ctx, 1.0), 0);
     assert_eq!(be.p[a], [0.0, -0.01, 0.0]);
 }
 
@@ -408,18 +415,19 @@ fn a_solve_finished_locally_meets_the_tolerance() {
     }
     let law = sim.law();
     let mut c = sim.state.colony.clone();
-    let (mut list, mut forces, mut scale) = (VerletList::default(), Forces::default(), 1.0);
+    let mut neighbors = NeighborStage::new(law.d0, p.skin * law.d0, true);
+    let (mut forces, mut scale) = (Forces::default(), 1.0);
     let mut be = BackwardEuler::default();
     let mut finished_locally = 0;
     for step in 0..30 {
-        list.rebuild(&mut c, law.d0, p.skin * law.d0);
-        forces.compute(&c, &list, law);
+        neighbors.rebuild(&mut c);
+        forces.compute(&c, neighbors.list(), law);
         let before = c.clone();
         let finishes = be.stats.local_finishes;
         let dt = be.step(
             StepContext {
                 colony: &mut c,
-                list: &mut list,
+                neighbors: &mut neighbors,
                 forces: &mut forces,
                 law,
                 params: &p,
