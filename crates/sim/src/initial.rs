@@ -1,7 +1,7 @@
 //! Initial conditions: one rod, an isolated ±1/2 defect, or a user's CSV.
 
 use crate::colony::{LineageRecord, State};
-use crate::division::newborn_growth_rate;
+use crate::growth::newborn_growth_rate;
 use crate::params::{InitialKind, Params};
 use crate::rng::{uniform, Purpose};
 use colony_geometry::closest_points_segment_segment;
