@@ -1,6 +1,6 @@
 //! Legend box: one row per labelled series, with a swatch of its style.
 
-use super::render::{draw_arrow, draw_marker};
+use super::marks::{draw_arrow, draw_marker};
 use super::spec::{Corner, LineSpec, MarkerSpec};
 use crate::drawing::{Drawing, HAlign, StrokeStyle, TextStyle, VAlign};
 use crate::geom::{pt, Path, Rect};

@@ -19,6 +19,7 @@ mod colorbar;
 mod hist;
 mod layout;
 mod legend;
+mod marks;
 mod render;
 pub mod scale;
 mod spec;
