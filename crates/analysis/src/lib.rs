@@ -4,12 +4,13 @@
 //!
 //! Module owners (parallel development, keep to your files):
 //! - `snapshot` (shared input types) — do not change existing fields without need.
-//! - `fields`, `defects`, `tracking`, `msd`, `ftle` — continuum fields and defect dynamics.
+//! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
 //! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `cli` — the `colony analyze` command.
 
 pub mod snapshot;
 
+pub mod defect_pipeline;
 pub mod defects;
 pub mod fields;
 pub mod ftle;

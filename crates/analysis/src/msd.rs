@@ -92,14 +92,49 @@ pub fn msd(tracks: &[Vec<TrackPoint>], times: &[f64], params: &MsdParams) -> Msd
             r.pairs.push(cnt[lag]);
         }
     }
+    fit_power_law(&mut r, params.min_pairs);
+    r
+}
+
+/// Fits MSD ≈ K·τ^α through the lags of `r` with at least `min_pairs` pairs (and positive
+/// MSD and lag time): sets `exponent` α and `prefactor` K, or leaves them `None`.
+fn fit_power_law(r: &mut MsdResult, min_pairs: usize) {
     let pts: Vec<(f64, f64)> = (0..r.msd.len())
-        .filter(|&k| r.pairs[k] >= params.min_pairs && r.msd[k] > 0.0 && r.lag_time[k] > 0.0)
+        .filter(|&k| r.pairs[k] >= min_pairs && r.msd[k] > 0.0 && r.lag_time[k] > 0.0)
         .map(|k| (r.lag_time[k].ln(), r.msd[k].ln()))
         .collect();
     if let Some((slope, icept)) = fit_line(&pts) {
         r.exponent = Some(slope);
         r.prefactor = Some(icept.exp());
     }
+}
+
+/// Pair-count-weighted average of MSD curves (e.g. of several runs with the same frame
+/// interval), lag by lag, and the log–log exponent refitted to the pooled curve (lags with
+/// fewer than `params.min_pairs` pooled pairs are not fitted).
+pub fn pool_msd(parts: &[&MsdResult], params: &MsdParams) -> MsdResult {
+    use std::collections::BTreeMap;
+    let mut acc: BTreeMap<usize, (f64, f64, usize)> = BTreeMap::new();
+    for m in parts {
+        for k in 0..m.lag_frames.len() {
+            let e = acc.entry(m.lag_frames[k]).or_insert((0.0, 0.0, 0));
+            let w = m.pairs[k] as f64;
+            e.0 += m.msd[k] * w;
+            e.1 += m.lag_time[k] * w;
+            e.2 += m.pairs[k];
+        }
+    }
+    let mut r =
+        MsdResult { lag_frames: vec![], lag_time: vec![], msd: vec![], pairs: vec![], exponent: None, prefactor: None };
+    for (lag, (sm, st, n)) in acc {
+        if n > 0 {
+            r.lag_frames.push(lag);
+            r.msd.push(sm / n as f64);
+            r.lag_time.push(st / n as f64);
+            r.pairs.push(n);
+        }
+    }
+    fit_power_law(&mut r, params.min_pairs);
     r
 }
 
@@ -129,4 +164,38 @@ pub fn defect_msd(
 ) -> MsdResult {
     let sel: Vec<Vec<TrackPoint>> = tracks.iter().filter(|t| t.charge == charge).map(|t| t.points.clone()).collect();
     msd(&sel, times, params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{pool_msd, MsdParams, MsdResult};
+
+    fn curve(msd: Vec<f64>, pairs: Vec<usize>) -> MsdResult {
+        let n = msd.len();
+        MsdResult {
+            lag_frames: (1..=n).collect(),
+            lag_time: (1..=n).map(|k| 0.05 * k as f64).collect(),
+            msd,
+            pairs,
+            exponent: None,
+            prefactor: None,
+        }
+    }
+
+    #[test]
+    fn pooling_weights_by_pairs_and_refits_the_exponent() {
+        // ballistic curves MSD = c·t² from two runs with different pair counts
+        let a = curve((1..=6).map(|k| 4.0 * (0.05 * k as f64).powi(2)).collect(), vec![40; 6]);
+        let b = curve((1..=4).map(|k| 1.0 * (0.05 * k as f64).powi(2)).collect(), vec![10; 4]);
+        let p = pool_msd(&[&a, &b], &MsdParams::default());
+        assert_eq!(p.lag_frames, vec![1, 2, 3, 4, 5, 6]);
+        assert_eq!(p.pairs, vec![50, 50, 50, 50, 40, 40]);
+        // lag 1: (4·40 + 1·10)/50 · t² = 3.4 t²
+        assert!((p.msd[0] - 3.4 * 0.05f64.powi(2)).abs() < 1e-15);
+        assert!((p.msd[5] - a.msd[5]).abs() < 1e-15);
+        // pooling one run leaves it unchanged, and ballistic data refit to exponent 2
+        let one = pool_msd(&[&a], &MsdParams::default());
+        assert_eq!(one.msd, a.msd);
+        assert!((one.exponent.unwrap() - 2.0).abs() < 1e-9, "{:?}", one.exponent);
+    }
 }

@@ -9,18 +9,16 @@
 
 use crate::alleles::{heterozygosity_ensemble, mixing_from_alleles, Mixing, MixingError, MixingParams, MixingResult};
 use crate::analyze_error::AnalyzeError;
-use crate::defects::{find_defects, DefectParams};
-use crate::fields::{compute_fields, FieldParams, Fields};
+use crate::defect_pipeline::{DefectAnalysis, DefectAnalysisParams, DefectPipeline};
+use crate::defects::DefectParams;
+use crate::fields::{FieldParams, Fields};
 use crate::ftle::{ftle_of_frames, rod_area, FtleResult};
 use crate::grid::GridSpec;
 use crate::input::Input;
-use crate::msd::{defect_msd, MsdParams, MsdResult};
+use crate::msd::{MsdParams, MsdResult};
 use crate::order::{orientational_order, OrderParams, OrderResult};
 use crate::phylo::{tau_map, Phylo, TauParams, TauResult};
-use crate::tracking::{
-    defect_motion, link_frames, motion_distributions, DefectMotion, DefectTrack, FrameDefects, LinkParams,
-    MotionDistributions,
-};
+use crate::tracking::{DefectMotion, DefectTrack, FrameDefects, LinkParams, MotionDistributions};
 use std::path::Path;
 
 /// Which frames get their fields written as `.npy` grids.
@@ -61,12 +59,25 @@ pub struct AnalysisParams {
     pub defects: DefectParams,
     pub link: LinkParams,
     pub msd: MsdParams,
-    /// Histogram bins of the defect-motion distributions (0: 30).
+    /// Histogram bins of the defect-motion distributions (0: [`crate::defect_pipeline::DEFAULT_BINS`]).
     pub bins: usize,
     pub order: OrderParams,
     pub tau: TauParams,
     pub mixing: MixingParams,
     pub ftle: FtleOptions,
+}
+
+impl AnalysisParams {
+    /// The parameters of the defect measures (fields, defects, linking, MSD, bins).
+    pub fn defect_params(&self) -> DefectAnalysisParams {
+        DefectAnalysisParams {
+            fields: self.fields.clone(),
+            defects: self.defects.clone(),
+            link: self.link.clone(),
+            msd: self.msd.clone(),
+            bins: self.bins,
+        }
+    }
 }
 
 /// What one frame gave.
@@ -152,7 +163,7 @@ pub fn analyze(
     let mut win_first = 0usize;
     let mut ftle = Vec::new();
     let mut frames = Vec::with_capacity(n);
-    let mut defects = Vec::with_capacity(n);
+    let mut defect_pipeline = DefectPipeline::new(params.defect_params());
     let grid_dir = |k: usize| {
         grids.filter(|(_, w)| *w == GridOutput::All || (*w == GridOutput::Last && k + 1 == n)).map(|(d, _)| d)
     };
@@ -161,14 +172,13 @@ pub fn analyze(
         let ctx = |what: &str, e: &dyn std::fmt::Display| {
             AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)))
         };
-        let f = compute_fields(snap, &params.fields).map_err(|e| ctx("fields", &e))?;
+        // fields, defects and the velocity at their cores
+        let f = defect_pipeline.push(snap).map_err(|e| ctx("fields", &e))?;
         if let Some(dir) = grid_dir(k) {
             let sub = dir.join(format!("frame_{}", input.indices[k]));
             std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
             f.write_npy(&sub, "").map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
         }
-        let d = find_defects(&f, &params.defects);
-        defects.push(FrameDefects::new(snap.time, snap.center_of_mass(), d, Some(&f)));
         let order = orientational_order(snap, &params.order).map_err(|e| ctx("order", &e))?;
         let tau = match &phylo {
             Some((lin, ph)) => Some(tau_map(snap, lin, ph, &params.tau).map_err(|e| ctx("tau", &e))?),
@@ -224,19 +234,16 @@ pub fn analyze(
     if moving && ftle.is_empty() {
         notes.push("ftle: needs at least two frames".to_string());
     }
-    let tracks = link_frames(&defects, &params.link);
-    let motion = defect_motion(&tracks, &defects);
-    let bins = if params.bins == 0 { 30 } else { params.bins };
-    let times: Vec<f64> = defects.iter().map(|f| f.time).collect();
+    let DefectAnalysis { frames: defects, tracks, motion, plus, minus, msd_plus, msd_minus } = defect_pipeline.finish();
     progress("mixing", 0, 1);
     let mixing = mixing(input, params, &mut notes)?;
     progress("mixing", 1, 1);
     Ok(Analysis {
         params: params.clone(),
-        plus: motion_distributions(&motion, 0.5, bins),
-        minus: motion_distributions(&motion, -0.5, bins),
-        msd_plus: defect_msd(&tracks, &times, 0.5, &params.msd),
-        msd_minus: defect_msd(&tracks, &times, -0.5, &params.msd),
+        plus,
+        minus,
+        msd_plus,
+        msd_minus,
         frames,
         defects,
         tracks,

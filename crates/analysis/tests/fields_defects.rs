@@ -83,7 +83,7 @@ fn no_defects_in_uniform_or_bent_colonies() {
 /// Whole pipeline on a translating +1/2 defect (rods on θ = φ/2 moving rigidly with u).
 #[test]
 fn pipeline_on_translating_defect() {
-    use colony_analysis::tracking::{analyze_defects, DefectAnalysisParams};
+    use colony_analysis::defect_pipeline::{analyze_defects, DefectAnalysisParams};
     let u = [-0.23, 0.11];
     let base = rsa_disk((0.0, 0.0), 4.0, 0.3, D0, |dx, dy| dy.atan2(dx) / 2.0, 21);
     let snaps: Vec<colony_analysis::Snapshot> = (0..5)

@@ -4,11 +4,11 @@
 use crate::error::FiguresError;
 use crate::run_data::RunData;
 use colony_analysis::alleles::{allele_draw, heterozygosity_ensemble, inherit, MixingParams};
+use colony_analysis::defect_pipeline::{analyze_defects, DefectAnalysis, DefectAnalysisParams};
 use colony_analysis::defects::{find_defects, Defect, DefectParams};
 use colony_analysis::fields::{compute_fields, FieldParams, Fields};
 use colony_analysis::order::{orientational_order, OrderParams, OrderResult};
 use colony_analysis::phylo::{tau_map, Phylo, TauParams, TauResult, TauSummary};
-use colony_analysis::tracking::{analyze_defects, DefectAnalysis, DefectAnalysisParams};
 use colony_analysis::Snapshot;
 use std::cell::OnceCell;
 
@@ -17,6 +17,11 @@ use std::cell::OnceCell;
 pub const MAX_TRACK_FRAMES: usize = 400;
 /// At most this many frames enter the τ̄(t) curve.
 pub const MAX_TAU_FRAMES: usize = 40;
+
+/// The parameters of the defect tracks of [`RunContext::tracks`] (the defaults of colony-analysis).
+pub fn track_params() -> DefectAnalysisParams {
+    DefectAnalysisParams::default()
+}
 
 /// One run and its lazily computed analysis.
 pub struct RunContext {
@@ -83,8 +88,7 @@ impl RunContext {
             for &k in &idx {
                 snaps.push(self.run.snapshot(k)?);
             }
-            analyze_defects(snaps.iter(), &DefectAnalysisParams::default())
-                .map_err(|e| FiguresError::analysis("defect tracking", e))
+            analyze_defects(snaps.iter(), &track_params()).map_err(|e| FiguresError::analysis("defect tracking", e))
         })
     }
     fn phylo(&self) -> Result<&Phylo, FiguresError> {

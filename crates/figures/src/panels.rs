@@ -1,11 +1,12 @@
 //! The panels of Figs. 2–6: their names (each output file is named after its panel) and
 //! how each is drawn from one run ([`RunContext`]) or from several runs (aspect-ratio curves).
 
-use crate::context::RunContext;
+use crate::context::{track_params, RunContext};
 use crate::error::FiguresError;
 use crate::maps::{self, Coloring, DefectMarks, Region};
 use crate::plots;
 use crate::style::{self, BarFont, FONT, MINUS_HIST, PLUS_HIST};
+use colony_analysis::msd::pool_msd;
 use colony_render::color::{ALLELE_BLUE, ALLELE_YELLOW};
 use colony_render::plot::{Colorbar, Corner, LineSpec, SeriesRodColors};
 use colony_render::{Color, ColorMap, Drawing, Norm, ScalarMap};
@@ -163,59 +164,15 @@ fn pooled_defects(set: &RunSet) -> Result<PooledDefects, FiguresError> {
         plus.push(&a.msd_plus);
         minus.push(&a.msd_minus);
     }
-    let bins = match colony_analysis::tracking::DefectAnalysisParams::default().bins {
-        0 => 30,
-        b => b,
-    };
+    let params = track_params();
+    let bins = params.histogram_bins();
     Ok(PooledDefects {
         plus: colony_analysis::tracking::motion_distributions(&rows, 0.5, bins),
         minus: colony_analysis::tracking::motion_distributions(&rows, -0.5, bins),
-        msd_plus: pool_msd(&plus),
-        msd_minus: pool_msd(&minus),
+        msd_plus: pool_msd(&plus, &params.msd),
+        msd_minus: pool_msd(&minus, &params.msd),
         pooled_note: if runs.len() > 1 { format!(" ({} runs)", runs.len()) } else { String::new() },
     })
-}
-
-/// Pair-count-weighted average of MSD curves over runs with the same frame interval,
-/// lag by lag, and the log–log exponent refitted to the pooled curve.
-pub fn pool_msd(parts: &[&colony_analysis::msd::MsdResult]) -> colony_analysis::msd::MsdResult {
-    use std::collections::BTreeMap;
-    let mut acc: BTreeMap<usize, (f64, f64, usize)> = BTreeMap::new();
-    for m in parts {
-        for k in 0..m.lag_frames.len() {
-            let e = acc.entry(m.lag_frames[k]).or_insert((0.0, 0.0, 0));
-            let w = m.pairs[k] as f64;
-            e.0 += m.msd[k] * w;
-            e.1 += m.lag_time[k] * w;
-            e.2 += m.pairs[k];
-        }
-    }
-    let mut r = colony_analysis::msd::MsdResult {
-        lag_frames: vec![],
-        lag_time: vec![],
-        msd: vec![],
-        pairs: vec![],
-        exponent: None,
-        prefactor: None,
-    };
-    for (lag, (sm, st, n)) in acc {
-        if n > 0 {
-            r.lag_frames.push(lag);
-            r.msd.push(sm / n as f64);
-            r.lag_time.push(st / n as f64);
-            r.pairs.push(n);
-        }
-    }
-    let min_pairs = colony_analysis::msd::MsdParams::default().min_pairs;
-    let pts: Vec<(f64, f64)> = (0..r.msd.len())
-        .filter(|&k| r.pairs[k] >= min_pairs && r.msd[k] > 0.0 && r.lag_time[k] > 0.0)
-        .map(|k| (r.lag_time[k].ln(), r.msd[k].ln()))
-        .collect();
-    if let Some((a, b)) = colony_analysis::msd::fit_line(&pts) {
-        r.exponent = Some(a);
-        r.prefactor = Some(b.exp());
-    }
-    r
 }
 
 /// Draw panel `id` from `set`. `Ok(None)` when the panel needs several runs and there is one.
@@ -470,39 +427,4 @@ fn allele_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
     let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
     let title = format!("{}{h0}", ar_label(c));
     maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
-}
-
-#[cfg(test)]
-mod pool_tests {
-    use super::pool_msd;
-    use colony_analysis::msd::MsdResult;
-
-    fn curve(msd: Vec<f64>, pairs: Vec<usize>) -> MsdResult {
-        let n = msd.len();
-        MsdResult {
-            lag_frames: (1..=n).collect(),
-            lag_time: (1..=n).map(|k| 0.05 * k as f64).collect(),
-            msd,
-            pairs,
-            exponent: None,
-            prefactor: None,
-        }
-    }
-
-    #[test]
-    fn pooling_weights_by_pairs_and_refits_the_exponent() {
-        // ballistic curves MSD = c·t² from two runs with different pair counts
-        let a = curve((1..=6).map(|k| 4.0 * (0.05 * k as f64).powi(2)).collect(), vec![40; 6]);
-        let b = curve((1..=4).map(|k| 1.0 * (0.05 * k as f64).powi(2)).collect(), vec![10; 4]);
-        let p = pool_msd(&[&a, &b]);
-        assert_eq!(p.lag_frames, vec![1, 2, 3, 4, 5, 6]);
-        assert_eq!(p.pairs, vec![50, 50, 50, 50, 40, 40]);
-        // lag 1: (4·40 + 1·10)/50 · t² = 3.4 t²
-        assert!((p.msd[0] - 3.4 * 0.05f64.powi(2)).abs() < 1e-15);
-        assert!((p.msd[5] - a.msd[5]).abs() < 1e-15);
-        // pooling one run leaves it unchanged, and ballistic data refit to exponent 2
-        let one = pool_msd(&[&a]);
-        assert_eq!(one.msd, a.msd);
-        assert!((one.exponent.unwrap() - 2.0).abs() < 1e-9, "{:?}", one.exponent);
-    }
 }
