@@ -62,7 +62,7 @@ pub fn draw_panels(set: &RunSet, req: &FigureRequest, out_dir: &Path) -> Result<
     for p in selected {
         let t0 = Instant::now();
         let before = out.written.len();
-        let (skipped, failed) = match panels::draw(p.id, set, &req.options) {
+        let (skipped, failed) = match p.draw_from(set, &req.options) {
             Ok(Some(d)) => match out.save(&d, p.id) {
                 Ok(()) => (None, false),
                 Err(e) => (Some(e.to_string()), true),

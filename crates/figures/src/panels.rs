@@ -11,42 +11,56 @@ use colony_render::color::{ALLELE_BLUE, ALLELE_YELLOW};
 use colony_render::plot::{Colorbar, Corner, LineSpec, SeriesRodColors};
 use colony_render::{Color, ColorMap, Drawing, Norm, ScalarMap};
 
-/// One panel: file stem, what it shows, and whether it needs several runs.
+/// How a panel is drawn from a run set.
+pub type DrawFn = fn(&RunSet, &PanelOptions) -> Result<Drawing, FiguresError>;
+
+/// One panel: file stem, what it shows, whether it needs several runs, and how it is drawn.
 pub struct PanelInfo {
     pub id: &'static str,
     pub caption: &'static str,
     pub multi_run: bool,
+    pub draw: DrawFn,
 }
 
-const fn p(id: &'static str, caption: &'static str, multi_run: bool) -> PanelInfo {
-    PanelInfo { id, caption, multi_run }
+impl PanelInfo {
+    /// Draws the panel from `set`; `Ok(None)` when it needs several runs and there is one.
+    pub fn draw_from(&self, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing>, FiguresError> {
+        if self.multi_run && !set.is_multi() {
+            return Ok(None);
+        }
+        (self.draw)(set, opt).map(Some)
+    }
+}
+
+const fn p(id: &'static str, caption: &'static str, multi_run: bool, draw: DrawFn) -> PanelInfo {
+    PanelInfo { id, caption, multi_run, draw }
 }
 
 /// Every panel, in figure order.
 pub const PANELS: &[PanelInfo] = &[
-    p("fig2a_colony_orientation", "Colony, rods coloured by orientation θ mod π (cyclic map).", false),
-    p("fig2b_director_order", "Director field (black segments) over the scalar order S; black dot: defect core nearest the centre.", false),
-    p("fig2c_flow_vorticity", "Flow field (arrows) over the vorticity ω (diverging map, symmetric limits); black dot: defect core.", false),
-    p("fig3a_snapshot", "Colony at about a quarter of its final size, coloured by orientation.", false),
-    p("fig3b_snapshot", "Colony at about half of its final size, coloured by orientation.", false),
-    p("fig3c_snapshot", "Colony at the chosen (default: last) frame, coloured by orientation.", false),
-    p("fig3d_director_defects", "Director over S with +1/2 defects (magenta arrows along their heading) and −1/2 defects (red dots); black box: region of panel e.", false),
-    p("fig3e_director_zoom", "Zoom of the black box of panel d.", false),
-    p("fig3f_orientational_order", "Orientational correlation g_N(r) = ⟨P₂(e_i·e_j)⟩, one curve per aspect ratio (1/4 = uncorrelated in 2D).", false),
-    p("fig3g_trajectories_plus", "Trajectories of +1/2 defects over the final colony (grey), coloured by start time.", false),
-    p("fig3h_trajectories_minus", "Trajectories of −1/2 defects over the final colony (grey), coloured by start time.", false),
-    p("fig4a_defect_speed", "Distribution of defect speed |v| (from trajectories), +1/2 and −1/2, means as dashed lines.", false),
-    p("fig4b_radial_velocity", "Distribution of the radial velocity v·r̂ (from trajectories), both charges, means dashed.", false),
-    p("fig4c_heading_velocity", "Velocity of +1/2 defects projected on their heading, from trajectories (black) and from the flow field (red).", false),
-    p("fig4d_heading_angle", "Heading of +1/2 defects relative to the radially outward direction.", false),
-    p("fig4e_defect_msd", "Mean-square displacement of +1/2 (solid) and −1/2 (dashed) defects, log–log, with a Δt² guide.", false),
-    p("fig5b_tau_map", "Per-cell phylogenetic distance τ_i (smallest aspect ratio when several runs), inset: centre magnified.", false),
-    p("fig5c_tau_map", "Per-cell τ_i of the largest aspect ratio, inset: centre magnified.", true),
-    p("fig5d_tau_time", "Colony average τ̄ versus time, one curve per aspect ratio.", false),
-    p("fig5e_tau_vs_aspect_ratio", "τ̄ at the end of each run versus aspect ratio; error bars: standard deviation over seeds, or of τ_i within the colony for a single seed.", true),
-    p("fig6a_alleles", "Two alleles (blue/yellow) assigned at N = 100 and inherited (smallest aspect ratio when several runs).", false),
-    p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true),
-    p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true),
+    p("fig2a_colony_orientation", "Colony, rods coloured by orientation θ mod π (cyclic map).", false, fig2a),
+    p("fig2b_director_order", "Director field (black segments) over the scalar order S; black dot: defect core nearest the centre.", false, fig2b),
+    p("fig2c_flow_vorticity", "Flow field (arrows) over the vorticity ω (diverging map, symmetric limits); black dot: defect core.", false, fig2c),
+    p("fig3a_snapshot", "Colony at about a quarter of its final size, coloured by orientation.", false, fig3a),
+    p("fig3b_snapshot", "Colony at about half of its final size, coloured by orientation.", false, fig3b),
+    p("fig3c_snapshot", "Colony at the chosen (default: last) frame, coloured by orientation.", false, fig3c),
+    p("fig3d_director_defects", "Director over S with +1/2 defects (magenta arrows along their heading) and −1/2 defects (red dots); black box: region of panel e.", false, fig3d),
+    p("fig3e_director_zoom", "Zoom of the black box of panel d.", false, fig3e),
+    p("fig3f_orientational_order", "Orientational correlation g_N(r) = ⟨P₂(e_i·e_j)⟩, one curve per aspect ratio (1/4 = uncorrelated in 2D).", false, fig3f),
+    p("fig3g_trajectories_plus", "Trajectories of +1/2 defects over the final colony (grey), coloured by start time.", false, fig3g),
+    p("fig3h_trajectories_minus", "Trajectories of −1/2 defects over the final colony (grey), coloured by start time.", false, fig3h),
+    p("fig4a_defect_speed", "Distribution of defect speed |v| (from trajectories), +1/2 and −1/2, means as dashed lines.", false, fig4a),
+    p("fig4b_radial_velocity", "Distribution of the radial velocity v·r̂ (from trajectories), both charges, means dashed.", false, fig4b),
+    p("fig4c_heading_velocity", "Velocity of +1/2 defects projected on their heading, from trajectories (black) and from the flow field (red).", false, fig4c),
+    p("fig4d_heading_angle", "Heading of +1/2 defects relative to the radially outward direction.", false, fig4d),
+    p("fig4e_defect_msd", "Mean-square displacement of +1/2 (solid) and −1/2 (dashed) defects, log–log, with a Δt² guide.", false, fig4e),
+    p("fig5b_tau_map", "Per-cell phylogenetic distance τ_i (smallest aspect ratio when several runs), inset: centre magnified.", false, fig5b),
+    p("fig5c_tau_map", "Per-cell τ_i of the largest aspect ratio, inset: centre magnified.", true, fig5c),
+    p("fig5d_tau_time", "Colony average τ̄ versus time, one curve per aspect ratio.", false, fig5d),
+    p("fig5e_tau_vs_aspect_ratio", "τ̄ at the end of each run versus aspect ratio; error bars: standard deviation over seeds, or of τ_i within the colony for a single seed.", true, fig5e),
+    p("fig6a_alleles", "Two alleles (blue/yellow) assigned at N = 100 and inherited (smallest aspect ratio when several runs).", false, fig6a),
+    p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true, fig6b),
+    p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true, fig6c),
 ];
 
 /// Panels selected by a comma-separated list of names or prefixes ("fig4", "fig3d"); all
@@ -175,158 +189,239 @@ fn pooled_defects(set: &RunSet) -> Result<PooledDefects, FiguresError> {
     })
 }
 
-/// Draw panel `id` from `set`. `Ok(None)` when the panel needs several runs and there is one.
+/// Draw panel `id` from `set` (see [`PanelInfo::draw_from`]).
 pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing>, FiguresError> {
+    match PANELS.iter().find(|p| p.id == id) {
+        Some(p) => p.draw_from(set, opt),
+        None => Err(FiguresError::Usage(format!("unknown panel {id}"))),
+    }
+}
+
+fn fig2a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let r = set.reference();
-    let d = match id {
-        "fig2a_colony_orientation" => {
-            maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)?
-        }
-        "fig2b_director_order" | "fig2c_flow_vorticity" => {
-            let s = r.snap()?;
-            let core = maps::nearest_defect(r.defects()?, s.center_of_mass());
-            let marks = core.map(DefectMarks::Core).unwrap_or(DefectMarks::None);
-            let lim = style::colony_limits(s);
-            let title = time_title(r, r.frame, "");
-            if id == "fig2b_director_order" {
-                maps::director_map(r.fields()?, lim, &marks, &title, None, 30.0)?
-            } else {
-                maps::flow_map(r.fields()?, lim, &marks, &title)?
-            }
-        }
-        "fig3a_snapshot" | "fig3b_snapshot" | "fig3c_snapshot" => {
-            let n = r.run.counts[r.frame];
-            let k = match id {
-                "fig3a_snapshot" => r.run.frame_with_at_least(n / 4).min(r.frame),
-                "fig3b_snapshot" => r.run.frame_with_at_least(n / 2).min(r.frame),
-                _ => r.frame,
-            };
-            let s = if k == r.frame { r.snap()?.clone() } else { r.run.snapshot(k)? };
-            maps::colony_map(&s, &Coloring::Orientation, &time_title(r, k, ""), None)?
-        }
-        "fig3d_director_defects" | "fig3e_director_zoom" => {
-            let s = r.snap()?;
-            let defs = r.defects()?;
-            let lim = style::colony_limits(s);
-            let zoom = opt.zoom.unwrap_or_else(|| default_zoom(s, defs));
-            let marks = DefectMarks::Charges(defs);
-            let title = time_title(r, r.frame, "");
-            if id == "fig3d_director_defects" {
-                maps::director_map(r.fields()?, lim, &marks, &title, Some(zoom), 34.0)?
-            } else {
-                maps::director_map(r.fields()?, zoom, &marks, "zoom of the box in panel d", None, 24.0)?
-            }
-        }
-        "fig3f_orientational_order" => {
-            let mut sets = Vec::new();
-            for c in set.one_per_aspect_ratio() {
-                let o = c.order()?;
-                let ys: Vec<f64> = o.g_n.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
-                sets.push((ar_label(c), o.g_n.r.clone(), ys));
-            }
-            let mut ax = plots::axes("distance r / l₀", "g_N(r)", "orientational correlation")
-                .legend_at(Some(Corner::UpperRight));
-            let has = plots::curves(&mut ax, &sets)?;
-            ax.hline(0.25, LineSpec::new(Color::GREY).dotted().label("uncorrelated (1/4)"));
-            plots::finish(ax, has, "no rod pairs")?
-        }
-        "fig3g_trajectories_plus" => trajectories(r, 0.5)?,
-        "fig3h_trajectories_minus" => trajectories(r, -0.5)?,
-        "fig4a_defect_speed" | "fig4b_radial_velocity" | "fig4c_heading_velocity" | "fig4d_heading_angle" => {
-            let a = &pooled_defects(set)?;
-            let (mut ax, hists) = match id {
-                "fig4a_defect_speed" => (
-                    plots::axes(
-                        "defect speed |v| / g",
-                        "probability density",
-                        &format!("{}{}", "defect speed", a.pooled_note),
-                    ),
-                    vec![(&a.plus.speed_track, "+1/2", PLUS_HIST), (&a.minus.speed_track, "−1/2", MINUS_HIST)],
-                ),
-                "fig4b_radial_velocity" => (
-                    plots::axes(
-                        "radial velocity v·r̂ / g",
-                        "probability density",
-                        &format!("{}{}", "radial defect velocity", a.pooled_note),
-                    ),
-                    vec![(&a.plus.radial_track, "+1/2", PLUS_HIST), (&a.minus.radial_track, "−1/2", MINUS_HIST)],
-                ),
-                "fig4c_heading_velocity" => (
-                    plots::axes(
-                        "velocity along heading v·p / g",
-                        "probability density",
-                        &format!("{}{}", "+1/2 defects: v·p", a.pooled_note),
-                    ),
-                    vec![
-                        (&a.plus.heading_track, "trajectory", Color::BLACK),
-                        (&a.plus.heading_field, "flow field", Color::rgb(220, 30, 30)),
-                    ],
-                ),
-                _ => (
-                    plots::axes(
-                        "heading angle to radial direction / rad",
-                        "probability density",
-                        &format!("{}{}", "+1/2 heading relative to r̂", a.pooled_note),
-                    ),
-                    vec![(&a.plus.heading_angle, "+1/2", PLUS_HIST)],
-                ),
-            };
-            ax = ax.legend_at(Some(Corner::UpperRight));
-            let has = plots::histograms(&mut ax, &hists)?;
-            if id == "fig4d_heading_angle" && has {
-                let pi = std::f64::consts::PI;
-                ax = ax.xlim(-pi, pi);
-                // isotropic headings: uniform density 1/(2π)
-                ax.hline(1.0 / (2.0 * pi), LineSpec::new(Color::GREY).dotted().label("isotropic 1/(2π)"));
-            }
-            plots::finish(ax, has, "no defect tracked over two frames")?
-        }
-        "fig4e_defect_msd" => {
-            let a = pooled_defects(set)?;
-            plots::msd_panel(&a.msd_plus, &a.msd_minus, &format!("defect mean-square displacement{}", a.pooled_note))?
-        }
-        "fig5b_tau_map" => tau_panel(set.smallest())?,
-        "fig5c_tau_map" if set.is_multi() => tau_panel(set.largest())?,
-        "fig5d_tau_time" => {
-            let mut sets = Vec::new();
-            for c in set.one_per_aspect_ratio() {
-                let t = c.tau_time()?;
-                sets.push((
-                    ar_label(c),
-                    t.iter().map(|s| s.time).collect(),
-                    t.iter().map(|s| s.tau_mean.unwrap_or(f64::NAN)).collect(),
-                ));
-            }
-            let mut ax = plots::axes("time t / (l₀/g)", "mean phylogenetic distance τ̄", "τ̄ versus time")
-                .legend_at(Some(Corner::UpperLeft));
-            let has = plots::curves(&mut ax, &sets)?;
-            plots::finish(ax, has, "no cell has a related neighbour")?
-        }
-        "fig5e_tau_vs_aspect_ratio" if set.is_multi() => {
-            let pts = per_group(set, |c| {
-                let t = &c.tau()?.summary;
-                Ok(t.tau_mean.map(|m| (m, t.tau_sd.unwrap_or(0.0))))
-            })?;
-            let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio")
-                .legend_at(Some(Corner::LowerRight));
-            let has = plots::error_curve(&mut ax, &pts, "τ̄ ± s.d.")?;
-            plots::finish(ax, has, "no τ̄")?
-        }
-        "fig6a_alleles" => allele_panel(set.smallest())?,
-        "fig6b_alleles" if set.is_multi() => allele_panel(set.largest())?,
-        "fig6c_h0_vs_aspect_ratio" if set.is_multi() => {
-            let pts = per_group(set, |c| c.h0())?;
-            let mut ax = plots::axes("aspect ratio l₀/d₀", "heterozygosity H₀ / l₀⁻¹", "H₀ versus aspect ratio")
-                .legend_at(Some(Corner::LowerRight));
-            let has = plots::error_curve(&mut ax, &pts, "H₀ ± s.d.")?;
-            plots::finish(ax, has, "no run reached 100 cells")?
-        }
-        "fig5c_tau_map" | "fig5e_tau_vs_aspect_ratio" | "fig6b_alleles" | "fig6c_h0_vs_aspect_ratio" => {
-            return Ok(None)
-        }
-        other => return Err(FiguresError::Usage(format!("unknown panel {other}"))),
+    maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)
+}
+
+/// Fig. 2b/c: the reference frame's fields, marked at the defect core nearest the centre.
+fn fig2_field(set: &RunSet, director: bool) -> Result<Drawing, FiguresError> {
+    let r = set.reference();
+    let s = r.snap()?;
+    let core = maps::nearest_defect(r.defects()?, s.center_of_mass());
+    let marks = core.map(DefectMarks::Core).unwrap_or(DefectMarks::None);
+    let lim = style::colony_limits(s);
+    let title = time_title(r, r.frame, "");
+    if director {
+        maps::director_map(r.fields()?, lim, &marks, &title, None, 30.0)
+    } else {
+        maps::flow_map(r.fields()?, lim, &marks, &title)
+    }
+}
+
+fn fig2b(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig2_field(set, true)
+}
+
+fn fig2c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig2_field(set, false)
+}
+
+/// Fig. 3a–c: the colony at the first frame with 1/`divisor` of the chosen frame's cells
+/// (None: the chosen frame).
+fn fig3_snapshot(set: &RunSet, divisor: Option<usize>) -> Result<Drawing, FiguresError> {
+    let r = set.reference();
+    let n = r.run.counts[r.frame];
+    let k = match divisor {
+        Some(q) => r.run.frame_with_at_least(n / q).min(r.frame),
+        None => r.frame,
     };
-    Ok(Some(d))
+    let s = if k == r.frame { r.snap()?.clone() } else { r.run.snapshot(k)? };
+    maps::colony_map(&s, &Coloring::Orientation, &time_title(r, k, ""), None)
+}
+
+fn fig3a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig3_snapshot(set, Some(4))
+}
+
+fn fig3b(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig3_snapshot(set, Some(2))
+}
+
+fn fig3c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig3_snapshot(set, None)
+}
+
+/// Fig. 3d/e: director over S with the defects, whole colony (with the zoom box) or zoomed.
+fn fig3_director(set: &RunSet, opt: &PanelOptions, zoomed: bool) -> Result<Drawing, FiguresError> {
+    let r = set.reference();
+    let s = r.snap()?;
+    let defs = r.defects()?;
+    let lim = style::colony_limits(s);
+    let zoom = opt.zoom.unwrap_or_else(|| default_zoom(s, defs));
+    let marks = DefectMarks::Charges(defs);
+    let title = time_title(r, r.frame, "");
+    if !zoomed {
+        maps::director_map(r.fields()?, lim, &marks, &title, Some(zoom), 34.0)
+    } else {
+        maps::director_map(r.fields()?, zoom, &marks, "zoom of the box in panel d", None, 24.0)
+    }
+}
+
+fn fig3d(set: &RunSet, opt: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig3_director(set, opt, false)
+}
+
+fn fig3e(set: &RunSet, opt: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig3_director(set, opt, true)
+}
+
+fn fig3f(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let mut sets = Vec::new();
+    for c in set.one_per_aspect_ratio() {
+        let o = c.order()?;
+        let ys: Vec<f64> = o.g_n.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+        sets.push((ar_label(c), o.g_n.r.clone(), ys));
+    }
+    let mut ax =
+        plots::axes("distance r / l₀", "g_N(r)", "orientational correlation").legend_at(Some(Corner::UpperRight));
+    let has = plots::curves(&mut ax, &sets)?;
+    ax.hline(0.25, LineSpec::new(Color::GREY).dotted().label("uncorrelated (1/4)"));
+    plots::finish(ax, has, "no rod pairs")
+}
+
+fn fig3g(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    trajectories(set.reference(), 0.5)
+}
+
+fn fig3h(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    trajectories(set.reference(), -0.5)
+}
+
+/// Which distribution of Fig. 4a–d.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum MotionPanel {
+    Speed,
+    Radial,
+    Heading,
+    HeadingAngle,
+}
+
+/// Fig. 4a–d: distributions of the defect motion, pooled over the reference aspect ratio.
+fn fig4_distribution(set: &RunSet, which: MotionPanel) -> Result<Drawing, FiguresError> {
+    let a = &pooled_defects(set)?;
+    let (mut ax, hists) = match which {
+        MotionPanel::Speed => (
+            plots::axes("defect speed |v| / g", "probability density", &format!("{}{}", "defect speed", a.pooled_note)),
+            vec![(&a.plus.speed_track, "+1/2", PLUS_HIST), (&a.minus.speed_track, "−1/2", MINUS_HIST)],
+        ),
+        MotionPanel::Radial => (
+            plots::axes(
+                "radial velocity v·r̂ / g",
+                "probability density",
+                &format!("{}{}", "radial defect velocity", a.pooled_note),
+            ),
+            vec![(&a.plus.radial_track, "+1/2", PLUS_HIST), (&a.minus.radial_track, "−1/2", MINUS_HIST)],
+        ),
+        MotionPanel::Heading => (
+            plots::axes(
+                "velocity along heading v·p / g",
+                "probability density",
+                &format!("{}{}", "+1/2 defects: v·p", a.pooled_note),
+            ),
+            vec![
+                (&a.plus.heading_track, "trajectory", Color::BLACK),
+                (&a.plus.heading_field, "flow field", Color::rgb(220, 30, 30)),
+            ],
+        ),
+        MotionPanel::HeadingAngle => (
+            plots::axes(
+                "heading angle to radial direction / rad",
+                "probability density",
+                &format!("{}{}", "+1/2 heading relative to r̂", a.pooled_note),
+            ),
+            vec![(&a.plus.heading_angle, "+1/2", PLUS_HIST)],
+        ),
+    };
+    ax = ax.legend_at(Some(Corner::UpperRight));
+    let has = plots::histograms(&mut ax, &hists)?;
+    if which == MotionPanel::HeadingAngle && has {
+        let pi = std::f64::consts::PI;
+        ax = ax.xlim(-pi, pi);
+        // isotropic headings: uniform density 1/(2π)
+        ax.hline(1.0 / (2.0 * pi), LineSpec::new(Color::GREY).dotted().label("isotropic 1/(2π)"));
+    }
+    plots::finish(ax, has, "no defect tracked over two frames")
+}
+
+fn fig4a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig4_distribution(set, MotionPanel::Speed)
+}
+
+fn fig4b(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig4_distribution(set, MotionPanel::Radial)
+}
+
+fn fig4c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig4_distribution(set, MotionPanel::Heading)
+}
+
+fn fig4d(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    fig4_distribution(set, MotionPanel::HeadingAngle)
+}
+
+fn fig4e(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let a = pooled_defects(set)?;
+    plots::msd_panel(&a.msd_plus, &a.msd_minus, &format!("defect mean-square displacement{}", a.pooled_note))
+}
+
+fn fig5b(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    tau_panel(set.smallest())
+}
+
+fn fig5c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    tau_panel(set.largest())
+}
+
+fn fig5d(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let mut sets = Vec::new();
+    for c in set.one_per_aspect_ratio() {
+        let t = c.tau_time()?;
+        sets.push((
+            ar_label(c),
+            t.iter().map(|s| s.time).collect(),
+            t.iter().map(|s| s.tau_mean.unwrap_or(f64::NAN)).collect(),
+        ));
+    }
+    let mut ax = plots::axes("time t / (l₀/g)", "mean phylogenetic distance τ̄", "τ̄ versus time")
+        .legend_at(Some(Corner::UpperLeft));
+    let has = plots::curves(&mut ax, &sets)?;
+    plots::finish(ax, has, "no cell has a related neighbour")
+}
+
+fn fig5e(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let pts = per_group(set, |c| {
+        let t = &c.tau()?.summary;
+        Ok(t.tau_mean.map(|m| (m, t.tau_sd.unwrap_or(0.0))))
+    })?;
+    let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio")
+        .legend_at(Some(Corner::LowerRight));
+    let has = plots::error_curve(&mut ax, &pts, "τ̄ ± s.d.")?;
+    plots::finish(ax, has, "no τ̄")
+}
+
+fn fig6a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    allele_panel(set.smallest())
+}
+
+fn fig6b(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    allele_panel(set.largest())
+}
+
+fn fig6c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let pts = per_group(set, |c| c.h0())?;
+    let mut ax = plots::axes("aspect ratio l₀/d₀", "heterozygosity H₀ / l₀⁻¹", "H₀ versus aspect ratio")
+        .legend_at(Some(Corner::LowerRight));
+    let has = plots::error_curve(&mut ax, &pts, "H₀ ± s.d.")?;
+    plots::finish(ax, has, "no run reached 100 cells")
 }
 
 /// (aspect ratio, mean, error) per group: with several runs in a group, the mean and
