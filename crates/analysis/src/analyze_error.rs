@@ -1,4 +1,5 @@
-//! The error of `colony analyze`: bad input (exit code 2) versus failure (exit code 1).
+//! The error of `colony analyze`: bad input versus failure (the `colony` binary maps them to
+//! exit codes 2 and 1).
 
 use crate::run_dir::RunDirError;
 use crate::table::TableError;
@@ -8,9 +9,10 @@ use std::path::PathBuf;
 ///
 /// Bad input — a malformed CSV (missing column, non-numeric value, NaN, empty table), a
 /// missing or corrupt run directory, a frame selection or flag that does not fit the input,
-/// data a measure cannot use — has exit code 2; a failure while computing or writing the
-/// results has exit code 1. Messages name the file and, where there is one, the line and
-/// column (tables) or the frame, chunk and particle (trajectories).
+/// data a measure cannot use — is the user's to fix ([`AnalyzeError::is_bad_input`]); the
+/// rest is a failure while computing or writing the results. Messages name the file and,
+/// where there is one, the line and column (tables) or the frame, chunk and particle
+/// (trajectories).
 #[derive(Debug, thiserror::Error)]
 pub enum AnalyzeError {
     #[error(transparent)]
@@ -33,16 +35,13 @@ pub enum AnalyzeError {
 }
 
 impl AnalyzeError {
-    /// Process exit code: 2 for bad input, 1 for failures.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            AnalyzeError::Table(_) | AnalyzeError::Run(_) | AnalyzeError::Input(_) => 2,
-            AnalyzeError::Write { .. } | AnalyzeError::Failure(_) => 1,
-        }
-    }
-    /// True when the error is the user's input (exit code 2).
+    /// True when the error is the user's input (a malformed or missing input, a flag that does
+    /// not fit it), false for a failure while computing or writing the results.
     pub fn is_bad_input(&self) -> bool {
-        self.exit_code() == 2
+        match self {
+            AnalyzeError::Table(_) | AnalyzeError::Run(_) | AnalyzeError::Input(_) => true,
+            AnalyzeError::Write { .. } | AnalyzeError::Failure(_) => false,
+        }
     }
     pub(crate) fn write(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> AnalyzeError {
         let path = path.into();

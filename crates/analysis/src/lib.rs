@@ -6,7 +6,7 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `cli` — the `colony analyze` command.
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `command` — the `colony analyze` command.
 
 pub mod snapshot;
 
@@ -27,14 +27,16 @@ pub mod order;
 pub mod phylo;
 pub mod table;
 
-// `colony analyze`: reading runs, the pipeline of all measures, outputs, command line.
+// `colony analyze`: reading runs, the pipeline of all measures, outputs, the command.
 pub mod analyze_error;
-pub mod cli;
+pub mod command;
 pub mod input;
 pub mod outputs;
 pub mod pipeline;
 pub mod run_dir;
 
 pub use analyze_error::AnalyzeError;
-pub use cli::{run_cli, run_cli_with, AnalyzeArgs};
+pub use command::{
+    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, CommonOptions, Measure, MeasureOptions,
+};
 pub use snapshot::{Rod, Snapshot};

@@ -22,7 +22,7 @@ use crate::tracking::{DefectMotion, DefectTrack, FrameDefects, LinkParams, Motio
 use std::path::Path;
 
 /// Which frames get their fields written as `.npy` grids.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GridOutput {
     None,

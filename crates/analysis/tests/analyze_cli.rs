@@ -1,20 +1,51 @@
-//! `colony analyze` through its arguments, as the binary mounts them: JSON shapes and
-//! known answers, and bad input (exit code 2, messages with file, line and column).
+//! `colony analyze` through its typed command, written as the command line the tests stand
+//! for: JSON shapes and known answers, and bad input (exit code 2, messages with file, line
+//! and column). The `colony` binary's parsing into the same command is tested in crates/cli.
 
 mod analyze_common;
 use analyze_common::*;
 
-use clap::{Args, Command, FromArgMatches};
-use colony_analysis::{run_cli_with, AnalyzeArgs, AnalyzeError, Rod};
+use colony_analysis::{
+    run_analyze_with, AnalyzeCommand, AnalyzeError, AnalyzeOptions, CommonOptions, Measure, MeasureOptions, Rod,
+};
 use serde_json::Value;
 
-/// Parses `argv` (after `colony analyze`) exactly as crates/cli mounts the command.
+/// The typed command of `colony analyze ARGV...` (the flags these tests use).
+fn command(argv: &[&str]) -> AnalyzeCommand {
+    let measure = Measure::ALL.into_iter().find(|m| m.name() == argv[0]);
+    let mut rest = argv[measure.is_some() as usize..].iter().copied();
+    let (mut input, mut common, mut json) = (None, CommonOptions::default(), false);
+    while let Some(a) = rest.next() {
+        let mut value = || rest.next().expect("a value after the flag");
+        match a {
+            "--json" => json = true,
+            "-q" => common.quiet = true,
+            "--out" => common.out = Some(value().into()),
+            "--frames" => common.frames = value().into(),
+            "--diameter" => common.diameter = Some(value().parse().unwrap()),
+            "--ensemble" => common.ensemble = value().parse().unwrap(),
+            other => {
+                assert!(!other.starts_with('-'), "no flag {other} here");
+                input = Some(std::path::PathBuf::from(other))
+            }
+        }
+    }
+    let input = input.expect("INPUT");
+    match measure {
+        Some(m) => AnalyzeCommand::Measure(m, MeasureOptions { input, common, json }),
+        None => AnalyzeCommand::All(AnalyzeOptions {
+            input,
+            common,
+            grids: colony_analysis::pipeline::GridOutput::Last,
+            json,
+        }),
+    }
+}
+
+/// Runs `colony analyze ARGV...`: what it prints on stdout.
 fn run(argv: &[&str]) -> Result<String, AnalyzeError> {
-    let cmd = AnalyzeArgs::augment_args(Command::new("analyze"));
-    let m = cmd.try_get_matches_from(std::iter::once("analyze").chain(argv.iter().copied())).expect("arguments parse");
-    let args = AnalyzeArgs::from_arg_matches(&m).unwrap();
     let mut out = Vec::new();
-    run_cli_with(args, &mut out)?;
+    run_analyze_with(&command(argv), &mut out)?;
     Ok(String::from_utf8(out).unwrap())
 }
 
@@ -185,7 +216,7 @@ fn walk(d: &std::path::Path) -> Vec<std::path::PathBuf> {
 fn bad(argv: &[&str], needles: &[&str]) {
     let e = run(argv).expect_err("should fail");
     let msg = e.to_string();
-    assert_eq!(e.exit_code(), 2, "{msg}");
+    assert!(e.is_bad_input(), "{msg}");
     for n in needles {
         assert!(msg.contains(n), "message {msg:?} lacks {n:?}");
     }
@@ -234,6 +265,6 @@ fn malformed_input_is_exit_code_2_naming_file_line_and_column() {
     std::fs::write(run_dir.join("lineage.csv"), "cell_id,parent_id\n0,\n").unwrap();
     let blocker = w("blocker", "a file");
     let e = run(&[&ok, "--diameter", "0.1", "--out", &format!("{blocker}/sub"), "-q"]).expect_err("cannot write");
-    assert_eq!(e.exit_code(), 1, "{e}");
+    assert!(!e.is_bad_input(), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -14,8 +14,5 @@ pub fn command() -> Command {
 pub fn execute(m: &ArgMatches) -> Result<u8> {
     let cmd = SweepCommand::from_arg_matches(m).map_err(|e| UsageError(e.to_string()))?;
     let exe = std::env::current_exe()?;
-    match colony_sweep::execute(cmd, &exe) {
-        Ok(code) => Ok(code.clamp(0, 255) as u8),
-        Err(e) => Err(UsageError(e.to_string()).into()),
-    }
+    Ok(crate::exit::outcome_code(colony_sweep::execute(cmd, &exe)?))
 }

@@ -245,7 +245,11 @@ fn run(m: &ArgMatches, f: fn(&ArgMatches) -> Result<u8, FiguresError>) -> u8 {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
-            e.exit_code()
+            if e.is_bad_input() {
+                2
+            } else {
+                1
+            }
         }
     }
 }

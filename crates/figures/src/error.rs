@@ -1,5 +1,6 @@
-//! The one error type of the figure commands, split into what the user got wrong (exit
-//! code 2) and what failed while working (exit code 1).
+//! The one error type of the figure commands, split into what the user got wrong and what
+//! failed while working ([`FiguresError::is_bad_input`]; the `colony` binary maps them to
+//! exit codes 2 and 1).
 
 /// Why a figure, report or movie could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -23,12 +24,15 @@ pub enum FiguresError {
 }
 
 impl FiguresError {
-    /// Process exit code: 2 for bad input (unreadable or malformed run files count as
-    /// bad input: the user pointed us at them), 1 for a failure while working.
-    pub fn exit_code(&self) -> u8 {
+    /// True for bad input (unreadable or malformed run files count as bad input: the user
+    /// pointed us at them), false for a failure while working.
+    pub fn is_bad_input(&self) -> bool {
         match self {
-            FiguresError::Usage(_) | FiguresError::Input { .. } | FiguresError::Gsd(_) => 2,
-            _ => 1,
+            FiguresError::Usage(_) | FiguresError::Input { .. } | FiguresError::Gsd(_) => true,
+            FiguresError::Io { .. }
+            | FiguresError::Render(_)
+            | FiguresError::Analysis { .. }
+            | FiguresError::Encode(_) => false,
         }
     }
     pub(crate) fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> FiguresError + '_ {

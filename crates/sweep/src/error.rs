@@ -77,6 +77,22 @@ pub enum SweepError {
 }
 
 impl SweepError {
+    /// True for every sweep error: each is a problem with the sweep itself (its manifest, its
+    /// output tree, the programs it starts), which the user has to fix — unlike a task failure,
+    /// which is an outcome of [`crate::execute`], not an error. The `colony` binary exits 2.
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            SweepError::Io { .. }
+            | SweepError::ManifestParse { .. }
+            | SweepError::Invalid { .. }
+            | SweepError::IndexOutOfRange { .. }
+            | SweepError::Spawn { .. }
+            | SweepError::Submit { .. }
+            | SweepError::Json { .. }
+            | SweepError::NothingToAggregate { .. } => true,
+        }
+    }
+
     /// Shorthand for [`SweepError::Io`].
     pub(crate) fn io(action: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         SweepError::Io { action, path: path.into(), source }

@@ -1,4 +1,5 @@
-//! `colony analyze`: arguments (clap derive) and what each sub-command does.
+//! What `colony analyze` does, from plain options ([`AnalyzeCommand`]; the `colony` binary
+//! parses its arguments into them).
 //!
 //! - `colony analyze INPUT [--out DIR] [--frames SEL]`: every measure, written as tables
 //!   (see docs/ANALYSIS.md, "Outputs").
@@ -21,109 +22,129 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Measure a run or a rod table: continuum fields, defects and their motion, orientational
-/// order, phylogenetic distance τ, two-allele mixing H0, FTLE. Without a sub-command every
-/// measure is computed and written to --out.
-#[derive(clap::Args, Clone, Debug)]
-#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
-pub struct AnalyzeArgs {
-    #[command(subcommand)]
-    pub command: Option<Measure>,
-    #[command(flatten)]
-    pub all: AllArgs,
+/// What `colony analyze` is asked to do.
+#[derive(Clone, Debug)]
+pub enum AnalyzeCommand {
+    /// Every measure, written to `--out` (`colony analyze INPUT`).
+    All(AnalyzeOptions),
+    /// One measure (`colony analyze MEASURE INPUT`).
+    Measure(Measure, MeasureOptions),
 }
 
 /// `colony analyze INPUT`: everything.
-#[derive(clap::Args, Clone, Debug)]
-pub struct AllArgs {
+#[derive(Clone, Debug)]
+pub struct AnalyzeOptions {
     /// Run directory, .gsd trajectory or CSV rod table.
-    #[arg(required = true)]
-    pub input: Option<PathBuf>,
-    #[command(flatten)]
-    pub common: CommonArgs,
+    pub input: PathBuf,
+    pub common: CommonOptions,
     /// Which frames' continuum fields to write as .npy grids.
-    #[arg(long, value_enum, default_value = "last")]
     pub grids: GridOutput,
     /// Also print summary.json to stdout.
-    #[arg(long)]
     pub json: bool,
 }
 
 /// Options shared by every form.
-#[derive(clap::Args, Clone, Debug)]
-pub struct CommonArgs {
-    /// Output directory [default: INPUT/analysis for a run, <name>_analysis beside a CSV].
-    #[arg(long)]
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommonOptions {
+    /// Output directory (None: [`default_out`] of the input).
     pub out: Option<PathBuf>,
-    /// Frames to analyse: `all`, `first`, `last`, indices and Python-style slices
-    /// `start:stop:step`, comma-separated; negative = from the end (e.g. `-1`, `::5`, `0,10:20`).
-    #[arg(long, default_value = "all", allow_hyphen_values = true)]
+    /// Frames to analyse (see [`crate::run_dir::select_frames`]). Default `all`.
     pub frames: String,
     /// Rod diameter d0 (length unit of the table); for tables without a `diameter` column.
-    #[arg(long)]
     pub diameter: Option<f64>,
-    /// Assignments in the two-allele ensemble.
-    #[arg(long, default_value_t = 10)]
+    /// Assignments in the two-allele ensemble. Default 10.
     pub ensemble: usize,
-    /// Seed of the allele assignments.
-    #[arg(long, default_value_t = 1)]
+    /// Seed of the allele assignments. Default 1.
     pub seed: u64,
-    /// FTLE window in frames (consecutive windows share a frame).
-    #[arg(long, default_value_t = 10)]
+    /// FTLE window in frames (consecutive windows share a frame). Default 10.
     pub ftle_window: usize,
     /// No progress display on stderr.
-    #[arg(long, short)]
     pub quiet: bool,
 }
 
-/// One measure at a time.
-#[derive(clap::Subcommand, Clone, Debug)]
-pub enum Measure {
-    /// Continuum fields (density, Q, velocity, S, director, vorticity, mask) as .npy grids.
-    Fields(MeasureArgs),
-    /// Topological defects (±1/2) with positions and +1/2 headings.
-    Defects(MeasureArgs),
-    /// Defect trajectories, their motion, distributions and MSD.
-    Track(MeasureArgs),
-    /// Orientational correlation g_N(r), ⟨cos 2Δθ⟩, S and the correlation length.
-    Order(MeasureArgs),
-    /// Phylogenetic distance τ_i and τ̄ (needs a lineage).
-    Tau(MeasureArgs),
-    /// Heterozygosity H0 = C_BY/A_B and its pair form (allele column, or ensemble via the lineage).
-    Mixing(MeasureArgs),
-    /// Finite-time Lyapunov exponents of the flow, raw and relative to the dilation.
-    Ftle(MeasureArgs),
-}
-
-/// Arguments of a single measure.
-#[derive(clap::Args, Clone, Debug)]
-pub struct MeasureArgs {
-    /// Run directory, .gsd trajectory or CSV rod table.
-    pub input: PathBuf,
-    #[command(flatten)]
-    pub common: CommonArgs,
-    /// Print the result as JSON on stdout instead of writing files.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// Runs `colony analyze` with parsed arguments (JSON goes to stdout).
-pub fn run_cli(args: AnalyzeArgs) -> Result<(), AnalyzeError> {
-    run_cli_with(args, &mut std::io::stdout().lock())
-}
-
-/// [`run_cli`] writing what would go to stdout into `stdout`.
-pub fn run_cli_with(args: AnalyzeArgs, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
-    match args.command {
-        None => {
-            let input = args.all.input.clone().ok_or_else(|| AnalyzeError::Input("no INPUT given".into()))?;
-            run_all(&input, &args.all, stdout)
+impl Default for CommonOptions {
+    fn default() -> Self {
+        CommonOptions {
+            out: None,
+            frames: "all".into(),
+            diameter: None,
+            ensemble: 10,
+            seed: 1,
+            ftle_window: 10,
+            quiet: false,
         }
-        Some(m) => run_measure(m, stdout),
     }
 }
 
-fn params(c: &CommonArgs) -> Result<AnalysisParams, AnalyzeError> {
+/// One measure at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Measure {
+    /// Continuum fields (density, Q, velocity, S, director, vorticity, mask) as .npy grids.
+    Fields,
+    /// Topological defects (±1/2) with positions and +1/2 headings.
+    Defects,
+    /// Defect trajectories, their motion, distributions and MSD.
+    Track,
+    /// Orientational correlation g_N(r), ⟨cos 2Δθ⟩, S and the correlation length.
+    Order,
+    /// Phylogenetic distance τ_i and τ̄ (needs a lineage).
+    Tau,
+    /// Heterozygosity H0 = C_BY/A_B and its pair form (allele column, or ensemble via the lineage).
+    Mixing,
+    /// Finite-time Lyapunov exponents of the flow, raw and relative to the dilation.
+    Ftle,
+}
+
+impl Measure {
+    /// Every measure, in the order of `colony analyze --help`.
+    pub const ALL: [Measure; 7] = [
+        Measure::Fields,
+        Measure::Defects,
+        Measure::Track,
+        Measure::Order,
+        Measure::Tau,
+        Measure::Mixing,
+        Measure::Ftle,
+    ];
+
+    /// The sub-command's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Measure::Fields => "fields",
+            Measure::Defects => "defects",
+            Measure::Track => "track",
+            Measure::Order => "order",
+            Measure::Tau => "tau",
+            Measure::Mixing => "mixing",
+            Measure::Ftle => "ftle",
+        }
+    }
+}
+
+/// Options of a single measure.
+#[derive(Clone, Debug)]
+pub struct MeasureOptions {
+    /// Run directory, .gsd trajectory or CSV rod table.
+    pub input: PathBuf,
+    pub common: CommonOptions,
+    /// Print the result as JSON on stdout instead of writing files.
+    pub json: bool,
+}
+
+/// Runs `colony analyze` (JSON goes to stdout).
+pub fn run_analyze(cmd: &AnalyzeCommand) -> Result<(), AnalyzeError> {
+    run_analyze_with(cmd, &mut std::io::stdout().lock())
+}
+
+/// [`run_analyze`] writing what would go to stdout into `stdout`.
+pub fn run_analyze_with(cmd: &AnalyzeCommand, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
+    match cmd {
+        AnalyzeCommand::All(a) => run_all(a, stdout),
+        AnalyzeCommand::Measure(m, a) => run_measure(*m, a, stdout),
+    }
+}
+
+fn params(c: &CommonOptions) -> Result<AnalysisParams, AnalyzeError> {
     let mut p = AnalysisParams::default();
     if c.ensemble == 0 {
         return Err(AnalyzeError::Input("--ensemble must be at least 1".into()));
@@ -154,7 +175,8 @@ pub fn default_out(input: &Path) -> PathBuf {
     }
 }
 
-fn run_all(path: &Path, a: &AllArgs, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
+fn run_all(a: &AnalyzeOptions, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
+    let path = a.input.as_path();
     let p = params(&a.common)?;
     let input = load_input(path, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
     let out = a.common.out.clone().unwrap_or_else(|| default_out(path));
@@ -184,28 +206,20 @@ fn run_all(path: &Path, a: &AllArgs, stdout: &mut dyn Write) -> Result<(), Analy
 }
 
 /// One measure: compute, then print JSON or write files.
-fn run_measure(m: Measure, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
-    let (name, a) = match &m {
-        Measure::Fields(a) => ("fields", a),
-        Measure::Defects(a) => ("defects", a),
-        Measure::Track(a) => ("track", a),
-        Measure::Order(a) => ("order", a),
-        Measure::Tau(a) => ("tau", a),
-        Measure::Mixing(a) => ("mixing", a),
-        Measure::Ftle(a) => ("ftle", a),
-    };
+fn run_measure(m: Measure, a: &MeasureOptions, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
+    let name = m.name();
     let mut p = params(&a.common)?;
     let input = load_input(&a.input, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
     let out = a.common.out.clone().unwrap_or_else(|| default_out(&a.input));
     let mut bar = Bar::new(a.common.quiet);
-    let value = match name {
-        "fields" => fields_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
-        "defects" => defects_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
-        "order" => order_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
-        "tau" => tau_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
-        "mixing" => mixing_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+    let value = match m {
+        Measure::Fields => fields_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
+        Measure::Defects => defects_cmd(&input, &p, (!a.json).then_some(out.as_path()), &mut bar)?,
+        Measure::Order => order_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+        Measure::Tau => tau_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
+        Measure::Mixing => mixing_cmd(&input, &p, (!a.json).then_some(out.as_path()))?,
         // track and ftle: the pipeline without the genetic measures
-        _ => {
+        Measure::Track | Measure::Ftle => {
             p.mixing.n_min = usize::MAX;
             let mut lean = input.clone();
             lean.lineage = None;
@@ -213,11 +227,11 @@ fn run_measure(m: Measure, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
             for f in &mut lean.frames {
                 f.rods.iter_mut().for_each(|r| r.allele = None);
             }
-            let grids = (!a.json && name == "ftle").then(|| out.join("grids"));
+            let grids = (!a.json && m == Measure::Ftle).then(|| out.join("grids"));
             let res = analyze(&lean, &p, grids.as_deref().map(|g| (g, GridOutput::Last)), &mut |s, k, n| {
                 bar.update(s, k, n)
             })?;
-            if name == "track" {
+            if m == Measure::Track {
                 track_value(&res, (!a.json).then_some(out.as_path()))?
             } else {
                 ftle_value(&res, (!a.json).then_some(out.as_path()))?
