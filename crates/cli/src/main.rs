@@ -7,6 +7,7 @@
 mod analyze_cmd;
 mod bench_cmd;
 mod exit;
+mod figures_cmd;
 mod progress;
 mod run_cmd;
 mod sweep_cmd;
@@ -35,9 +36,9 @@ fn cli() -> Command {
         .subcommand(bench_cmd::command())
         .subcommand(validate_cmd::command())
         .subcommand(analyze_cmd::command())
-        .subcommand(colony_figures::figures_command())
-        .subcommand(colony_figures::report_command())
-        .subcommand(colony_figures::movie_command())
+        .subcommand(figures_cmd::figures_command())
+        .subcommand(figures_cmd::report_command())
+        .subcommand(figures_cmd::movie_command())
 }
 
 fn main() -> ExitCode {
@@ -79,9 +80,9 @@ fn dispatch(matches: &clap::ArgMatches) -> anyhow::Result<u8> {
         Some(("bench", m)) => bench_cmd::execute(m).map(|()| 0),
         Some(("validate-integrators", m)) => validate_cmd::execute(m).map(|()| 0),
         Some(("analyze", m)) => analyze_cmd::execute(m),
-        Some(("figures", m)) => Ok(colony_figures::run_figures(m)),
-        Some(("report", m)) => Ok(colony_figures::run_report(m)),
-        Some(("movie", m)) => Ok(colony_figures::run_movie(m)),
+        Some(("figures", m)) => figures_cmd::execute_figures(m),
+        Some(("report", m)) => figures_cmd::execute_report(m),
+        Some(("movie", m)) => figures_cmd::execute_movie(m),
         _ => unreachable!("subcommand_required"),
     }
 }

@@ -6,13 +6,15 @@
 //! * [`figures::draw_panels`] draws them from a [`panels::RunSet`] (one run, several, a sweep).
 //! * [`report::write_report`] writes a self-contained `report/index.html`.
 //! * [`movie::write_movie`] renders the growth as an animated GIF (or MP4 through ffmpeg).
-//! * [`cli`] has the clap commands `figures`, `report`, `movie` that `colony` mounts.
+//! * [`command`] runs `colony figures`, `report` and `movie` from plain options
+//!   ([`FiguresOptions`], [`ReportOptions`], [`MovieOptions`]); the `colony` binary parses
+//!   its arguments into them.
 //!
 //! Analysis comes from colony-analysis (fields, defects, tracks, g_N, τ_i, H0), drawing
 //! from colony-render (spherocylinders, perceptually uniform maps, embedded font).
 
 pub mod base64;
-pub mod cli;
+pub mod command;
 pub mod context;
 mod error;
 pub mod figures;
@@ -24,8 +26,8 @@ pub mod report;
 pub mod run_data;
 pub mod style;
 
-pub use cli::{
-    execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, run_figures,
-    run_movie, run_report,
+pub use command::{
+    make_figures, make_movie, make_report, panel_names, parse_zoom, FiguresOptions, FiguresOutcome, MovieOptions,
+    ReportOptions,
 };
 pub use error::FiguresError;

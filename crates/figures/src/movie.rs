@@ -27,6 +27,17 @@ pub enum MovieColor {
     Tau,
 }
 
+impl MovieColor {
+    /// The name on the command line (`--color`) and in the default file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            MovieColor::Orientation => "orientation",
+            MovieColor::Allele => "allele",
+            MovieColor::Tau => "tau",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MovieFormat {
     Gif,

@@ -1,14 +1,33 @@
 //! Each command on small synthetic runs: files exist, decode, and have the expected size.
 
 mod common;
+use colony_figures::movie::MovieColor;
 use colony_figures::panels::PANELS;
 use colony_figures::{
-    execute_figures, execute_movie, execute_report, figures_command, movie_command, report_command, FiguresError,
+    make_figures, make_movie, make_report, parse_zoom, FiguresError, FiguresOptions, MovieOptions, ReportOptions,
 };
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-fn args(v: &[&str]) -> Vec<String> {
-    v.iter().map(|s| s.to_string()).collect()
+/// `colony figures DIRS...` with its defaults (PNG + SVG, every panel).
+fn figures(dirs: &[&Path]) -> FiguresOptions {
+    FiguresOptions { dirs: dirs.iter().map(|d| d.to_path_buf()).collect(), svg: true, ..Default::default() }
+}
+
+/// `colony figures` as the binary reports it: 0, or 1 when a panel failed.
+fn figures_code(o: &FiguresOptions) -> Result<u8, FiguresError> {
+    make_figures(o).map(|r| u8::from(r.failed() > 0))
+}
+
+/// `colony movie DIR` with its defaults.
+fn movie(dir: &Path) -> MovieOptions {
+    MovieOptions {
+        dir: dir.to_path_buf(),
+        color: MovieColor::Orientation,
+        out: None,
+        frames: 120,
+        size: 640,
+        fps: 15.0,
+    }
 }
 
 fn check_png(path: &Path, w: u32, h: u32) {
@@ -34,10 +53,7 @@ fn figures_of_one_run_and_of_several() {
 
     // one run: every single-run panel, PNG + SVG
     let out = tmp.path().join("one");
-    let m = figures_command()
-        .try_get_matches_from(args(&["figures", a.to_str().unwrap(), "--out", out.to_str().unwrap()]))
-        .unwrap();
-    assert_eq!(execute_figures(&m).unwrap(), 0);
+    assert_eq!(figures_code(&FiguresOptions { out: Some(out.clone()), ..figures(&[&a]) }).unwrap(), 0);
     for p in PANELS {
         let png = out.join(format!("{}.png", p.id));
         assert_eq!(png.exists(), !p.multi_run, "{}", p.id);
@@ -58,19 +74,13 @@ fn figures_of_one_run_and_of_several() {
 
     // two runs: the aspect-ratio panels too, PNG only
     let out2 = tmp.path().join("two");
-    let m = figures_command()
-        .try_get_matches_from(args(&[
-            "figures",
-            a.to_str().unwrap(),
-            b.to_str().unwrap(),
-            "--out",
-            out2.to_str().unwrap(),
-            "--panels",
-            "fig5,fig6,fig3f",
-            "--no-svg",
-        ]))
-        .unwrap();
-    assert_eq!(execute_figures(&m).unwrap(), 0);
+    let o = FiguresOptions {
+        out: Some(out2.clone()),
+        panels: Some("fig5,fig6,fig3f".into()),
+        svg: false,
+        ..figures(&[&a, &b])
+    };
+    assert_eq!(figures_code(&o).unwrap(), 0);
     for id in [
         "fig3f_orientational_order",
         "fig5b_tau_map",
@@ -92,10 +102,11 @@ fn report_is_one_self_contained_page() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
     common::write_run(&run, 5.0);
-    let m = report_command()
-        .try_get_matches_from(args(&["report", run.to_str().unwrap(), "--panels", "fig2a,fig4e,fig6a"]))
-        .unwrap();
-    assert_eq!(execute_report(&m).unwrap(), 0);
+    let rep =
+        make_report(&ReportOptions { dirs: vec![run.clone()], out: None, panels: Some("fig2a,fig4e,fig6a".into()) })
+            .unwrap();
+    assert_eq!(rep.failed_panels, 0);
+    assert_eq!(rep.index, run.join("report/index.html"));
     let html = std::fs::read_to_string(run.join("report/index.html")).unwrap();
     assert_eq!(html.matches("<img").count(), 3);
     assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 3);
@@ -111,23 +122,11 @@ fn movie_gif_has_one_frame_per_sampled_frame() {
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
     common::write_run(&run, 5.0);
-    for (color, frames) in [("orientation", "20"), ("allele", "5"), ("tau", "3")] {
-        let out = tmp.path().join(format!("{color}.gif"));
-        let m = movie_command()
-            .try_get_matches_from(args(&[
-                "movie",
-                run.to_str().unwrap(),
-                "--color",
-                color,
-                "--out",
-                out.to_str().unwrap(),
-                "--frames",
-                frames,
-                "--size",
-                "160",
-            ]))
-            .unwrap();
-        assert_eq!(execute_movie(&m).unwrap(), 0);
+    for (color, frames) in [(MovieColor::Orientation, 20), (MovieColor::Allele, 5), (MovieColor::Tau, 3)] {
+        let out = tmp.path().join(format!("{}.gif", color.name()));
+        let rep =
+            make_movie(&MovieOptions { color, out: Some(out.clone()), frames, size: 160, ..movie(&run) }).unwrap();
+        assert_eq!(rep.path, out);
         let mut opts = gif::DecodeOptions::new();
         opts.set_color_output(gif::ColorOutput::RGBA);
         let mut dec = opts.read_info(std::fs::File::open(&out).unwrap()).unwrap();
@@ -136,8 +135,8 @@ fn movie_gif_has_one_frame_per_sampled_frame() {
         while dec.read_next_frame().unwrap().is_some() {
             n += 1;
         }
-        let want = frames.parse::<usize>().unwrap().min(common::FRAMES as usize);
-        assert_eq!(n, want, "{color}");
+        let want = frames.min(common::FRAMES as usize);
+        assert_eq!(n, want, "{color:?}");
     }
 }
 
@@ -145,35 +144,32 @@ fn movie_gif_has_one_frame_per_sampled_frame() {
 fn bad_input_is_exit_code_2_with_the_reason() {
     let tmp = tempfile::tempdir().unwrap();
     let missing = tmp.path().join("nope");
-    let m = figures_command().try_get_matches_from(args(&["figures", missing.to_str().unwrap()])).unwrap();
-    let e = execute_figures(&m).unwrap_err();
-    assert_eq!(e.exit_code(), 2);
+    let e = make_figures(&figures(&[&missing])).unwrap_err();
+    assert!(e.is_bad_input());
     assert!(e.to_string().contains("nope"), "{e}");
 
     // a directory that is neither a run nor a sweep
-    let m = figures_command().try_get_matches_from(args(&["figures", tmp.path().to_str().unwrap()])).unwrap();
-    let e = execute_figures(&m).unwrap_err();
+    let e = make_figures(&figures(&[tmp.path()])).unwrap_err();
     assert!(matches!(e, FiguresError::Usage(_)) && e.to_string().contains("trajectory.gsd"), "{e}");
 
     let run = tmp.path().join("run");
     common::write_run(&run, 5.0);
-    for bad in [vec!["--panels", "fig9"], vec!["--zoom", "1,0,0,1"], vec!["--frame", "99"]] {
-        let mut a = vec!["figures", run.to_str().unwrap()];
-        a.extend(bad.iter().copied());
-        let m = figures_command().try_get_matches_from(args(&a)).unwrap();
-        let e = execute_figures(&m).unwrap_err();
-        assert_eq!(e.exit_code(), 2, "{bad:?}: {e}");
+    let e = parse_zoom("1,0,0,1").unwrap_err();
+    assert!(e.is_bad_input() && e.to_string().contains("X0 < X1"), "{e}");
+    for bad in [
+        FiguresOptions { panels: Some("fig9".into()), ..figures(&[&run]) },
+        FiguresOptions { frame: Some(99), ..figures(&[&run]) },
+    ] {
+        let e = make_figures(&bad).unwrap_err();
+        assert!(e.is_bad_input(), "{bad:?}: {e}");
     }
     // a corrupt trajectory is bad input too
     std::fs::write(run.join("trajectory.gsd"), b"not a gsd file").unwrap();
-    let m = figures_command().try_get_matches_from(args(&["figures", run.to_str().unwrap()])).unwrap();
-    assert_eq!(execute_figures(&m).unwrap_err().exit_code(), 2);
+    assert!(make_figures(&figures(&[&run])).unwrap_err().is_bad_input());
     // a movie must be .gif or .mp4
     common::write_run(&tmp.path().join("run2"), 5.0);
-    let m = movie_command()
-        .try_get_matches_from(args(&["movie", tmp.path().join("run2").to_str().unwrap(), "--out", "x.avi"]))
-        .unwrap();
-    assert_eq!(execute_movie(&m).unwrap_err().exit_code(), 2);
+    let o = MovieOptions { out: Some(PathBuf::from("x.avi")), ..movie(&tmp.path().join("run2")) };
+    assert!(make_movie(&o).unwrap_err().is_bad_input());
 }
 
 #[test]
@@ -183,10 +179,8 @@ fn a_sweep_root_is_read_through_its_tasks() {
     common::write_run(&root.join("tasks/0000/run"), 4.0);
     common::write_run(&root.join("tasks/0001/run"), 5.0);
     std::fs::create_dir_all(root.join("tasks/0002")).unwrap(); // unfinished task: no run yet
-    let m = figures_command()
-        .try_get_matches_from(args(&["figures", root.to_str().unwrap(), "--panels", "fig6c,fig5e", "--no-svg"]))
-        .unwrap();
-    assert_eq!(execute_figures(&m).unwrap(), 0);
+    let o = FiguresOptions { panels: Some("fig6c,fig5e".into()), svg: false, ..figures(&[&root]) };
+    assert_eq!(figures_code(&o).unwrap(), 0);
     for id in ["fig5e_tau_vs_aspect_ratio", "fig6c_h0_vs_aspect_ratio"] {
         check_png(&root.join(format!("figures/{id}.png")), 1000, 760);
     }

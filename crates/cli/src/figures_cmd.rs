@@ -1,13 +1,9 @@
-//! The `figures`, `report` and `movie` subcommands as clap commands, for the `colony`
-//! binary to mount. `execute_*` return the exit code or a typed error; `run_*` print the
-//! error and map it to an exit code (2 bad input, 1 failure).
+//! `colony figures`, `colony report`, `colony movie`: their arguments (clap builder), parsed
+//! into colony-figures' options; the outcomes printed here.
 
-use crate::error::FiguresError;
-use crate::figures::{draw_panels, open_runs, FigureRequest};
-use crate::movie::{write_movie, MovieColor, MovieFormat, MovieRequest};
-use crate::panels::{PanelOptions, PANELS};
-use crate::report::write_report;
 use clap::{value_parser, Arg, ArgAction, ArgMatches, Command};
+use colony_figures::movie::MovieColor;
+use colony_figures::{FiguresOptions, MovieOptions, ReportOptions};
 use std::path::PathBuf;
 
 fn dirs_arg() -> Arg {
@@ -21,7 +17,7 @@ fn dirs_arg() -> Arg {
 
 /// `colony figures DIR... [--out DIR] [--panels LIST] [--frame K] [--zoom X0,X1,Y0,Y1] [--no-svg]`
 pub fn figures_command() -> Command {
-    let names: Vec<&str> = PANELS.iter().map(|p| p.id).collect();
+    let names = colony_figures::panel_names();
     Command::new("figures")
         .about("Draw the panels of Figs. 2–6 of the study (PNG at 200 dpi + SVG) from a run or a sweep")
         .after_help(format!("Panels: {}.\nSee docs/FIGURES.md for what each shows.", names.join(", ")))
@@ -61,43 +57,21 @@ pub fn figures_command() -> Command {
         )
 }
 
-fn parse_zoom(s: &str) -> Result<(f64, f64, f64, f64), FiguresError> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|x| x.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| FiguresError::Usage(format!("--zoom {s:?}: expected four numbers X0,X1,Y0,Y1")))?;
-    if v.len() != 4 || !v.iter().all(|x| x.is_finite()) || v[1] <= v[0] || v[3] <= v[2] {
-        return Err(FiguresError::Usage(format!(
-            "--zoom {s:?}: expected four finite numbers X0,X1,Y0,Y1 with X0 < X1 and Y0 < Y1"
-        )));
-    }
-    Ok((v[0], v[1], v[2], v[3]))
-}
-
-fn request(m: &ArgMatches) -> Result<FigureRequest, FiguresError> {
-    let dirs: Vec<PathBuf> = m.get_many::<PathBuf>("dirs").map(|v| v.cloned().collect()).unwrap_or_default();
-    let zoom = m.get_one::<String>("zoom").map(|s| parse_zoom(s)).transpose()?;
-    Ok(FigureRequest {
-        dirs,
-        panels: m.get_one::<String>("panels").cloned(),
-        frame: m.get_one::<usize>("frame").copied(),
-        options: PanelOptions { zoom },
-        svg: !m.get_flag("no-svg"),
-        compact_png: m.get_flag("compact"),
-    })
-}
-
 /// Run `colony figures`: 0 when every selected panel was drawn (panels needing several
 /// runs are skipped with a note), 1 when a panel failed.
-pub fn execute_figures(m: &ArgMatches) -> Result<u8, FiguresError> {
-    let req = request(m)?;
-    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| req.dirs[0].join("figures"));
-    crate::panels::select(req.panels.as_deref())?;
-    let set = open_runs(&req.dirs, req.frame)?;
-    let results = draw_panels(&set, &req, &out)?;
-    let mut failed = 0;
-    for r in &results {
+pub fn execute_figures(m: &ArgMatches) -> anyhow::Result<u8> {
+    let zoom = m.get_one::<String>("zoom").map(|s| colony_figures::parse_zoom(s)).transpose()?;
+    let opts = FiguresOptions {
+        dirs: dirs(m),
+        out: m.get_one::<PathBuf>("out").cloned(),
+        panels: m.get_one::<String>("panels").cloned(),
+        frame: m.get_one::<usize>("frame").copied(),
+        zoom,
+        svg: !m.get_flag("no-svg"),
+        compact_png: m.get_flag("compact"),
+    };
+    let outcome = colony_figures::make_figures(&opts)?;
+    for r in &outcome.panels {
         match (&r.skipped, r.failed) {
             (None, _) => println!(
                 "{:<28} {:>6.2} s  {}",
@@ -106,14 +80,15 @@ pub fn execute_figures(m: &ArgMatches) -> Result<u8, FiguresError> {
                 r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(" ")
             ),
             (Some(why), false) => println!("{:<28} skipped: {why}", r.id),
-            (Some(why), true) => {
-                failed += 1;
-                eprintln!("{:<28} FAILED: {why}", r.id)
-            }
+            (Some(why), true) => eprintln!("{:<28} FAILED: {why}", r.id),
         }
     }
-    println!("{} panels in {}", results.iter().filter(|r| r.skipped.is_none()).count(), out.display());
-    Ok(if failed > 0 { 1 } else { 0 })
+    println!("{} panels in {}", outcome.drawn(), outcome.out.display());
+    Ok(if outcome.failed() > 0 { crate::exit::FAILURE } else { 0 })
+}
+
+fn dirs(m: &ArgMatches) -> Vec<PathBuf> {
+    m.get_many::<PathBuf>("dirs").map(|v| v.cloned().collect()).unwrap_or_default()
 }
 
 /// `colony report DIR... [--out DIR]`
@@ -136,21 +111,16 @@ pub fn report_command() -> Command {
         )
 }
 
-pub fn execute_report(m: &ArgMatches) -> Result<u8, FiguresError> {
-    let dirs: Vec<PathBuf> = m.get_many::<PathBuf>("dirs").map(|v| v.cloned().collect()).unwrap_or_default();
-    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| dirs[0].join("report"));
-    let req = FigureRequest {
-        dirs,
+/// Run `colony report`: 0, or 1 when a panel failed.
+pub fn execute_report(m: &ArgMatches) -> anyhow::Result<u8> {
+    let opts = ReportOptions {
+        dirs: dirs(m),
+        out: m.get_one::<PathBuf>("out").cloned(),
         panels: m.get_one::<String>("panels").cloned(),
-        frame: None,
-        options: PanelOptions::default(),
-        svg: true,
-        compact_png: false,
     };
-    crate::panels::select(req.panels.as_deref())?;
-    let rep = write_report(&req, &out)?;
+    let rep = colony_figures::make_report(&opts)?;
     println!("{}", rep.index.display());
-    Ok(if rep.failed_panels > 0 { 1 } else { 0 })
+    Ok(if rep.failed_panels > 0 { crate::exit::FAILURE } else { 0 })
 }
 
 /// `colony movie DIR [--color orientation|allele|tau] [--out FILE] [--frames N] [--size PX] [--fps F]`
@@ -205,64 +175,22 @@ pub fn movie_command() -> Command {
         )
 }
 
-pub fn execute_movie(m: &ArgMatches) -> Result<u8, FiguresError> {
-    let dir = m.get_one::<PathBuf>("dir").cloned().expect("required");
+/// Run `colony movie`.
+pub fn execute_movie(m: &ArgMatches) -> anyhow::Result<u8> {
     let color = match m.get_one::<String>("color").map(String::as_str) {
         Some("allele") => MovieColor::Allele,
         Some("tau") => MovieColor::Tau,
         _ => MovieColor::Orientation,
     };
-    let name = match color {
-        MovieColor::Orientation => "orientation",
-        MovieColor::Allele => "allele",
-        MovieColor::Tau => "tau",
+    let opts = MovieOptions {
+        dir: m.get_one::<PathBuf>("dir").cloned().expect("required"),
+        color,
+        out: m.get_one::<PathBuf>("out").cloned(),
+        frames: *m.get_one::<usize>("frames").expect("default"),
+        size: *m.get_one::<u32>("size").expect("default"),
+        fps: *m.get_one::<f64>("fps").expect("default"),
     };
-    let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| dir.join(format!("movie_{name}.gif")));
-    let format = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("gif") => MovieFormat::Gif,
-        Some("mp4") => MovieFormat::Mp4,
-        _ => return Err(FiguresError::Usage(format!("--out {}: the movie must end in .gif or .mp4", out.display()))),
-    };
-    let fps = *m.get_one::<f64>("fps").expect("default");
-    let size = *m.get_one::<u32>("size").expect("default");
-    let frames = *m.get_one::<usize>("frames").expect("default");
-    if !(fps.is_finite() && fps > 0.0 && fps <= 100.0) {
-        return Err(FiguresError::Usage(format!("--fps {fps}: expected a number in (0, 100]")));
-    }
-    if !(64..=4096).contains(&size) {
-        return Err(FiguresError::Usage(format!("--size {size}: expected 64..4096 pixels")));
-    }
-    if frames == 0 {
-        return Err(FiguresError::Usage("--frames 0: expected at least 1".into()));
-    }
-    let rep = write_movie(&MovieRequest { dir, out, color, format, max_frames: frames, size, fps })?;
+    let rep = colony_figures::make_movie(&opts)?;
     println!("{} frames, {:.2} s per frame to draw, {}", rep.frames, rep.seconds_per_frame, rep.path.display());
     Ok(0)
-}
-
-fn run(m: &ArgMatches, f: fn(&ArgMatches) -> Result<u8, FiguresError>) -> u8 {
-    match f(m) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            if e.is_bad_input() {
-                2
-            } else {
-                1
-            }
-        }
-    }
-}
-
-/// [`execute_figures`] with the error printed: the exit code.
-pub fn run_figures(m: &ArgMatches) -> u8 {
-    run(m, execute_figures)
-}
-/// [`execute_report`] with the error printed: the exit code.
-pub fn run_report(m: &ArgMatches) -> u8 {
-    run(m, execute_report)
-}
-/// [`execute_movie`] with the error printed: the exit code.
-pub fn run_movie(m: &ArgMatches) -> u8 {
-    run(m, execute_movie)
 }
