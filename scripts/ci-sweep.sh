@@ -7,9 +7,9 @@
 #
 # Environment:
 #   COLONY_SWEEP_MODE  real | driver | fake | auto (default auto). real: the `colony` binary (crates/cli)
-#                      with `colony sweep` mounted. driver: the `colony-sweep` driver running the real
-#                      `colony run` (before the sweep is mounted). fake: the driver with
-#                      crates/sweep/tests/fake-colony.sh standing in for `colony`. auto: the first of
+#                      with `colony sweep` mounted. driver: the `colony-sweep` driver (crates/cli) running
+#                      the real `colony run`. fake: the driver with
+#                      crates/cli/tests/fake-colony.sh standing in for `colony`. auto: the first of
 #                      real, driver, fake that the built binary allows (fake is said loudly).
 #   CI_SWEEP_TIMEOUT   bound on waiting for the SLURM jobs, seconds (default 600)
 #   CI_SWEEP_KEEP=1    keep the work directory (printed) instead of deleting it
@@ -62,8 +62,8 @@ fi
 case "$MODE" in
     real) DRIVER=("$BIN/colony" sweep) ;;
     driver | fake)
-        (cd "$ROOT" && cargo build --release -q -p colony-sweep --bin colony-sweep)
-        if [[ "$MODE" == fake ]]; then COLONY="$ROOT/crates/sweep/tests/fake-colony.sh"; else COLONY="$BIN/colony"; fi
+        (cd "$ROOT" && cargo build --release -q -p colony-cli --bin colony-sweep)
+        if [[ "$MODE" == fake ]]; then COLONY="$ROOT/crates/cli/tests/fake-colony.sh"; else COLONY="$BIN/colony"; fi
         DRIVER=("$BIN/colony-sweep" --colony-exe "$COLONY") ;;
     *) say "unknown COLONY_SWEEP_MODE=$MODE"; exit 2 ;;
 esac

@@ -95,7 +95,7 @@ struct RawManifest {
 }
 
 /// Built-in manifests (`--preset`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Preset {
     /// The seed study (Schwarzendahl & Beller 2022): aspect ratios 1..15, 10 seeds each, 25,000 rods.
     Paper,

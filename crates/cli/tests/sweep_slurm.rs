@@ -2,9 +2,9 @@
 //! submission through a stand-in `sbatch`, and `status` reading a stand-in `squeue`.
 //! scripts/ci-sweep.sh runs the same sweep through a real SLURM controller.
 
-mod common;
-use common::*;
+mod sweep_common;
 use std::path::Path;
+use sweep_common::*;
 
 const SLURM_2X2: &str = "analyze = true\n[base]\nmax_cells = 50\n[axes]\naspect_ratio = [2.0, 10.0]\nseed = [1, 2]\n\
     [slurm]\npartition = \"debug\"\ntime = \"00:10:00\"\nmem = \"1G\"\ncpus_per_task = 1\nthrottle = 2\n\

@@ -1,4 +1,5 @@
-//! The clap interface (`colony sweep ...`) and its dispatcher.
+//! The sweep commands (`colony sweep plan|run|task|slurm|status|aggregate`) as plain values, and
+//! their dispatcher. The `colony` binary parses its arguments into [`SweepCommand`].
 
 use crate::aggregate::run_aggregate;
 use crate::error::SweepError;
@@ -12,17 +13,14 @@ use crate::status::status;
 use crate::task::{run_task, Context, TaskOutcome};
 use std::path::{Path, PathBuf};
 
-/// Which sweep: a manifest file or a built-in preset.
-#[derive(Debug, Clone, clap::Args)]
+/// Which sweep: a manifest file or a built-in preset (one of the two).
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SweepSource {
     /// The sweep manifest (TOML: [base], [axes], out, optional [slurm], analyze).
-    #[arg(required_unless_present = "preset", conflicts_with = "preset")]
     pub manifest: Option<PathBuf>,
-    /// Use a built-in manifest instead of a file.
-    #[arg(long, value_enum)]
+    /// A built-in manifest instead of a file.
     pub preset: Option<Preset>,
     /// Output root, overriding the manifest's `out` (relative to the current directory).
-    #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
@@ -38,63 +36,48 @@ impl SweepSource {
 }
 
 /// `colony sweep` subcommands.
-#[derive(Debug, Clone, clap::Subcommand)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum SweepCommand {
     /// Print the task table (index, axis values, directory) without running anything.
     Plan {
-        #[command(flatten)]
         source: SweepSource,
         /// Also write the resolved manifest (absolute `out`) to this file, e.g. to edit a preset.
-        #[arg(long)]
         write: Option<PathBuf>,
     },
     /// Run the sweep on this machine, skipping complete tasks.
     Run {
-        #[command(flatten)]
         source: SweepSource,
         /// Number of colonies run at once (default: the number of CPUs).
-        #[arg(long, short = 'j')]
         jobs: Option<usize>,
     },
     /// Run one task (what each SLURM array task does).
     Task {
-        #[command(flatten)]
         source: SweepSource,
         /// Task number (0-based; the SLURM array index).
-        #[arg(long)]
         index: usize,
     },
     /// Write the SLURM job-array and aggregation scripts under <out>/slurm/, optionally submit them.
     Slurm {
-        #[command(flatten)]
         source: SweepSource,
         /// Submit with `sbatch --parsable` (array, then aggregation with --dependency=afterok).
-        #[arg(long)]
         submit: bool,
         /// Do not write or submit the aggregation job.
-        #[arg(long)]
         no_aggregate: bool,
     },
     /// Report done / running / failed / missing tasks (exit code 0 only when all are done).
     Status {
-        #[command(flatten)]
         source: SweepSource,
         /// Print the report as JSON.
-        #[arg(long)]
         json: bool,
         /// Do not ask squeue.
-        #[arg(long)]
         no_squeue: bool,
     },
     /// Analyse finished tasks lacking a summary, then write the across-run tables to <out>/aggregate/.
     Aggregate {
-        #[command(flatten)]
         source: SweepSource,
         /// Do not run `colony analyze` for finished tasks without summary.json (leave them out).
-        #[arg(long)]
         no_analyze: bool,
         /// Do not draw the aspect-ratio figures (`colony figures <out>` into <out>/aggregate/figures).
-        #[arg(long)]
         no_figures: bool,
     },
 }
@@ -278,27 +261,4 @@ fn check_exe(ctx: &Context) -> Result<(), SweepError> {
 fn freeze(m: &Manifest) -> Result<(), SweepError> {
     create_dir_all(&m.root)?;
     write_atomic(&m.frozen_path(), m.to_toml_string().as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use clap::{FromArgMatches, Subcommand};
-
-    /// The lead's `colony` binary uses clap's builder API: the derive enum must mount under it.
-    #[test]
-    fn mounts_as_a_builder_subcommand() {
-        let app = clap::Command::new("colony")
-            .subcommand(SweepCommand::augment_subcommands(clap::Command::new("sweep").subcommand_required(true)));
-        let m = app.try_get_matches_from(["colony", "sweep", "run", "m.toml", "-j", "3"]).unwrap();
-        let (name, sub) = m.subcommand().unwrap();
-        assert_eq!(name, "sweep");
-        match SweepCommand::from_arg_matches(sub).unwrap() {
-            SweepCommand::Run { source, jobs } => {
-                assert_eq!(source.manifest.as_deref(), Some(Path::new("m.toml")));
-                assert_eq!(jobs, Some(3));
-            }
-            other => panic!("{other:?}"),
-        }
-    }
 }

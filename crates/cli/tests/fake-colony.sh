@@ -1,9 +1,9 @@
 #!/bin/bash
-# A stand-in for the `colony` binary, for testing the sweep (crates/sweep/tests, scripts/ci-sweep.sh --fake):
+# A stand-in for the `colony` binary, for testing the sweep (crates/cli/tests/sweep_*.rs, scripts/ci-sweep.sh fake mode):
 #   fake-colony.sh run --config FILE --out DIR --force   -> DIR/{run.json,trajectory.gsd,lineage.csv}
 #   fake-colony.sh analyze DIR --out DIR/analysis         -> DIR/analysis/summary.json
 # Outputs are pure functions of the config. Knobs (environment): FAKE_CALLS, FAKE_PIDS, FAKE_SLEEP,
-# FAKE_ENV, FAKE_FAIL_SEED, FAKE_NO_LINEAGE (see tests/common/mod.rs).
+# FAKE_ENV, FAKE_FAIL_SEED, FAKE_NO_LINEAGE (see tests/sweep_common/mod.rs).
 set -eu
 cmd="$1"; shift
 field() { sed -n "s/^$1 = //p" "$2" | head -1; }

@@ -1,11 +1,11 @@
 //! The local sweep end to end, with a fake `colony` executable: expansion, skip-complete, failure isolation,
 //! interruption and resume, stale configs, status and aggregation.
 
-mod common;
-use common::*;
+mod sweep_common;
 use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
+use sweep_common::*;
 
 fn done_tasks(root: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(root.join("tasks"))
