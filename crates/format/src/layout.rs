@@ -28,8 +28,10 @@ pub const RUN_OUTPUTS: [&str; 3] = [RUN_JSON, TRAJECTORY, LINEAGE];
 /// `colony analyze` output directory inside a run, and its per-run measures.
 pub const ANALYSIS_DIR: &str = "analysis";
 pub const SUMMARY: &str = "summary.json";
-/// `colony figures` output directory inside a run.
+/// `colony figures` and `colony report` output directories inside a run (or a sweep's
+/// aggregate directory).
 pub const FIGURES_DIR: &str = "figures";
+pub const REPORT_DIR: &str = "report";
 
 /// Sweep layout: the tasks directory under the sweep root, and inside each task.
 pub const TASKS_DIR: &str = "tasks";
