@@ -516,7 +516,7 @@ impl Bar {
         let t = self.start.elapsed().as_secs_f64();
         if self.tty {
             let width = 24;
-            let filled = if total > 0 { done * width / total } else { width };
+            let filled = (done * width).checked_div(total).unwrap_or(width);
             eprint!("\r{what:>7} [{}{}] {done}/{total}  {t:.1} s   ", "#".repeat(filled), "-".repeat(width - filled));
             let _ = std::io::stderr().flush();
             self.drawn = true;

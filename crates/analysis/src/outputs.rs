@@ -36,8 +36,11 @@ fn mean(v: impl IntoIterator<Item = f64>) -> Option<f64> {
     (n > 0).then(|| s / n as f64)
 }
 
-/// Per frame H0 statistics at analysed frame position k: (H0, H0_sd, H0_pairs, H0_pairs_sd).
-fn mixing_at(a: &Analysis, k: usize) -> Option<(Option<f64>, Option<f64>, Option<f64>, Option<f64>)> {
+/// (H0, H0_sd, H0_pairs, H0_pairs_sd) of one frame.
+type MixingRow = (Option<f64>, Option<f64>, Option<f64>, Option<f64>);
+
+/// Per frame H0 statistics at analysed frame position k.
+fn mixing_at(a: &Analysis, k: usize) -> Option<MixingRow> {
     match a.mixing.as_ref()? {
         MixingOutcome::Given(v) => v.iter().find(|(j, _)| *j == k).map(|(_, m)| (m.h0, None, m.h0_pairs, None)),
         MixingOutcome::Ensemble(r) => {

@@ -4,6 +4,7 @@
 //!   packing compressed to 80 % of its linear size, area fraction ≈ 0.86), 1 and 2 threads;
 //! - wall time to grow 1 → N rods at the seed's parameters with each integrator
 //!   of `--integrators` (explicit, implicit), 1 and 2 threads, side by side.
+//!
 //! Results go to stdout as a table and, with --json, as JSON.
 
 use anyhow::Result;

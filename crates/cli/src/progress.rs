@@ -38,7 +38,7 @@ impl Reporter {
                 fmt_secs(eta)
             );
             let _ = std::io::stderr().flush();
-        } else if self.last_line.map_or(true, |t| t.elapsed().as_secs_f64() >= 10.0) {
+        } else if self.last_line.is_none_or(|t| t.elapsed().as_secs_f64() >= 10.0) {
             eprintln!(
                 "[{:>8.1}s] cells {} / {}  t = {:.4}  steps {}  frames {}  {:.0} steps/s  dt {:.2e}",
                 wall, p.cells, p.max_cells, p.time, p.steps, p.frames, p.steps_per_second, p.last_dt

@@ -106,11 +106,6 @@ pub enum SweepArgs {
     },
 }
 
-/// Runs a sweep command with the `colony` binary at `colony_exe`, assuming the sweep is mounted as
-/// `colony sweep` in that binary (which is what generated SLURM scripts call back).
-///
-/// Returns the process exit code: 0 on success, 1 if a task failed (or, for `status`, if the sweep is not
-
 impl From<SweepArgs> for SweepCommand {
     fn from(a: SweepArgs) -> SweepCommand {
         match a {

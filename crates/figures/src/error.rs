@@ -13,8 +13,6 @@ pub enum FiguresError {
     #[error("{path}: {message}")]
     Input { path: String, message: String },
     #[error(transparent)]
-    Gsd(#[from] colony_gsd::GsdError),
-    #[error(transparent)]
     Render(#[from] colony_render::RenderError),
     /// An analysis step failed (fields, defects, τ, H0) on a frame.
     #[error("{what}: {message}")]
@@ -28,7 +26,7 @@ impl FiguresError {
     /// pointed us at them), false for a failure while working.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            FiguresError::Usage(_) | FiguresError::Input { .. } | FiguresError::Gsd(_) => true,
+            FiguresError::Usage(_) | FiguresError::Input { .. } => true,
             FiguresError::Io { .. }
             | FiguresError::Render(_)
             | FiguresError::Analysis { .. }

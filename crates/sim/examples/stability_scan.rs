@@ -26,7 +26,7 @@ fn main() {
                     break;
                 }
             }
-            if sim.stats.steps % 1000 == 0 {
+            if sim.stats.steps.is_multiple_of(1000) {
                 max_h = max_h.max(sim.refresh().map(|f| f.max_overlap).unwrap_or(f64::NAN));
             }
         }

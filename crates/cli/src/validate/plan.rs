@@ -55,9 +55,12 @@ pub struct Plan {
     pub runs: Vec<(RunKey, Params)>,
 }
 
+/// A column of the table: the integrator and its step bound (gps; none for explicit).
+pub type Column = (Side, Option<f64>);
+
 impl Plan {
-    /// The reference column (side, gps) and the compared columns, in table order.
-    pub fn columns(&self) -> ((Side, Option<f64>), Vec<(Side, Option<f64>)>) {
+    /// The reference column and the compared columns, in table order.
+    pub fn columns(&self) -> (Column, Vec<Column>) {
         match self.config.reference {
             Side::Explicit => ((Side::Explicit, None), self.gps.iter().map(|&g| (Side::Implicit, Some(g))).collect()),
             Side::Implicit => {

@@ -204,7 +204,7 @@ impl Driver<'_> {
                 if let Err(e) = self.sim.step_toward(t_next) {
                     return Err(self.fail(e));
                 }
-                if self.sim.stats.steps % 64 == 0 && last_report.elapsed().as_secs_f64() > 0.5 {
+                if self.sim.stats.steps.is_multiple_of(64) && last_report.elapsed().as_secs_f64() > 0.5 {
                     self.report();
                     last_report = Instant::now();
                 }
@@ -214,7 +214,7 @@ impl Driver<'_> {
             }
             self.frame()?;
             let finished = self.done().is_some();
-            if finished || self.frames_written % self.sim.params.checkpoint_every == 0 {
+            if finished || self.frames_written.is_multiple_of(self.sim.params.checkpoint_every) {
                 self.checkpoint(finished)?;
             }
             self.report();
