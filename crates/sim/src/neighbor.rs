@@ -5,7 +5,10 @@
 //! it stays complete while no backbone point has moved more than skin/2
 //! (bounded per cell by |Δr| + |Δθ|·b + |Δb|, b the half backbone length).
 //! At each build the cells are sorted by bin (row-major), so neighbours sit
-//! close in memory. Everything here is deterministic: bins are filled in cell
+//! close in memory. The bins are a dense grid over the bounding box while it has at most
+//! 16 bins per cell; rods far apart (a bounding box of 10⁷ l0) get a sparse grid of the
+//! occupied bins only, with the same sort, pairs and pair order, so memory and work
+//! follow the number of rods, not their coordinates. Everything here is deterministic: bins are filled in cell
 //! order and pairs are emitted in (i, j) order whatever the thread count.
 //!
 //! When only a few cells have left their budget (the implicit solver's Newton
@@ -54,18 +57,103 @@ pub struct VerletList {
 const REFRESH_SHARE: usize = 64;
 
 /// The cell bins of the last full build, kept for [`VerletList::refresh_cells`]:
-/// origin, width, columns, rows, the CSR starts over the sorted cells, and each
+/// origin, width, columns, rows, the cells of each bin over the sorted cells, and each
 /// cell's centre when it was binned.
 #[derive(Clone, Debug, Default)]
 struct Grid {
     x0: f64,
     y0: f64,
     w: f64,
-    nx: usize,
-    ny: usize,
-    bin_start: Vec<u32>,
+    nx: u64,
+    ny: u64,
+    bins: Bins,
     x: Vec<f64>,
     y: Vec<f64>,
+}
+
+/// A dense grid is used while it has at most this many bins per cell (plus
+/// [`DENSE_BINS_MIN`]); a larger bounding box — rods far apart — gets a sparse grid of
+/// its occupied bins only, so memory and work follow the number of rods, not the
+/// coordinates. Both bin the cells the same way (row-major bins of width `w`) and give
+/// the same sort, pairs and pair order; only the lookup differs.
+const DENSE_BINS_PER_CELL: u64 = 16;
+const DENSE_BINS_MIN: u64 = 1 << 16;
+
+/// Which sorted cells lie in which bin (the cells are sorted by bin, row-major).
+#[derive(Clone, Debug)]
+enum Bins {
+    /// CSR over every bin of the grid: the cells of bin `by·nx + bx` are `start[b]..start[b+1]`
+    Dense { start: Vec<u32> },
+    /// only the occupied bins, as (by, bx) in increasing order, with CSR starts over them
+    Sparse { keys: Vec<(u64, u64)>, start: Vec<u32> },
+}
+
+impl Default for Bins {
+    fn default() -> Self {
+        Bins::Dense { start: vec![0] }
+    }
+}
+
+impl Bins {
+    /// Bin the cells (sorted by `keys` = (by, bx) of each sorted cell) on an nx × ny grid:
+    /// dense while that has at most [`DENSE_BINS_PER_CELL`] bins per cell (plus
+    /// [`DENSE_BINS_MIN`]), else sparse.
+    fn new(keys: &[(u64, u64)], nx: u64, ny: u64) -> Bins {
+        let dense_max = DENSE_BINS_PER_CELL.saturating_mul(keys.len() as u64).saturating_add(DENSE_BINS_MIN);
+        match nx.checked_mul(ny).filter(|&b| b <= dense_max) {
+            Some(_) => Bins::dense(keys, nx, ny),
+            None => Bins::sparse(keys),
+        }
+    }
+
+    fn dense(keys: &[(u64, u64)], nx: u64, ny: u64) -> Bins {
+        let nbins = (nx * ny) as usize;
+        let mut start = vec![0u32; nbins + 1];
+        for &(by, bx) in keys {
+            start[(by * nx + bx) as usize + 1] += 1;
+        }
+        for b in 0..nbins {
+            start[b + 1] += start[b];
+        }
+        Bins::Dense { start }
+    }
+
+    fn sparse(keys: &[(u64, u64)]) -> Bins {
+        let mut occupied: Vec<(u64, u64)> = Vec::new();
+        let mut start = Vec::new();
+        for (i, &k) in keys.iter().enumerate() {
+            if occupied.last() != Some(&k) {
+                occupied.push(k);
+                start.push(i as u32);
+            }
+        }
+        start.push(keys.len() as u32);
+        Bins::Sparse { keys: occupied, start }
+    }
+
+    /// The sorted cells in the bins (by, x0..=x1) of one row (contiguous: cells are sorted
+    /// row-major), in bin order.
+    #[inline]
+    fn row(&self, nx: u64, by: u64, x0: u64, x1: u64) -> std::ops::Range<usize> {
+        match self {
+            Bins::Dense { start } => {
+                let b = (by * nx) as usize;
+                start[b + x0 as usize] as usize..start[b + x1 as usize + 1] as usize
+            }
+            Bins::Sparse { keys, start } => {
+                let lo = keys.partition_point(|&k| k < (by, x0));
+                let hi = keys.partition_point(|&k| k <= (by, x1));
+                start[lo] as usize..start[hi] as usize
+            }
+        }
+    }
+
+    /// The number of cells binned.
+    fn binned(&self) -> usize {
+        match self {
+            Bins::Dense { start } | Bins::Sparse { start, .. } => *start.last().unwrap_or(&0) as usize,
+        }
+    }
 }
 
 #[inline]
@@ -162,8 +250,8 @@ impl VerletList {
         let drift = drift2.sqrt();
         let half_max = c.length.iter().map(|&l| half_backbone(l, d0)).fold(0.0, f64::max);
         let is_moved = |j: usize| moved.binary_search(&j).is_ok();
-        let binned = *g.bin_start.last().unwrap_or(&0) as usize;
-        let bin = |v: f64, o: f64, m: usize| -> usize { (((v - o) / g.w).max(0.0) as usize).min(m - 1) };
+        let binned = g.bins.binned();
+        let bin = |v: f64, o: f64, m: u64| -> u64 { (((v - o) / g.w).max(0.0) as u64).min(m - 1) };
         let geom = |i: usize| ([c.x[i], c.y[i]], [c.theta[i].cos(), c.theta[i].sin()], half_backbone(c.length[i], d0));
         let mut added: Vec<[u32; 2]> = Vec::new();
         for (a, &i) in moved.iter().enumerate() {
@@ -195,12 +283,9 @@ impl VerletList {
             let (x0, x1) = (bin(ci[0] - r, g.x0, g.nx), bin(ci[0] + r, g.x0, g.nx));
             let (y0, y1) = (bin(ci[1] - r, g.y0, g.ny), bin(ci[1] + r, g.y0, g.ny));
             for by in y0..=y1 {
-                for bx in x0..=x1 {
-                    let b = by * g.nx + bx;
-                    for j in g.bin_start[b] as usize..g.bin_start[b + 1] as usize {
-                        if j != i && !is_moved(j) {
-                            pair_if(j, cut + self.displacement(c, j, d0));
-                        }
+                for j in g.bins.row(g.nx, by, x0, x1) {
+                    if j != i && !is_moved(j) {
+                        pair_if(j, cut + self.displacement(c, j, d0));
                     }
                 }
             }
@@ -310,29 +395,23 @@ impl VerletList {
             ymax = ymax.max(c.y[i]);
         }
         let w = reach.max(1e-9);
-        let nx = (((xmax - xmin) / w).floor() as usize + 1).max(1);
-        let ny = (((ymax - ymin) / w).floor() as usize + 1).max(1);
-        let bin_of = |x: f64, y: f64| -> usize {
-            let bx = (((x - xmin) / w) as usize).min(nx - 1);
-            let by = (((y - ymin) / w) as usize).min(ny - 1);
-            by * nx + bx
+        // (saturating: a far-flung rod gives a huge grid, held sparse by `Bins`)
+        let nx = (((xmax - xmin) / w).floor() as u64).saturating_add(1).max(1);
+        let ny = (((ymax - ymin) / w).floor() as u64).saturating_add(1).max(1);
+        let bin_of = |x: f64, y: f64| -> (u64, u64) {
+            let bx = (((x - xmin) / w) as u64).min(nx - 1);
+            let by = (((y - ymin) / w) as u64).min(ny - 1);
+            (by, bx)
         };
-        // spatial sort: by bin, ties by id (ids are unique, so the order is total)
-        let keys: Vec<(usize, u64)> = (0..n).map(|i| (bin_of(c.x[i], c.y[i]), c.id[i])).collect();
+        // spatial sort: by bin (row-major), ties by id (ids are unique, so the order is total)
+        let keys: Vec<((u64, u64), u64)> = (0..n).map(|i| (bin_of(c.x[i], c.y[i]), c.id[i])).collect();
         let mut perm: Vec<u32> = (0..n as u32).collect();
         perm.sort_unstable_by_key(|&k| keys[k as usize]);
         c.permute(&perm);
-        // bins as CSR over the now-sorted cells
-        let nbins = nx * ny;
-        let mut bin_start = vec![0u32; nbins + 1];
-        let bins: Vec<usize> = perm.iter().map(|&k| keys[k as usize].0).collect();
-        for &b in &bins {
-            bin_start[b + 1] += 1;
-        }
-        for b in 0..nbins {
-            bin_start[b + 1] += bin_start[b];
-        }
-        // cells are sorted by bin, so cells of bin b are bin_start[b]..bin_start[b+1]
+        // bins over the now-sorted cells
+        let bins: Vec<(u64, u64)> = perm.iter().map(|&k| keys[k as usize].0).collect();
+        let grid_bins = Bins::new(&bins, nx, ny);
+        // cells are sorted by bin, so the cells of the bins (by, bx−1..=bx+1) are contiguous
         let half: Vec<f64> = c.length.iter().map(|&l| half_backbone(l, d0)).collect();
         let axis: Vec<[f64; 2]> = c.theta.iter().map(|&t| [t.cos(), t.sin()]).collect();
         let cut = d0 + skin;
@@ -341,33 +420,30 @@ impl VerletList {
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
-                let b = bins[i];
-                let (bx, by) = (b % nx, b / nx);
+                let (by, bx) = bins[i];
+                let (x0, x1) = (bx.saturating_sub(1), (bx + 1).min(nx - 1));
                 let mut out = Vec::new();
                 for oy in by.saturating_sub(1)..=(by + 1).min(ny - 1) {
-                    for ox in bx.saturating_sub(1)..=(bx + 1).min(nx - 1) {
-                        let nb = oy * nx + ox;
-                        for j in bin_start[nb] as usize..bin_start[nb + 1] as usize {
-                            if j <= i {
-                                continue;
-                            }
-                            let dx = c.x[i] - c.x[j];
-                            let dy = c.y[i] - c.y[j];
-                            let r = half[i] + half[j] + cut;
-                            if dx * dx + dy * dy >= r * r {
-                                continue;
-                            }
-                            let cp = closest_points_segment_segment(
-                                [c.x[i], c.y[i]],
-                                axis[i],
-                                half[i],
-                                [c.x[j], c.y[j]],
-                                axis[j],
-                                half[j],
-                            );
-                            if cp.dist2 < cut2 {
-                                out.push(j as u32);
-                            }
+                    for j in grid_bins.row(nx, oy, x0, x1) {
+                        if j <= i {
+                            continue;
+                        }
+                        let dx = c.x[i] - c.x[j];
+                        let dy = c.y[i] - c.y[j];
+                        let r = half[i] + half[j] + cut;
+                        if dx * dx + dy * dy >= r * r {
+                            continue;
+                        }
+                        let cp = closest_points_segment_segment(
+                            [c.x[i], c.y[i]],
+                            axis[i],
+                            half[i],
+                            [c.x[j], c.y[j]],
+                            axis[j],
+                            half[j],
+                        );
+                        if cp.dist2 < cut2 {
+                            out.push(j as u32);
                         }
                     }
                 }
@@ -380,7 +456,7 @@ impl VerletList {
             self.pairs.extend(js.iter().map(|&j| [i as u32, j]));
         }
         self.build_adjacency(n);
-        self.grid = Grid { x0: xmin, y0: ymin, w, nx, ny, bin_start, x: c.x.clone(), y: c.y.clone() };
+        self.grid = Grid { x0: xmin, y0: ymin, w, nx, ny, bins: grid_bins, x: c.x.clone(), y: c.y.clone() };
         self.built_cells = n;
         self.built_pairs = self.pairs.len();
         self.ref_x = c.x.clone();
@@ -719,6 +795,66 @@ mod tests {
                 assert!(sorted.binary_search(p).is_ok(), "trial {trial}: touching pair {p:?} missing");
             }
         }
+    }
+
+    /// Rods far apart (the bounding box 10⁷ l0 wide, or a rod at 3·10³⁸) cost memory and
+    /// work by their number, not their coordinates: the grid is sparse, the pairs are the
+    /// brute-force ones and a refresh still finds new pairs (issue 17: two rods 10⁷ apart
+    /// asked a dense grid for 1.6·10¹⁵ bytes).
+    #[test]
+    fn far_flung_rods_get_a_sparse_grid_with_the_same_pairs() {
+        let (d0, skin) = (0.1, 0.05);
+        for far in [[1e7, 1e7], [-1e7, 3e6], [3e38, -3e38], [1.7e308, 0.0]] {
+            let mut c = random_colony(400, 5.0);
+            c.push(far[0], far[1], 0.3, 0.8, 1.0, 400);
+            c.push(far[0], far[1] + 0.05, 0.3, 0.8, 1.0, 401);
+            let mut vl = VerletList::default();
+            vl.rebuild(&mut c, d0, skin);
+            assert!(matches!(vl.grid.bins, Bins::Sparse { .. }), "{far:?}");
+            let want = pairs_within(&c, d0, d0 + skin);
+            assert_eq!(vl.pairs, want, "{far:?}");
+            let (a, b) = (c.id.iter().position(|&i| i == 400).unwrap(), c.id.iter().position(|&i| i == 401).unwrap());
+            assert!(want.contains(&[a.min(b) as u32, a.max(b) as u32]), "the far pair is found: {far:?}");
+            // a refresh after a jump within the cluster finds the new pairs from the sparse bins
+            let i = (0..c.len()).find(|&k| c.x[k] > 1.0 && c.x[k] < 4.0 && c.y[k] > 1.0 && c.y[k] < 4.0).unwrap();
+            c.x[i] += 0.3;
+            let moved = vl.moved_cells(&c, d0);
+            assert_eq!(moved, vec![i]);
+            assert!(vl.refresh_cells(&c, d0, &moved));
+            let mut listed = vl.pairs.clone();
+            listed.sort_unstable();
+            for p in &touching_pairs(&c, d0) {
+                assert!(listed.binary_search(p).is_ok(), "{far:?}: touching pair {p:?} missing after a refresh");
+            }
+        }
+    }
+
+    /// The sparse bins give the same cells for every row range as the dense grid, so a
+    /// build through either gives the same sort, pairs and pair order.
+    #[test]
+    fn sparse_and_dense_bins_agree() {
+        let (nx, ny) = (7u64, 5u64);
+        let mut keys: Vec<(u64, u64)> = (0..300u64)
+            .map(|i| {
+                ((uniform(3, i, Purpose::Initial, 0) * 5.0) as u64, (uniform(3, i, Purpose::Initial, 1) * 7.0) as u64)
+            })
+            .collect();
+        keys.sort_unstable();
+        let (dense, sparse) = (Bins::dense(&keys, nx, ny), Bins::sparse(&keys));
+        assert!(matches!(Bins::new(&keys, nx, ny), Bins::Dense { .. }));
+        assert!(matches!(Bins::new(&keys, 1 << 20, 1 << 20), Bins::Sparse { .. }));
+        assert!(matches!(Bins::new(&keys, u64::MAX, u64::MAX), Bins::Sparse { .. }));
+        assert_eq!((dense.binned(), sparse.binned()), (300, 300));
+        for by in 0..ny {
+            for x0 in 0..nx {
+                for x1 in x0..nx {
+                    let r = dense.row(nx, by, x0, x1);
+                    assert_eq!(r, sparse.row(nx, by, x0, x1), "row {by}, bins {x0}..={x1}");
+                    assert!(keys[r].iter().all(|&(y, x)| y == by && (x0..=x1).contains(&x)));
+                }
+            }
+        }
+        assert_eq!(Bins::sparse(&[]).row(1, 0, 0, 0), 0..0);
     }
 
     /// A cell that jumped farther than a bin width is not refreshed: the caller rebuilds.
