@@ -10,6 +10,9 @@ use crate::writer::GsdWriter;
 pub const SCHEMA: &str = "hoomd";
 /// Schema version we write (major, minor).
 pub const SCHEMA_VERSION: (u16, u16) = (1, 4);
+/// [`read_frame`] fills an absent per-particle array with the schema default only while
+/// N ≤ file size / this: memory stays within a few times the file's size.
+pub const DEFAULT_BYTES_PER_PARTICLE: u64 = 4;
 
 /// Logged data: an `N×m` array (`data.len() == N·m`) of one element type, or text.
 #[derive(Debug, Clone, PartialEq)]
@@ -294,23 +297,37 @@ pub fn read_frame(r: &GsdReader, frame: u64) -> Result<HoomdFrame> {
         Ok(Some(f))
     };
     let n_us = n as usize;
+    // A per-particle array absent from the file takes the schema default, N rows. N is one
+    // u32 that no data backs, so a 5 kB file claiming N = 4,294,967,295 would allocate
+    // 17 GB per array: defaults are filled only for an N the file could hold at 4 bytes per
+    // particle (the smallest per-particle chunk a frame of positions has beside it).
+    let default_rows = |name: &str| -> Result<usize> {
+        if n > r.file_size() / DEFAULT_BYTES_PER_PARTICLE {
+            return Err(bad(format!(
+                "particles/N = {n} in frame {frame}, but {name} is absent and the file ({} bytes) could not hold \
+                 {DEFAULT_BYTES_PER_PARTICLE} bytes per particle",
+                r.file_size()
+            )));
+        }
+        Ok(n_us)
+    };
     out.typeid = match per_particle("particles/typeid", 1)? {
         Some(f) => read_typed::<u32>(r, f, "particles/typeid")?,
-        None => vec![0; n_us],
+        None => vec![0; default_rows("particles/typeid")?],
     };
     out.position = match per_particle("particles/position", 3)? {
         Some(f) => read_floats(r, f, "particles/position")?.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-        None => vec![[0.0; 3]; n_us],
+        None => vec![[0.0; 3]; default_rows("particles/position")?],
     };
     out.orientation = match per_particle("particles/orientation", 4)? {
         Some(f) => {
             read_floats(r, f, "particles/orientation")?.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]).collect()
         }
-        None => vec![[1.0, 0.0, 0.0, 0.0]; n_us],
+        None => vec![[1.0, 0.0, 0.0, 0.0]; default_rows("particles/orientation")?],
     };
     out.diameter = match per_particle("particles/diameter", 1)? {
         Some(f) => read_floats(r, f, "particles/diameter")?,
-        None => vec![1.0; n_us],
+        None => vec![1.0; default_rows("particles/diameter")?],
     };
     for name in r.chunk_names() {
         if let Some(short) = name.strip_prefix("log/particles/") {

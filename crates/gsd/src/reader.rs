@@ -271,6 +271,11 @@ impl GsdReader {
     pub fn gsd_version(&self) -> (u16, u16) {
         split_version(self.p.header.gsd_version)
     }
+    /// The file's length in bytes when it was opened: every chunk's data lies within it, and
+    /// readers bound what a claim not backed by data (a count, a row number) may allocate by it.
+    pub fn file_size(&self) -> u64 {
+        self.p.file_size
+    }
 
     /// Names of the chunks present in the file (used by at least one committed entry), in id order.
     pub fn chunk_names(&self) -> Vec<&str> {
@@ -362,6 +367,13 @@ impl GsdReader {
             });
         }
         if ci.m == 0 {
+            // N rows of no bytes: a claim no data backs, bounded by the file
+            if ci.n > self.p.file_size {
+                return Err(corrupt(
+                    &self.path,
+                    format!("chunk '{name}' claims {} rows of 0 columns in a file of {} bytes", ci.n, self.p.file_size),
+                ));
+            }
             return Ok(Some(vec![String::new(); ci.n as usize]));
         }
         bytes.chunks_exact(ci.m as usize).map(|row| self.text(name, row)).collect::<Result<_>>().map(Some)

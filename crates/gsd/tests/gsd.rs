@@ -315,6 +315,53 @@ fn corrupt_inputs_give_the_right_error() {
     assert!(GsdReader::open(d.path().join("missing.gsd")).is_err_and(|e| matches!(e, GsdError::Io { .. })));
 }
 
+/// Claims no data backs are bounded by the file (issue 17: a frame claiming N =
+/// 4,294,967,295 in a 5 kB file made every reader allocate 17 GB and abort): a clean
+/// error, at once, not an allocation.
+#[test]
+fn claimed_counts_beyond_the_file_are_errors_not_allocations() {
+    let d = tmp();
+    let path = d.path().join("claims.gsd");
+    let mut w = GsdWriter::create(&path, "t", "hoomd", (1, 4)).unwrap();
+    w.write_chunk("configuration/step", 1, 1, &[0u64]).unwrap();
+    w.write_chunk("particles/N", 1, 1, &[u32::MAX]).unwrap();
+    w.end_frame().unwrap();
+    drop(w);
+    let size = std::fs::metadata(&path).unwrap().len();
+    assert!(size < 6000, "{size}");
+    let r = GsdReader::open(&path).unwrap();
+    assert_eq!(r.file_size(), size);
+    let t = std::time::Instant::now();
+    let e = hoomd::read_frame(&r, 0).unwrap_err();
+    assert!(matches!(e, GsdError::Schema { .. }), "{e:?}");
+    let msg = e.to_string();
+    assert!(msg.contains("particles/N = 4294967295") && msg.contains(&format!("{size} bytes")), "{msg}");
+    assert!(t.elapsed().as_secs_f64() < 1.0);
+    // a frame of defaults the file could hold still reads (the schema's fallback)
+    let small = d.path().join("small.gsd");
+    let mut w = GsdWriter::create(&small, "t", "hoomd", (1, 4)).unwrap();
+    w.write_chunk("particles/N", 1, 1, &[1000u32]).unwrap();
+    w.end_frame().unwrap();
+    drop(w);
+    let f = hoomd::read_frame(&GsdReader::open(&small).unwrap(), 0).unwrap();
+    assert_eq!((f.position.len(), f.diameter[999]), (1000, 1.0));
+    // a string chunk of N = 2⁶⁴ − 1 rows and M = 0 columns (no bytes, so within the file)
+    let strings = d.path().join("strings.gsd");
+    let mut w = GsdWriter::create(&strings, "t", "hoomd", (1, 4)).unwrap();
+    w.write_strings("particles/types", &["A"]).unwrap();
+    w.end_frame().unwrap();
+    drop(w);
+    let b = std::fs::read(&strings).unwrap();
+    let r = open_patched(&strings, &b, |b| {
+        b[256 + 8..256 + 16].copy_from_slice(&u64::MAX.to_le_bytes());
+        b[256 + 24..256 + 28].copy_from_slice(&0u32.to_le_bytes());
+    })
+    .unwrap();
+    let e = r.read_strings(0, "particles/types").unwrap_err();
+    assert!(matches!(e, GsdError::Corrupt { .. }) && e.to_string().contains("rows of 0 columns"), "{e}");
+    assert!(hoomd::read_frame(&r, 0).is_err());
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, .. ProptestConfig::default() })]
     /// Random byte changes and truncation never panic; whatever opens can be read in full.
