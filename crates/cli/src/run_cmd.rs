@@ -96,8 +96,22 @@ fn toml_value(text: &str) -> toml::Value {
 pub fn params_from(m: &ArgMatches) -> Result<Params> {
     let mut table = toml::Table::new();
     if let Some(path) = m.get_one::<PathBuf>("config") {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| UsageError(format!("cannot read config {}: {e}", path.display())))?;
+        use std::io::Read;
+        // at most 1 MiB: a config is a few hundred bytes, and /dev/zero never ends
+        const MAX_CONFIG_BYTES: u64 = 1 << 20;
+        let cannot = |e: std::io::Error| UsageError(format!("cannot read config {}: {e}", path.display()));
+        let mut bytes = Vec::new();
+        std::fs::File::open(path).and_then(|f| f.take(MAX_CONFIG_BYTES + 1).read_to_end(&mut bytes)).map_err(cannot)?;
+        if bytes.len() as u64 > MAX_CONFIG_BYTES {
+            return Err(UsageError(format!(
+                "config {} is larger than 1 MiB (a parameter file is a few hundred bytes)",
+                path.display()
+            ))
+            .into());
+        }
+        let text = String::from_utf8(bytes).map_err(|_| {
+            cannot(std::io::Error::new(std::io::ErrorKind::InvalidData, "stream did not contain valid UTF-8"))
+        })?;
         table = text.parse::<toml::Table>().map_err(|e| {
             let line = e.span().map(|s| text[..s.start].lines().count().max(1)).unwrap_or(1);
             UsageError(format!("{}:{line}: {}", path.display(), e.message()))

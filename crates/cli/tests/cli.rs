@@ -576,3 +576,61 @@ fn validate_integrators_against_the_smallest_step_bound_runs_no_explicit_colony(
         "--gps",
     );
 }
+
+/// Values that would make a run unbounded are refused up front (exit 2, the field named,
+/// nothing written) instead of running away: frames without time advancing, steps that
+/// never end, a patch of ~10¹³ rods, an empty patch, a config that never ends (issue 17).
+#[test]
+fn values_that_run_away_are_refused_up_front() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = out.to_str().unwrap();
+    let t = std::time::Instant::now();
+    expect_usage_error(&["run", "--frame-interval", "1e-300", "--out", o], "`frame_interval`");
+    expect_usage_error(&["run", "--max-time", "1e9", "--out", o], "at most 10⁶ frames");
+    expect_usage_error(
+        &["run", "--integrator", "implicit", "--implicit-growth-per-step", "1e-300", "--out", o],
+        "`implicit_growth_per_step`",
+    );
+    expect_usage_error(
+        &["run", "--integrator", "implicit", "--implicit-tolerance", "1e-300", "--out", o],
+        "`implicit_tolerance`",
+    );
+    expect_usage_error(
+        &["run", "--initial", "plus-half-defect", "--defect-radius", "1e6", "--out", o],
+        "`defect_radius`",
+    );
+    expect_usage_error(
+        &["run", "--initial", "plus-half-defect", "--defect-radius", "1e-9", "--out", o],
+        "places no rod",
+    );
+    expect_usage_error(
+        &["run", "--initial", "minus-half-defect", "--aspect-ratio", "1", "--out", o],
+        "`defect_radius`",
+    );
+    expect_usage_error(&["run", "--config", "/dev/zero", "--out", o], "larger than 1 MiB");
+    let big = tmp.path().join("big.toml");
+    std::fs::write(&big, format!("# {}\nseed = 2\n", "x".repeat(1 << 20))).unwrap();
+    expect_usage_error(&["run", "--config", big.to_str().unwrap(), "--out", o], "big.toml is larger than 1 MiB");
+    let ok = tmp.path().join("ok.toml");
+    std::fs::write(&ok, "seed = 2\nmax_cells = 2\n").unwrap();
+    run_ok(&["run", "-q", "--config", ok.to_str().unwrap(), "--out", tmp.path().join("ok").to_str().unwrap()]);
+    assert!(!out.exists(), "bad input must write nothing");
+    assert!(t.elapsed().as_secs_f64() < 20.0, "{:?}", t.elapsed());
+}
+
+/// Rods far apart run: the neighbour grid holds the rods, not the bounding box (issue 17:
+/// two rods 10⁷ apart aborted asking for 1.6·10¹⁵ bytes).
+#[test]
+fn far_flung_initial_rods_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("far.csv");
+    std::fs::write(&csv, "x,y,theta,length\n0,0,0,0.5\n1e7,1e7,0,0.5\n-1e7,3e6,1,0.9\n").unwrap();
+    let out = tmp.path().join("far");
+    run_ok(&["run", "-q", "--initial", csv.to_str().unwrap(), "--max-time", "0.2", "--out", out.to_str().unwrap()]);
+    let g = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap();
+    let f0 = colony_gsd::hoomd::read_frame(&g, 0).unwrap();
+    assert_eq!(f0.n(), 3);
+    let last = colony_gsd::hoomd::read_frame(&g, g.frame_count() - 1).unwrap();
+    assert!(last.n() >= 3 && last.position.iter().any(|p| p[0] == 1e7));
+}

@@ -18,6 +18,12 @@ pub enum InitialError {
         "initial rods overlap: rods on lines {a} and {b} of {path} overlap by {overlap:.3e} (more than max_overlap·d0)"
     )]
     Overlap { path: String, a: usize, b: usize, overlap: f64 },
+    #[error(
+        "invalid value for `defect_radius`: {radius} (initial = {kind} places no rod in the disk: each rod lies \
+         wholly inside it and is at least d0 = {d0} l0 long, with lengths drawn in [l0/2, l0); raise \
+         defect_radius, or aspect_ratio where d0 is close to l0)"
+    )]
+    EmptyPatch { kind: &'static str, radius: f64, d0: f64 },
 }
 
 /// A rod given by an initial condition.
@@ -37,6 +43,12 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
         InitialKind::MinusHalfDefect => defect_patch(p, -0.5),
         InitialKind::Csv => read_rods_csv(p.initial_csv.as_deref().expect("validated"), p)?,
     };
+    // an empty colony would write empty frames until max_time (a CSV without rods is refused
+    // by read_rods_csv, naming the file)
+    if rods.is_empty() {
+        let kind = if p.initial == InitialKind::PlusHalfDefect { "plus-half-defect" } else { "minus-half-defect" };
+        return Err(InitialError::EmptyPatch { kind, radius: p.defect_radius, d0: p.diameter() });
+    }
     Ok(state_from_rods(&rods, p.seed))
 }
 
@@ -250,6 +262,22 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A patch too small for any rod (or rods too fat for their lengths, aspect_ratio ≤ 2)
+    /// is refused naming defect_radius, not started as an empty colony (issue 17).
+    #[test]
+    fn an_empty_defect_patch_is_refused() {
+        for (radius, aspect_ratio) in [(1e-9, 10.0), (0.05, 10.0), (3.0, 1.0)] {
+            for initial in [InitialKind::PlusHalfDefect, InitialKind::MinusHalfDefect] {
+                let p = Params { initial, defect_radius: radius, aspect_ratio, ..Params::default() };
+                p.validate().unwrap();
+                let e = initial_state(&p).unwrap_err().to_string();
+                assert!(e.contains("`defect_radius`") && e.contains("places no rod"), "{e}");
+            }
+        }
+        let p = Params { initial: InitialKind::PlusHalfDefect, defect_radius: 0.3, ..Params::default() };
+        assert!(!initial_state(&p).unwrap().colony.is_empty());
     }
 
     #[test]

@@ -93,6 +93,25 @@ impl Default for Params {
 /// Default `contact_blend_angle` with the implicit integrator (rad).
 pub const IMPLICIT_BLEND_ANGLE: f64 = 0.02;
 
+/// The most frames a run may write: max_time / frame_interval ≤ 10⁶. Each frame costs a
+/// neighbour rebuild, a GSD frame and (by default) a checkpoint, so this bounds a run's
+/// frames 500× above the default (2,000); it also keeps t + frame_interval > t at every
+/// frame time (a relative spacing of 10⁻⁶, far above the 10⁻¹⁶ of an f64).
+pub const MAX_FRAMES: f64 = 1e6;
+/// The largest defect patch, in rod diameters: defect_radius ≤ 250·d0. The patch is packed
+/// from the ≈ π·(2R/d0)² ≈ 8·10⁵ centres of a lattice of spacing d0/2 at this bound, which
+/// holds ≈ 30,000 rods at aspect ratio 10 (R = 25 l0; more than the default max_cells) and
+/// takes ~15 s (measured at 500·d0: 122,684 rods in 55 s, 2026-12, 2 loaded cores); 10⁶ l0
+/// asked for 10¹⁵ candidates.
+pub const MAX_DEFECT_RADIUS_D0: f64 = 250.0;
+/// The smallest `implicit_growth_per_step` (d0): the step count per unit time grows as its
+/// inverse; 10⁻³ is 50× below the default and 12× below the smallest value validated (0.0125).
+pub const MIN_GROWTH_PER_STEP: f64 = 1e-3;
+/// The smallest `implicit_tolerance`: the residual is relative to the mean contact force, and
+/// below ~10⁻⁶ it nears the round-off of the force sums and of q − q_n, so Newton would run
+/// out its iterations (and retries) at every step; the tests use 10⁻⁴, the validation 3·10⁻³.
+pub const MIN_IMPLICIT_TOLERANCE: f64 = 1e-6;
+
 /// Optional float fields (absent from the serialised defaults).
 const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle"];
 
@@ -110,20 +129,20 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "max_cells", unit: "cells", help: "stop when the colony holds this many cells. Range ≥ 1. Default 25000" },
     FieldDoc { name: "max_time", unit: "l0/g", help: "stop at this simulated time. Range > 0. Default 100" },
     FieldDoc { name: "seed", unit: "", help: "random seed (growth rates, division angles). Default 1" },
-    FieldDoc { name: "frame_interval", unit: "l0/g", help: "simulated time between trajectory frames. Range > 0. Default 0.05" },
+    FieldDoc { name: "frame_interval", unit: "l0/g", help: "simulated time between trajectory frames. Range > 0 and ≥ max_time/10⁶ (at most 10⁶ frames). Default 0.05" },
     FieldDoc { name: "checkpoint_every", unit: "frames", help: "write a checkpoint every this many frames. Range ≥ 1. Default 1" },
     FieldDoc { name: "division_noise", unit: "rad", help: "each daughter's orientation is perturbed by a uniform angle in [−η, η]. Range [0, π/2]. Default 0.01" },
     FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: explicit (forward Euler, the reference) | implicit (backward Euler, Newton–CG, large steps). Default explicit" },
     FieldDoc { name: "initial", unit: "", help: "initial condition: single | plus-half-defect | minus-half-defect | csv. Default single" },
     FieldDoc { name: "initial_csv", unit: "", help: "CSV of initial rods (x, y, theta, length), used with initial = csv" },
-    FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range > 0. Default 3" },
+    FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range (0, 250·d0] (the disk must hold at least one rod). Default 3" },
     FieldDoc { name: "dt_max", unit: "l0/g", help: "largest explicit time step (the implicit step is set by implicit_growth_per_step). Range > 0. Default 1e-3" },
     FieldDoc { name: "stability_factor", unit: "", help: "explicit step as a fraction of the forward-Euler stability limit 2/λ_max. Range (0, 1]. Default 1" },
     FieldDoc { name: "max_displacement", unit: "d0", help: "largest displacement of any rod point per step. Range > 0. Default 0.01" },
     FieldDoc { name: "skin", unit: "d0", help: "Verlet-list skin. Range > 0. Default 0.5" },
     FieldDoc { name: "max_overlap", unit: "d0", help: "stop with an error when any overlap exceeds this. Range (0, 1]. Default 0.5" },
-    FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range (0, 10]. Default 0.05" },
-    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range (0, 0.1]. Default 3e-2" },
+    FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range [1e-3, 10]. Default 0.05" },
+    FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range [1e-6, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
@@ -132,7 +151,7 @@ pub const FIELDS: &[FieldDoc] = &[
 #[derive(Debug, thiserror::Error)]
 pub enum ParamsError {
     #[error("invalid value for `{field}`: {value} (expected {expected})")]
-    Invalid { field: &'static str, value: String, expected: &'static str },
+    Invalid { field: &'static str, value: String, expected: String },
     #[error("{0}")]
     Parse(String),
 }
@@ -171,7 +190,11 @@ impl Params {
                 _ => false,
             };
             if !ok {
-                return Err(ParamsError::Invalid { field: doc.name, value: value.to_string(), expected });
+                return Err(ParamsError::Invalid {
+                    field: doc.name,
+                    value: value.to_string(),
+                    expected: expected.into(),
+                });
             }
         }
         let p: Params = toml::Value::Table(table)
@@ -213,12 +236,12 @@ impl Params {
             ok: bool,
             field: &'static str,
             value: impl std::fmt::Display,
-            expected: &'static str,
+            expected: impl Into<String>,
         ) -> Result<(), ParamsError> {
             if ok {
                 Ok(())
             } else {
-                Err(ParamsError::Invalid { field, value: value.to_string(), expected })
+                Err(ParamsError::Invalid { field, value: value.to_string(), expected: expected.into() })
             }
         }
         let pos = |v: f64| v.is_finite() && v > 0.0;
@@ -233,6 +256,17 @@ impl Params {
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
         check(pos(self.max_time), "max_time", self.max_time, "a finite number > 0")?;
         check(pos(self.frame_interval), "frame_interval", self.frame_interval, "a finite number > 0")?;
+        check(
+            self.max_time / self.frame_interval <= MAX_FRAMES,
+            "frame_interval",
+            self.frame_interval,
+            format!(
+                "≥ max_time / 10⁶ = {:e}: a run writes at most 10⁶ frames (max_time = {} asks for {:.3e})",
+                self.max_time / MAX_FRAMES,
+                self.max_time,
+                self.max_time / self.frame_interval
+            ),
+        )?;
         check(self.checkpoint_every >= 1, "checkpoint_every", self.checkpoint_every, "an integer ≥ 1")?;
         check(
             self.division_noise.is_finite() && (0.0..=std::f64::consts::FRAC_PI_2).contains(&self.division_noise),
@@ -241,6 +275,18 @@ impl Params {
             "a number in [0, π/2]",
         )?;
         check(pos(self.defect_radius), "defect_radius", self.defect_radius, "a finite number > 0")?;
+        let defect = matches!(self.initial, InitialKind::PlusHalfDefect | InitialKind::MinusHalfDefect);
+        check(
+            !defect || self.defect_radius * self.aspect_ratio <= MAX_DEFECT_RADIUS_D0,
+            "defect_radius",
+            self.defect_radius,
+            format!(
+                "≤ 250·d0 = {} l0 with aspect_ratio = {} (the patch is packed from ≈ π·(2R/d0)² candidate \
+                 centres, at most ≈ 8·10⁵)",
+                MAX_DEFECT_RADIUS_D0 / self.aspect_ratio,
+                self.aspect_ratio
+            ),
+        )?;
         check(pos(self.dt_max), "dt_max", self.dt_max, "a finite number > 0")?;
         check(
             pos(self.stability_factor) && self.stability_factor <= 1.0,
@@ -252,16 +298,17 @@ impl Params {
         check(pos(self.skin), "skin", self.skin, "a finite number > 0")?;
         check(pos(self.max_overlap) && self.max_overlap <= 1.0, "max_overlap", self.max_overlap, "a number in (0, 1]")?;
         check(
-            pos(self.implicit_growth_per_step) && self.implicit_growth_per_step <= 10.0,
+            self.implicit_growth_per_step >= MIN_GROWTH_PER_STEP && self.implicit_growth_per_step <= 10.0,
             "implicit_growth_per_step",
             self.implicit_growth_per_step,
-            "a number in (0, 10]",
+            "a number in [1e-3, 10] (the steps per unit time grow as 1/implicit_growth_per_step)",
         )?;
         check(
-            pos(self.implicit_tolerance) && self.implicit_tolerance <= 0.1,
+            self.implicit_tolerance >= MIN_IMPLICIT_TOLERANCE && self.implicit_tolerance <= 0.1,
             "implicit_tolerance",
             self.implicit_tolerance,
-            "a number in (0, 0.1]",
+            "a number in [1e-6, 0.1] (a tighter solve is lost in round-off: every step would run \
+             implicit_max_iterations and its retries)",
         )?;
         check(
             self.implicit_max_iterations >= 1,
@@ -282,14 +329,14 @@ impl Params {
                 return Err(ParamsError::Invalid {
                     field: "initial_csv",
                     value: "(none)".into(),
-                    expected: "a CSV path when initial = csv",
+                    expected: "a CSV path when initial = csv".into(),
                 })
             }
             (k, Some(p)) if k != InitialKind::Csv => {
                 return Err(ParamsError::Invalid {
                     field: "initial",
                     value: format!("{k:?} with initial_csv = {}", p.display()),
-                    expected: "csv when initial_csv is given",
+                    expected: "csv when initial_csv is given".into(),
                 })
             }
             _ => {}
@@ -370,6 +417,39 @@ mod tests {
         }
         let e = Params::from_toml_str("max_cells = -3").unwrap_err().to_string();
         assert!(e.contains("max_cells"), "{e}");
+    }
+
+    /// Values that would make a run unbounded are refused up front, naming the field
+    /// (issue 17): frames without time advancing, steps that never end, a patch of ~10¹³ rods.
+    #[test]
+    fn values_that_run_away_are_refused() {
+        for (text, field, needle) in [
+            ("frame_interval = 1e-300", "frame_interval", "at most 10⁶ frames"),
+            ("frame_interval = 1e-5", "frame_interval", "max_time / 10⁶ = 1e-4"),
+            ("max_time = 1e9", "frame_interval", "at most 10⁶ frames"),
+            ("max_time = 1e308\nframe_interval = 1e-10", "frame_interval", "10⁶ frames"),
+            ("implicit_growth_per_step = 1e-300", "implicit_growth_per_step", "[1e-3, 10]"),
+            ("implicit_growth_per_step = 9e-4", "implicit_growth_per_step", "[1e-3, 10]"),
+            ("implicit_tolerance = 1e-300", "implicit_tolerance", "[1e-6, 0.1]"),
+            ("implicit_tolerance = 5e-7", "implicit_tolerance", "[1e-6, 0.1]"),
+            ("initial = \"plus-half-defect\"\ndefect_radius = 1e6", "defect_radius", "250·d0 = 25 l0"),
+            ("initial = \"minus-half-defect\"\ndefect_radius = 25.001", "defect_radius", "250·d0"),
+            ("initial = \"plus-half-defect\"\naspect_ratio = 2\ndefect_radius = 126", "defect_radius", "= 125 l0"),
+        ] {
+            let e = Params::from_toml_str(text).unwrap_err().to_string();
+            assert!(e.contains(&format!("`{field}`")) && e.contains(needle), "{text}: {e}");
+        }
+        // the bounds themselves are accepted, and defect_radius only matters for a patch
+        for text in [
+            "frame_interval = 1e-4",
+            "max_time = 1e5\nframe_interval = 0.1",
+            "implicit_growth_per_step = 1e-3",
+            "implicit_tolerance = 1e-6",
+            "initial = \"plus-half-defect\"\ndefect_radius = 25",
+            "defect_radius = 1e6",
+        ] {
+            Params::from_toml_str(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+        }
     }
 
     #[test]
