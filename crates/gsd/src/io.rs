@@ -67,6 +67,9 @@ pub(crate) struct RawFile {
     /// power cut, and it is slow); the call is still counted as an operation.
     #[cfg(test)]
     pub skip_sync: bool,
+    /// Skip every `sync` (counted all the same): for a file nobody can see yet, which its owner
+    /// syncs once, whole, before publishing it (a rebuilt trajectory, [`crate::truncate_frames`]).
+    pub defer_sync: bool,
 }
 
 impl RawFile {
@@ -78,6 +81,7 @@ impl RawFile {
             fault: None,
             #[cfg(test)]
             skip_sync: false,
+            defer_sync: false,
         }
     }
 
@@ -129,6 +133,9 @@ impl RawFile {
             if self.skip_sync {
                 return Ok(());
             }
+        }
+        if self.defer_sync {
+            return Ok(());
         }
         self.file.sync_data().map_err(io_err(&self.path, "syncing"))
     }

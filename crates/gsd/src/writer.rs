@@ -144,6 +144,22 @@ impl GsdWriter {
         Self::finish_open(raw)
     }
 
+    /// Keep the first `keep` frames of the GSD 2.x file at `path` and continue writing after them.
+    ///
+    /// The file is rebuilt: its first `keep` frames are replayed, chunk by chunk in the order they
+    /// were written, through a fresh writer into a temporary file next to `path`
+    /// (`.NAME.rebuild`), which is synced and renamed over `path`. The writer's layout is a
+    /// function of the sequence of writes alone, so the result is byte for byte the file a writer
+    /// that wrote only those frames would have left (for files this crate created), and the
+    /// writer returned is in the state that writer was in: a run resumed from a checkpoint ends
+    /// with the same bytes as one never interrupted. Nothing of a dropped frame, nor anything a
+    /// killed writer left uncommitted, remains. Until the rename `path` is untouched; a process
+    /// killed during the rebuild leaves at most the temporary file, which the next rebuild
+    /// overwrites. See [`crate::truncate_frames`] for an example.
+    pub fn open_truncated(path: impl AsRef<Path>, keep: u64) -> Result<GsdWriter> {
+        crate::repair::rebuild(path.as_ref(), keep)
+    }
+
     /// Repair step of `open_append` (separate so tests can inject crashes into it).
     fn from_raw(raw: &mut RawFile) -> Result<()> {
         repair(raw, u64::MAX)
@@ -240,7 +256,7 @@ impl GsdWriter {
         self.write_raw(name, GsdType::I8, strings.len() as u64, m as u32, bytes)
     }
 
-    fn write_raw(&mut self, name: &str, ty: GsdType, n: u64, m: u32, bytes: Vec<u8>) -> Result<()> {
+    pub(crate) fn write_raw(&mut self, name: &str, ty: GsdType, n: u64, m: u32, bytes: Vec<u8>) -> Result<()> {
         if self.poisoned {
             return Err(GsdError::Poisoned { path: self.raw.path.clone() });
         }
@@ -395,12 +411,14 @@ impl GsdWriter {
     }
 }
 
-#[cfg(test)]
 impl GsdWriter {
     pub(crate) fn raw_mut(&mut self) -> &mut RawFile {
         &mut self.raw
     }
+}
 
+#[cfg(test)]
+impl GsdWriter {
     /// `open_append` with a crash injected after `fault.ops_left` operations.
     pub(crate) fn open_append_with_fault(path: &Path, fault: crate::io::Fault) -> Result<GsdWriter> {
         let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening"))?;

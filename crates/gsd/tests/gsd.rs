@@ -573,3 +573,50 @@ fn we_read_files_written_by_python_gsd() {
         }
     }
 }
+
+#[test]
+fn truncated_and_continued_files_equal_uninterrupted_ones_byte_for_byte() {
+    let d = tmp();
+    // frame i: a step, a variable-size chunk, empty chunks, and names first used late (namelist and
+    // index both grow several times)
+    let frame = |w: &mut GsdWriter, i: u64| {
+        w.write_chunk("configuration/step", 1, 1, &[i]).unwrap();
+        let n = 1 + (i * 7919) % 13;
+        w.write_chunk("particles/position", n, 3, &vec![i as f32; 3 * n as usize]).unwrap();
+        w.write_chunk("log/empty_a", 0, 1, &[] as &[u32]).unwrap();
+        w.write_chunk(&format!("log/late_{}", i / 3), 0, 2, &[] as &[f64]).unwrap();
+        w.write_chunk(&format!("log/{}_{}", "x".repeat(40), i / 4), 1, 1, &[i as u8]).unwrap();
+        w.write_chars("log/text", &format!("frame {i}")).unwrap();
+        w.end_frame().unwrap();
+    };
+    let whole = d.path().join("whole.gsd");
+    let mut w = GsdWriter::create(&whole, "colony test", "hoomd", (1, 4)).unwrap();
+    (0..60).for_each(|i| frame(&mut w, i));
+    drop(w);
+    let want = std::fs::read(&whole).unwrap();
+    let path = d.path().join("resumed.gsd");
+    for keep in [0u64, 1, 2, 9, 21, 22, 40, 59, 60] {
+        let mut w = GsdWriter::create(&path, "colony test", "hoomd", (1, 4)).unwrap();
+        (0..keep + 5).for_each(|i| frame(&mut w, i));
+        // killed mid-frame: data appended, never indexed
+        w.write_chunk("configuration/step", 1, 1, &[99u64]).unwrap();
+        w.write_chunk("log/never_committed", 3000, 1, &vec![7u8; 3000]).unwrap();
+        drop(w);
+        use std::io::Write;
+        std::fs::OpenOptions::new().append(true).open(&path).unwrap().write_all(&[0xAB; 999]).unwrap();
+        let mut w = GsdWriter::open_truncated(&path, keep).unwrap();
+        assert_eq!(w.frame_count(), keep);
+        (keep..60).for_each(|i| frame(&mut w, i));
+        drop(w);
+        assert!(std::fs::read(&path).unwrap() == want, "keep {keep}: bytes differ from the uninterrupted file");
+        // and truncate_frames leaves the uninterrupted file's prefix
+        let mut w = GsdWriter::create(&path, "colony test", "hoomd", (1, 4)).unwrap();
+        (0..keep).for_each(|i| frame(&mut w, i));
+        drop(w);
+        let prefix = std::fs::read(&path).unwrap();
+        std::fs::copy(&whole, &path).unwrap();
+        assert_eq!(truncate_frames(&path, keep).unwrap(), keep);
+        assert!(std::fs::read(&path).unwrap() == prefix, "keep {keep}: truncate_frames");
+        assert!(!d.path().join(".resumed.gsd.rebuild").exists());
+    }
+}
