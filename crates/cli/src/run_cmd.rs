@@ -5,7 +5,8 @@ use crate::progress::Reporter;
 use crate::UsageError;
 use anyhow::{Context, Result};
 use clap::{Arg, ArgAction, ArgMatches, Command};
-use colony_format::layout::{CHECKPOINT, RUN_FILES};
+use colony_format::layout::{CHECKPOINT, RUN_FILES, RUN_LOCK};
+use colony_format::lock::RunLock;
 use colony_sim::params::{Params, FIELDS};
 use colony_sim::run;
 use std::path::{Path, PathBuf};
@@ -119,29 +120,51 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     Ok(params)
 }
 
-fn prepare_out(out: &Path, force: bool) -> Result<()> {
-    if out.exists() {
-        if !out.is_dir() {
-            return Err(UsageError(format!("--out {} exists and is not a directory", out.display())).into());
-        }
-        let nonempty = std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false);
-        if nonempty && !force {
-            return Err(UsageError(format!(
-                "output directory {} is not empty (use --force to replace its run, or --resume to continue it)",
-                out.display()
-            ))
-            .into());
-        }
-        for f in RUN_FILES {
-            let p = out.join(f);
-            if p.exists() {
-                std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-            }
-        }
-    } else {
-        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+/// Whether `dir` holds anything but its lock file.
+fn holds_files(dir: &Path) -> bool {
+    std::fs::read_dir(dir)
+        .map(|d| d.filter_map(|e| e.ok()).any(|e| e.file_name() != std::ffi::OsStr::new(RUN_LOCK)))
+        .unwrap_or(false)
+}
+
+/// Make `out` ready for a fresh run and take its lock, before anything in it is removed: refuse
+/// a non-directory, and a directory holding files (the lock file aside) unless `force`, which
+/// removes the files of a run (and nothing else) once the lock is held. A directory another
+/// `colony run` writes is refused with the holder named (exit 1).
+fn prepare_out(out: &Path, force: bool) -> Result<RunLock> {
+    if out.exists() && !out.is_dir() {
+        return Err(UsageError(format!("--out {} exists and is not a directory", out.display())).into());
     }
-    Ok(())
+    let not_empty = || -> anyhow::Error {
+        UsageError(format!(
+            "output directory {} is not empty (use --force to replace its run, or --resume to continue it)",
+            out.display()
+        ))
+        .into()
+    };
+    // refused before the lock file is created, so a refusal writes nothing
+    if !force && holds_files(out) {
+        return Err(not_empty());
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let lock = RunLock::acquire(out)?;
+    if !lock.is_exclusive() {
+        eprintln!(
+            "warning: {}: this file system has no file locks; nothing stops a second writer in this directory",
+            out.display()
+        );
+    }
+    // again under the lock: another run may have written here since
+    if !force && holds_files(out) {
+        return Err(not_empty());
+    }
+    for f in RUN_FILES {
+        let p = out.join(f);
+        if p.exists() {
+            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+        }
+    }
+    Ok(lock)
 }
 
 pub fn execute(m: &ArgMatches) -> Result<()> {
@@ -171,7 +194,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         // build the initial condition before touching the file system: a bad CSV writes nothing
         let state = colony_sim::initial::initial_state(&params).map_err(|e| UsageError(e.to_string()))?;
         let out = m.get_one::<PathBuf>("out").cloned().unwrap_or_else(|| PathBuf::from(DEFAULT_OUT));
-        prepare_out(&out, m.get_flag("force"))?;
+        let lock = prepare_out(&out, m.get_flag("force"))?;
         if !quiet {
             eprintln!(
                 "colony run: aspect ratio {}, stiffness ratio {:e}, up to {} cells, seed {}, {} threads → {}",
@@ -183,7 +206,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
                 out.display()
             );
         }
-        run::start(params, state, &out, &mut cb)?
+        run::start(params, state, &lock, &mut cb)?
     };
     if !quiet {
         reporter.finish();

@@ -26,9 +26,8 @@ fn small_run(dir: &Path, extra: &[&str]) -> PathBuf {
     out
 }
 
-/// Every chunk of every frame, as bytes: two trajectories with equal contents
-/// compare equal even if their index blocks sit at different file offsets
-/// (a resumed writer may relocate the index).
+/// Every chunk of every frame, as bytes: equal for two trajectories with equal contents
+/// even where their layouts differ (the diagnosis when the bytes of two files differ).
 fn gsd_contents(p: &Path) -> Vec<(u64, String, Vec<u8>)> {
     let g = colony_gsd::GsdReader::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     let mut out = Vec::new();
@@ -193,19 +192,42 @@ fn killed_runs_resume_bit_identically() {
     }
     assert!(child.wait().unwrap().success());
     assert!(resumes >= 1, "the run finished before the first kill");
+    // byte for byte (`cmp`), not only in content
     assert!(
-        gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")),
-        "trajectory differs after {resumes} resumes"
+        read(&reference.join("trajectory.gsd")) == read(&killed.join("trajectory.gsd")),
+        "trajectory.gsd differs after {resumes} resumes (contents equal: {})",
+        gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd"))
     );
     assert!(read(&reference.join("lineage.csv")) == read(&killed.join("lineage.csv")), "lineage differs");
     let a = json(&reference.join("run.json"));
     let b = json(&killed.join("run.json"));
-    for k in ["steps", "cells", "frames", "time", "divisions"] {
-        assert_eq!(a[k], b[k], "{k}");
+    for k in [
+        "status",
+        "stop_reason",
+        "params",
+        "params_hash",
+        "steps",
+        "cells",
+        "cells_ever",
+        "frames",
+        "time",
+        "divisions",
+        "neighbor_rebuilds",
+        "pair_evaluations",
+        "error",
+    ] {
+        assert_eq!(a[k], b[k], "run.json {k}");
     }
-    // resuming a complete run changes nothing
+    // resuming a complete run changes nothing, not a byte of any file
+    let files = |d: &Path| -> Vec<(std::ffi::OsString, Vec<u8>)> {
+        let mut v: Vec<_> = std::fs::read_dir(d).unwrap().map(|e| e.unwrap().path()).collect();
+        v.sort();
+        v.into_iter().map(|p| (p.file_name().unwrap().to_owned(), read(&p))).collect()
+    };
+    let before = files(&killed);
     run_ok(&["run", "-q", "--resume", killed.to_str().unwrap()]);
-    assert!(gsd_contents(&reference.join("trajectory.gsd")) == gsd_contents(&killed.join("trajectory.gsd")));
+    assert!(files(&killed) == before, "--resume of a complete run changed a file");
+    assert!(read(&reference.join("trajectory.gsd")) == read(&killed.join("trajectory.gsd")));
 }
 
 fn expect_usage_error(args: &[&str], needle: &str) {

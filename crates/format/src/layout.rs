@@ -6,6 +6,7 @@
 //! RUN/run.json                parameters, status, counters
 //! RUN/checkpoint.bin          the state to resume from
 //! RUN/failure.gsd             the failing state, after a numerical failure
+//! RUN/.colony.lock            the writer's lock (held while a `colony run` writes; see `lock`)
 //! RUN/analysis/summary.json   `colony analyze` (default --out)
 //! RUN/figures/                `colony figures` (default --out)
 //!
@@ -20,6 +21,9 @@ pub const LINEAGE: &str = "lineage.csv";
 pub const RUN_JSON: &str = "run.json";
 pub const CHECKPOINT: &str = "checkpoint.bin";
 pub const FAILURE_GSD: &str = "failure.gsd";
+/// The run directory's lock file ([`crate::lock::RunLock`]). Not an output: it stays after the
+/// run and is never removed, and "is the directory empty" does not count it.
+pub const RUN_LOCK: &str = ".colony.lock";
 /// Every file `colony run` writes; `--force` removes these and nothing else.
 pub const RUN_FILES: [&str; 5] = [TRAJECTORY, LINEAGE, RUN_JSON, CHECKPOINT, FAILURE_GSD];
 /// Files a finished run must hold.

@@ -13,6 +13,7 @@
 //! | `lineage.csv` writer and reader | [`lineage`] (on the CSV tokenizer of [`csv`]) |
 //! | `checkpoint.bin` envelope (version, parameter hash, checksum) | [`checkpoint`] |
 //! | atomic file replacement | [`fsutil`] |
+//! | one writer per run directory (`.colony.lock`) | [`lock`] |
 //!
 //! Adding a per-cell quantity means one field in [`frame::CellFrame`] with its line in
 //! [`codec::encode`] and [`codec::decode`] (ARCHITECTURE.md, "How to add a per-cell quantity").
@@ -25,6 +26,7 @@ pub mod frame;
 pub mod fsutil;
 pub mod layout;
 pub mod lineage;
+pub mod lock;
 pub mod run_json;
 pub mod trajectory;
 
@@ -33,5 +35,6 @@ pub use error::FrameError;
 pub use frame::CellFrame;
 pub use layout::RunDir;
 pub use lineage::LineageRow;
+pub use lock::{LockError, LockHolder, RunLock};
 pub use run_json::{RunJson, RunJsonError, RUN_JSON_FORMAT};
 pub use trajectory::TrajectoryReader;

@@ -7,6 +7,12 @@
 //! The last frame always holds the final state. Killing the process at any
 //! moment leaves a valid trajectory (GSD frames are committed in the spec's
 //! safe order), a valid lineage and a checkpoint to resume from.
+//!
+//! One writer per directory: a run holds the directory's [`RunLock`] while it
+//! writes ([`start`] takes it from the caller, who needs it before clearing the
+//! directory; [`resume`] takes it itself). A resumed run ends with the same
+//! bytes in trajectory.gsd and lineage.csv, and the same counters in run.json,
+//! as one never interrupted (docs/OUTPUT.md).
 
 pub mod checkpoint;
 pub mod output;
@@ -18,9 +24,10 @@ use crate::simulation::{SimError, Simulation};
 use checkpoint::{Checkpoint, CheckpointError};
 use colony_format::fsutil::write_atomic;
 use colony_format::layout::{CHECKPOINT, FAILURE_GSD, LINEAGE, RUN_JSON, TRAJECTORY};
+use colony_format::lock::{LockError, RunLock};
 use colony_format::run_json::{self, rfc3339, RunJson, RunStatus, RUN_JSON_FORMAT};
 use colony_format::trajectory;
-use colony_gsd::{GsdError, GsdWriter};
+use colony_gsd::{GsdError, GsdReader, GsdWriter};
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
 
@@ -35,6 +42,8 @@ pub enum RunError {
     Checkpoint(#[from] CheckpointError),
     #[error(transparent)]
     Initial(#[from] InitialError),
+    #[error(transparent)]
+    Locked(#[from] LockError),
     #[error(
         "numerical failure: {0} (the trajectory ends with the last good frame; the failing state is in failure.gsd)"
     )]
@@ -75,15 +84,17 @@ struct Driver<'p> {
     progress: &'p mut (dyn FnMut(&Progress) + Send),
 }
 
-/// Start a fresh run in `out` (which must exist and hold no run) from `state`
-/// (see [`crate::initial::initial_state`]; building it first lets a caller
-/// reject a bad initial condition before anything is written).
+/// Start a fresh run in the directory of `lock` (which must hold no run) from
+/// `state` (see [`crate::initial::initial_state`]; building it first lets a
+/// caller reject a bad initial condition before anything is written). The
+/// caller holds the directory's lock, taken before it cleared the directory.
 pub fn start(
     params: Params,
     state: State,
-    out: &Path,
+    lock: &RunLock,
     progress: &mut (dyn FnMut(&Progress) + Send),
 ) -> Result<RunSummary, RunError> {
+    let out = lock.dir();
     let gsd_path = out.join(TRAJECTORY);
     let gsd = trajectory::create(&gsd_path, &format!("colony {}", env!("CARGO_PKG_VERSION")))?;
     let sim = Simulation::new(params, state);
@@ -102,32 +113,42 @@ pub fn start(
     d.run(true)
 }
 
-/// Continue the run in `out` from its checkpoint. A complete run is left as it is.
+/// Continue the run in `out` from its checkpoint. A complete run is left as it
+/// is: nothing is written, and no lock is taken. Otherwise the directory's lock
+/// is taken (a second writer fails with [`RunError::Locked`]) before anything
+/// is written, and the checkpoint is read again under it.
 pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
+    if let (_, Some(done)) = inspect(out)? {
+        return Ok(done);
+    }
+    let _lock = RunLock::acquire(out)?;
+    // another writer may have moved the run on (or finished it) before we held the lock
+    let ck = match inspect(out)? {
+        (_, Some(done)) => return Ok(done),
+        (ck, None) => ck,
+    };
     let ck_path = out.join(CHECKPOINT);
-    let ck = checkpoint::load(&ck_path)?;
-    let recorded = run_json::read::<Params>(&out.join(RUN_JSON)).ok();
-    if let Some(hash) = recorded.as_ref().and_then(|r| r.params_hash.as_ref()) {
-        if *hash != checkpoint::params_hash(&ck.params) {
-            return Err(CheckpointError::Mismatch {
-                path: ck_path.display().to_string(),
-                what: format!(
-                    "its parameters are not those of {RUN_JSON} in the same directory (copied from another run?)"
-                ),
-            }
-            .into());
-        }
-    }
-    if ck.complete {
-        // nothing to do, and nothing is rewritten
-        if let Some(r) = recorded.filter(|r| r.status == RunStatus::Complete) {
-            return Ok(RunSummary { stop_reason: "already complete".into(), ..r });
-        }
-    }
     let gsd_path = out.join(TRAJECTORY);
-    colony_gsd::truncate_frames(&gsd_path, ck.frames_written)?;
-    let gsd = GsdWriter::open_append(&gsd_path)?;
+    let have = GsdReader::open(&gsd_path)?.frame_count();
+    if have < ck.frames_written {
+        return Err(CheckpointError::Mismatch {
+            path: ck_path.display().to_string(),
+            what: format!(
+                "it was taken after frame {} but {} holds {have} frames",
+                ck.frames_written,
+                gsd_path.display()
+            ),
+        }
+        .into());
+    }
+    // the file as the uninterrupted writer had it after the checkpoint's frame, and that writer
+    let gsd = GsdWriter::open_truncated(&gsd_path, ck.frames_written)?;
     let mut sim = Simulation::new(ck.params.clone(), ck.state.clone());
+    // the list and forces as the checkpointed frame left them (`Driver::frame`), and the
+    // counters as they were then: the rebuild and force evaluation of this restart are not
+    // the run's (the uninterrupted run made neither), so run.json counts the same
+    sim.rebuild_neighbors();
+    sim.refresh()?;
     sim.stats = ck.stats();
     let steps0 = sim.stats.steps;
     let d = Driver {
@@ -143,9 +164,36 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         progress,
     };
     if ck.complete {
-        return Ok(d.summary(RunStatus::Complete, "already complete".into(), None));
+        // killed between the final checkpoint and its run.json
+        let s = d.summary(RunStatus::Complete, d.done().unwrap_or_default(), None);
+        d.write_run_json(&s)?;
+        return Ok(s);
     }
     d.run(false)
+}
+
+/// The checkpoint of the run in `out` (verified, and checked to hold run.json's parameters),
+/// and, when both say the run is complete, its run.json with the stop reason "already
+/// complete"; `None` there when there is work to do.
+fn inspect(out: &Path) -> Result<(Checkpoint, Option<RunSummary>), RunError> {
+    let ck_path = out.join(CHECKPOINT);
+    let ck = checkpoint::load(&ck_path)?;
+    let recorded = run_json::read::<Params>(&out.join(RUN_JSON)).ok();
+    if let Some(hash) = recorded.as_ref().and_then(|r| r.params_hash.as_ref()) {
+        if *hash != checkpoint::params_hash(&ck.params) {
+            return Err(CheckpointError::Mismatch {
+                path: ck_path.display().to_string(),
+                what: format!(
+                    "its parameters are not those of {RUN_JSON} in the same directory (copied from another run?)"
+                ),
+            }
+            .into());
+        }
+    }
+    let done = recorded
+        .filter(|r| ck.complete && r.status == RunStatus::Complete)
+        .map(|r| RunSummary { stop_reason: "already complete".into(), ..r });
+    Ok((ck, done))
 }
 
 impl Driver<'_> {
