@@ -147,6 +147,19 @@ pub fn holder(dir: &Path) -> Option<LockHolder> {
     read_holder(&dir.join(RUN_LOCK))
 }
 
+/// Whether a process holds `dir`'s lock now: `Some(false)` when nobody does, `None` when there is
+/// no lock file or the file system cannot tell. Probes with a shared lock, so when nobody holds the
+/// lock it is held (shared) for the instant of the probe, and a writer starting at exactly that
+/// instant would be refused: ask only where a holder is expected (say, [`holder`]'s process runs).
+pub fn is_held(dir: &Path) -> Option<bool> {
+    let file = File::open(dir.join(RUN_LOCK)).ok()?;
+    match file.try_lock_shared() {
+        Ok(()) => Some(false),
+        Err(TryLockError::WouldBlock) => Some(true),
+        Err(TryLockError::Error(_)) => None,
+    }
+}
+
 fn read_holder(path: &Path) -> Option<LockHolder> {
     let mut text = String::new();
     File::open(path).ok()?.read_to_string(&mut text).ok()?;
@@ -188,7 +201,9 @@ mod tests {
         }
         let e = RunLock::acquire(t.path()).unwrap_err().to_string();
         assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+        assert_eq!(is_held(t.path()), Some(true));
         drop(held);
+        assert_eq!(is_held(t.path()), Some(false));
         let again = RunLock::acquire(t.path()).unwrap();
         assert_eq!(holder(t.path()).unwrap().pid, std::process::id());
         drop(again);
@@ -200,6 +215,7 @@ mod tests {
     fn a_missing_directory_is_an_io_error_and_a_lock_file_of_junk_is_taken_over() {
         let t = tempfile::tempdir().unwrap();
         assert!(matches!(RunLock::acquire(&t.path().join("nope")), Err(LockError::Io { .. })));
+        assert_eq!(is_held(t.path()), None);
         std::fs::write(t.path().join(RUN_LOCK), "x".repeat(5000)).unwrap();
         assert_eq!(holder(t.path()), None);
         let _l = RunLock::acquire(t.path()).unwrap();

@@ -98,7 +98,7 @@ fn report(k: usize, total: usize, task: &Task, outcome: &TaskOutcome) {
         TaskOutcome::AlreadyDone => "already done".to_string(),
         TaskOutcome::Done { seconds } => format!("done in {seconds:.1} s"),
         TaskOutcome::Failed(f) => format!("FAILED at {} ({}); log: {}", f.stage, f.reason, f.log.display()),
-        TaskOutcome::Busy(info) => format!("skipped: held by pid {} on {}", info.pid, info.host),
+        TaskOutcome::Busy(info) => format!("skipped: already running (pid {} on {})", info.pid, info.host),
         TaskOutcome::Interrupted => "interrupted (not marked done)".to_string(),
     };
     eprintln!("[{k}/{total}] task {}: {what}", task.index);

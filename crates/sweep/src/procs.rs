@@ -47,13 +47,44 @@ pub enum ChildEnd {
     Stopped,
 }
 
+/// Makes the child of `cmd` die with the thread that spawns it (Linux: `PR_SET_PDEATHSIG` = SIGKILL, set
+/// between fork and exec). A sweep killed with SIGKILL, which it cannot catch, so takes its `colony run`s
+/// with it instead of leaving them to write on as orphans. If the parent is already gone when the child
+/// sets this up, the child does not start. Elsewhere: nothing (see [`crate::task::run_writer`]).
+pub fn die_with_parent(cmd: &mut Command) {
+    #[cfg(target_os = "linux")]
+    {
+        // SAFETY: getpid has no preconditions.
+        let parent = unsafe { libc::getpid() };
+        // SAFETY: the closure runs in the forked child before exec and only makes two system calls
+        // (async-signal-safe) and builds an io::Error from a code (no allocation).
+        unsafe {
+            cmd.pre_exec(move || {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong, 0, 0, 0) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                // the parent died before prctl: the signal will never come, so do not start
+                if libc::getppid() != parent {
+                    return Err(std::io::Error::from_raw_os_error(libc::ESRCH));
+                }
+                Ok(())
+            });
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = cmd;
+}
+
 /// Spawns `cmd` in its own process group and waits for it, polling the stop flag.
 ///
 /// Behaviour: on a stop request the whole group (the child and anything it started) gets SIGTERM, and
 /// SIGKILL if still alive after `grace`; the child is always reaped before returning, so no task process
-/// outlives the sweep. Its own group also keeps a terminal's Ctrl-C from reaching it before we decide.
+/// outlives the sweep. Its own group also keeps a terminal's Ctrl-C from reaching it before we decide. If
+/// the sweep itself is killed outright (SIGKILL), the child gets SIGKILL from the kernel
+/// ([`die_with_parent`]; this function must run on a thread that lives until it returns, as it does).
 pub fn supervise(mut cmd: Command, program: &str, grace: Duration) -> Result<ChildEnd, SweepError> {
     cmd.process_group(0);
+    die_with_parent(&mut cmd);
     let mut child = cmd.spawn().map_err(|e| SweepError::Spawn { program: program.to_string(), source: e })?;
     let pgid = child.id() as libc::pid_t;
     let wait_err = |e| SweepError::Spawn { program: program.to_string(), source: e };
@@ -130,6 +161,31 @@ mod tests {
         let pid = c.id();
         c.wait().unwrap();
         assert!(!pid_alive(pid));
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_child_dies_with_the_thread_that_spawned_it() {
+        // an intermediate thread spawns `sleep` and ends without reaping it: the child gets SIGKILL
+        let child = std::thread::spawn(|| {
+            let mut cmd = Command::new("sleep");
+            cmd.arg("30");
+            die_with_parent(&mut cmd);
+            cmd.spawn().unwrap()
+        })
+        .join()
+        .unwrap();
+        let mut child = child;
+        let t0 = Instant::now();
+        let status = loop {
+            if let Some(s) = child.try_wait().unwrap() {
+                break s;
+            }
+            assert!(t0.elapsed() < Duration::from_secs(5), "the child outlived its parent thread");
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(status.signal(), Some(libc::SIGKILL));
     }
 
     #[test]

@@ -20,6 +20,8 @@ pub struct StatusReport {
     pub needs_analysis: Vec<usize>,
     /// Held by a live process.
     pub running: Vec<(usize, LockInfo)>,
+    /// No live sweep holds the task, but its `colony run` still runs (it outlived its sweep).
+    pub orphaned: Vec<(usize, LockInfo)>,
     /// Last attempt failed.
     pub failed: Vec<(usize, FailedMarker)>,
     /// Nothing usable yet.
@@ -39,7 +41,7 @@ impl StatusReport {
     /// The human-readable report.
     pub fn render(&self) -> String {
         let mut s = format!(
-            "{} tasks: {} done, {} running, {} failed, {} missing{}\n",
+            "{} tasks: {} done, {} running, {} failed, {} missing{}{}\n",
             self.n_tasks,
             self.done.len(),
             self.running.len(),
@@ -49,11 +51,18 @@ impl StatusReport {
                 String::new()
             } else {
                 format!(", {} awaiting analysis", self.needs_analysis.len())
-            }
+            },
+            if self.orphaned.is_empty() { String::new() } else { format!(", {} orphaned", self.orphaned.len()) }
         );
         for (i, info) in &self.running {
             let job = info.slurm_job.as_deref().map(|j| format!(", SLURM job {j}")).unwrap_or_default();
             s.push_str(&format!("  running  task {i}: pid {} on {}{job}\n", info.pid, info.host));
+        }
+        for (i, info) in &self.orphaned {
+            s.push_str(&format!(
+                "  orphaned task {i}: colony run pid {} on {} outlived its sweep; re-runs skip the task until it ends\n",
+                info.pid, info.host
+            ));
         }
         for (i, f) in &self.failed {
             s.push_str(&format!("  failed   task {i}: {} ({}); log: {}\n", f.stage, f.reason, f.log.display()));
@@ -106,6 +115,7 @@ pub fn status(m: &Manifest, use_squeue: bool) -> Result<StatusReport, SweepError
             TaskState::Done => r.done.push(t.index),
             TaskState::NeedsAnalysis => r.needs_analysis.push(t.index),
             TaskState::Running(info) => r.running.push((t.index, info)),
+            TaskState::Orphaned(info) => r.orphaned.push((t.index, info)),
             TaskState::Failed(f) => r.failed.push((t.index, f)),
             TaskState::Missing => r.missing.push(t.index),
         }

@@ -5,6 +5,7 @@
 //! tasks/0007/config.toml        the colony config (base + axis values)
 //! tasks/0007/log.txt            stdout+stderr of every attempt, appended
 //! tasks/0007/run/               colony run --out: run.json, trajectory.gsd, lineage.csv
+//! tasks/0007/run/.colony.lock   colony run's own lock: held by the process writing the run (colony-format)
 //! tasks/0007/run/analysis/      colony analyze --out: summary.json (when the manifest asks for analysis)
 //! tasks/0007/lock               present while a process works on the task
 //! tasks/0007/done.json          completion marker (atomic; only after every stage succeeded)
@@ -107,6 +108,10 @@ pub enum TaskState {
     NeedsAnalysis,
     /// A live process holds the lock (or one on another host that cannot be checked).
     Running(LockInfo),
+    /// No live sweep process holds the task, but a `colony run` (this `LockInfo`, on this host) still
+    /// writes its run directory: the child of a sweep that died without taking it along, or a run
+    /// started by hand. A re-run skips the task until it ends.
+    Orphaned(LockInfo),
     /// The last attempt failed.
     Failed(FailedMarker),
     /// Never run, interrupted, or run for a different config (a stale marker).
@@ -155,6 +160,9 @@ pub fn state(m: &Manifest, task: &Task, slurm_live: &dyn Fn(&str) -> Option<bool
             return TaskState::Running(info);
         }
     }
+    if let Some(info) = run_writer(&task.dir) {
+        return TaskState::Orphaned(info);
+    }
     if read_done(task).is_some() {
         return TaskState::NeedsAnalysis;
     }
@@ -164,6 +172,19 @@ pub fn state(m: &Manifest, task: &Task, slurm_live: &dyn Fn(&str) -> Option<bool
         }
     }
     TaskState::Missing
+}
+
+/// The live process writing the run directory of the task in `task_dir`, if any: the holder recorded
+/// in the run's `.colony.lock` (colony-format's `RunLock`), when it runs on this host with the same pid
+/// and start time and the lock is held. (A holder on another host cannot be checked and is not reported.)
+pub fn run_writer(task_dir: &Path) -> Option<LockInfo> {
+    let run = task_run(task_dir);
+    let h = colony_format::lock::holder(run.path())?;
+    let info = LockInfo { host: h.host, pid: h.pid, start_time: h.start_time, slurm_job: None };
+    // a `colony run` holds its lock for as long as it lives; the probe confirms it (and is made only
+    // when the recorded holder still runs, so it never stands in the way of a run starting)
+    let alive = lock::liveness(&info, &|_| None) == Liveness::Alive;
+    (alive && colony_format::lock::is_held(run.path()) != Some(false)).then_some(info)
 }
 
 /// Converts a TOML value to JSON (datetimes become strings).
@@ -182,7 +203,9 @@ pub fn toml_to_json(v: &toml::Value) -> serde_json::Value {
 
 /// Runs one task unless it is complete or held by another process.
 ///
-/// Behaviour: writes `config.toml`, takes the lock, runs
+/// Behaviour: writes `config.toml`, takes the lock, returns [`TaskOutcome::Busy`] if a `colony run` still
+/// writes the task's run directory ([`run_writer`]: one that outlived its sweep) rather than start a
+/// second one there, runs
 /// `colony run --config <dir>/config.toml --out <dir>/run --force` (and, if the manifest says `analyze = true`,
 /// `colony analyze <dir>/run --out <dir>/run/analysis`) with output appended to `log.txt`, checks that the
 /// run's files exist, and only then writes `done.json` atomically. A failing stage writes `failed.json` and
@@ -211,6 +234,11 @@ pub fn run_task(
     if matches!(&existing, Some(d) if d.analyzed || !m.analyze) {
         return Ok(TaskOutcome::AlreadyDone);
     }
+    // A `colony run` that outlived its sweep may still write the run directory: never start a second
+    // writer there (it would be refused anyway, by the run directory's own lock).
+    if let Some(info) = run_writer(&task.dir) {
+        return Ok(TaskOutcome::Busy(info));
+    }
     let started = Instant::now();
     let _ = std::fs::remove_file(task.dir.join(FAILED_FILE));
     let config_path = task.dir.join(CONFIG_FILE);
@@ -236,7 +264,13 @@ pub fn run_task(
         ];
         match stage(ctx, &log_path, &args)? {
             ChildEnd::Stopped => return Ok(TaskOutcome::Interrupted),
-            ChildEnd::Exited(s) if !s.success() => return fail("run", describe(&s)),
+            ChildEnd::Exited(s) if !s.success() => {
+                // refused because another `colony run` took the run directory first: it is running, not failed
+                if let Some(info) = run_writer(&task.dir) {
+                    return Ok(TaskOutcome::Busy(info));
+                }
+                return fail("run", describe(&s));
+            }
             ChildEnd::Exited(_) => {}
         }
         let missing: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| !run_dir.join(f).is_file()).collect();

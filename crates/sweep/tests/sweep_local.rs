@@ -361,3 +361,34 @@ fn parallel_colonies_share_the_cores_through_rayon_num_threads() {
         .unwrap();
     assert_eq!(seen(&o), ["RAYON_NUM_THREADS=3"]);
 }
+
+#[test]
+fn a_colony_run_still_writing_a_task_is_orphaned_in_status_and_skipped_not_collided_with() {
+    // stands in for a `colony run` that outlived its sweep: this process holds task 1's run-directory lock
+    let sb = Sandbox::new();
+    let m = sb.manifest("o", AXES_2X2);
+    let root = sb.path().join("o-out");
+    let run1 = root.join("tasks/0001/run");
+    std::fs::create_dir_all(&run1).unwrap();
+    let held = colony_format::RunLock::acquire(&run1).unwrap();
+    let me = std::process::id();
+
+    let o = sb.run(&["status", m.to_str().unwrap(), "--no-squeue"]);
+    let out = text(&o);
+    assert!(out.contains("0 running") && out.contains("1 orphaned"), "{out}");
+    assert!(out.contains(&format!("orphaned task 1: colony run pid {me}")), "{out}");
+
+    let o = sb.run(&["run", m.to_str().unwrap(), "-j", "2"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains(&format!("task 1: skipped: already running (pid {me}")), "{}", text(&o));
+    assert_eq!(done_tasks(&root), ["0000", "0002", "0003"]);
+    assert!(!sb.calls().iter().any(|c| c.contains("tasks/0001/")), "task 1 was started beside its writer");
+    assert!(!root.join("tasks/0001/failed.json").exists());
+
+    drop(held); // the writer ends: the next run does the task
+    let o = sb.run(&["run", m.to_str().unwrap(), "-j", "2"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(done_tasks(&root), ["0000", "0001", "0002", "0003"]);
+    let o = sb.run(&["status", m.to_str().unwrap(), "--no-squeue"]);
+    assert!(text(&o).contains("4 done") && !text(&o).contains("orphaned"), "{}", text(&o));
+}
