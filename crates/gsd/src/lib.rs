@@ -12,6 +12,7 @@ pub mod hoomd;
 mod io;
 mod layout;
 mod reader;
+mod rebuild;
 mod repair;
 mod types;
 mod writer;
@@ -21,6 +22,6 @@ mod fault_tests;
 
 pub use error::{GsdError, Result};
 pub use reader::{ChunkInfo, GsdReader};
-pub use repair::truncate_frames;
+pub use rebuild::truncate_frames;
 pub use types::{GsdScalar, GsdType};
 pub use writer::GsdWriter;

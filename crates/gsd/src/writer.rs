@@ -134,30 +134,17 @@ impl GsdWriter {
 
     /// Continue writing an existing GSD 2.x file after its last committed frame.
     ///
-    /// First removes whatever a killed writer left behind (see [`crate::truncate_frames`] with
-    /// `keep = u64::MAX`), then upgrades a 2.0 header to 2.1 as the reference does.
+    /// First removes whatever a killed writer left behind, in place (uncommitted data, stale
+    /// slots, unused names; stale copies of moved blocks are zeroed), then upgrades a 2.0 header
+    /// to 2.1 as the reference does. The zeroing makes the file differ from the one the writer
+    /// that wrote it had; to continue a file so that it ends byte for byte as if never
+    /// interrupted, use [`GsdWriter::open_truncated`].
     pub fn open_append(path: impl AsRef<Path>) -> Result<GsdWriter> {
         let path = path.as_ref();
         let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening for append"))?;
         let mut raw = RawFile::new(file, path);
         Self::from_raw(&mut raw)?;
         Self::finish_open(raw)
-    }
-
-    /// Keep the first `keep` frames of the GSD 2.x file at `path` and continue writing after them.
-    ///
-    /// The file is rebuilt: its first `keep` frames are replayed, chunk by chunk in the order they
-    /// were written, through a fresh writer into a temporary file next to `path`
-    /// (`.NAME.rebuild`), which is synced and renamed over `path`. The writer's layout is a
-    /// function of the sequence of writes alone, so the result is byte for byte the file a writer
-    /// that wrote only those frames would have left (for files this crate created), and the
-    /// writer returned is in the state that writer was in: a run resumed from a checkpoint ends
-    /// with the same bytes as one never interrupted. Nothing of a dropped frame, nor anything a
-    /// killed writer left uncommitted, remains. Until the rename `path` is untouched; a process
-    /// killed during the rebuild leaves at most the temporary file, which the next rebuild
-    /// overwrites. See [`crate::truncate_frames`] for an example.
-    pub fn open_truncated(path: impl AsRef<Path>, keep: u64) -> Result<GsdWriter> {
-        crate::repair::rebuild(path.as_ref(), keep)
     }
 
     /// Repair step of `open_append` (separate so tests can inject crashes into it).
