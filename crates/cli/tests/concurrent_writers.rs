@@ -177,13 +177,17 @@ fn a_sweep_killed_with_sigkill_takes_its_colony_runs_along_and_a_rerun_completes
     let runs: Vec<PathBuf> = (0..2).map(|i| root.join(format!("tasks/{i:04}/run"))).collect();
     let mut pids = Vec::new();
     wait_for("both colony runs", Duration::from_secs(15), || {
-        pids = runs.iter().filter_map(|r| lock_pid(r)).filter(|&p| alive(p)).collect();
+        pids = runs.iter().map(|r| lock_pid(r).filter(|&p| alive(p))).collect::<Option<Vec<u32>>>().unwrap_or_default();
         pids.len() == 2
     });
     driver.kill().unwrap(); // SIGKILL: no handler runs
     driver.wait().unwrap();
-    for &p in &pids {
-        wait_for(&format!("colony run {p} to die with its sweep"), Duration::from_secs(5), || !alive(p));
+    for (&p, run) in pids.iter().zip(&runs) {
+        // gone, and its lock with it (a killed process's other threads may still be exiting, holding
+        // its files, after its main thread shows as a zombie)
+        wait_for(&format!("colony run {p} to die with its sweep"), Duration::from_secs(5), || {
+            !alive(p) && colony_format::lock::is_held(run) == Some(false)
+        });
     }
     let o = sweep(&["status", "--no-squeue"]).output().unwrap();
     let status = String::from_utf8_lossy(&o.stderr).into_owned() + &String::from_utf8_lossy(&o.stdout);

@@ -166,18 +166,32 @@ fn read_holder(path: &Path) -> Option<LockHolder> {
     serde_json::from_str(text.trim()).ok()
 }
 
-/// The holder of a lock just found held: it writes its line right after taking the lock, so
-/// wait briefly for the line if it is not there yet.
+/// The holder of a lock just found held. It writes its line right after taking the lock, so until
+/// then the file holds nothing or the line of an earlier holder, which has ended: wait (up to a
+/// second) for the line of a process that runs.
 fn read_holder_settled(path: &Path) -> Option<LockHolder> {
     let t0 = Instant::now();
     loop {
-        if let Some(h) = read_holder(path) {
+        if let Some(h) = read_holder(path).filter(still_runs) {
             return Some(h);
         }
-        if t0.elapsed() > Duration::from_millis(200) {
+        if t0.elapsed() > Duration::from_secs(1) {
             return None;
         }
         std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Whether the process of `h` may still run: false only when this host's /proc says it is gone
+/// (no such pid, or a pid reused by a process that started at another time).
+fn still_runs(h: &LockHolder) -> bool {
+    if h.host != host_name() || !Path::new("/proc/self/stat").exists() {
+        return true;
+    }
+    match (h.start_time, process_start_time(h.pid)) {
+        (_, None) => false,
+        (Some(a), Some(b)) => a == b,
+        (None, Some(_)) => true,
     }
 }
 
@@ -220,6 +234,26 @@ mod tests {
         assert_eq!(holder(t.path()), None);
         let _l = RunLock::acquire(t.path()).unwrap();
         assert_eq!(holder(t.path()).unwrap().pid, std::process::id());
+    }
+
+    #[test]
+    fn the_line_of_an_earlier_holder_that_has_ended_is_not_named() {
+        let t = tempfile::tempdir().unwrap();
+        let held = RunLock::acquire(t.path()).unwrap();
+        let mut c = std::process::Command::new("true").spawn().unwrap();
+        let dead = LockHolder { pid: c.id(), ..LockHolder::current() };
+        c.wait().unwrap();
+        // as the file reads between another process taking the lock and writing its line
+        std::fs::write(t.path().join(RUN_LOCK), serde_json::to_string(&dead).unwrap()).unwrap();
+        if Path::new("/proc/self/stat").exists() {
+            assert!(!still_runs(&dead));
+            match RunLock::acquire(t.path()) {
+                Err(LockError::Busy { holder: None, .. }) => {}
+                other => panic!("{other:?}"),
+            }
+        }
+        assert!(still_runs(&LockHolder::current()));
+        drop(held);
     }
 
     #[test]
