@@ -1,44 +1,9 @@
-//! Dropping frames and cleaning up after a killed writer (docs/GSD.md, "Resuming").
+//! Cleaning up in place after a killed writer, for `GsdWriter::open_append` (docs/GSD.md, "Resuming").
 
-use std::fs::OpenOptions;
-use std::path::Path;
-
-use crate::error::{io_err, GsdError, Result};
+use crate::error::{GsdError, Result};
 use crate::io::RawFile;
 use crate::layout::{encode_names, split_version, ENTRY_SIZE, HEADER_SIZE, NAME_UNIT};
 use crate::reader::{parse, Parsed};
-
-/// Keep frames `< keep` of the GSD 2.x file at `path` and cut the file so that no byte of a
-/// dropped frame (nor anything a killed writer left uncommitted) remains. Returns the number of
-/// frames left, `min(keep, frame_count)`.
-///
-/// Used when a killed run resumes from a checkpoint taken after frame `keep - 1`: frames the
-/// old run wrote after its checkpoint are dropped, then [`crate::GsdWriter::open_append`]
-/// continues at frame `keep`.
-///
-/// # Example
-/// ```
-/// use colony_gsd::{truncate_frames, GsdReader, GsdWriter};
-/// let dir = tempfile::tempdir().unwrap();
-/// let path = dir.path().join("t.gsd");
-/// let mut w = GsdWriter::create(&path, "doc", "hoomd", (1, 4)).unwrap();
-/// for step in 0..5u64 {
-///     w.write_chunk("configuration/step", 1, 1, &[step]).unwrap();
-///     w.end_frame().unwrap();
-/// }
-/// drop(w);
-/// assert_eq!(truncate_frames(&path, 2).unwrap(), 2);
-/// let r = GsdReader::open(&path).unwrap();
-/// assert_eq!(r.frame_count(), 2);
-/// assert_eq!(r.read_chunk::<u64>(1, "configuration/step").unwrap(), Some(vec![1]));
-/// ```
-pub fn truncate_frames(path: impl AsRef<Path>, keep: u64) -> Result<u64> {
-    let path = path.as_ref();
-    let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening for truncation"))?;
-    let mut raw = RawFile::new(file, path);
-    repair(&mut raw, keep)?;
-    Ok(parse(&raw.file, path)?.frame_count())
-}
 
 /// One relocatable block (index or namelist) and its new content.
 struct Block {

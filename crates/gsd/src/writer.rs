@@ -134,8 +134,11 @@ impl GsdWriter {
 
     /// Continue writing an existing GSD 2.x file after its last committed frame.
     ///
-    /// First removes whatever a killed writer left behind (see [`crate::truncate_frames`] with
-    /// `keep = u64::MAX`), then upgrades a 2.0 header to 2.1 as the reference does.
+    /// First removes whatever a killed writer left behind, in place (uncommitted data, stale
+    /// slots, unused names; stale copies of moved blocks are zeroed), then upgrades a 2.0 header
+    /// to 2.1 as the reference does. The zeroing makes the file differ from the one the writer
+    /// that wrote it had; to continue a file so that it ends byte for byte as if never
+    /// interrupted, use [`GsdWriter::open_truncated`].
     pub fn open_append(path: impl AsRef<Path>) -> Result<GsdWriter> {
         let path = path.as_ref();
         let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening for append"))?;
@@ -240,7 +243,7 @@ impl GsdWriter {
         self.write_raw(name, GsdType::I8, strings.len() as u64, m as u32, bytes)
     }
 
-    fn write_raw(&mut self, name: &str, ty: GsdType, n: u64, m: u32, bytes: Vec<u8>) -> Result<()> {
+    pub(crate) fn write_raw(&mut self, name: &str, ty: GsdType, n: u64, m: u32, bytes: Vec<u8>) -> Result<()> {
         if self.poisoned {
             return Err(GsdError::Poisoned { path: self.raw.path.clone() });
         }
@@ -395,12 +398,14 @@ impl GsdWriter {
     }
 }
 
-#[cfg(test)]
 impl GsdWriter {
     pub(crate) fn raw_mut(&mut self) -> &mut RawFile {
         &mut self.raw
     }
+}
 
+#[cfg(test)]
+impl GsdWriter {
     /// `open_append` with a crash injected after `fault.ops_left` operations.
     pub(crate) fn open_append_with_fault(path: &Path, fault: crate::io::Fault) -> Result<GsdWriter> {
         let file = OpenOptions::new().read(true).write(true).open(path).map_err(io_err(path, "opening"))?;
