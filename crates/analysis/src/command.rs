@@ -136,18 +136,32 @@ pub fn run_analyze(cmd: &AnalyzeCommand) -> Result<(), AnalyzeError> {
     run_analyze_with(cmd, &mut std::io::stdout().lock())
 }
 
-/// [`run_analyze`] writing what would go to stdout into `stdout`.
+/// [`run_analyze`] writing what would go to stdout into `stdout`. On an error, every file
+/// and directory it had added under the output directory is removed again (no partial
+/// outputs; see docs/OUTPUT.md, "What a bad input gets").
 pub fn run_analyze_with(cmd: &AnalyzeCommand, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
+    let (input, common) = match cmd {
+        AnalyzeCommand::All(a) => (&a.input, &a.common),
+        AnalyzeCommand::Measure(_, a) => (&a.input, &a.common),
+    };
+    let out = common.out.clone().unwrap_or_else(|| default_out(input));
+    let guard = colony_format::fsutil::NewOutputs::watch(&out);
     match cmd {
         AnalyzeCommand::All(a) => run_all(a, stdout),
         AnalyzeCommand::Measure(m, a) => run_measure(*m, a, stdout),
-    }
+    }?;
+    guard.keep();
+    Ok(())
 }
+
+/// Largest `--ensemble`: the assignments are held at once (one label per cell each), so
+/// the limit bounds memory at ~80 kB per cell; checked before any input is read.
+pub const MAX_ENSEMBLE: usize = 10_000;
 
 fn params(c: &CommonOptions) -> Result<AnalysisParams, AnalyzeError> {
     let mut p = AnalysisParams::default();
-    if c.ensemble == 0 {
-        return Err(AnalyzeError::Input("--ensemble must be at least 1".into()));
+    if c.ensemble == 0 || c.ensemble > MAX_ENSEMBLE {
+        return Err(AnalyzeError::Input(format!("--ensemble {}: expected 1..={MAX_ENSEMBLE} assignments", c.ensemble)));
     }
     if c.ftle_window < 2 {
         return Err(AnalyzeError::Input("--ftle-window must be at least 2 frames".into()));

@@ -17,8 +17,11 @@ pub enum GridError {
     Spacing(f64),
     #[error("grid extent is not finite: x in [{0}, {1}], y in [{2}, {3}]")]
     Extent(f64, f64, f64, f64),
-    #[error("grid of {nx} x {ny} points is too large (limit {limit} points); increase the spacing")]
-    TooLarge { nx: usize, ny: usize, limit: usize },
+    #[error(
+        "a grid of {nx:.0} x {ny:.0} points (spacing {spacing}, covering x in [{xmin}, {xmax}], y in [{ymin}, {ymax}]) \
+         is larger than the limit of {limit} points: a rod far from the others, or too fine a spacing"
+    )]
+    TooLarge { nx: f64, ny: f64, spacing: f64, xmin: f64, xmax: f64, ymin: f64, ymax: f64, limit: usize },
     #[error("grid data length {len} does not match nx*ny = {nx}*{ny}")]
     Shape { len: usize, nx: usize, ny: usize },
     #[error("writing {path}: {source}")]
@@ -27,7 +30,8 @@ pub enum GridError {
     Io { path: String, source: std::io::Error },
 }
 
-/// Largest grid [`Grid::covering`] will build (guards against unit mistakes).
+/// Largest grid [`GridSpec::covering`] will build (guards against unit mistakes and far-flung
+/// rods: the continuum fields hold ~14 values per point, so at most ~6 GB).
 pub const MAX_POINTS: usize = 50_000_000;
 
 /// Geometry of a regular grid (no data).
@@ -59,7 +63,7 @@ impl GridSpec {
         let nxf = (xmax / spacing).ceil() - i0 + 1.0;
         let nyf = (ymax / spacing).ceil() - j0 + 1.0;
         if nxf * nyf > MAX_POINTS as f64 {
-            return Err(GridError::TooLarge { nx: nxf as usize, ny: nyf as usize, limit: MAX_POINTS });
+            return Err(GridError::TooLarge { nx: nxf, ny: nyf, spacing, xmin, xmax, ymin, ymax, limit: MAX_POINTS });
         }
         Ok(GridSpec { origin: [i0 * spacing, j0 * spacing], spacing, nx: nxf as usize, ny: nyf as usize })
     }

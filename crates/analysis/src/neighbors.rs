@@ -63,8 +63,8 @@ pub fn for_each_pair_within(
     let r2 = radius * radius;
     for i in 0..points.len() {
         let (pi, (cx, cy)) = (points[i], grid.cell_of(points[i]));
-        for gy in cy.saturating_sub(1)..=(cy + 1).min(grid.ny - 1) {
-            for gx in cx.saturating_sub(1)..=(cx + 1).min(grid.nx - 1) {
+        for gy in cy.saturating_sub(1)..=cy.saturating_add(1).min(grid.ny - 1) {
+            for gx in cx.saturating_sub(1)..=cx.saturating_add(1).min(grid.nx - 1) {
                 for &j in grid.members(gx, gy) {
                     if (j as usize) <= i {
                         continue;
@@ -121,15 +121,27 @@ impl NeighborList {
     }
 }
 
-/// Points bucketed by square cell (counting sort, so O(N)).
+/// Largest number of dense cells a [`Grid`] allocates beyond ~4 per point; a bounding box
+/// that would need more (a far-flung point, a thin line of points) is bucketed sparsely.
+const DENSE_CELLS_MIN: usize = 1 << 16;
+
+/// Points bucketed by square cell: a dense array of cells (counting sort, O(N)) when the
+/// bounding box is compact, else a hash of the occupied cells of side `radius` only, so
+/// memory and work are bounded by the number of points, not by their coordinates.
 struct Grid {
     x0: f64,
     y0: f64,
     side: f64,
     nx: usize,
     ny: usize,
-    start: Vec<usize>,
-    items: Vec<u32>,
+    cells: Cells,
+}
+
+enum Cells {
+    /// Members of cell k are `items[start[k]..start[k + 1]]`, k = cy·nx + cx.
+    Dense { start: Vec<usize>, items: Vec<u32> },
+    /// Members of each occupied cell (cx, cy), ascending.
+    Sparse(std::collections::HashMap<(usize, usize), Vec<u32>>),
 }
 
 impl Grid {
@@ -150,32 +162,69 @@ impl Grid {
         // Keep the cell count O(N): a sparse cloud gets bigger cells (still ≥ radius).
         let area = (x1 - x0).max(radius) * (y1 - y0).max(radius);
         let side = radius.max((area / (4.0 * points.len().max(1) as f64)).sqrt());
-        let nx = ((x1 - x0) / side) as usize + 1;
-        let ny = ((y1 - y0) / side) as usize + 1;
-        let mut g = Grid { x0, y0, side, nx, ny, start: vec![0; nx * ny + 1], items: vec![0; points.len()] };
+        let (nxf, nyf) = ((x1 - x0) / side, (y1 - y0) / side);
+        let limit = (16 * points.len()).max(DENSE_CELLS_MIN) as f64;
+        if !(nxf.is_finite() && nyf.is_finite() && (nxf + 1.0) * (nyf + 1.0) <= limit) {
+            return Ok(Self::sparse(points, radius));
+        }
+        let (nx, ny) = (nxf as usize + 1, nyf as usize + 1);
+        let mut g = Grid { x0, y0, side, nx, ny, cells: Cells::Dense { start: Vec::new(), items: Vec::new() } };
+        let mut start = vec![0; nx * ny + 1];
+        let mut items = vec![0; points.len()];
         for &p in points {
             let (cx, cy) = g.cell_of(p);
-            g.start[cy * nx + cx + 1] += 1;
+            start[cy * nx + cx + 1] += 1;
         }
         for k in 0..nx * ny {
-            g.start[k + 1] += g.start[k];
+            start[k + 1] += start[k];
         }
-        let mut fill = g.start.clone();
+        let mut fill = start.clone();
         for (i, &p) in points.iter().enumerate() {
             let (cx, cy) = g.cell_of(p);
-            g.items[fill[cy * nx + cx]] = i as u32;
+            items[fill[cy * nx + cx]] = i as u32;
             fill[cy * nx + cx] += 1;
         }
+        g.cells = Cells::Dense { start, items };
         Ok(g)
     }
+    /// Cells of side `radius` at absolute positions (cell k along x holds x in
+    /// [k·radius, (k+1)·radius)), only the occupied ones stored: a far point costs one
+    /// cell and is compared with nobody near the others. Cell numbers saturate at ±2⁶³,
+    /// mapped order-preserving onto usize.
+    fn sparse(points: &[(f64, f64)], radius: f64) -> Self {
+        let mut g = Grid {
+            x0: 0.0,
+            y0: 0.0,
+            side: radius,
+            nx: usize::MAX,
+            ny: usize::MAX,
+            cells: Cells::Sparse(Default::default()),
+        };
+        let mut map: std::collections::HashMap<(usize, usize), Vec<u32>> = Default::default();
+        for (i, &p) in points.iter().enumerate() {
+            map.entry(g.cell_of(p)).or_default().push(i as u32);
+        }
+        g.cells = Cells::Sparse(map);
+        g
+    }
     fn cell_of(&self, p: (f64, f64)) -> (usize, usize) {
+        if let Cells::Sparse(_) = self.cells {
+            // `as i64` saturates; flipping the sign bit keeps the order in usize.
+            let k = |v: f64| ((v / self.side).floor() as i64 as u64 ^ (1 << 63)) as usize;
+            return (k(p.0).min(self.nx - 1), k(p.1).min(self.ny - 1));
+        }
         let cx = (((p.0 - self.x0) / self.side) as usize).min(self.nx - 1);
         let cy = (((p.1 - self.y0) / self.side) as usize).min(self.ny - 1);
         (cx, cy)
     }
     fn members(&self, cx: usize, cy: usize) -> &[u32] {
-        let k = cy * self.nx + cx;
-        &self.items[self.start[k]..self.start[k + 1]]
+        match &self.cells {
+            Cells::Dense { start, items } => {
+                let k = cy * self.nx + cx;
+                &items[start[k]..start[k + 1]]
+            }
+            Cells::Sparse(map) => map.get(&(cx, cy)).map_or(&[], Vec::as_slice),
+        }
     }
 }
 
@@ -218,4 +267,36 @@ pub fn touching_pairs(snap: &Snapshot, tolerance: f64) -> Result<Vec<(u32, u32)>
         })
         .map(|(i, j, _)| (i, j))
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(points: &[(f64, f64)], radius: f64) -> Vec<(u32, u32, f64)> {
+        let mut v = Vec::new();
+        for i in 0..points.len() {
+            for j in i + 1..points.len() {
+                let d2 = (points[i].0 - points[j].0).powi(2) + (points[i].1 - points[j].1).powi(2);
+                if d2 < radius * radius {
+                    v.push((i as u32, j as u32, d2.sqrt()));
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn far_flung_points_cost_memory_by_points_not_coordinates() {
+        // A compact cluster plus points at 1e7, 3e38 and −1.7e308: the dense grid would need
+        // ~1e19 cells (the issue-17 panic of `analyze order`); the sparse cells give the same pairs.
+        let mut p: Vec<(f64, f64)> = (0..50).map(|k| ((k % 7) as f64 * 0.3, (k / 7) as f64 * 0.3)).collect();
+        p.extend([(1e7, 0.0), (1e7 + 0.1, 0.2), (3e38, 1.0), (3e38, 1.5), (-1.7e308, 0.0), (0.0, 1e300)]);
+        for radius in [0.5, 5.0] {
+            assert_eq!(pairs_within(&p, radius).unwrap(), brute(&p, radius), "radius {radius}");
+        }
+        // a thin line 1e12 long
+        let line: Vec<(f64, f64)> = (0..20).map(|k| (k as f64 * 5e10, 0.0)).chain([(0.5, 0.0)]).collect();
+        assert_eq!(pairs_within(&line, 1.0).unwrap(), brute(&line, 1.0));
+    }
 }

@@ -50,13 +50,21 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
 }
 
 /// What is printed after `error: `. Bad input, and every figure or sweep error, prints its own
-/// message (it names the file, flag or field); other failures print with their causes (`{:#}`).
+/// message (it names the file, flag or field); other failures print with their causes, each
+/// once: a cause whose text the message already holds (an error type that prints its source
+/// and also returns it as its `source()`, as an OS error often is) is not repeated.
 pub fn message(err: &anyhow::Error) -> String {
     if is_bad_input(err) || err.is::<FiguresError>() || err.is::<SweepError>() {
-        err.to_string()
-    } else {
-        format!("{err:#}")
+        return err.to_string();
     }
+    let mut text = err.to_string();
+    for cause in err.chain().skip(1) {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            text = format!("{text}: {c}");
+        }
+    }
+    text
 }
 
 /// The exit code of an argument error of clap: 0 for `--help` and `--version`, else 2.
@@ -86,8 +94,10 @@ mod tests {
         assert_eq!((exit_code(&bad), message(&bad)), (2, "a.csv: no rods".to_string()));
         let io = || std::io::Error::new(std::io::ErrorKind::NotFound, "gone");
         let write = anyhow::Error::new(AnalyzeError::Write { path: "o".into(), source: io() });
-        // analysis failures print their causes
-        assert_eq!((exit_code(&write), message(&write)), (1, "o: cannot write: gone: gone".to_string()));
+        // analysis failures print their causes, each once (issue 17: "cannot write: X: X")
+        assert_eq!((exit_code(&write), message(&write)), (1, "o: cannot write: gone".to_string()));
+        let chained = anyhow::Error::new(AnalyzeError::Write { path: "o".into(), source: io() }).context("saving");
+        assert_eq!(message(&chained), "saving: o: cannot write: gone");
         let fig = anyhow::Error::new(FiguresError::Io { path: "f.png".into(), source: io() });
         assert_eq!((exit_code(&fig), message(&fig)), (1, "f.png: gone".to_string()));
         let fig = anyhow::Error::new(FiguresError::Usage("--panels: no".into()));

@@ -4,6 +4,7 @@
 use clap::{value_parser, Arg, ArgAction, ArgMatches, Command};
 use colony_figures::movie::MovieColor;
 use colony_figures::{FiguresOptions, MovieOptions, ReportOptions};
+use colony_format::fsutil::NewOutputs;
 use std::path::PathBuf;
 
 fn dirs_arg() -> Arg {
@@ -70,6 +71,7 @@ pub fn execute_figures(m: &ArgMatches) -> anyhow::Result<u8> {
         svg: !m.get_flag("no-svg"),
         compact_png: m.get_flag("compact"),
     };
+    let guard = opts.out_dir().map(|o| NewOutputs::watch(&o));
     let outcome = colony_figures::make_figures(&opts)?;
     for r in &outcome.panels {
         match (&r.skipped, r.failed) {
@@ -83,8 +85,17 @@ pub fn execute_figures(m: &ArgMatches) -> anyhow::Result<u8> {
             (Some(why), true) => eprintln!("{:<28} FAILED: {why}", r.id),
         }
     }
+    if outcome.failed() > 0 {
+        // Exit 1 leaves no partial outputs: the panels drawn by this call are taken back.
+        drop(guard);
+        eprintln!("{} panels failed; nothing written to {}", outcome.failed(), outcome.out.display());
+        return Ok(crate::exit::FAILURE);
+    }
+    if let Some(g) = guard {
+        g.keep();
+    }
     println!("{} panels in {}", outcome.drawn(), outcome.out.display());
-    Ok(if outcome.failed() > 0 { crate::exit::FAILURE } else { 0 })
+    Ok(0)
 }
 
 fn dirs(m: &ArgMatches) -> Vec<PathBuf> {
@@ -118,9 +129,18 @@ pub fn execute_report(m: &ArgMatches) -> anyhow::Result<u8> {
         out: m.get_one::<PathBuf>("out").cloned(),
         panels: m.get_one::<String>("panels").cloned(),
     };
+    let guard = opts.out_dir().map(|o| NewOutputs::watch(&o));
     let rep = colony_figures::make_report(&opts)?;
+    if rep.failed_panels > 0 {
+        drop(guard);
+        eprintln!("{} panels failed; nothing written to {}", rep.failed_panels, rep.index.display());
+        return Ok(crate::exit::FAILURE);
+    }
+    if let Some(g) = guard {
+        g.keep();
+    }
     println!("{}", rep.index.display());
-    Ok(if rep.failed_panels > 0 { crate::exit::FAILURE } else { 0 })
+    Ok(0)
 }
 
 /// `colony movie DIR [--color orientation|allele|tau] [--out FILE] [--frames N] [--size PX] [--fps F]`
@@ -190,7 +210,9 @@ pub fn execute_movie(m: &ArgMatches) -> anyhow::Result<u8> {
         size: *m.get_one::<u32>("size").expect("default"),
         fps: *m.get_one::<f64>("fps").expect("default"),
     };
+    let guard = NewOutputs::watch(&opts.out_file());
     let rep = colony_figures::make_movie(&opts)?;
+    guard.keep();
     println!("{} frames, {:.2} s per frame to draw, {}", rep.frames, rep.seconds_per_frame, rep.path.display());
     Ok(0)
 }

@@ -134,7 +134,51 @@ pub fn command() -> Command {
 pub fn execute(m: &ArgMatches) -> Result<u8> {
     let args = SweepArgs::from_arg_matches(m).map_err(|e| crate::exit::UsageError(e.to_string()))?;
     let exe = std::env::current_exe()?;
-    Ok(crate::exit::outcome_code(colony_sweep::execute(args.into(), &exe)?))
+    let cmd: SweepCommand = args.into();
+    validate_tasks(&cmd)?;
+    Ok(crate::exit::outcome_code(colony_sweep::execute(cmd, &exe)?))
+}
+
+/// Before `plan`, `run`, `task` or `slurm` does anything, every task's config (the `[base]`
+/// table with the task's axis values) is validated as `colony run --config` would: a
+/// misspelt axis or `[base]` key, or a value out of range, is bad input (exit 2) naming the
+/// task and the field, not a failure of every task at run time. A manifest that does not
+/// load is left to the sweep command to report.
+fn validate_tasks(cmd: &SweepCommand) -> Result<()> {
+    let (source, only) = match cmd {
+        SweepCommand::Plan { source, .. } | SweepCommand::Run { source, .. } | SweepCommand::Slurm { source, .. } => {
+            (source, None)
+        }
+        SweepCommand::Task { source, index } => (source, Some(*index)),
+        SweepCommand::Status { .. } | SweepCommand::Aggregate { .. } => return Ok(()),
+    };
+    let Ok(manifest) = source.load() else { return Ok(()) };
+    let indices: Vec<usize> = match only {
+        Some(i) => vec![i],
+        None => (0..colony_sweep::plan::n_tasks(&manifest)).collect(),
+    };
+    for i in indices {
+        let Ok(task) = colony_sweep::plan::task(&manifest, i) else { return Ok(()) };
+        if let Err(e) = colony_sim::Params::from_toml_table(task.config.clone()) {
+            let values: Vec<String> =
+                task.params.iter().map(|(k, v)| format!("{k} = {}", colony_sweep::plan::value_label(v))).collect();
+            let with = if values.is_empty() { String::new() } else { format!(" ({})", values.join(", ")) };
+            return Err(crate::exit::UsageError(format!(
+                "{}: task {i}{with}: config not valid for `colony run`: {e}",
+                manifest_name(source)
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}
+
+fn manifest_name(source: &colony_sweep::SweepSource) -> String {
+    match (&source.manifest, source.preset) {
+        (Some(p), _) => p.display().to_string(),
+        (None, Some(p)) => format!("preset {}", p.name()),
+        (None, None) => "manifest".into(),
+    }
 }
 
 #[cfg(test)]

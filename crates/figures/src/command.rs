@@ -48,6 +48,13 @@ pub struct FiguresOptions {
     pub compact_png: bool,
 }
 
+impl FiguresOptions {
+    /// Where the figures go: `--out`, else FIRST_DIR/figures (None without a directory).
+    pub fn out_dir(&self) -> Option<PathBuf> {
+        self.out.clone().or_else(|| Some(self.dirs.first()?.join(colony_format::layout::FIGURES_DIR)))
+    }
+}
+
 /// What `colony figures` drew.
 #[derive(Debug)]
 pub struct FiguresOutcome {
@@ -74,8 +81,7 @@ fn no_dirs() -> FiguresError {
 
 /// Draws the selected panels of the runs into the output directory.
 pub fn make_figures(opts: &FiguresOptions) -> Result<FiguresOutcome, FiguresError> {
-    let first = opts.dirs.first().ok_or_else(no_dirs)?;
-    let out = opts.out.clone().unwrap_or_else(|| first.join(colony_format::layout::FIGURES_DIR));
+    let out = opts.out_dir().ok_or_else(no_dirs)?;
     let req = FigureRequest {
         dirs: opts.dirs.clone(),
         panels: opts.panels.clone(),
@@ -101,10 +107,16 @@ pub struct ReportOptions {
     pub panels: Option<String>,
 }
 
+impl ReportOptions {
+    /// Where the report goes: `--out`, else FIRST_DIR/report (None without a directory).
+    pub fn out_dir(&self) -> Option<PathBuf> {
+        self.out.clone().or_else(|| Some(self.dirs.first()?.join(colony_format::layout::REPORT_DIR)))
+    }
+}
+
 /// Writes the HTML report with every selected panel.
 pub fn make_report(opts: &ReportOptions) -> Result<ReportOutcome, FiguresError> {
-    let first = opts.dirs.first().ok_or_else(no_dirs)?;
-    let out = opts.out.clone().unwrap_or_else(|| first.join(colony_format::layout::REPORT_DIR));
+    let out = opts.out_dir().ok_or_else(no_dirs)?;
     let req = FigureRequest {
         dirs: opts.dirs.clone(),
         panels: opts.panels.clone(),
@@ -133,11 +145,18 @@ pub struct MovieOptions {
     pub fps: f64,
 }
 
+impl MovieOptions {
+    /// The movie file: `--out`, else DIR/movie_<color>.gif.
+    pub fn out_file(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| self.dir.join(format!("movie_{}.gif", self.color.name())))
+    }
+}
+
 /// Renders and encodes the movie (the format from the output's extension).
 pub fn make_movie(opts: &MovieOptions) -> Result<MovieReport, FiguresError> {
     let dir = opts.dir.clone();
     let color = opts.color;
-    let out = opts.out.clone().unwrap_or_else(|| dir.join(format!("movie_{}.gif", color.name())));
+    let out = opts.out_file();
     let format = match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("gif") => MovieFormat::Gif,
         Some("mp4") => MovieFormat::Mp4,

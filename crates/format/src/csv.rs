@@ -47,8 +47,10 @@ impl Header {
 }
 
 /// Splits `text` into (1-based line number, trimmed fields), skipping blank and
-/// `#` lines. Handles CRLF (the `\r` is trimmed with the whitespace).
+/// `#` lines. Handles CRLF (the `\r` is trimmed with the whitespace) and a UTF-8 byte-order
+/// mark at the start of the text (as spreadsheet programs write), which is dropped.
 pub fn records(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     text.lines().enumerate().filter_map(|(i, raw)| {
         let t = raw.trim();
         if t.is_empty() || t.starts_with('#') {
@@ -62,7 +64,8 @@ pub fn records(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
 /// Reads the header from the first record; rejects duplicate names.
 pub fn header(file: &str, first: Option<(usize, Vec<&str>)>) -> Result<Header, TableError> {
     let (line, fields) = first.ok_or_else(|| TableError::NoHeader { file: file.into() })?;
-    let names: Vec<String> = fields.iter().map(|f| f.to_ascii_lowercase()).collect();
+    let names: Vec<String> =
+        fields.iter().map(|f| f.strip_prefix('\u{feff}').unwrap_or(f).trim().to_ascii_lowercase()).collect();
     for (i, n) in names.iter().enumerate() {
         if !n.is_empty() && names[..i].contains(n) {
             return Err(TableError::DuplicateColumn { file: file.into(), line, column: n.clone() });
@@ -133,5 +136,25 @@ impl Cell<'_> {
         } else {
             self.uint().map(Some)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_leading_byte_order_mark_is_not_part_of_the_first_column() {
+        let text = "\u{feff}x,y\r\n1,2\n";
+        let mut recs = records(text);
+        let h = header("t.csv", recs.next()).unwrap();
+        assert_eq!(h.find("x"), Some(0));
+        assert_eq!(recs.next(), Some((2, vec!["1", "2"])));
+        // only at the start: elsewhere it is data (and fails to parse as a number)
+        let mut recs = records("x\n\u{feff}1\n");
+        header("t.csv", recs.next()).unwrap();
+        let (line, f) = recs.next().unwrap();
+        let c = Cell { file: "t.csv", line, column: "x", value: f[0] };
+        assert!(c.real().is_err());
     }
 }

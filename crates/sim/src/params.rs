@@ -190,6 +190,17 @@ impl Params {
                 _ => false,
             };
             if !ok {
+                // An integer too large for TOML's (and the flags') 64-bit signed integers
+                // arrives as a float: echo it as the integer it is, not as 1.8446744073709552e19.
+                if let (toml::Value::Float(v), "a non-negative integer") = (value, expected) {
+                    if v.is_finite() && v.fract() == 0.0 && v.abs() >= 9.2e18 {
+                        return Err(ParamsError::Invalid {
+                            field: doc.name,
+                            value: format!("{v:.0}"),
+                            expected: "a non-negative integer ≤ 9223372036854775807".into(),
+                        });
+                    }
+                }
                 return Err(ParamsError::Invalid {
                     field: doc.name,
                     value: value.to_string(),
@@ -382,6 +393,14 @@ mod tests {
         }
         // initial_csv and contact_blend_angle (None) are not serialised, every other field is
         assert_eq!(keys.len() + 2, FIELDS.len());
+    }
+
+    #[test]
+    fn huge_integers_are_echoed_as_integers() {
+        let mut t = toml::Table::new();
+        t.insert("seed".into(), toml::Value::Float(18446744073709551615u64 as f64));
+        let e = Params::from_toml_table(t).unwrap_err().to_string();
+        assert!(e.contains("`seed`: 18446744073709551616 ") && !e.contains("e19"), "{e}");
     }
 
     #[test]
