@@ -57,13 +57,7 @@ pub fn read_rod_table(path: &Path, diameter: Option<f64>) -> Result<Vec<Snapshot
 pub fn parse_rod_table(text: &str, file: &str, diameter: Option<f64>) -> Result<Vec<Snapshot>, TableError> {
     let mut recs = records(text);
     let head = header(file, recs.next())?;
-    let need = |name: &str| {
-        head.find(name).ok_or_else(|| TableError::MissingColumn {
-            file: file.into(),
-            line: head.line,
-            column: name.into(),
-        })
-    };
+    let need = |name: &str| head.require(file, name);
     let (cx, cy, ct, cl) = (need("x")?, need("y")?, need("theta")?, need("length")?);
     let opt = |name: &str| head.find(name);
     let (cid, cpar, call, cvx, cvy, cfr, cdi) =
@@ -83,14 +77,7 @@ pub fn parse_rod_table(text: &str, file: &str, diameter: Option<f64>) -> Result<
     let mut frames: BTreeMap<OrdF64, Vec<Rod>> = BTreeMap::new();
     let mut n = 0usize;
     for (line, fields) in recs {
-        if fields.len() != head.names.len() {
-            return Err(TableError::FieldCount {
-                file: file.into(),
-                line,
-                expected: head.names.len(),
-                found: fields.len(),
-            });
-        }
+        head.check_fields(file, line, fields.len())?;
         let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
         let mut rod = Rod::new(cell(cx).real()?, cell(cy).real()?, cell(ct).real()?, cell(cl).positive()?);
         if let Some(c) = cvx {

@@ -44,6 +44,21 @@ impl Header {
     pub fn find(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)
     }
+    /// The index of a required column of `file`.
+    pub fn require(&self, file: &str, name: &str) -> Result<usize, TableError> {
+        self.find(name).ok_or_else(|| TableError::MissingColumn {
+            file: file.into(),
+            line: self.line,
+            column: name.into(),
+        })
+    }
+    /// Checks that data line `line` of `file` has one field per column.
+    pub fn check_fields(&self, file: &str, line: usize, found: usize) -> Result<(), TableError> {
+        if found == self.names.len() {
+            return Ok(());
+        }
+        Err(TableError::FieldCount { file: file.into(), line, expected: self.names.len(), found })
+    }
 }
 
 /// Splits `text` into (1-based line number, trimmed fields), skipping blank and

@@ -74,27 +74,14 @@ pub fn read_csv(path: &Path) -> Result<(Vec<LineageRow>, Vec<usize>), TableError
 pub fn parse_csv(text: &str, file: &str) -> Result<(Vec<LineageRow>, Vec<usize>), TableError> {
     let mut recs = records(text);
     let head = header(file, recs.next())?;
-    let need = |name: &str| {
-        head.find(name).ok_or_else(|| TableError::MissingColumn {
-            file: file.into(),
-            line: head.line,
-            column: name.into(),
-        })
-    };
+    let need = |name: &str| head.require(file, name);
     let (cid, cpar) = (need("cell_id")?, need("parent_id")?);
     let (cb, cd, cg, cr) =
         (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
     let mut out = Vec::new();
     let mut lines = Vec::new();
     for (line, fields) in recs {
-        if fields.len() != head.names.len() {
-            return Err(TableError::FieldCount {
-                file: file.into(),
-                line,
-                expected: head.names.len(),
-                found: fields.len(),
-            });
-        }
+        head.check_fields(file, line, fields.len())?;
         let cell = |c: usize| Cell { file, line, column: &head.names[c], value: fields[c] };
         let real = |c: Option<usize>| c.map(|c| cell(c).real_or_empty()).transpose().map(Option::flatten);
         out.push(LineageRow {
