@@ -14,9 +14,14 @@ fn ok(args: &[&str]) {
     assert!(out.status.success(), "colony {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
 }
 
-/// Every file of a directory with its bytes, sorted by name.
+/// Every file of a directory with its bytes, sorted by name; not the lock file, which names the
+/// last process that held it (a refused resume may have taken the lock to check the trajectory).
 fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut v: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_file()).collect();
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file() && !p.ends_with(colony_format::layout::RUN_LOCK))
+        .collect();
     v.sort();
     v.into_iter().map(|p| (p.clone(), std::fs::read(&p).unwrap())).collect()
 }
@@ -84,6 +89,30 @@ fn resume_verifies_the_checkpoint_before_writing_anything() {
     copy_dir(&b, &mixed);
     std::fs::copy(a.join("checkpoint.bin"), mixed.join("checkpoint.bin")).unwrap();
     resume_is_refused(&mixed, "copied from another run");
+
+    // a trajectory copied from another run (more frames, another seed) beside a checkpoint whose
+    // run.json says it is not finished
+    let c = tmp.path().join("c");
+    ok(&[
+        "run",
+        "-q",
+        "--aspect-ratio",
+        "5",
+        "--max-cells",
+        "40",
+        "--frame-interval",
+        "0.2",
+        "--seed",
+        "5",
+        "--out",
+        c.to_str().unwrap(),
+    ]);
+    let foreign = tmp.path().join("foreign");
+    copy_dir(&a, &foreign);
+    let running = std::fs::read_to_string(a.join("run.json")).unwrap().replace("\"complete\"", "\"running\"");
+    std::fs::write(foreign.join("run.json"), running).unwrap();
+    std::fs::copy(c.join("trajectory.gsd"), foreign.join("trajectory.gsd")).unwrap();
+    resume_is_refused(&foreign, "a trajectory from another run?");
 
     // one flipped byte anywhere in the checkpoint
     let ck = std::fs::read(a.join("checkpoint.bin")).unwrap();

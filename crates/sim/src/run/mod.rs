@@ -129,7 +129,8 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
     };
     let ck_path = out.join(CHECKPOINT);
     let gsd_path = out.join(TRAJECTORY);
-    let have = GsdReader::open(&gsd_path)?.frame_count();
+    let reader = GsdReader::open(&gsd_path)?;
+    let have = reader.frame_count();
     if have < ck.frames_written {
         return Err(CheckpointError::Mismatch {
             path: ck_path.display().to_string(),
@@ -141,6 +142,19 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         }
         .into());
     }
+    // the trajectory must be this run's: its frame at the checkpoint is the checkpoint's state
+    if ck.frames_written > 0 && !same_frame(&reader, ck.frames_written - 1, &ck)? {
+        return Err(CheckpointError::Mismatch {
+            path: ck_path.display().to_string(),
+            what: format!(
+                "frame {} of {} is not the checkpoint's state (a trajectory from another run?)",
+                ck.frames_written - 1,
+                gsd_path.display()
+            ),
+        }
+        .into());
+    }
+    drop(reader);
     // the file as the uninterrupted writer had it after the checkpoint's frame, and that writer
     let gsd = GsdWriter::open_truncated(&gsd_path, ck.frames_written)?;
     let mut sim = Simulation::new(ck.params.clone(), ck.state.clone());
@@ -170,6 +184,19 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         return Ok(s);
     }
     d.run(false)
+}
+
+/// Whether frame `k` of the trajectory is the frame of the checkpoint's state, as the run wrote
+/// it (the checkpoint is taken right after that frame is committed).
+fn same_frame(reader: &GsdReader, k: u64, ck: &Checkpoint) -> Result<bool, RunError> {
+    let sorted = |mut f: colony_gsd::hoomd::HoomdFrame| {
+        f.log_particles.sort_by(|a, b| a.0.cmp(&b.0));
+        f.log_scalars.sort_by(|a, b| a.0.cmp(&b.0));
+        f
+    };
+    let stored = sorted(colony_gsd::hoomd::read_frame(reader, k)?);
+    let expected = sorted(colony_format::codec::encode(&output::cell_frame(&ck.state, &ck.params)));
+    Ok(stored == expected)
 }
 
 /// The checkpoint of the run in `out` (verified, and checked to hold run.json's parameters),
