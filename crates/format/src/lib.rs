@@ -12,7 +12,7 @@
 //! | `run.json` (typed, versioned) | [`run_json`] |
 //! | `lineage.csv` writer and reader | [`lineage`] (on the CSV tokenizer of [`csv`]) |
 //! | `checkpoint.bin` envelope (version, parameter hash, checksum) | [`checkpoint`] |
-//! | atomic file replacement | [`fsutil`] |
+//! | atomic file replacement; removing what a failed command wrote (`NewOutputs`) | [`fsutil`] |
 //! | one writer per run directory (`.colony.lock`) | [`lock`] |
 //!
 //! Adding a per-cell quantity means one field in [`frame::CellFrame`] with its line in
