@@ -656,3 +656,35 @@ fn far_flung_initial_rods_run() {
     let last = colony_gsd::hoomd::read_frame(&g, g.frame_count() - 1).unwrap();
     assert!(last.n() >= 3 && last.position.iter().any(|p| p[0] == 1e7));
 }
+
+/// A write that fails mid-run (here the trajectory outgrows a file-size limit, as it would a
+/// full disk) ends the run with exit 1 and a run.json that says why, not "running" with no error.
+#[test]
+fn a_failed_write_is_recorded_in_run_json() {
+    use std::os::unix::process::CommandExt;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let mut cmd = colony();
+    cmd.args(SMALL).args(["--max-cells", "400", "--out", out.to_str().unwrap()]);
+    // SAFETY: only async-signal-safe calls between fork and exec
+    unsafe {
+        cmd.pre_exec(|| {
+            let limit = libc::rlimit { rlim_cur: 48 * 1024, rlim_max: 48 * 1024 };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            Ok(())
+        });
+    }
+    let res = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert_eq!(res.status.code(), Some(1), "{err}");
+    let j = json(&out.join("run.json"));
+    assert_eq!(j["status"], "failed", "{j}");
+    assert_eq!(j["stop_reason"], "write failure");
+    assert!(j["error"].as_str().is_some_and(|e| e.contains("trajectory.gsd")), "{j}");
+    // what was written before the failure is intact: the trajectory's committed frames read
+    let frames = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap().frame_count();
+    assert!(frames >= 1);
+}

@@ -265,6 +265,19 @@ impl Driver<'_> {
     }
 
     fn run_loop(mut self, fresh: bool) -> Result<RunSummary, RunError> {
+        match self.run_frames(fresh) {
+            Err(e @ (RunError::Io { .. } | RunError::Gsd(_))) => {
+                // a write failed (a full disk, a file-size limit): run.json says so, as far as it
+                // still can be written — it is small, and may fit where a frame did not
+                let s = self.summary(RunStatus::Failed, "write failure".into(), Some(e.to_string()));
+                let _ = self.write_run_json(&s);
+                Err(e)
+            }
+            other => other,
+        }
+    }
+
+    fn run_frames(&mut self, fresh: bool) -> Result<RunSummary, RunError> {
         if fresh {
             self.frame()?;
             self.checkpoint(false)?;
