@@ -665,11 +665,11 @@ fn a_failed_write_is_recorded_in_run_json() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("run");
     let mut cmd = colony();
-    cmd.args(SMALL).args(["--max-cells", "400", "--out", out.to_str().unwrap()]);
+    cmd.args(SMALL).args(["--max-cells", "60", "--out", out.to_str().unwrap()]);
     // SAFETY: only async-signal-safe calls between fork and exec
     unsafe {
         cmd.pre_exec(|| {
-            let limit = libc::rlimit { rlim_cur: 48 * 1024, rlim_max: 48 * 1024 };
+            let limit = libc::rlimit { rlim_cur: 32 * 1024, rlim_max: 32 * 1024 };
             if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0 {
                 return Err(std::io::Error::last_os_error());
             }
@@ -687,4 +687,11 @@ fn a_failed_write_is_recorded_in_run_json() {
     // what was written before the failure is intact: the trajectory's committed frames read
     let frames = colony_gsd::GsdReader::open(out.join("trajectory.gsd")).unwrap().frame_count();
     assert!(frames >= 1);
+    // and once there is room it resumes to the uninterrupted run, byte for byte
+    run_ok(&["run", "-q", "--resume", out.to_str().unwrap()]);
+    let clean = small_run(&tmp.path().join("clean"), &["--max-cells", "60"]);
+    for f in ["trajectory.gsd", "lineage.csv"] {
+        assert!(read(&out.join(f)) == read(&clean.join(f)), "{f} differs after the resume");
+    }
+    assert_eq!(json(&out.join("run.json"))["status"], "complete");
 }
