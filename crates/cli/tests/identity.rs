@@ -20,7 +20,21 @@ fn colony(args: &[&str]) {
 
 /// (name, `colony run` arguments) of the pinned runs.
 const RUNS: &[(&str, &[&str])] = &[
-    ("explicit_single", &["--aspect-ratio", "5", "--max-cells", "100", "--frame-interval", "0.1", "--seed", "3"]),
+    (
+        "explicit_single",
+        &[
+            "--integrator",
+            "explicit",
+            "--aspect-ratio",
+            "5",
+            "--max-cells",
+            "100",
+            "--frame-interval",
+            "0.1",
+            "--seed",
+            "3",
+        ],
+    ),
     (
         "implicit_single",
         &[
@@ -38,7 +52,18 @@ const RUNS: &[(&str, &[&str])] = &[
     ),
     (
         "explicit_plus",
-        &["--initial", "plus-half-defect", "--defect-radius", "1.5", "--max-time", "0.3", "--frame-interval", "0.1"],
+        &[
+            "--integrator",
+            "explicit",
+            "--initial",
+            "plus-half-defect",
+            "--defect-radius",
+            "1.5",
+            "--max-time",
+            "0.3",
+            "--frame-interval",
+            "0.1",
+        ],
     ),
     (
         "implicit_minus",

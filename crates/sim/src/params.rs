@@ -73,7 +73,7 @@ impl Default for Params {
             frame_interval: 0.05,
             checkpoint_every: 1,
             division_noise: 0.01,
-            integrator: IntegratorKind::Explicit,
+            integrator: IntegratorKind::Implicit,
             initial: InitialKind::Single,
             initial_csv: None,
             defect_radius: 3.0,
@@ -132,7 +132,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "frame_interval", unit: "l0/g", help: "simulated time between trajectory frames. Range > 0 and ≥ max_time/10⁶ (at most 10⁶ frames). Default 0.05" },
     FieldDoc { name: "checkpoint_every", unit: "frames", help: "write a checkpoint every this many frames. Range ≥ 1. Default 1" },
     FieldDoc { name: "division_noise", unit: "rad", help: "each daughter's orientation is perturbed by a uniform angle in [−η, η]. Range [0, π/2]. Default 0.01" },
-    FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: explicit (forward Euler, the reference) | implicit (backward Euler, Newton–CG, large steps). Default explicit" },
+    FieldDoc { name: "integrator", unit: "", help: "mechanics integrator: implicit (backward Euler, Newton–CG, large steps) | explicit (forward Euler, the reference: docs/VALIDATION.md). Default implicit" },
     FieldDoc { name: "initial", unit: "", help: "initial condition: single | plus-half-defect | minus-half-defect | csv. Default single" },
     FieldDoc { name: "initial_csv", unit: "", help: "CSV of initial rods (x, y, theta, length), used with initial = csv" },
     FieldDoc { name: "defect_radius", unit: "l0", help: "radius of the disk of rods for the defect initial conditions. Range (0, 250·d0] (the disk must hold at least one rod). Default 3" },
@@ -473,14 +473,15 @@ mod tests {
 
     #[test]
     fn blend_angle_defaults_by_integrator_and_is_validated() {
-        assert_eq!(Params::default().blend_angle(), 0.0);
-        let p = Params::from_toml_str("integrator = \"implicit\"").unwrap();
-        assert_eq!(p.blend_angle(), IMPLICIT_BLEND_ANGLE);
+        assert_eq!(Params::default().integrator, IntegratorKind::Implicit);
+        assert_eq!(Params::default().blend_angle(), IMPLICIT_BLEND_ANGLE);
+        let p = Params::from_toml_str("integrator = \"explicit\"").unwrap();
+        assert_eq!(p.blend_angle(), 0.0);
         let p = Params::from_toml_str("contact_blend_angle = 0.05").unwrap();
         assert_eq!(p.blend_angle(), 0.05);
-        let p = Params::from_toml_str("contact_blend_angle = 0").unwrap();
+        let p = Params::from_toml_str("integrator = \"explicit\"\ncontact_blend_angle = 0").unwrap();
         assert_eq!(p.blend_angle(), 0.0);
-        let e = Params::from_toml_str("integrator = \"implicit\"\ncontact_blend_angle = 0.0").unwrap_err().to_string();
+        let e = Params::from_toml_str("contact_blend_angle = 0.0").unwrap_err().to_string();
         assert!(e.contains("contact_blend_angle") && e.contains("implicit"), "{e}");
         let e = Params::from_toml_str("contact_blend_angle = \"x\"").unwrap_err().to_string();
         assert!(e.contains("contact_blend_angle") && e.contains("a number"), "{e}");
