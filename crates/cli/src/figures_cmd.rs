@@ -85,14 +85,15 @@ pub fn execute_figures(m: &ArgMatches) -> anyhow::Result<u8> {
             (Some(why), true) => eprintln!("{:<28} FAILED: {why}", r.id),
         }
     }
-    if outcome.failed() > 0 {
-        // Exit 1 leaves no partial outputs: the panels drawn by this call are taken back.
-        drop(guard);
-        eprintln!("{} panels failed; nothing written to {}", outcome.failed(), outcome.out.display());
-        return Ok(crate::exit::FAILURE);
-    }
+    // Every file written is a whole panel: a panel that could not be drawn (no lineage for the τ
+    // maps, say) takes none of the others back. An error of the command itself (`?` above)
+    // drops the guard, which removes what it wrote.
     if let Some(g) = guard {
         g.keep();
+    }
+    if outcome.failed() > 0 {
+        eprintln!("{} panels failed; the {} drawn are in {}", outcome.failed(), outcome.drawn(), outcome.out.display());
+        return Ok(crate::exit::FAILURE);
     }
     println!("{} panels in {}", outcome.drawn(), outcome.out.display());
     Ok(0)
@@ -131,13 +132,13 @@ pub fn execute_report(m: &ArgMatches) -> anyhow::Result<u8> {
     };
     let guard = opts.out_dir().map(|o| NewOutputs::watch(&o));
     let rep = colony_figures::make_report(&opts)?;
-    if rep.failed_panels > 0 {
-        drop(guard);
-        eprintln!("{} panels failed; nothing written to {}", rep.failed_panels, rep.index.display());
-        return Ok(crate::exit::FAILURE);
-    }
+    // as for `figures`: the page and the panels drawn stay, the failed ones are marked on it
     if let Some(g) = guard {
         g.keep();
+    }
+    if rep.failed_panels > 0 {
+        eprintln!("{} panels failed; the page is {}", rep.failed_panels, rep.index.display());
+        return Ok(crate::exit::FAILURE);
     }
     println!("{}", rep.index.display());
     Ok(0)
