@@ -149,8 +149,26 @@ for a in aspects:
 dr = by_a.get(DEFECT_A, [])
 print(f"\n## defects at a = {DEFECT_A:g} ({len(dr)} colonies)")
 per = {k: [] for k in ("vp_track", "vp_field", "frac_vp_pos", "rad_plus", "rad_minus", "speed_plus", "speed_minus",
-                       "cos_head", "vp_tangential", "vp_relative", "speed_tail_minus_minus_plus", "net", "pair_birth", "pair_birth_null", "pair_death", "pair_death_null",
+                       "cos_head", "cos_head_inner", "cos_head_rim", "vp_tangential_inner", "vp_tangential", "vp_relative", "speed_tail_minus_minus_plus", "net", "pair_birth", "pair_birth_null", "pair_death", "pair_death_null",
                        "corr_counts")}
+def radius_fraction(t, f):
+    """r/R per row: r = distance from the colony's centre of mass, recovered from the rows' own unit vectors r̂
+    (each row: position = com + r r̂; com by least squares over the frame's rows, ≥ 2 of them), R = √(mask
+    area/π) of the frame (frames.csv)."""
+    R = dict(zip(f["frame"].astype(int), np.sqrt(f["mask_area"] / math.pi)))
+    frames = t["frame"].astype(int)
+    rr = np.full(len(frames), np.nan)
+    for k in np.unique(frames):
+        m = frames == k
+        if m.sum() < 2:
+            continue
+        P = np.column_stack([t["x"][m], t["y"][m]]); U = np.column_stack([t["radial_x"][m], t["radial_y"][m]])
+        N = np.column_stack([-U[:, 1], U[:, 0]])
+        c = np.linalg.lstsq(N, (N * P).sum(1), rcond=None)[0]
+        rr[m] = np.hypot(*(P - c).T)
+    return rr / np.array([R.get(k, np.nan) for k in frames])
+
+
 pooled_vp = []
 pooled_angle = []
 rng = np.random.default_rng(1)
@@ -177,6 +195,11 @@ for r in dr:
     ang = t["heading_angle"][plus & ~np.isnan(t["heading_angle"])]
     per["cos_head"].append(np.mean(np.cos(ang))); pooled_angle.extend(ang)
     f = read_csv(f"{r['dir']}/run/analysis/frames.csv")
+    rel = radius_fraction(t, f)
+    hk = plus & ~np.isnan(t["heading_angle"])
+    per["cos_head_inner"].append(np.mean(np.cos(t["heading_angle"][hk & (rel < 0.5)])))
+    per["cos_head_rim"].append(np.mean(np.cos(t["heading_angle"][hk & (rel >= 0.9)])))
+    per["vp_tangential_inner"].append(np.nanmean(vpt[okp & (rel < 0.5)]))
     okf = f["n_cells"] >= 1000
     per["net"].append(np.mean(f["defects_plus"][okf] - f["defects_minus"][okf]) / 2)
     per["corr_counts"].append(stats.pearsonr(f["defects_plus"][okf], f["defects_minus"][okf]).statistic)
@@ -211,7 +234,7 @@ for r in dr:
 for k, v in per.items():
     m, e, n = mean_se(v)
     line = f"  {k}: {fmt(m, e, n, 3)}"
-    if k in ("vp_track", "vp_field", "cos_head", "vp_tangential", "vp_relative", "speed_tail_minus_minus_plus", "net"):
+    if k in ("vp_track", "vp_field", "cos_head", "cos_head_inner", "cos_head_rim", "vp_tangential_inner", "vp_tangential", "vp_relative", "speed_tail_minus_minus_plus", "net"):
         ts, pv = ttest_zero(v); line += f"; t = {ts:.1f}, p = {pv:.2g} (one-sample t over colonies)"
     print(line)
 out["defects"] = {k: list(map(float, v)) for k, v in per.items()}
@@ -243,3 +266,52 @@ for ch in ("plus", "minus"):
 
 if json_out:
     json.dump(out, open(json_out, "w"), indent=1, default=float)
+
+# ---- claim 8 (window length): the excess log-stretch beyond uniaxial growth ---------------------------------
+# docs/reproduction/ftle-windows/aNNNN_wK.json: `colony analyze ftle RUN --frames=-41: --ftle-window K --json`
+# (K = 5, 10, 20, 40 frames: T = 0.2 … 1.95 l0/g over the last 41 frames of colony NNNN). Each cell grows, so
+# a material element's area grows at the colony's rate 2c = d ln A/dt; if all of it went into one axis the
+# element would stretch at 2c: FTLE ≤ 2c without chaos, up to transients. E(T) = T·(FTLE − 2c) is the
+# log-stretch beyond that; chaos makes it grow ∝ λT, a bounded transient leaves it flat. λ∞ = slope of E between
+# the two longest windows, per colony; the verdict asks whether λ∞ > 0 across colonies (one-sided t).
+fw = sorted(glob.glob(f"{root}/../ftle-windows/a*_w*.json"))
+if fw:
+    print("\n## claim 8: excess log-stretch E(T) = T·(FTLE − d ln A/dt), last 41 frames of each colony")
+    task_a = {r["task"]: r["a"] for r in runs}
+    curves = {}
+    for f in fw:
+        name = f.split("/")[-1][:-5]; task = name.split("_")[0][1:]; w = int(name.split("_w")[1])
+        d = json.load(open(f))
+        ws = [x for x in d["windows"] if x["n"] > 0]
+        if not ws:
+            continue
+        T = float(np.mean([x["duration"] for x in ws]))
+        curves.setdefault(task, []).append((T, d["ftle_mean"], d["dilation_rate"], d["ftle_relative_mean"]))
+    lam = {}
+    for task, c in sorted(curves.items()):
+        c.sort()
+        E = [(T, T * (F - 2 * cr)) for T, F, cr, _ in c]
+        if len(E) >= 2:
+            (T1, E1), (T2, E2) = E[-2], E[-1]
+            lam.setdefault(task_a.get(task, math.nan), []).append((E2 - E1) / (T2 - T1))
+        print(f"  {task} (a = {task_a.get(task, math.nan):g}): " + ", ".join(
+            f"T {T:.2f}: FTLE {F:.2f}, rel {rl:.2f}, E {T * (F - 2 * cr):+.2f}" for T, F, cr, rl in c))
+    out["ftle_excess_slope"] = {}
+    for a, v in sorted(lam.items()):
+        m, e, n = mean_se(v)
+        tt = stats.ttest_1samp(v, 0.0, alternative="greater") if n > 1 else None
+        upper = m + stats.t.ppf(0.95, n - 1) * e if n > 1 else math.nan
+        # how fast the relative FTLE falls with T: slope β of ln(relative) vs ln T over the windows (0 for chaos)
+        betas = []
+        for task, c in curves.items():
+            if task_a.get(task) == a and len(c) >= 3:
+                Ts = np.array([x[0] for x in c]); rel = np.array([x[3] for x in c])
+                if (rel > 0).all():
+                    betas.append(-np.polyfit(np.log(Ts), np.log(rel), 1)[0])
+        mb, eb, nb = mean_se(betas)
+        print(f"  a = {a:g}: λ∞ = {m:+.3f} ± {e:.3f} g/l0 (n = {n}; one-sided 95 % upper bound {upper:+.3f})"
+              + (f", t = {tt.statistic:.1f}, p(λ∞ > 0) = {tt.pvalue:.2g}" if tt else "")
+              + f"; relative FTLE ∝ T^−β, β = {mb:.2f} ± {eb:.2f}")
+        out["ftle_excess_slope"][str(a)] = {"mean": m, "se": e, "n": n, "upper95": upper, "beta": mb, "beta_se": eb}
+    if json_out:
+        json.dump(out, open(json_out, "w"), indent=1, default=float)
