@@ -5,20 +5,26 @@
 //!   (see docs/ANALYSIS.md, "Outputs").
 //! - `colony analyze {fields,defects,track,order,tau,mixing,ftle} INPUT [--json]`: one
 //!   measure; `--json` prints it to stdout, otherwise its files go to `--out`.
+//! - `colony analyze braid INPUT [--window T] [--axis DEG] [--json]`: the braid of the +½
+//!   defect trajectories ([`crate::braid_command`]).
 //!
 //! INPUT is a `colony run` directory, a `.gsd` trajectory (lineage.csv beside it), or a
 //! CSV rod table (`--diameter` unless it has a `diameter` column).
 
 use crate::alleles::{heterozygosity_ensemble, mixing_from_alleles};
 use crate::analyze_error::AnalyzeError;
+use crate::braid_command::run_braid;
+pub use crate::braid_command::BraidOptions;
 use crate::defects::{find_defects, write_defects_csv, DefectList};
 use crate::fields::{compute_fields, Fields};
-use crate::input::{is_run, load_input, Input};
+pub use crate::input::default_out;
+use crate::input::{load_input, Input};
 use crate::outputs::write_outputs;
 use crate::pipeline::{analyze, AnalysisParams, GridOutput};
+pub use crate::progress::Bar;
 use crate::tracking::FrameDefects;
 use serde_json::{json, Value};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -29,6 +35,9 @@ pub enum AnalyzeCommand {
     All(AnalyzeOptions),
     /// One measure (`colony analyze MEASURE INPUT`).
     Measure(Measure, MeasureOptions),
+    /// The braid of the +½ defect trajectories (`colony analyze braid INPUT`; not part of
+    /// `All`, whose outputs stay as they are).
+    Braid(BraidOptions),
 }
 
 /// `colony analyze INPUT`: everything.
@@ -143,12 +152,14 @@ pub fn run_analyze_with(cmd: &AnalyzeCommand, stdout: &mut dyn Write) -> Result<
     let (input, common) = match cmd {
         AnalyzeCommand::All(a) => (&a.input, &a.common),
         AnalyzeCommand::Measure(_, a) => (&a.input, &a.common),
+        AnalyzeCommand::Braid(b) => return run_braid(b, stdout),
     };
     let out = common.out.clone().unwrap_or_else(|| default_out(input));
     let guard = colony_format::fsutil::NewOutputs::watch(&out);
     match cmd {
         AnalyzeCommand::All(a) => run_all(a, stdout),
         AnalyzeCommand::Measure(m, a) => run_measure(*m, a, stdout),
+        AnalyzeCommand::Braid(b) => run_braid(b, stdout),
     }?;
     guard.keep();
     Ok(())
@@ -175,18 +186,6 @@ fn params(c: &CommonOptions) -> Result<AnalysisParams, AnalyzeError> {
     p.mixing.seed = c.seed;
     p.ftle.window = c.ftle_window;
     Ok(p)
-}
-
-/// Default output directory for `input`.
-pub fn default_out(input: &Path) -> PathBuf {
-    if input.is_dir() {
-        input.join(colony_format::layout::ANALYSIS_DIR)
-    } else if is_run(input) {
-        input.parent().unwrap_or(Path::new(".")).join(colony_format::layout::ANALYSIS_DIR)
-    } else {
-        let stem = input.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "rods".into());
-        input.parent().unwrap_or(Path::new(".")).join(format!("{stem}_analysis"))
-    }
 }
 
 fn run_all(a: &AnalyzeOptions, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
@@ -508,41 +507,4 @@ fn ftle_value(res: &crate::pipeline::Analysis, out: Option<&Path>) -> Result<Val
     Ok(
         json!({"windows": windows, "ftle_mean": s["ftle_mean"], "ftle_relative_mean": s["ftle_relative_mean"], "dilation_rate": s["dilation_rate"]}),
     )
-}
-
-/// Progress over frames on stderr: a bar on a terminal, a line every 10 s otherwise.
-pub struct Bar {
-    on: bool,
-    tty: bool,
-    start: Instant,
-    last: Option<Instant>,
-    drawn: bool,
-}
-
-impl Bar {
-    pub fn new(quiet: bool) -> Self {
-        Bar { on: !quiet, tty: std::io::stderr().is_terminal(), start: Instant::now(), last: None, drawn: false }
-    }
-    pub fn update(&mut self, what: &str, done: usize, total: usize) {
-        if !self.on {
-            return;
-        }
-        let t = self.start.elapsed().as_secs_f64();
-        if self.tty {
-            let width = 24;
-            let filled = (done * width).checked_div(total).unwrap_or(width);
-            eprint!("\r{what:>7} [{}{}] {done}/{total}  {t:.1} s   ", "#".repeat(filled), "-".repeat(width - filled));
-            let _ = std::io::stderr().flush();
-            self.drawn = true;
-        } else if self.last.map_or(t >= 10.0, |l| l.elapsed().as_secs_f64() >= 10.0) {
-            eprintln!("[{t:>7.1} s] {what} {done}/{total}");
-            self.last = Some(Instant::now());
-        }
-    }
-    pub fn finish(&mut self) {
-        if self.drawn {
-            eprintln!();
-            self.drawn = false;
-        }
-    }
 }

@@ -154,3 +154,15 @@ fn load_table(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) ->
         assignment,
     })
 }
+
+/// Default output directory for `input`.
+pub fn default_out(input: &Path) -> PathBuf {
+    if input.is_dir() {
+        input.join(colony_format::layout::ANALYSIS_DIR)
+    } else if is_run(input) {
+        input.parent().unwrap_or(Path::new(".")).join(colony_format::layout::ANALYSIS_DIR)
+    } else {
+        let stem = input.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "rods".into());
+        input.parent().unwrap_or(Path::new(".")).join(format!("{stem}_analysis"))
+    }
+}

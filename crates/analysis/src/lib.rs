@@ -4,12 +4,14 @@
 //!
 //! Module owners (parallel development, keep to your files):
 //! - `snapshot` (shared input types) — do not change existing fields without need.
-//! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle` — continuum fields and defect dynamics.
+//! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `command` — the `colony analyze` command.
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `progress`, `command`, `braid_command` — the
+//!   `colony analyze` command.
 
 pub mod snapshot;
 
+pub mod braid;
 pub mod defect_pipeline;
 pub mod defects;
 pub mod fields;
@@ -29,14 +31,16 @@ pub mod table;
 
 // `colony analyze`: reading runs, the pipeline of all measures, outputs, the command.
 pub mod analyze_error;
+pub mod braid_command;
 pub mod command;
 pub mod input;
 pub mod outputs;
 pub mod pipeline;
+pub mod progress;
 pub mod run_dir;
 
 pub use analyze_error::AnalyzeError;
 pub use command::{
-    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, CommonOptions, Measure, MeasureOptions,
+    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions,
 };
 pub use snapshot::{Rod, Snapshot};
