@@ -53,7 +53,8 @@ pub enum TracksSource {
 pub const BRAID_CSV: &str = "braid.csv";
 pub const BRAID_JSON: &str = "braid.json";
 /// Columns of braid.csv.
-pub const BRAID_CSV_HEADER: &str = "window,t_start,t_end,strands,generators,collisions,log_stretch,ftbe,ids,word";
+pub const BRAID_CSV_HEADER: &str =
+    "window,t_start,t_end,strands,generators,collisions,max_pair_exchanges,log_stretch,ftbe,ids,word";
 
 /// Runs `colony analyze braid`, writing what goes to stdout into `stdout`. A failure removes
 /// what it had added under the output directory.
@@ -96,10 +97,11 @@ fn braid(o: &BraidOptions, out: &Path, stdout: &mut dyn Write) -> Result<(), Ana
         let mean = res.ftbe_mean.map_or("-".into(), |m| format!("{m:.4}"));
         let std = res.ftbe_std.map_or("-".into(), |s| format!("{s:.4}"));
         eprintln!(
-            "braid: {} windows of T = {}, {} with ≥ 3 strands, FTBE {mean} ± {std}; results in {}",
+            "braid: {} windows of T = {}, {} with ≥ 3 strands, FTBE {mean} ± {std}, {} with a pair exchanged twice; results in {}",
             res.windows.len(),
             res.window,
             res.measured,
+            res.windows_repeated,
             out.display()
         );
     }
@@ -171,7 +173,8 @@ pub fn to_json(res: &BraidResult, source: &TracksSource, axis_degrees: f64) -> s
             serde_json::json!({
                 "window": w.index, "t_start": w.t_start, "t_end": w.t_end, "strands": w.strands,
                 "generators": w.word.len(), "collisions": w.collisions,
-                "log_stretch": num(w.log_stretch), "ftbe": num(w.ftbe), "ids": w.ids, "word": w.word,
+                "max_pair_exchanges": w.max_pair_exchanges, "log_stretch": num(w.log_stretch), "ftbe": num(w.ftbe),
+                "ids": w.ids, "word": w.word,
             })
         })
         .collect();
@@ -186,6 +189,8 @@ pub fn to_json(res: &BraidResult, source: &TracksSource, axis_degrees: f64) -> s
         "ftbe_mean": num(res.ftbe_mean),
         "ftbe_std": num(res.ftbe_std),
         "generators_total": res.generators_total,
+        "log_stretch_mean": num(res.log_stretch_mean),
+        "windows_repeated": res.windows_repeated,
         "windows": windows,
     })
 }
@@ -199,13 +204,14 @@ pub fn write_braid_csv(res: &BraidResult, w: &mut dyn Write) -> std::io::Result<
     for r in &res.windows {
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             r.index,
             r.t_start,
             r.t_end,
             r.strands,
             r.word.len(),
             r.collisions,
+            r.max_pair_exchanges,
             opt(r.log_stretch),
             opt(r.ftbe),
             join(r.ids.iter().map(u64::to_string).collect()),

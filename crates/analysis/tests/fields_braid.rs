@@ -308,3 +308,29 @@ fn words_from_trajectories_match_their_generators() {
     let w = braid_word(&times, &[pos(PI), pos(0.0), vec![[5.0, 0.0]; 9]], 0.0);
     assert_eq!(w.generators, vec![1]);
 }
+
+#[test]
+fn repeated_pair_exchanges_tell_braiding_windows_apart() {
+    // Radial expansion (several draws of 10 rays): each pair exchanges at most once — a signed
+    // permutation braid, bounded stretch — in every window, though there are exchanges.
+    for seed in 1..=8 {
+        let mut rng = Rng(seed);
+        let trs: Vec<Trajectory> = (0..10)
+            .map(|i| {
+                let (phi, r0, v) = (2.0 * PI * rng.uniform(), 0.5 + rng.uniform(), 0.1 + rng.uniform());
+                let t: Vec<f64> = (0..=400).map(|k| k as f64 * 0.25).collect();
+                let xy = t.iter().map(|&s| [(r0 + v * s) * phi.cos(), (r0 + v * s) * phi.sin()]).collect();
+                Trajectory { id: i, t, xy }
+            })
+            .collect();
+        let whole = one_window(&trs, 0.0);
+        assert!(!whole.word.is_empty() && whole.max_pair_exchanges == 1, "seed {seed}: {:?}", whole.word);
+        let r = measure_braid(&trs, &BraidParams { window: Some(10.0), axis: 0.0 }).unwrap();
+        assert_eq!(r.windows_repeated, 0, "seed {seed}");
+    }
+    // Stirring: each pair is exchanged once every 1.5 periods, so k periods give ~2k/3.
+    let w = one_window(&taffy(30, 16), 0.0);
+    assert_eq!(w.max_pair_exchanges, 20);
+    let r = measure_braid(&taffy(20, 16), &BraidParams { window: Some(10.0), axis: 0.0 }).unwrap();
+    assert_eq!(r.windows_repeated, 4);
+}

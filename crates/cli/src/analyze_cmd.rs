@@ -3,12 +3,15 @@
 
 use clap::{ArgMatches, Command, FromArgMatches};
 use colony_analysis::pipeline::GridOutput;
-use colony_analysis::{AnalyzeCommand, AnalyzeError, AnalyzeOptions, CommonOptions, Measure, MeasureOptions};
+use colony_analysis::{
+    AnalyzeCommand, AnalyzeError, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions,
+};
 use std::path::PathBuf;
 
 /// Measure a run or a rod table: continuum fields, defects and their motion, orientational
-/// order, phylogenetic distance τ, two-allele mixing H0, FTLE. Without a sub-command every
-/// measure is computed and written to --out.
+/// order, phylogenetic distance τ, two-allele mixing H0, FTLE; and the braid of the +1/2 defect
+/// trajectories. Without a sub-command every measure but the braid is computed and written to
+/// --out.
 #[derive(clap::Args, Clone, Debug)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct AnalyzeArgs {
@@ -112,6 +115,32 @@ pub enum MeasureCommand {
     Mixing(MeasureArgs),
     /// Finite-time Lyapunov exponents of the flow, raw and relative to the dilation.
     Ftle(MeasureArgs),
+    /// Braid of the +1/2 defect trajectories (or of a t,id,x,y table): word, strands and
+    /// finite-time braiding exponent per window (docs/ANALYSIS.md, "Braiding").
+    Braid(BraidArgs),
+}
+
+/// Arguments of `colony analyze braid`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct BraidArgs {
+    /// Run directory (its analysis/tracks.csv, else defects linked anew), .gsd trajectory, or a
+    /// trajectory table: columns t,id,x,y, or a tracks.csv of `colony analyze`.
+    pub input: PathBuf,
+    /// Window length T in the input's time unit [default: 5 sampling intervals (frames)].
+    #[arg(long, allow_hyphen_values = true)]
+    pub window: Option<f64>,
+    /// Projection axis: angle in degrees, counter-clockwise from x.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub axis: f64,
+    /// Output directory [default: INPUT/analysis for a run, <name>_analysis beside a table].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the result as JSON on stdout instead of writing braid.csv and braid.json.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress display on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of a single measure.
@@ -147,6 +176,16 @@ impl AnalyzeArgs {
             Some(MeasureCommand::Tau(a)) => (Measure::Tau, a),
             Some(MeasureCommand::Mixing(a)) => (Measure::Mixing, a),
             Some(MeasureCommand::Ftle(a)) => (Measure::Ftle, a),
+            Some(MeasureCommand::Braid(b)) => {
+                return Ok(AnalyzeCommand::Braid(BraidOptions {
+                    input: b.input,
+                    out: b.out,
+                    window: b.window,
+                    axis_degrees: b.axis,
+                    json: b.json,
+                    quiet: b.quiet,
+                }))
+            }
         };
         Ok(AnalyzeCommand::Measure(m, MeasureOptions { input: a.input, common: a.common.into(), json: a.json }))
     }
@@ -154,7 +193,7 @@ impl AnalyzeArgs {
 
 pub fn command() -> Command {
     <AnalyzeArgs as clap::Args>::augment_args(
-        Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE"),
+        Command::new("analyze").about("Measure a run or a rod table: fields, defects, order, τ, mixing, FTLE, braid"),
     )
 }
 
@@ -197,6 +236,24 @@ mod tests {
         }
         for (name, m) in ["fields", "defects", "track", "order", "tau", "mixing", "ftle"].iter().zip(Measure::ALL) {
             assert!(matches!(parse(&[name, "x"]), AnalyzeCommand::Measure(k, _) if k == m && m.name() == *name));
+        }
+        match parse(&["braid", "run", "--window", "0.25", "--axis", "-30", "--json", "-q"]) {
+            AnalyzeCommand::Braid(o) => {
+                let want = BraidOptions {
+                    input: "run".into(),
+                    out: None,
+                    window: Some(0.25),
+                    axis_degrees: -30.0,
+                    json: true,
+                    quiet: true,
+                };
+                assert_eq!(o, want);
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse(&["braid", "t.csv", "--out", "o"]) {
+            AnalyzeCommand::Braid(o) => assert_eq!((o.window, o.axis_degrees, o.out), (None, 0.0, Some("o".into()))),
+            other => panic!("{other:?}"),
         }
     }
 }

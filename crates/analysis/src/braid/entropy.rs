@@ -88,6 +88,19 @@ mod tests {
     }
 
     #[test]
+    fn one_exchange_adds_two_crossings() {
+        // Any single σ_i^{±1} takes L from n − 1 to n + 1: the smallest nonzero log-stretch.
+        for n in 3..9usize {
+            for i in 1..n as i32 {
+                for g in [i, -i] {
+                    let want = ((n + 1) as f64 / (n - 1) as f64).ln();
+                    assert!((log_stretch(&[g], n) - want).abs() < 1e-12, "σ{g} on {n}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn golden_braid_entropy() {
         // σ1σ2⁻¹: dilatation (3 + √5)/2 = φ² (Thiffeault 2010, §V).
         let h = periodic_entropy(&[1, -2], 3, 1e-12, 1000);

@@ -31,6 +31,10 @@ pub struct Word {
     pub times: Vec<f64>,
     /// Crossings at which the two points coincided (sign undefined, σ_i given).
     pub collisions: usize,
+    /// The most exchanges any one pair of strands made. At most 1 means the word is a signed
+    /// permutation braid — no strand wound around another — whose loop stretch is bounded by a
+    /// constant of n alone, however long the time: braiding needs some pair to exchange again.
+    pub max_pair_exchanges: usize,
 }
 
 /// The braid word of `strands` points sampled at `times` (strictly increasing, ≥ 1 of them):
@@ -49,7 +53,8 @@ pub fn braid_word(times: &[f64], positions: &[Vec<[f64; 2]>], axis: f64) -> Word
             p.iter().map(|&xy| pq(xy)).collect()
         })
         .collect();
-    let mut word = Word { generators: Vec::new(), times: Vec::new(), collisions: 0 };
+    let mut word = Word { generators: Vec::new(), times: Vec::new(), collisions: 0, max_pair_exchanges: 0 };
+    let mut pairs: std::collections::BTreeMap<(usize, usize), usize> = Default::default();
     if n < 2 || times.is_empty() {
         return word;
     }
@@ -82,6 +87,9 @@ pub fn braid_word(times: &[f64], positions: &[Vec<[f64; 2]>], axis: f64) -> Word
                 }
             }
             let Some((t, j, h)) = best else { break };
+            let count = pairs.entry((current[j].min(current[j + 1]), current[j].max(current[j + 1]))).or_default();
+            *count += 1;
+            word.max_pair_exchanges = word.max_pair_exchanges.max(*count);
             current.swap(j, j + 1);
             let i = (j + 1) as i32;
             if h == 0.0 {
@@ -155,7 +163,7 @@ mod tests {
         // strand 0 (lowest) passes under both, strand 2 (highest) comes from the right: all
         // exchanges have the left point lower → negative, as σ1⁻¹σ2⁻¹σ1⁻¹ = σ2⁻¹σ1⁻¹σ2⁻¹.
         assert!(w.generators.iter().all(|&g| g < 0), "{w:?}");
-        assert_eq!(w.collisions, 0);
+        assert_eq!((w.collisions, w.max_pair_exchanges), (0, 1));
     }
 
     #[test]

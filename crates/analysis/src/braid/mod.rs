@@ -77,6 +77,9 @@ pub struct WindowResult {
     pub log_stretch: Option<f64>,
     /// FTBE = ln(L(T)/L(0)) / T (`None` below [`MIN_STRANDS`] strands).
     pub ftbe: Option<f64>,
+    /// The most exchanges one pair of strands made ([`generators::Word::max_pair_exchanges`]):
+    /// ≤ 1 is a window without braiding, whatever its FTBE.
+    pub max_pair_exchanges: usize,
 }
 
 /// The braid of the trajectories, per window.
@@ -97,6 +100,11 @@ pub struct BraidResult {
     pub ftbe_std: Option<f64>,
     /// Total word length over the measured windows.
     pub generators_total: usize,
+    /// Mean log-stretch ln(L(T)/L(0)) over the measured windows (None when there is none).
+    pub log_stretch_mean: Option<f64>,
+    /// Measured windows in which some pair of strands exchanged more than once (the only
+    /// windows that can show braiding).
+    pub windows_repeated: usize,
 }
 
 fn check(trajectories: &[Trajectory]) -> Result<(), BraidError> {
@@ -152,6 +160,7 @@ pub fn measure_braid(trajectories: &[Trajectory], params: &BraidParams) -> Resul
             collisions: word.collisions,
             log_stretch,
             ftbe: log_stretch.map(|l| l / window),
+            max_pair_exchanges: word.max_pair_exchanges,
         });
     }
     let values: Vec<f64> = out.iter().filter_map(|w| w.ftbe).collect();
@@ -162,6 +171,9 @@ pub fn measure_braid(trajectories: &[Trajectory], params: &BraidParams) -> Resul
         (ss / (m - 1) as f64).sqrt()
     });
     let generators_total = out.iter().filter(|w| w.ftbe.is_some()).map(|w| w.word.len()).sum();
+    let stretches: Vec<f64> = out.iter().filter_map(|w| w.log_stretch).collect();
+    let log_stretch_mean = (m > 0).then(|| stretches.iter().sum::<f64>() / m as f64);
+    let windows_repeated = out.iter().filter(|w| w.ftbe.is_some() && w.max_pair_exchanges > 1).count();
     Ok(BraidResult {
         window,
         axis: params.axis,
@@ -170,6 +182,8 @@ pub fn measure_braid(trajectories: &[Trajectory], params: &BraidParams) -> Resul
         ftbe_mean,
         ftbe_std,
         generators_total,
+        log_stretch_mean,
+        windows_repeated,
         windows: out,
     })
 }
