@@ -47,14 +47,13 @@ impl LoopCoords {
         LoopCoords { a, b, exp2: 0 }
     }
 
-    /// The generating set used to measure a braid on `strands` ≥ 2 strands: `strands` + 1
-    /// punctures, the last one a fixed basepoint right of every strand, and a_i = 0, b_i = −1
-    /// (i = 1…strands − 1): nested curves around punctures {k, …, N}, k = 2…N − 1, which generate
-    /// the fundamental group of the sphere with the strands' punctures, based at the extra one.
-    /// The growth of a generating set under a braid is the braid's entropy (Fried 1986; Kolev
-    /// 1989), and because the basepoint never moves, the strands' braid acts on it as a
-    /// reducible braid whose entropy is that of the strands' braid alone. This is braidlab's
-    /// `loop(n, 'BasePoint')` (Thiffeault & Budišić).
+    /// The curve used to measure a braid on `strands` ≥ 2 strands: `strands` + 1 punctures, the
+    /// last one a fixed basepoint right of every strand, and a_i = 0, b_i = −1 (i = 1…strands − 1),
+    /// 2(strands − 1) crossings of the real axis. This is braidlab's `loop(n, 'BasePoint')`
+    /// (Thiffeault & Budišić), a generating set of the fundamental group based at the extra
+    /// puncture, whose growth rate under a braid is the braid's entropy (the growth of π₁ under
+    /// the action, Fried 1986; Kolev 1989); the basepoint never moves, so the strands' braid acts
+    /// as a reducible braid whose entropy is that of the strands' braid alone.
     pub fn generating_set(strands: usize) -> LoopCoords {
         assert!(strands >= 2, "a braid to measure needs at least 2 strands");
         LoopCoords::new(vec![0.0; strands - 1], vec![-1.0; strands - 1])
@@ -257,7 +256,7 @@ mod tests {
 
     #[test]
     fn generating_set_crossings() {
-        // Nested curves around {k…N}, k = 2…N−1: two axis crossings each.
+        // a = 0, b = −1 on strands + 1 punctures: 2(strands − 1) crossings of the axis.
         for strands in 2..8 {
             let l = LoopCoords::generating_set(strands);
             assert_eq!(l.punctures(), strands + 1);
