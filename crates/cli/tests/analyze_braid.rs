@@ -144,6 +144,10 @@ fn bad_tables_and_flags_exit_2_naming_the_field() {
     let good = write("g.csv", &taffy_csv(2));
     bad(&["analyze", "braid", &good, "--window", "0"], &["--window"], &left("g"));
     bad(&["analyze", "braid", &good, "--window", "100"], &["window", "longer"], &left("g"));
+    bad(&["analyze", "braid", &good, "--window", "1e-9"], &["windows, more than 100000"], &left("g"));
+    // The default window (5 sampling intervals, here 5) over a span of 10³⁰⁰.
+    let p = write("h.csv", "t,id,x,y\n0,1,0,0\n1,1,0,0\n2,1,0,0\n1e300,2,0,0\n");
+    bad(&["analyze", "braid", &p], &["windows, more than"], &left("h"));
     bad(&["analyze", "braid", &good, "--axis", "nan"], &["--axis"], &left("g"));
     bad(&["analyze", "braid", &good, "--axis", "x"], &["--axis"], &left("g"));
     bad(&["analyze", "braid", "/nonexistent/t.csv"], &["no such file"], Path::new("/nonexistent"));

@@ -57,7 +57,12 @@ pub enum BraidError {
     WindowTooLong { window: f64, span: f64 },
     #[error("cannot choose a default window: all observations are at one time")]
     NoSamplingInterval,
+    #[error("window {window} cuts the time span {span} into {count} windows, more than {MAX_WINDOWS}")]
+    TooManyWindows { window: f64, span: f64, count: f64 },
 }
+
+/// The most windows one measurement makes (each looks at every trajectory).
+pub const MAX_WINDOWS: usize = 100_000;
 
 /// One window's braid.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -144,6 +149,10 @@ pub fn measure_braid(trajectories: &[Trajectory], params: &BraidParams) -> Resul
     let (t0, t1) = windows::span(trajectories).expect("trajectories");
     if window > (t1 - t0) * (1.0 + windows::TIME_TOL) {
         return Err(BraidError::WindowTooLong { window, span: t1 - t0 });
+    }
+    let count = windows::window_count(trajectories, window);
+    if count > MAX_WINDOWS as f64 {
+        return Err(BraidError::TooManyWindows { window, span: t1 - t0, count });
     }
     let mut out = Vec::new();
     for w in windows::windows(trajectories, window) {

@@ -53,12 +53,18 @@ pub fn sampling_interval(trajectories: &[Trajectory]) -> Option<f64> {
 /// sums of floats and frame times are printed decimals).
 pub const TIME_TOL: f64 = 1e-6;
 
+/// How many whole windows of length `length` > 0 fit in the span of `trajectories` (as a float:
+/// a tiny window over a long span is a number to refuse, not to count to).
+pub fn window_count(trajectories: &[Trajectory], length: f64) -> f64 {
+    span(trajectories).map_or(0.0, |(t_min, t_max)| ((t_max - t_min + TIME_TOL * length) / length).floor().max(0.0))
+}
+
 /// The consecutive windows of length `length` > 0 over the span of `trajectories`, each with its
-/// strands (the trajectories alive throughout) sampled.
+/// strands (the trajectories alive throughout) sampled. The caller bounds [`window_count`].
 pub fn windows(trajectories: &[Trajectory], length: f64) -> Vec<WindowSamples> {
-    let Some((t_min, t_max)) = span(trajectories) else { return Vec::new() };
+    let Some((t_min, _)) = span(trajectories) else { return Vec::new() };
     let tol = TIME_TOL * length;
-    let count = ((t_max - t_min + tol) / length).floor().max(0.0) as usize;
+    let count = window_count(trajectories, length) as usize;
     (0..count)
         .map(|k| {
             let (a, b) = (t_min + k as f64 * length, t_min + (k + 1) as f64 * length);
