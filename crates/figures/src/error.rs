@@ -12,6 +12,13 @@ pub enum FiguresError {
     Io { path: String, source: std::io::Error },
     #[error("{path}: {message}")]
     Input { path: String, message: String },
+    /// A malformed analysis table (names the file, line and column).
+    #[error(transparent)]
+    Table(#[from] colony_format::csv::TableError),
+    /// The runs lack what a panel needs (a run known only by its analysis tables has no
+    /// per-cell data for the maps): the panel is skipped, not failed.
+    #[error("{0}")]
+    Unavailable(String),
     #[error(transparent)]
     Render(#[from] colony_render::RenderError),
     /// An analysis step failed (fields, defects, τ, H0) on a frame.
@@ -26,7 +33,10 @@ impl FiguresError {
     /// pointed us at them), false for a failure while working.
     pub fn is_bad_input(&self) -> bool {
         match self {
-            FiguresError::Usage(_) | FiguresError::Input { .. } => true,
+            FiguresError::Usage(_)
+            | FiguresError::Input { .. }
+            | FiguresError::Table(_)
+            | FiguresError::Unavailable(_) => true,
             FiguresError::Io { .. }
             | FiguresError::Render(_)
             | FiguresError::Analysis { .. }

@@ -1,9 +1,9 @@
 //! `colony figures`: open the runs, draw the selected panels, write PNG + SVG.
 
-use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::panels::{self, PanelOptions, RunSet};
-use crate::run_data::{discover_runs, RunData};
+use crate::run_data::discover_runs;
+use crate::source::RunSource;
 use crate::style::Output;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -37,7 +37,8 @@ pub struct PanelOutcome {
     pub seconds: f64,
 }
 
-/// Open every run of `dirs` (a run directory, several, or sweep roots).
+/// Open every run of `dirs` (a run directory, several, or sweep roots): from its trajectory,
+/// or from its analysis tables when it has no trajectory.
 pub fn open_runs(dirs: &[PathBuf], frame: Option<usize>) -> Result<RunSet, FiguresError> {
     if dirs.is_empty() {
         return Err(FiguresError::Usage("no run directory given".into()));
@@ -47,13 +48,14 @@ pub fn open_runs(dirs: &[PathBuf], frame: Option<usize>) -> Result<RunSet, Figur
     for d in &found {
         // --frame names a frame of one run; with several runs each shows its last frame
         let f = if found.len() == 1 { frame } else { None };
-        runs.push(RunContext::new(RunData::open(d)?, f)?);
+        runs.push(RunSource::open(d, f)?);
     }
     Ok(RunSet::new(runs))
 }
 
 /// Draw the requested panels of `set` into `out_dir`. A panel that fails (e.g. no
-/// lineage for τ) is reported and the others are still drawn.
+/// lineage for τ) is reported and the others are still drawn; one whose runs lack what it
+/// needs (a map of a run known only by its tables) is skipped with the reason.
 pub fn draw_panels(set: &RunSet, req: &FigureRequest, out_dir: &Path) -> Result<Vec<PanelOutcome>, FiguresError> {
     let selected = panels::select(req.panels.as_deref())?;
     let mut out = Output::new(out_dir, req.svg)?;
@@ -68,6 +70,7 @@ pub fn draw_panels(set: &RunSet, req: &FigureRequest, out_dir: &Path) -> Result<
                 Err(e) => (Some(e.to_string()), true),
             },
             Ok(None) => (Some("needs several runs (a sweep or several run directories)".to_string()), false),
+            Err(FiguresError::Unavailable(why)) => (Some(why), false),
             Err(e) => (Some(e.to_string()), true),
         };
         results.push(PanelOutcome {

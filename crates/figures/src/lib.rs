@@ -4,6 +4,9 @@
 //! * [`panels::PANELS`] names every panel; each output file is named after its panel
 //!   (`fig3d_director_defects.png` / `.svg`). docs/FIGURES.md says which command makes which.
 //! * [`figures::draw_panels`] draws them from a [`panels::RunSet`] (one run, several, a sweep).
+//!   Each run is a [`source::RunSource`]: its trajectory ([`context::RunContext`]), or, for a
+//!   run without one, the tables `colony analyze` wrote ([`tables::RunTables`]), from which
+//!   the across-run panels are drawn with the same data.
 //! * [`report::write_report`] writes a self-contained `report/index.html`.
 //! * [`movie::write_movie`] renders the growth as an animated GIF (or MP4 through ffmpeg).
 //! * [`command`] runs `colony figures`, `report` and `movie` from plain options
@@ -24,7 +27,11 @@ pub mod panels;
 pub mod plots;
 pub mod report;
 pub mod run_data;
+pub mod run_set;
+pub mod source;
 pub mod style;
+pub mod table_parse;
+pub mod tables;
 
 pub use command::{
     make_figures, make_movie, make_report, panel_names, parse_zoom, FiguresOptions, FiguresOutcome, MovieOptions,

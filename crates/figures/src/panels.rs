@@ -1,12 +1,16 @@
 //! The panels of Figs. 2–6: their names (each output file is named after its panel) and
-//! how each is drawn from one run ([`RunContext`]) or from several runs (aspect-ratio curves).
+//! how each is drawn from one run ([`RunContext`]: the maps, which need its trajectory) or
+//! from several runs ([`RunSource`]: the aspect-ratio curves and pooled statistics, from a
+//! trajectory or from analysis tables alike).
 
-use crate::context::{track_params, RunContext};
+use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::maps::{self, Coloring, DefectMarks, Region};
 use crate::plots;
+pub use crate::run_set::RunSet;
+use crate::source::RunSource;
+pub use crate::style::fmt_num;
 use crate::style::{self, BarFont, FONT, MINUS_HIST, PLUS_HIST};
-use colony_analysis::msd::pool_msd;
 use colony_render::color::{ALLELE_BLUE, ALLELE_YELLOW};
 use colony_render::plot::{Colorbar, Corner, LineSpec, SeriesRodColors};
 use colony_render::{Color, ColorMap, Drawing, Norm, ScalarMap};
@@ -93,100 +97,12 @@ pub struct PanelOptions {
     pub zoom: Option<Region>,
 }
 
-/// The runs a figure set is drawn from, ordered by aspect ratio.
-pub struct RunSet {
-    pub runs: Vec<RunContext>,
-}
-
-impl RunSet {
-    pub fn new(mut runs: Vec<RunContext>) -> RunSet {
-        runs.sort_by(|a, b| a.run.aspect_ratio().total_cmp(&b.run.aspect_ratio()));
-        RunSet { runs }
-    }
-    pub fn smallest(&self) -> &RunContext {
-        &self.runs[0]
-    }
-    pub fn largest(&self) -> &RunContext {
-        self.runs.last().expect("a run set is never empty")
-    }
-    /// The run of the per-run panels (Figs. 2–4): the largest aspect ratio.
-    pub fn reference(&self) -> &RunContext {
-        self.largest()
-    }
-    pub fn is_multi(&self) -> bool {
-        self.runs.len() > 1
-    }
-    /// One run per distinct aspect ratio (the first of each), for curves "per aspect ratio".
-    pub fn one_per_aspect_ratio(&self) -> Vec<&RunContext> {
-        let mut out: Vec<&RunContext> = Vec::new();
-        for r in &self.runs {
-            let same = matches!(out.last(), Some(o) if (o.run.aspect_ratio() - r.run.aspect_ratio()).abs() <= 1e-9);
-            if !same {
-                out.push(r);
-            }
-        }
-        out
-    }
-    /// Runs grouped by aspect ratio (sorted).
-    pub fn groups(&self) -> Vec<(f64, Vec<&RunContext>)> {
-        let mut out: Vec<(f64, Vec<&RunContext>)> = Vec::new();
-        for r in &self.runs {
-            let a = r.run.aspect_ratio();
-            match out.last_mut() {
-                Some((b, v)) if (a - *b).abs() <= 1e-9 => v.push(r),
-                _ => out.push((a, vec![r])),
-            }
-        }
-        out
-    }
-}
-
-fn ar_label(c: &RunContext) -> String {
-    format!("l₀/d₀ = {}", fmt_num(c.run.aspect_ratio()))
-}
-
-/// A number without trailing zeros (10, 2.5, 0.25).
-pub fn fmt_num(x: f64) -> String {
-    let s = format!("{x:.3}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+fn ar_label(c: &RunSource) -> String {
+    format!("l₀/d₀ = {}", fmt_num(c.aspect_ratio()))
 }
 
 fn time_title(c: &RunContext, frame: usize, what: &str) -> String {
     format!("{what}t = {:.3} l₀/g, N = {}", c.run.times[frame], c.run.counts[frame])
-}
-
-/// Defect statistics of Fig. 4 pooled over every run of the reference aspect ratio
-/// (the seed averages over 10 independent runs): motion rows are concatenated
-/// before binning; MSDs are averaged lag by lag, weighted by their pair counts.
-pub struct PooledDefects {
-    pub plus: colony_analysis::tracking::MotionDistributions,
-    pub minus: colony_analysis::tracking::MotionDistributions,
-    pub msd_plus: colony_analysis::msd::MsdResult,
-    pub msd_minus: colony_analysis::msd::MsdResult,
-    /// " (k runs)" when pooled over several runs, else empty.
-    pub pooled_note: String,
-}
-
-fn pooled_defects(set: &RunSet) -> Result<PooledDefects, FiguresError> {
-    let reference = set.reference().run.aspect_ratio();
-    let runs: Vec<&RunContext> = set.runs.iter().filter(|c| (c.run.aspect_ratio() - reference).abs() <= 1e-9).collect();
-    let mut rows = Vec::new();
-    let (mut plus, mut minus) = (Vec::new(), Vec::new());
-    for c in &runs {
-        let a = c.tracks()?;
-        rows.extend(a.motion.iter().cloned());
-        plus.push(&a.msd_plus);
-        minus.push(&a.msd_minus);
-    }
-    let params = track_params();
-    let bins = params.histogram_bins();
-    Ok(PooledDefects {
-        plus: colony_analysis::tracking::motion_distributions(&rows, 0.5, bins),
-        minus: colony_analysis::tracking::motion_distributions(&rows, -0.5, bins),
-        msd_plus: pool_msd(&plus, &params.msd),
-        msd_minus: pool_msd(&minus, &params.msd),
-        pooled_note: if runs.len() > 1 { format!(" ({} runs)", runs.len()) } else { String::new() },
-    })
 }
 
 /// Draw panel `id` from `set` (see [`PanelInfo::draw_from`]).
@@ -198,13 +114,13 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
 }
 
 fn fig2a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
-    let r = set.reference();
+    let r = set.reference().trajectory()?;
     maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)
 }
 
 /// Fig. 2b/c: the reference frame's fields, marked at the defect core nearest the centre.
 fn fig2_field(set: &RunSet, director: bool) -> Result<Drawing, FiguresError> {
-    let r = set.reference();
+    let r = set.reference().trajectory()?;
     let s = r.snap()?;
     let core = maps::nearest_defect(r.defects()?, s.center_of_mass());
     let marks = core.map(DefectMarks::Core).unwrap_or(DefectMarks::None);
@@ -228,7 +144,7 @@ fn fig2c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 /// Fig. 3a–c: the colony at the first frame with 1/`divisor` of the chosen frame's cells
 /// (None: the chosen frame).
 fn fig3_snapshot(set: &RunSet, divisor: Option<usize>) -> Result<Drawing, FiguresError> {
-    let r = set.reference();
+    let r = set.reference().trajectory()?;
     let n = r.run.counts[r.frame];
     let k = match divisor {
         Some(q) => r.run.frame_with_at_least(n / q).min(r.frame),
@@ -252,7 +168,7 @@ fn fig3c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 
 /// Fig. 3d/e: director over S with the defects, whole colony (with the zoom box) or zoomed.
 fn fig3_director(set: &RunSet, opt: &PanelOptions, zoomed: bool) -> Result<Drawing, FiguresError> {
-    let r = set.reference();
+    let r = set.reference().trajectory()?;
     let s = r.snap()?;
     let defs = r.defects()?;
     let lim = style::colony_limits(s);
@@ -277,9 +193,9 @@ fn fig3e(set: &RunSet, opt: &PanelOptions) -> Result<Drawing, FiguresError> {
 fn fig3f(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let mut sets = Vec::new();
     for c in set.one_per_aspect_ratio() {
-        let o = c.order()?;
-        let ys: Vec<f64> = o.g_n.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
-        sets.push((ar_label(c), o.g_n.r.clone(), ys));
+        let g = c.g_n()?;
+        let ys: Vec<f64> = g.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+        sets.push((ar_label(c), g.r.clone(), ys));
     }
     let mut ax =
         plots::axes("distance r / l₀", "g_N(r)", "orientational correlation").legend_at(Some(Corner::UpperRight));
@@ -289,11 +205,11 @@ fn fig3f(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 }
 
 fn fig3g(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
-    trajectories(set.reference(), 0.5)
+    trajectories(set.reference().trajectory()?, 0.5)
 }
 
 fn fig3h(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
-    trajectories(set.reference(), -0.5)
+    trajectories(set.reference().trajectory()?, -0.5)
 }
 
 /// Which distribution of Fig. 4a–d.
@@ -307,7 +223,7 @@ enum MotionPanel {
 
 /// Fig. 4a–d: distributions of the defect motion, pooled over the reference aspect ratio.
 fn fig4_distribution(set: &RunSet, which: MotionPanel) -> Result<Drawing, FiguresError> {
-    let a = &pooled_defects(set)?;
+    let a = &set.pooled_defects()?;
     let (mut ax, hists) = match which {
         MotionPanel::Speed => (
             plots::axes("defect speed |v| / g", "probability density", &format!("{}{}", "defect speed", a.pooled_note)),
@@ -369,7 +285,7 @@ fn fig4d(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 }
 
 fn fig4e(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
-    let a = pooled_defects(set)?;
+    let a = set.pooled_defects()?;
     plots::msd_panel(&a.msd_plus, &a.msd_minus, &format!("defect mean-square displacement{}", a.pooled_note))
 }
 
@@ -399,8 +315,8 @@ fn fig5d(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 
 fn fig5e(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let pts = per_group(set, |c| {
-        let t = &c.tau()?.summary;
-        Ok(t.tau_mean.map(|m| (m, t.tau_sd.unwrap_or(0.0))))
+        let (mean, sd) = c.tau_bar()?;
+        Ok(mean.map(|m| (m, sd.unwrap_or(0.0))))
     })?;
     let mut ax = plots::axes("aspect ratio l₀/d₀", "τ̄ at the end of the run", "τ̄ versus aspect ratio")
         .legend_at(Some(Corner::LowerRight));
@@ -429,7 +345,7 @@ fn fig6c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 /// spread (τ_i within the colony, H0 over the allele ensemble).
 fn per_group(
     set: &RunSet,
-    f: impl Fn(&RunContext) -> Result<Option<(f64, f64)>, FiguresError>,
+    f: impl Fn(&RunSource) -> Result<Option<(f64, f64)>, FiguresError>,
 ) -> Result<Vec<(f64, f64, f64)>, FiguresError> {
     let mut out = Vec::new();
     for (a, runs) in set.groups() {
@@ -488,7 +404,8 @@ fn trajectories(r: &RunContext, charge: f64) -> Result<Drawing, FiguresError> {
     Ok(d)
 }
 
-fn tau_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
+fn tau_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
+    let c = src.trajectory()?;
     let t = c.tau()?;
     let vals: Vec<f64> = t.cells.iter().filter_map(|x| x.tau).collect();
     let lo = style::quantile(vals.iter().copied(), 0.0).unwrap_or(0.0);
@@ -497,7 +414,7 @@ fn tau_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
     let colors: Vec<Color> = t.cells.iter().map(|x| x.tau.map(|v| sm.color(v)).unwrap_or(Color::GREY)).collect();
     let bar = Colorbar::new(sm, "phylogenetic distance τ_i (generations)").font(FONT);
     let s = c.snap()?;
-    let title = format!("{}, τ̄ = {:.2}", ar_label(c), t.summary.tau_mean.unwrap_or(f64::NAN));
+    let title = format!("{}, τ̄ = {:.2}", ar_label(src), t.summary.tau_mean.unwrap_or(f64::NAN));
     let mut legend = Vec::new();
     if t.cells.iter().any(|x| x.tau.is_none()) {
         legend.push((Color::GREY, "τ_i undefined (no related neighbour)".to_string()));
@@ -505,7 +422,8 @@ fn tau_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
     maps::colony_map(s, &Coloring::PerRod(colors, bar, legend), &title, Some(maps::centre_box(s, 0.2)))
 }
 
-fn allele_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
+fn allele_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
+    let c = src.trajectory()?;
     let al = c.alleles(0)?;
     let colors: Vec<Color> = al
         .iter()
@@ -520,6 +438,6 @@ fn allele_panel(c: &RunContext) -> Result<Drawing, FiguresError> {
         legend.push((Color::GREY, "unassigned (N < 100)".to_string()));
     }
     let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
-    let title = format!("{}{h0}", ar_label(c));
+    let title = format!("{}{h0}", ar_label(src));
     maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
 }

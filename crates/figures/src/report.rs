@@ -6,7 +6,10 @@
 use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::figures::{draw_panels, open_runs, FigureRequest};
-use crate::panels::{fmt_num, RunSet};
+use crate::panels::RunSet;
+use crate::source::RunSource;
+use crate::style::fmt_num;
+use crate::tables::RunTables;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -26,7 +29,15 @@ fn num(v: Option<f64>, digits: usize) -> String {
 }
 
 /// Summary numbers of one run at its chosen frame (rows of label, value).
-pub fn summary_rows(c: &RunContext, with_defects: bool) -> Vec<(String, String)> {
+pub fn summary_rows(src: &RunSource, with_defects: bool) -> Vec<(String, String)> {
+    match src {
+        RunSource::Trajectory(c) => trajectory_rows(c, with_defects),
+        RunSource::Tables(t) => table_rows(t, with_defects),
+    }
+}
+
+/// [`summary_rows`] computed from the trajectory.
+fn trajectory_rows(c: &RunContext, with_defects: bool) -> Vec<(String, String)> {
     let mut rows = vec![
         ("aspect ratio l₀/d₀".to_string(), fmt_num(c.run.aspect_ratio())),
         ("frames".into(), c.run.frame_count().to_string()),
@@ -76,6 +87,37 @@ pub fn summary_rows(c: &RunContext, with_defects: bool) -> Vec<(String, String)>
     rows
 }
 
+/// [`summary_rows`] read from the analysis tables: the last analysed frame's row of
+/// frames.csv, and summary.json for the defects.
+fn table_rows(t: &RunTables, with_defects: bool) -> Vec<(String, String)> {
+    let f = t.last();
+    let mut rows = vec![
+        ("source".to_string(), "analysis tables (no trajectory)".to_string()),
+        ("aspect ratio l₀/d₀".to_string(), fmt_num(t.aspect_ratio())),
+        ("frames analysed".into(), t.frames.len().to_string()),
+        ("time t / (l₀/g)".into(), format!("{:.3}", f.time)),
+        ("cells N".into(), f.n_cells.to_string()),
+        ("global nematic order S".into(), format!("{:.3}", f.s)),
+        ("correlation length (⟨cos 2Δθ⟩ = 1/e) / l₀".into(), num(f.correlation_length, 3)),
+        ("τ̄ ± s.d. of τ_i".into(), format!("{} ± {}", num(f.tau_mean, 3), num(f.tau_sd, 3))),
+        ("H₀ ± s.d. over 10 allele assignments / l₀⁻¹".into(), format!("{} ± {}", num(f.h0, 3), num(f.h0_sd, 3))),
+    ];
+    if with_defects && t.defects.is_some() {
+        let v = |k: &str| t.summary_value(k);
+        let pair = |a: &str, b: &str, d: usize| format!("{}, {}", num(v(a), d), num(v(b), d));
+        rows.push(("defects in the frame (+1/2, −1/2)".into(), pair("defects_plus", "defects_minus", 0)));
+        let tracks = v("tracks_plus").zip(v("tracks_minus")).map(|(p, m)| p + m);
+        rows.push(("defect tracks".into(), num(tracks, 0)));
+        rows.push(("mean speed +1/2, −1/2 / g".into(), pair("speed_track_plus_mean", "speed_track_minus_mean", 3)));
+        rows.push((
+            "mean v·p of +1/2 (trajectory, field) / g".into(),
+            pair("heading_track_plus_mean", "heading_field_plus_mean", 3),
+        ));
+        rows.push(("MSD exponent +1/2, −1/2".into(), pair("msd_exponent_plus", "msd_exponent_minus", 2)));
+    }
+    rows
+}
+
 fn table(rows: &[(String, String)]) -> String {
     let mut s = String::from("<table>\n");
     for (k, v) in rows {
@@ -85,9 +127,9 @@ fn table(rows: &[(String, String)]) -> String {
     s
 }
 
-fn params_rows(c: &RunContext) -> Vec<(String, String)> {
-    let mut rows = vec![("directory".to_string(), c.run.dir.display().to_string())];
-    if let Some(j) = c.run.run_json.as_ref().map(|r| serde_json::to_value(r).expect("run.json serializes")) {
+fn params_rows(c: &RunSource) -> Vec<(String, String)> {
+    let mut rows = vec![("directory".to_string(), c.dir().display().to_string())];
+    if let Some(j) = c.run_json().map(|r| serde_json::to_value(r).expect("run.json serializes")) {
         for key in
             ["colony_version", "status", "stop_reason", "seed", "integrator", "wall_time_s", "steps", "divisions"]
         {
@@ -129,7 +171,7 @@ pub fn write_report(req: &FigureRequest, out: &Path) -> Result<ReportOutcome, Fi
     let _ = writeln!(
         h,
         "<h1>colony report: {}</h1>\n<p>Figures of Schwarzendahl &amp; Beller (2022), Figs. 2–6, from {} run{}. Lengths in l₀ (division length), time in l₀/g. Made by <code>colony report</code>; <code>colony figures</code> writes the same panels.</p>",
-        escape(&r.run.dir.display().to_string()),
+        escape(&r.dir().display().to_string()),
         set.runs.len(),
         if set.runs.len() == 1 { "" } else { "s" }
     );
@@ -189,21 +231,18 @@ fn runs_section(h: &mut String, set: &RunSet) {
     }
     let _ = writeln!(h, "<h2>Runs</h2>\n<table><tr><th>run</th><th>l₀/d₀</th><th>seed</th><th>N</th><th>t / (l₀/g)</th><th>τ̄ ± s.d.</th><th>H₀ ± s.d.</th></tr>");
     for c in &set.runs {
-        let tau = c
-            .tau()
-            .ok()
-            .map(|t| format!("{} ± {}", num(t.summary.tau_mean, 3), num(t.summary.tau_sd, 3)))
-            .unwrap_or_else(|| "–".into());
+        let tau = c.tau_bar().ok().map(|(m, s)| format!("{} ± {}", num(m, 3), num(s, 3))).unwrap_or_else(|| "–".into());
         let h0 = c.h0().ok().flatten().map(|(m, s)| format!("{m:.3} ± {s:.3}")).unwrap_or_else(|| "–".into());
-        let seed = c.run.param("seed").map(json_text).unwrap_or_else(|| "–".into());
+        let seed = c.param("seed").map(json_text).unwrap_or_else(|| "–".into());
+        let (time, cells) = c.time_and_cells();
         let _ = writeln!(
             h,
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td></tr>",
-            escape(&c.run.dir.display().to_string()),
-            fmt_num(c.run.aspect_ratio()),
+            escape(&c.dir().display().to_string()),
+            fmt_num(c.aspect_ratio()),
             escape(&seed),
-            c.run.counts[c.frame],
-            c.run.times[c.frame],
+            cells,
+            time,
             tau,
             h0
         );

@@ -94,13 +94,7 @@ impl RunData {
     }
     /// At most `max` frame indices spread evenly over the run, always including the last.
     pub fn sampled_frames(&self, max: usize) -> Vec<usize> {
-        let n = self.frame_count();
-        if n <= max.max(2) {
-            return (0..n).collect();
-        }
-        let mut v: Vec<usize> = (0..max).map(|i| i * (n - 1) / (max - 1)).collect();
-        v.dedup();
-        v
+        sample_evenly(self.frame_count(), max)
     }
 
     /// Frame `k` as an analysis snapshot.
@@ -109,8 +103,53 @@ impl RunData {
     }
 }
 
+/// At most `max` of the indices 0..n spread evenly, always including the first and the last
+/// (increasing, no repeats).
+pub fn sample_evenly(n: usize, max: usize) -> Vec<usize> {
+    if n <= max.max(2) {
+        return (0..n).collect();
+    }
+    let mut v: Vec<usize> = (0..max).map(|i| i * (n - 1) / (max - 1)).collect();
+    v.dedup();
+    v
+}
+
+/// Whether `dir` is a run the figures can read: it holds a trajectory, or the tables of
+/// `colony analyze` (`analysis/summary.json`: a study that commits only its tables).
+fn is_readable_run(dir: &Path) -> bool {
+    let run = RunDir::new(dir);
+    run.is_run() || run.summary().is_file()
+}
+
 /// How the command's DIR arguments are read: a run, several runs, or a sweep root whose
-/// runs lie in `tasks/*/run/` (colony-format's layout).
+/// runs lie in `tasks/*/run/` (colony-format's layout), sorted by task. Unlike colony-format's
+/// `discover_runs`, a run known only by its analysis tables counts as a run.
 pub fn discover_runs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FiguresError> {
-    colony_format::layout::discover_runs(dirs).map_err(|e| FiguresError::Usage(e.to_string()))
+    use colony_format::layout::{ANALYSIS_DIR, SUMMARY, TASKS_DIR, TASK_RUN, TRAJECTORY};
+    let mut out = Vec::new();
+    for d in dirs {
+        if !d.is_dir() {
+            return Err(FiguresError::Usage(format!("{} is not a directory", d.display())));
+        }
+        if is_readable_run(d) {
+            out.push(d.clone());
+            continue;
+        }
+        let mut found: Vec<PathBuf> = match std::fs::read_dir(d.join(TASKS_DIR)) {
+            Ok(rd) => {
+                rd.filter_map(|e| e.ok()).map(|e| e.path().join(TASK_RUN)).filter(|p| is_readable_run(p)).collect()
+            }
+            Err(_) => Vec::new(),
+        };
+        if found.is_empty() {
+            return Err(FiguresError::Usage(format!(
+                "{} holds neither a run ({TRAJECTORY}, or the tables of `colony analyze`: \
+                 {ANALYSIS_DIR}/{SUMMARY}) nor a sweep ({TASKS_DIR}/*/{TASK_RUN}/ holding either)",
+                d.display()
+            )));
+        }
+        found.sort();
+        out.extend(found);
+    }
+    Ok(out)
 }

@@ -195,3 +195,9 @@ mod tests {
         assert_eq!(colony_limits(&s), (-1.0, 1.0, -1.0, 1.0));
     }
 }
+
+/// A number without trailing zeros (10, 2.5, 0.25).
+pub fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}

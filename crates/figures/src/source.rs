@@ -1,0 +1,147 @@
+//! Where one run's panels come from: its trajectory ([`RunContext`], everything computed from
+//! the frames and the lineage) or only its analysis tables ([`RunTables`], as a study commits
+//! them). The across-run panels (g_N(r), τ̄(t), τ̄ and H0 versus aspect ratio, the pooled
+//! defect statistics) ask a [`RunSource`] and get the same numbers from either; the per-run
+//! maps need the trajectory ([`RunSource::trajectory`]).
+
+use crate::context::RunContext;
+use crate::error::FiguresError;
+use crate::run_data::RunData;
+use crate::tables::{has_tables, RunTables};
+use colony_analysis::msd::MsdResult;
+use colony_analysis::order::Curve;
+use colony_analysis::phylo::TauSummary;
+use colony_analysis::tracking::DefectMotion;
+use colony_format::{RunDir, RunJson};
+use std::borrow::Cow;
+use std::path::Path;
+
+/// One run, read from its trajectory or from its analysis tables.
+pub enum RunSource {
+    Trajectory(Box<RunContext>),
+    Tables(Box<RunTables>),
+}
+
+/// The defect data Fig. 4 pools over runs: motion rows and per-charge MSD curves.
+pub struct DefectData<'a> {
+    pub motion: &'a [DefectMotion],
+    pub msd_plus: &'a MsdResult,
+    pub msd_minus: &'a MsdResult,
+}
+
+impl RunSource {
+    /// Opens `dir` from its trajectory when it has one (`frame`: the single-frame panels'
+    /// frame), else from its analysis tables (which hold the last analysed frame only).
+    pub fn open(dir: &Path, frame: Option<usize>) -> Result<RunSource, FiguresError> {
+        if RunDir::new(dir).is_run() || !has_tables(dir) {
+            return Ok(RunSource::Trajectory(Box::new(RunContext::new(RunData::open(dir)?, frame)?)));
+        }
+        if let Some(k) = frame {
+            return Err(FiguresError::Usage(format!(
+                "--frame {k}: {} has no {} (only the analysis tables, which hold its last analysed frame)",
+                dir.display(),
+                colony_format::layout::TRAJECTORY
+            )));
+        }
+        Ok(RunSource::Tables(Box::new(RunTables::open(dir)?)))
+    }
+
+    pub fn dir(&self) -> &Path {
+        match self {
+            RunSource::Trajectory(c) => &c.run.dir,
+            RunSource::Tables(t) => &t.dir,
+        }
+    }
+    /// Aspect ratio l0/d0.
+    pub fn aspect_ratio(&self) -> f64 {
+        match self {
+            RunSource::Trajectory(c) => c.run.aspect_ratio(),
+            RunSource::Tables(t) => t.aspect_ratio(),
+        }
+    }
+    pub fn run_json(&self) -> Option<&RunJson> {
+        match self {
+            RunSource::Trajectory(c) => c.run.run_json.as_ref(),
+            RunSource::Tables(t) => t.run_json.as_ref(),
+        }
+    }
+    /// A parameter from run.json's `params`.
+    pub fn param(&self, key: &str) -> Option<&serde_json::Value> {
+        self.run_json()?.param(key)
+    }
+    /// (time, number of cells) of the frame the run's numbers stand for: the chosen frame of
+    /// a trajectory, the last analysed frame of the tables.
+    pub fn time_and_cells(&self) -> (f64, usize) {
+        match self {
+            RunSource::Trajectory(c) => (c.run.times[c.frame], c.run.counts[c.frame]),
+            RunSource::Tables(t) => (t.last().time, t.last().n_cells),
+        }
+    }
+
+    /// The trajectory-backed run, or why a panel that needs per-cell data is skipped.
+    pub fn trajectory(&self) -> Result<&RunContext, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => Ok(c),
+            RunSource::Tables(t) => Err(FiguresError::Unavailable(format!(
+                "{} has no {} (only the tables of `colony analyze`); this panel needs per-cell data",
+                t.dir.display(),
+                colony_format::layout::TRAJECTORY
+            ))),
+        }
+    }
+
+    /// g_N(r) of the chosen frame (order.csv: the last analysed frame).
+    pub fn g_n(&self) -> Result<&Curve, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => Ok(&c.order()?.g_n),
+            RunSource::Tables(t) => Ok(&t.order),
+        }
+    }
+    /// τ̄ at up to [`crate::context::MAX_TAU_FRAMES`] evenly spaced frames.
+    pub fn tau_time(&self) -> Result<Cow<'_, [TauSummary]>, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => Ok(Cow::Borrowed(c.tau_time()?)),
+            RunSource::Tables(t) => Ok(Cow::Owned(t.tau_time_sampled()?)),
+        }
+    }
+    /// (τ̄, s.d. of τ_i) of the chosen frame (frames.csv: `tau_mean`, `tau_sd` of the last row,
+    /// which summary.json copies as `tau_bar`, `tau_sd`).
+    pub fn tau_bar(&self) -> Result<(Option<f64>, Option<f64>), FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => c.tau().map(|t| (t.summary.tau_mean, t.summary.tau_sd)),
+            RunSource::Tables(t) => Ok((t.last().tau_mean, t.last().tau_sd)),
+        }
+    }
+    /// H0 mean and s.d. over the allele ensemble at the chosen frame (frames.csv: `H0`, `H0_sd`
+    /// of the last row, summary.json's `H0_mean`, `H0_sd`); None below 100 cells.
+    pub fn h0(&self) -> Result<Option<(f64, f64)>, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => c.h0(),
+            RunSource::Tables(t) => Ok(t.last().h0.map(|m| (m, t.last().h0_sd.unwrap_or(0.0)))),
+        }
+    }
+
+    /// Whether the run can give defect statistics (a trajectory always can; tables when
+    /// they include tracks.csv).
+    pub fn has_defects(&self) -> bool {
+        match self {
+            RunSource::Trajectory(_) => true,
+            RunSource::Tables(t) => t.defects.is_some(),
+        }
+    }
+    /// Motion rows and MSD curves of the run's defect tracks.
+    pub fn defects(&self) -> Result<DefectData<'_>, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => {
+                let a = c.tracks()?;
+                Ok(DefectData { motion: &a.motion, msd_plus: &a.msd_plus, msd_minus: &a.msd_minus })
+            }
+            RunSource::Tables(t) => {
+                let d = t.defects.as_ref().ok_or_else(|| {
+                    FiguresError::Unavailable(format!("{} has no {}", t.dir.display(), crate::tables::TRACKS_CSV))
+                })?;
+                Ok(DefectData { motion: &d.motion, msd_plus: &d.msd_plus, msd_minus: &d.msd_minus })
+            }
+        }
+    }
+}

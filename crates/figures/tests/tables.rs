@@ -1,0 +1,173 @@
+//! Runs known only by their `colony analyze` tables (hand-written here, in the columns
+//! crates/analysis writes): the across-run panels are drawn, the maps skipped with the reason,
+//! Fig. 4 pools the largest aspect ratio that has defect tables, and a malformed table is bad
+//! input. (crates/cli/tests/figures_tables.rs checks that real tables give the very bytes of
+//! the trajectory path.)
+
+use colony_figures::figures::open_runs;
+use colony_figures::source::RunSource;
+use colony_figures::{make_figures, FiguresOptions};
+use std::path::Path;
+
+const TRACKS_HEADER: &str = "track,frame,time,charge,x,y,heading_x,heading_y,radial_x,radial_y,vx_track,vy_track,vx_field,vy_field,heading_angle";
+
+/// A run directory with run.json and the analysis tables; `tracks`: rows of tracks.csv and
+/// the (msd, pairs) of the single lag of msd_plus.csv, or None for a run without them.
+fn write_tables(dir: &Path, ar: f64, seed: u64, tau: f64, h0: f64, tracks: Option<(&str, f64, usize)>) {
+    let a = dir.join("analysis");
+    std::fs::create_dir_all(&a).unwrap();
+    let params = serde_json::json!({ "aspect_ratio": ar, "seed": seed });
+    let run = colony_format::RunJson {
+        format_version: colony_format::RUN_JSON_FORMAT,
+        colony_version: "test".into(),
+        status: colony_format::run_json::RunStatus::Complete,
+        stop_reason: "synthetic".into(),
+        params_hash: Some(colony_format::run_json::params_hash(&params)),
+        params,
+        seed,
+        integrator: "implicit".into(),
+        threads: 1,
+        start_time: String::new(),
+        end_time: String::new(),
+        wall_time_s: 0.0,
+        steps: 0,
+        cells: 150,
+        cells_ever: 0,
+        time: 1.0,
+        frames: 2,
+        divisions: 0,
+        neighbor_rebuilds: 0,
+        pair_evaluations: 0,
+        error: None,
+    };
+    colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
+    std::fs::write(a.join(colony_format::layout::SUMMARY), format!("{{\"tau_bar\": {tau}, \"tracks_plus\": 1.0}}\n"))
+        .unwrap();
+    std::fs::write(
+        a.join("frames.csv"),
+        format!(
+            "frame,time,n_cells,S,director,correlation_length,S_field_mean,defects_plus,defects_minus,mask_area,rod_area,tau_mean,tau_sd,H0,H0_sd,H0_pairs,H0_pairs_sd\n\
+             0,0,1,1,0,,,0,0,0,0.05,,,,,,\n\
+             1,1,150,0.5,0.1,0.8,0.9,1,1,10,9,{tau},0.5,{h0},0.25,0.3,0.01\n"
+        ),
+    )
+    .unwrap();
+    std::fs::write(a.join("order.csv"), "r_lo,r_hi,r,pairs,g_N,cos2\n0,0.5,0.25,10,0.9,0.8\n0.5,1,0.75,20,0.5,0.4\n")
+        .unwrap();
+    std::fs::write(
+        a.join("tau_time.csv"),
+        format!("time,n_cells,n_defined,tau_mean,tau_sd,r_cut\n0,1,0,,,0.5\n1,150,150,{tau},0.5,0.5\n"),
+    )
+    .unwrap();
+    let msd = |m: f64, n: usize| format!("lag_frames,lag_time,msd,pairs\n1,1,{m},{n}\n");
+    if let Some((rows, m, n)) = tracks {
+        std::fs::write(a.join("tracks.csv"), format!("{TRACKS_HEADER}\n{rows}")).unwrap();
+        std::fs::write(a.join("msd_plus.csv"), msd(m, n)).unwrap();
+        std::fs::write(a.join("msd_minus.csv"), "lag_frames,lag_time,msd,pairs\n").unwrap();
+    } else {
+        // msd tables alone (as the study commits at most aspect ratios) do not make defect data
+        std::fs::write(a.join("msd_plus.csv"), msd(100.0, 50)).unwrap();
+    }
+}
+
+/// A +1/2 defect row with trajectory velocity (vx, vy).
+fn plus_row(track: usize, frame: usize, vx: f64, vy: f64) -> String {
+    format!("{track},{frame},{frame},0.5,1,0,1,0,1,0,{vx},{vy},,,0\n")
+}
+
+/// Two runs at aspect ratio 4 with defect tables, one at 6 without: the study's situation.
+fn sweep(root: &Path) {
+    let r1 = plus_row(0, 0, 3.0, 4.0) + &plus_row(0, 1, 3.0, 4.0);
+    let r2 = plus_row(0, 0, 6.0, 8.0);
+    write_tables(&root.join("tasks/0000/run"), 4.0, 1, 10.0, 2.0, Some((&r1, 1.0, 1)));
+    write_tables(&root.join("tasks/0001/run"), 4.0, 2, 12.0, 3.0, Some((&r2, 4.0, 3)));
+    write_tables(&root.join("tasks/0002/run"), 6.0, 1, 20.0, 5.0, None);
+}
+
+#[test]
+fn a_sweep_of_tables_draws_the_across_run_panels_and_skips_the_maps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    sweep(&root);
+    let out = tmp.path().join("out");
+    let o = FiguresOptions { dirs: vec![root], out: Some(out.clone()), svg: true, ..Default::default() };
+    let r = make_figures(&o).unwrap();
+    assert_eq!(r.failed(), 0, "{:#?}", r.panels);
+    let drawn: Vec<&str> = r.panels.iter().filter(|p| p.skipped.is_none()).map(|p| p.id).collect();
+    assert_eq!(
+        drawn,
+        [
+            "fig3f_orientational_order",
+            "fig4a_defect_speed",
+            "fig4b_radial_velocity",
+            "fig4c_heading_velocity",
+            "fig4d_heading_angle",
+            "fig4e_defect_msd",
+            "fig5d_tau_time",
+            "fig5e_tau_vs_aspect_ratio",
+            "fig6c_h0_vs_aspect_ratio"
+        ]
+    );
+    for p in r.panels.iter().filter(|p| p.skipped.is_some()) {
+        let why = p.skipped.as_deref().unwrap();
+        assert!(why.contains("has no trajectory.gsd") && why.contains("per-cell data"), "{}: {why}", p.id);
+    }
+    // Fig. 4 is pooled over the two runs of aspect ratio 4: the largest, 6, has no tracks.csv
+    let svg = std::fs::read_to_string(out.join("fig4a_defect_speed.svg")).unwrap();
+    assert!(svg.contains("defect speed (2 runs, l₀/d₀ = 4)"), "title of fig4a");
+}
+
+#[test]
+fn pooled_defects_bin_every_row_and_weight_the_msd_by_pairs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    sweep(&root);
+    let set = open_runs(&[root], None).unwrap();
+    assert!(set.runs.iter().all(|r| matches!(r, RunSource::Tables(_))));
+    let p = set.pooled_defects().unwrap();
+    // speeds |(3, 4)| = 5 twice and |(6, 8)| = 10 once: n = 3, mean 20/3
+    assert_eq!(p.plus.speed_track.n, 3);
+    assert!((p.plus.speed_track.mean - 20.0 / 3.0).abs() < 1e-12);
+    assert_eq!(p.minus.speed_track.n, 0);
+    // lag 1: MSD 1 over 1 pair and 4 over 3 pairs → (1 + 12) / 4
+    assert_eq!(p.msd_plus.pairs, vec![4]);
+    assert!((p.msd_plus.msd[0] - 3.25).abs() < 1e-12);
+    // τ̄ and H0 of each run are its last analysed frame's
+    let last = set.largest();
+    assert_eq!(last.aspect_ratio(), 6.0);
+    assert_eq!(last.tau_bar().unwrap(), (Some(20.0), Some(0.5)));
+    assert_eq!(last.h0().unwrap(), Some((5.0, 0.25)));
+    assert_eq!(last.time_and_cells(), (1.0, 150));
+    assert_eq!(last.tau_time().unwrap().len(), 2);
+}
+
+#[test]
+fn a_malformed_or_inconsistent_table_is_bad_input_naming_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    sweep(&root);
+    let opts = || FiguresOptions { dirs: vec![root.clone()], out: Some(tmp.path().join("out")), ..Default::default() };
+    let frames = root.join("tasks/0001/run/analysis/frames.csv");
+    let good = std::fs::read_to_string(&frames).unwrap();
+    std::fs::write(&frames, good.replace("1,1,150,0.5", "1,1,150,zero")).unwrap();
+    let e = make_figures(&opts()).unwrap_err();
+    let msg = e.to_string();
+    assert!(e.is_bad_input(), "{msg}");
+    assert!(msg.contains("tasks/0001/run/analysis/frames.csv: line 3, column `s`"), "{msg}");
+    std::fs::write(&frames, good).unwrap();
+    // τ̄(t) rows must be those of the analysed frames
+    let tau = root.join("tasks/0002/run/analysis/tau_time.csv");
+    let text = std::fs::read_to_string(&tau).unwrap();
+    std::fs::write(&tau, text.replace("\n1,150", "\n2,150")).unwrap();
+    let e = make_figures(&opts()).unwrap_err();
+    assert!(e.is_bad_input() && e.to_string().contains("time 2 differs from frames.csv's 1"), "{e}");
+    std::fs::write(&tau, text).unwrap();
+    // without a trajectory the aspect ratio must come from run.json
+    std::fs::remove_file(root.join("tasks/0000/run").join(colony_format::layout::RUN_JSON)).unwrap();
+    let e = make_figures(&opts()).unwrap_err();
+    assert!(e.is_bad_input() && e.to_string().contains("params.aspect_ratio"), "{e}");
+    // and --frame names a frame of a trajectory
+    let one = FiguresOptions { dirs: vec![root.join("tasks/0001/run")], frame: Some(0), ..opts() };
+    let e = make_figures(&one).unwrap_err();
+    assert!(e.is_bad_input() && e.to_string().contains("--frame 0"), "{e}");
+}
