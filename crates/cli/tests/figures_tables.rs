@@ -132,7 +132,7 @@ fn a_report_of_tables_only_lists_every_run_and_its_panels(f: &Fixture) {
 
 fn a_malformed_table_is_exit_code_2_naming_file_line_and_column(f: &Fixture) {
     let tmp = tempfile::tempdir().unwrap();
-    let cases: [(&str, fn(&str) -> String, &[&str]); 3] = [
+    let cases: [Case; 3] = [
         // a letter in the frame index of the 4th data row (line 5)
         ("tracks.csv", |t| edit_line(t, 5, |l| l.replacen(',', ",x", 1)), &["tracks.csv", "line 5", "column `frame`"]),
         // a missing column
@@ -162,6 +162,9 @@ fn a_malformed_table_is_exit_code_2_naming_file_line_and_column(f: &Fixture) {
         assert!(!root.join("f").exists(), "nothing is written on bad input");
     }
 }
+
+/// (table file, how it is spoilt, what the error must say).
+type Case = (&'static str, fn(&str) -> String, &'static [&'static str]);
 
 /// `text` with its 1-based line `n` replaced by `f(line)` (an empty result removes it).
 fn edit_line(text: &str, n: usize, f: impl Fn(&str) -> String) -> String {

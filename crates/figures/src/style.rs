@@ -168,6 +168,12 @@ pub fn quantile(values: impl IntoIterator<Item = f64>, q: f64) -> Option<f64> {
     Some(v[k])
 }
 
+/// A number without trailing zeros (10, 2.5, 0.25).
+pub fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -194,10 +200,4 @@ mod tests {
         s.rods.clear();
         assert_eq!(colony_limits(&s), (-1.0, 1.0, -1.0, 1.0));
     }
-}
-
-/// A number without trailing zeros (10, 2.5, 0.25).
-pub fn fmt_num(x: f64) -> String {
-    let s = format!("{x:.3}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
