@@ -69,9 +69,14 @@ impl GriddedFlow {
 impl VelocityField for GriddedFlow {
     fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]> {
         let n = self.times.len();
-        if !(t >= self.times[0] && t <= self.times[n - 1]) {
+        let (first, last) = (self.times[0], self.times[n - 1]);
+        // RK4's last stage of a window is evaluated at t + h, which rounding can put an ulp or two past
+        // the window's last frame; refusing it would lose every tracer of that window.
+        let slack = 8.0 * f64::EPSILON * first.abs().max(last.abs());
+        if !(t >= first - slack && t <= last + slack) {
             return None;
         }
+        let t = t.clamp(first, last);
         // Frame k with times[k] ≤ t < times[k+1] (the last interval is closed).
         let k = self.times.partition_point(|&s| s <= t).saturating_sub(1).min(n - 2);
         let s = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);

@@ -104,3 +104,46 @@ fn gridded_uniform_dilation_is_zero_relative() {
     assert!((r.mean - c).abs() < 0.02, "raw FTLE {}", r.mean);
     assert!(r.mean_relative.abs() < 0.02, "relative FTLE {}", r.mean_relative);
 }
+
+/// Regression: RK4's last stage of a window lands on t0 + (steps − 1)·h + h, which rounding can put an ulp past
+/// the window's last frame; the flow used to be undefined there, so every tracer of such a window was lost
+/// (n = 0) — in `colony analyze ftle` on study colonies, e.g. 40-frame windows of frames 0.05 l0/g apart.
+#[test]
+fn window_end_rounding_keeps_the_tracers() {
+    let (interval, steps_per_frame) = (0.05, 8.0);
+    let dt = interval / steps_per_frame;
+    // Frame times k·0.05 and window lengths whose last RK4 stage overshoots in floating point.
+    let overshoots = |k0: usize, n: usize| {
+        let (t0, t1) = (k0 as f64 * interval, (k0 + n - 1) as f64 * interval);
+        let steps = ((t1 - t0) / dt).ceil().max(1.0) as usize;
+        let h = (t1 - t0) / steps as f64;
+        t0 + (steps - 1) as f64 * h + h > t1
+    };
+    let cases: Vec<(usize, usize)> =
+        (0..40).flat_map(|k0| [5, 10, 20].map(|n| (k0, n))).filter(|&(k0, n)| overshoots(k0, n)).take(3).collect();
+    assert!(!cases.is_empty(), "no window overshoots: the test would not exercise the rounding");
+    let c = 0.2;
+    let base = aligned_disk(4.0, 0.8, 0.1, 0.05, 0.3);
+    for (k0, n) in cases {
+        let times: Vec<f64> = (k0..k0 + n).map(|k| k as f64 * interval).collect();
+        let fields: Vec<_> = times
+            .iter()
+            .map(|&t| {
+                let g = (c * (t - times[0])).exp();
+                let rods: Vec<Rod> = base
+                    .iter()
+                    .map(|r| {
+                        let mut q = Rod::new(r.x * g, r.y * g, r.theta, r.length * g);
+                        (q.vx, q.vy) = (c * q.x, c * q.y);
+                        q
+                    })
+                    .collect();
+                compute_fields(&snap(rods, 0.1 * g), &FieldParams::default()).unwrap()
+            })
+            .collect();
+        let frames: Vec<(f64, &_)> = times.iter().copied().zip(fields.iter()).collect();
+        let r = ftle_of_frames(&frames, 4, dt).unwrap();
+        assert!(r.n > 100, "window of frames {k0}..{} lost its tracers: n = {}", k0 + n - 1, r.n);
+        assert!((r.mean - c).abs() < 0.03, "raw FTLE {} for window {k0}+{n}", r.mean);
+    }
+}
