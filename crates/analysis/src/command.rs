@@ -16,6 +16,7 @@ use crate::fields::{compute_fields, Fields};
 use crate::input::{is_run, load_input, Input};
 use crate::outputs::write_outputs;
 use crate::pipeline::{analyze, AnalysisParams, GridOutput};
+use crate::timings::Timings;
 use crate::tracking::FrameDefects;
 use serde_json::{json, Value};
 use std::io::{IsTerminal, Write};
@@ -41,6 +42,8 @@ pub struct AnalyzeOptions {
     pub grids: GridOutput,
     /// Also print summary.json to stdout.
     pub json: bool,
+    /// Print the seconds spent in each stage on stderr ([`crate::timings`]).
+    pub timings: bool,
 }
 
 /// Options shared by every form.
@@ -192,14 +195,16 @@ pub fn default_out(input: &Path) -> PathBuf {
 fn run_all(a: &AnalyzeOptions, stdout: &mut dyn Write) -> Result<(), AnalyzeError> {
     let path = a.input.as_path();
     let p = params(&a.common)?;
-    let input = load_input(path, a.common.diameter, &a.common.frames, p.mixing.n_min)?;
+    let started = Instant::now();
+    let mut timings = Timings::default();
+    let input = timings.time("read", || load_input(path, a.common.diameter, &a.common.frames, p.mixing.n_min))?;
     let out = a.common.out.clone().unwrap_or_else(|| default_out(path));
     let grids = out.join("grids");
     let mut bar = Bar::new(a.common.quiet);
-    let started = Instant::now();
     let res = analyze(&input, &p, Some((&grids, a.grids)), &mut |s, k, n| bar.update(s, k, n))?;
     bar.finish();
-    write_outputs(&res, &out)?;
+    timings.merge(&res.timings);
+    timings.time("outputs", || write_outputs(&res, &out))?;
     if a.json {
         let text =
             serde_json::to_string_pretty(&Value::Object(crate::outputs::summary(&res))).expect("summary serialises");
@@ -215,6 +220,9 @@ fn run_all(a: &AnalyzeOptions, stdout: &mut dyn Write) -> Result<(), AnalyzeErro
             started.elapsed().as_secs_f64(),
             out.display()
         );
+    }
+    if a.timings {
+        eprint!("{}", timings.table(started.elapsed()));
     }
     Ok(())
 }

@@ -6,7 +6,7 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `command` — the `colony analyze` command.
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `command` — the `colony analyze` command.
 
 pub mod snapshot;
 
@@ -34,6 +34,7 @@ pub mod input;
 pub mod outputs;
 pub mod pipeline;
 pub mod run_dir;
+pub mod timings;
 
 pub use analyze_error::AnalyzeError;
 pub use command::{

@@ -18,6 +18,7 @@ use crate::input::Input;
 use crate::msd::{MsdParams, MsdResult};
 use crate::order::{orientational_order, OrderParams, OrderResult};
 use crate::phylo::{tau_map, Phylo, TauParams, TauResult};
+use crate::timings::Timings;
 use crate::tracking::{DefectMotion, DefectTrack, FrameDefects, LinkParams, MotionDistributions};
 use std::path::Path;
 
@@ -124,6 +125,8 @@ pub struct Analysis {
     pub ftle: Vec<(usize, usize, FtleResult)>,
     /// Measures left out and why (no lineage, no velocities, too few cells, …).
     pub notes: Vec<String>,
+    /// Seconds per stage (`colony analyze --timings`).
+    pub timings: Timings,
 }
 
 /// Progress callback: (what, done, total).
@@ -143,6 +146,7 @@ pub fn analyze(
         return Err(AnalyzeError::Input(format!("{}: no frames to analyse", input.path.display())));
     }
     let mut notes = Vec::new();
+    let mut timings = Timings::default();
     let phylo = match &input.lineage {
         Some(lin) if input.frames.iter().all(|f| f.rods.iter().all(|r| r.id.is_some())) => Some((lin, Phylo::new(lin))),
         Some(_) => {
@@ -173,15 +177,19 @@ pub fn analyze(
             AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)))
         };
         // fields, defects and the velocity at their cores
-        let f = defect_pipeline.push(snap).map_err(|e| ctx("fields", &e))?;
+        let f = timings.time("fields+defects", || defect_pipeline.push(snap)).map_err(|e| ctx("fields", &e))?;
         if let Some(dir) = grid_dir(k) {
             let sub = dir.join(format!("frame_{}", input.indices[k]));
-            std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
-            f.write_npy(&sub, "").map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
+            timings.time("grids", || {
+                std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
+                f.write_npy(&sub, "").map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))
+            })?;
         }
-        let order = orientational_order(snap, &params.order).map_err(|e| ctx("order", &e))?;
+        let order = timings.time("order", || orientational_order(snap, &params.order)).map_err(|e| ctx("order", &e))?;
         let tau = match &phylo {
-            Some((lin, ph)) => Some(tau_map(snap, lin, ph, &params.tau).map_err(|e| ctx("tau", &e))?),
+            Some((lin, ph)) => {
+                Some(timings.time("tau", || tau_map(snap, lin, ph, &params.tau)).map_err(|e| ctx("tau", &e))?)
+            }
             None => None,
         };
         let in_mask: Vec<f64> =
@@ -211,16 +219,21 @@ pub fn analyze(
                 let refs: Vec<(f64, &Fields)> = win.iter().map(|(t, f)| (*t, f)).collect();
                 let dt = (refs[1..].iter().zip(&refs).map(|(b, a)| b.0 - a.0).fold(f64::INFINITY, f64::min))
                     / params.ftle.steps_per_frame.max(1) as f64;
-                let r = ftle_of_frames(&refs, params.ftle.seed_stride, dt).map_err(|e| ctx("ftle", &e))?;
+                let r = timings
+                    .time("ftle", || ftle_of_frames(&refs, params.ftle.seed_stride, dt))
+                    .map_err(|e| ctx("ftle", &e))?;
                 let last = input.indices[k];
                 if let Some(dir) = grid_dir(k).or_else(|| grids.filter(|(_, w)| *w == GridOutput::All).map(|(d, _)| d))
                 {
                     let sub = dir.join(format!("ftle_{win_first}_{last}"));
-                    std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
-                    for (name, g) in [("ftle", r.grid()), ("ftle_relative", r.relative_grid())] {
-                        g.write_npy(&sub.join(format!("{name}.npy")), name)
-                            .map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
-                    }
+                    timings.time("grids", || {
+                        std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
+                        for (name, g) in [("ftle", r.grid()), ("ftle_relative", r.relative_grid())] {
+                            g.write_npy(&sub.join(format!("{name}.npy")), name)
+                                .map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
+                        }
+                        Ok::<(), AnalyzeError>(())
+                    })?;
                 }
                 ftle.push((win_first, last, r));
                 let keep = win.pop().expect("window has frames");
@@ -234,9 +247,10 @@ pub fn analyze(
     if moving && ftle.is_empty() {
         notes.push("ftle: needs at least two frames".to_string());
     }
-    let DefectAnalysis { frames: defects, tracks, motion, plus, minus, msd_plus, msd_minus } = defect_pipeline.finish();
+    let DefectAnalysis { frames: defects, tracks, motion, plus, minus, msd_plus, msd_minus } =
+        timings.time("tracking+msd", || defect_pipeline.finish());
     progress("mixing", 0, 1);
-    let mixing = mixing(input, params, &mut notes)?;
+    let mixing = timings.time("mixing", || mixing(input, params, &mut notes))?;
     progress("mixing", 1, 1);
     Ok(Analysis {
         params: params.clone(),
@@ -251,6 +265,7 @@ pub fn analyze(
         mixing,
         ftle,
         notes,
+        timings,
     })
 }
 

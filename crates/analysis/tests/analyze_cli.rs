@@ -38,6 +38,7 @@ fn command(argv: &[&str]) -> AnalyzeCommand {
             common,
             grids: colony_analysis::pipeline::GridOutput::Last,
             json,
+            timings: false,
         }),
     }
 }

@@ -32,6 +32,9 @@ pub struct AllArgs {
     /// Also print summary.json to stdout.
     #[arg(long)]
     pub json: bool,
+    /// Print the seconds spent in each stage (read, fields+defects, order, tau, FTLE, mixing, …) on stderr.
+    #[arg(long)]
+    pub timings: bool,
 }
 
 /// Which frames get their fields written as `.npy` grids ([`GridOutput`]).
@@ -138,6 +141,7 @@ impl AnalyzeArgs {
                     common: a.common.into(),
                     grids: a.grids.into(),
                     json: a.json,
+                    timings: a.timings,
                 }));
             }
             Some(MeasureCommand::Fields(a)) => (Measure::Fields, a),
