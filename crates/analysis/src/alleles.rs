@@ -13,7 +13,7 @@
 //! - Draws are counter-based ([`allele_draw`]): a cell's colour depends only on
 //!   (seed, assignment index, cell id), never on iteration order or threads.
 
-use crate::interface::{contact_line, InterfaceError};
+use crate::interface::{contact_lines, InterfaceError, LABELLINGS_PER_PASS};
 use crate::lineage::Lineage;
 use crate::neighbors::{touching_pairs, NeighborError};
 use crate::phylo::mean_sd;
@@ -137,19 +137,35 @@ pub enum MixingError {
 
 /// H0 and H0_pairs of a frame with given labels (`labels[i]` for rod i, 0 or 1).
 pub fn mixing_with_labels(snap: &Snapshot, labels: &[u32], p: &MixingParams) -> Result<Mixing, MixingError> {
+    Ok(mixing_with_labellings(snap, &[labels], p)?.pop().expect("one labelling, one result"))
+}
+
+/// [`mixing_with_labels`] of several labellings of the same frame, in order: the raster
+/// ([`contact_lines`]) and the touching pairs are found once for all of them.
+pub fn mixing_with_labellings(
+    snap: &Snapshot,
+    labellings: &[&[u32]],
+    p: &MixingParams,
+) -> Result<Vec<Mixing>, MixingError> {
     check(p)?;
-    let c = contact_line(snap, labels, p.spacing * snap.diameter)?;
+    let contacts = contact_lines(snap, labellings, p.spacing * snap.diameter)?;
     let pairs = touching_pairs(snap, p.touch_tolerance * snap.diameter)?;
-    let diff = pairs.iter().filter(|&&(i, j)| labels[i as usize] != labels[j as usize]).count();
-    Ok(Mixing {
-        h0: (c.a_b > 0.0).then(|| c.c_by / c.a_b),
-        h0_pairs: (!pairs.is_empty()).then(|| diff as f64 / pairs.len() as f64),
-        c_by: c.c_by,
-        a_b: c.a_b,
-        a_y: c.a_y,
-        touching_pairs: pairs.len(),
-        different_pairs: diff,
-    })
+    Ok(labellings
+        .iter()
+        .zip(contacts)
+        .map(|(labels, c)| {
+            let diff = pairs.iter().filter(|&&(i, j)| labels[i as usize] != labels[j as usize]).count();
+            Mixing {
+                h0: (c.a_b > 0.0).then(|| c.c_by / c.a_b),
+                h0_pairs: (!pairs.is_empty()).then(|| diff as f64 / pairs.len() as f64),
+                c_by: c.c_by,
+                a_b: c.a_b,
+                a_y: c.a_y,
+                touching_pairs: pairs.len(),
+                different_pairs: diff,
+            }
+        })
+        .collect())
 }
 
 /// H0 of a frame whose rods carry their own `allele` (e.g. a rod table).
@@ -254,40 +270,59 @@ pub fn heterozygosity_ensemble(
             inherit(lin, &given)
         })
         .collect();
-    let mut out = Vec::new();
-    for (f, fnodes) in frames[first..].iter().zip(&nodes) {
-        let keep: Vec<usize> = (0..f.rods.len()).filter(|&i| labels[0][fnodes[i]].is_some()).collect();
-        let sub = Snapshot::new(keep.iter().map(|&i| f.rods[i].clone()).collect(), f.diameter, f.time);
-        let members = labels
-            .par_iter()
-            .map(|lab| {
-                let l: Vec<u32> = keep.iter().map(|&i| lab[fnodes[i]].unwrap_or(BLUE)).collect();
-                mixing_with_labels(&sub, &l, p).map(|m| (m, l.iter().filter(|&&a| a == BLUE).count()))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let h0: Vec<f64> = members.iter().filter_map(|m| m.0.h0).collect();
-        let hp: Vec<f64> = members.iter().filter_map(|m| m.0.h0_pairs).collect();
-        let (h0_mean, h0_sd) = mean_sd(&h0);
-        let (h0_pairs_mean, h0_pairs_sd) = mean_sd(&hp);
-        let blue = members.iter().map(|m| m.1).sum::<usize>() as f64 / (members.len() * keep.len().max(1)) as f64;
-        out.push(MixingFrame {
-            time: f.time,
-            n_cells: f.rods.len(),
-            n_labelled: keep.len(),
-            h0_mean,
-            h0_sd,
-            h0_pairs_mean,
-            h0_pairs_sd,
-            blue_fraction: blue,
-            members: members.into_iter().map(|m| m.0).collect(),
-        });
-    }
+    // Frames in parallel, each measuring every assignment at once; results in frame order,
+    // and the first error in frame order, as one frame after the other would give.
+    let out = frames[first..]
+        .par_iter()
+        .zip(&nodes)
+        .map(|(f, fnodes)| ensemble_frame(f, fnodes, &labels, p))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(MixingResult {
         assignment_frame: first,
         assignment_time: frames[first].time,
         n_assigned: founders.len(),
         params: p.clone(),
         frames: out,
+    })
+}
+
+/// One frame of [`heterozygosity_ensemble`]: `fnodes[i]` is rod i's lineage node, `labels[k]`
+/// assignment k's labels of every node.
+fn ensemble_frame(
+    f: &Snapshot,
+    fnodes: &[usize],
+    labels: &[Vec<Option<u32>>],
+    p: &MixingParams,
+) -> Result<MixingFrame, MixingError> {
+    let keep: Vec<usize> = (0..f.rods.len()).filter(|&i| labels[0][fnodes[i]].is_some()).collect();
+    let sub = Snapshot::new(keep.iter().map(|&i| f.rods[i].clone()).collect(), f.diameter, f.time);
+    // As many assignments at a time as one raster pass measures, so that the rods' labels
+    // held at once stay bounded for any ensemble size.
+    let (mut members, mut blue_counts) = (Vec::with_capacity(labels.len()), Vec::with_capacity(labels.len()));
+    for chunk in labels.chunks(LABELLINGS_PER_PASS) {
+        let chunk_labels: Vec<Vec<u32>> =
+            chunk.iter().map(|lab| keep.iter().map(|&i| lab[fnodes[i]].unwrap_or(BLUE)).collect()).collect();
+        let refs: Vec<&[u32]> = chunk_labels.iter().map(|l| l.as_slice()).collect();
+        members.extend(mixing_with_labellings(&sub, &refs, p)?);
+        blue_counts.extend(chunk_labels.iter().map(|l| l.iter().filter(|&&a| a == BLUE).count()));
+    }
+    let h0: Vec<f64> = members.iter().filter_map(|m| m.h0).collect();
+    let hp: Vec<f64> = members.iter().filter_map(|m| m.h0_pairs).collect();
+    let (h0_mean, h0_sd) = mean_sd(&h0);
+    let (h0_pairs_mean, h0_pairs_sd) = mean_sd(&hp);
+    let blue = blue_counts.iter().sum::<usize>() as f64 / (members.len() * keep.len().max(1)) as f64;
+    Ok(MixingFrame {
+        time: f.time,
+        n_cells: f.rods.len(),
+        n_labelled: keep.len(),
+        h0_mean,
+        h0_sd,
+        h0_pairs_mean,
+        h0_pairs_sd,
+        blue_fraction: blue,
+        members,
     })
 }
 

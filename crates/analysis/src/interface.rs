@@ -27,8 +27,11 @@
 
 use crate::neighbors::backbone;
 use crate::snapshot::Snapshot;
-use colony_geometry::distance_point_segment;
 use serde::Serialize;
+
+mod raster;
+#[cfg(test)]
+mod reference;
 
 /// Contact line and areas of a two-colour frame.
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -58,8 +61,12 @@ pub enum InterfaceError {
     TooLarge { nx: usize, ny: usize, limit: usize },
 }
 
-/// Largest raster accepted (points); 8 bytes each.
+/// Largest raster accepted (points): it bounds the time of a measurement (the memory is that
+/// of one band of rows at a time).
 pub const MAX_POINTS: usize = 200_000_000;
+
+/// Labellings [`contact_lines`] measures in one sweep of the raster (more take more sweeps).
+pub const LABELLINGS_PER_PASS: usize = raster::GROUP;
 
 /// Measures C_BY, A_B and A_Y (see the module docs). `labels[i]` ∈ {0, 1} is
 /// rod i's colour.
@@ -74,14 +81,29 @@ pub const MAX_POINTS: usize = 200_000_000;
 /// assert!((c.c_by - exact).abs() < 0.01 * exact);
 /// ```
 pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Contact, InterfaceError> {
+    Ok(contact_lines(snap, &[labels], spacing)?.pop().expect("one labelling, one contact"))
+}
+
+/// [`contact_line`] of several labellings of the same rods (an allele ensemble), one
+/// [`Contact`] per labelling, in order, each the same to the bit as `contact_line` alone.
+///
+/// The raster's distances do not depend on the colours: min(d_B, d_Y) is the distance to
+/// the nearest rod of either colour, so the colony, the coverage weights and the squares
+/// inside it are computed once; per labelling only the colour of each point (that of its
+/// nearest rods) and, on the squares whose corners differ in colour, φ = d_B − d_Y from the
+/// rods within reach of each corner are needed. Sums run over the points in the same order
+/// as for one labelling, so every result is bit for bit the same.
+pub fn contact_lines(snap: &Snapshot, labellings: &[&[u32]], spacing: f64) -> Result<Vec<Contact>, InterfaceError> {
     if !(spacing.is_finite() && spacing > 0.0) {
         return Err(InterfaceError::BadSpacing(spacing));
     }
-    if labels.len() != snap.rods.len() {
-        return Err(InterfaceError::LabelCount { given: labels.len(), rods: snap.rods.len() });
-    }
-    if let Some(rod) = labels.iter().position(|&l| l > 1) {
-        return Err(InterfaceError::BadLabel { rod, label: labels[rod] });
+    for labels in labellings {
+        if labels.len() != snap.rods.len() {
+            return Err(InterfaceError::LabelCount { given: labels.len(), rods: snap.rods.len() });
+        }
+        if let Some(rod) = labels.iter().position(|&l| l > 1) {
+            return Err(InterfaceError::BadLabel { rod, label: labels[rod] });
+        }
     }
     if let Some(i) = snap
         .rods
@@ -91,9 +113,8 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
         return Err(InterfaceError::NonFinite(i));
     }
     let h = spacing;
-    let empty = Contact { c_by: 0.0, a_b: 0.0, a_y: 0.0, spacing: h };
     if snap.rods.is_empty() {
-        return Ok(empty);
+        return Ok(vec![Contact { c_by: 0.0, a_b: 0.0, a_y: 0.0, spacing: h }; labellings.len()]);
     }
     let radius = 0.5 * snap.diameter;
     // Distances are kept exactly up to `cap` and clamped beyond: enough for every
@@ -114,91 +135,19 @@ pub fn contact_line(snap: &Snapshot, labels: &[u32], spacing: f64) -> Result<Con
     if nx.saturating_mul(ny) > MAX_POINTS {
         return Err(InterfaceError::TooLarge { nx, ny, limit: MAX_POINTS });
     }
-    let mut dist = [vec![cap as f32; nx * ny], vec![cap as f32; nx * ny]];
-    for (&(a, b), &lab) in bbs.iter().zip(labels) {
-        let buf = &mut dist[lab as usize];
-        let i_lo = ((a[0].min(b[0]) - cap - x0) / h).floor().max(0.0) as usize;
-        let i_hi = (((a[0].max(b[0]) + cap - x0) / h).ceil() as usize).min(nx - 1);
-        let j_lo = ((a[1].min(b[1]) - cap - y0) / h).floor().max(0.0) as usize;
-        let j_hi = (((a[1].max(b[1]) + cap - y0) / h).ceil() as usize).min(ny - 1);
-        for j in j_lo..=j_hi {
-            let y = y0 + j as f64 * h;
-            let row = &mut buf[j * nx..(j + 1) * nx];
-            for (i, slot) in row.iter_mut().enumerate().take(i_hi + 1).skip(i_lo) {
-                let d = distance_point_segment([x0 + i as f64 * h, y], a, b) as f32;
-                if d < *slot {
-                    *slot = d;
-                }
-            }
-        }
+    let raster = raster::Raster { x0, y0, h, nx, ny, cap, radius };
+    let mut out = Vec::with_capacity(labellings.len());
+    for group in labellings.chunks(raster::GROUP) {
+        out.extend(raster.measure(&bbs, group));
     }
-    let [db, dy] = dist;
-    let r32 = radius as f32;
-    let inside = |k: usize| db[k].min(dy[k]) < r32;
-    // Coverage of the cell around each point. Outside the colony,
-    // ψ = min(d_B, d_Y) − d0/2 is the exact distance to it, and a cell of side h
-    // whose centre is at signed distance ψ from a straight edge is 1/2 − ψ/h
-    // covered (exact for edges along a grid axis, unbiased over offsets
-    // otherwise). Inside, −ψ is only a lower bound on the depth where rods
-    // overlap, so the ramp is used only for points with a 4-neighbour outside
-    // (every point within h/2 inside a straight edge has one); others count 1.
-    // Points equidistant from both colours (a grid row on a symmetric
-    // interface) count half to each, so neither colour is favoured.
-    let (mut nb, mut ny_pts) = (0.0f64, 0.0f64);
-    for j in 0..ny {
-        for i in 0..nx {
-            let k = j * nx + i;
-            let psi = (db[k].min(dy[k]) - r32) as f64;
-            let ramp = (0.5 - psi / h).clamp(0.0, 1.0);
-            let w = if psi >= 0.0 {
-                ramp
-            } else {
-                let edge = i == 0
-                    || j == 0
-                    || i + 1 == nx
-                    || j + 1 == ny
-                    || !inside(k - 1)
-                    || !inside(k + 1)
-                    || !inside(k - nx)
-                    || !inside(k + nx);
-                if edge {
-                    ramp
-                } else {
-                    1.0
-                }
-            };
-            if w == 0.0 {
-                continue;
-            }
-            match db[k].partial_cmp(&dy[k]) {
-                Some(std::cmp::Ordering::Less) => nb += w,
-                Some(std::cmp::Ordering::Greater) => ny_pts += w,
-                _ => {
-                    nb += 0.5 * w;
-                    ny_pts += 0.5 * w
-                }
-            }
-        }
-    }
-    let mut length = 0.0;
-    for j in 0..ny - 1 {
-        for i in 0..nx - 1 {
-            let k = [j * nx + i, j * nx + i + 1, (j + 1) * nx + i + 1, (j + 1) * nx + i];
-            if !k.iter().all(|&k| inside(k)) {
-                continue;
-            }
-            let phi = k.map(|k| (db[k] - dy[k]) as f64);
-            length += square_length(phi) * h;
-        }
-    }
-    Ok(Contact { c_by: length, a_b: nb * h * h, a_y: ny_pts * h * h, spacing: h })
+    Ok(out)
 }
 
 /// Length (in units of the square's side) of the zero set of the bilinear
 /// interpolant's marching-squares approximation in one unit square. Corners
 /// counter-clockwise from (0,0): φ0 (0,0), φ1 (1,0), φ2 (1,1), φ3 (0,1).
 /// "Negative" means φ < 0 (blue side); φ = 0 counts as non-negative.
-fn square_length(phi: [f64; 4]) -> f64 {
+pub(crate) fn square_length(phi: [f64; 4]) -> f64 {
     let neg = phi.map(|v| v < 0.0);
     let corner = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
     // Crossing point on edge e (corner e → corner e+1), if its ends differ in sign.
@@ -212,8 +161,12 @@ fn square_length(phi: [f64; 4]) -> f64 {
     };
     let pts: [Option<(f64, f64)>; 4] = [cross(0), cross(1), cross(2), cross(3)];
     let dist = |p: (f64, f64), q: (f64, f64)| ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
-    let found: Vec<(f64, f64)> = pts.iter().flatten().copied().collect();
-    match found.len() {
+    let (mut found, mut n) = ([(0.0, 0.0); 4], 0);
+    for p in pts.iter().flatten() {
+        found[n] = *p;
+        n += 1;
+    }
+    match n {
         2 => dist(found[0], found[1]),
         4 => {
             // Saddle: corners 0 and 2 share a sign. If the centre has that sign too,

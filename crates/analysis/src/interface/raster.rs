@@ -1,0 +1,311 @@
+//! The raster of [`super::contact_lines`]: the rods within reach of every grid point found
+//! once, then every labelling of a group measured on it.
+//!
+//! The raster is swept in bands of [`BAND`] rows (plus one row above and below, which the
+//! coverage's neighbour test and the squares need). In each band:
+//!
+//! 1. every rod whose box (the backbone's bounding box grown by `cap`, in whole grid
+//!    points: the box a single labelling scans) reaches the band gives an entry
+//!    (point, rod, d) for each point of its box with d = |point − backbone| (as f32) < cap;
+//!    a rod further than cap never lowers d_B or d_Y below their start value cap, so a
+//!    labelling's d_B at a point is the least d of its entries with a blue rod (cap if none);
+//! 2. per point, the least d over all entries is min(d_B, d_Y) for every labelling, and the
+//!    rods at that distance give each labelling's colour at the point (blue, yellow or a tie);
+//! 3. coverage weights, the sums A_B and A_Y and the marching squares run over the points
+//!    and squares in the same row-major order as for one labelling, each labelling with its
+//!    own sums; a square adds to C_BY only when its corners differ in colour (otherwise the
+//!    zero set of φ misses it and it adds exactly 0), and only there are φ = d_B − d_Y
+//!    computed, from the corners' entries.
+//!
+//! Each labelling's numbers are therefore the same to the bit as when it is measured alone:
+//! the minima do not depend on the order of the rods, and each sum adds the same terms in the
+//! same order (a term of exactly +0 leaves a non-negative sum unchanged).
+
+use super::{square_length, Contact};
+use colony_geometry::{distance_point_segment, Vec2};
+
+/// Labellings measured together (one bit each in a `u64`).
+pub(super) const GROUP: usize = 64;
+
+/// Rows per band.
+const BAND: usize = 16;
+
+/// The raster of one frame: point (i, j) at (x0 + i·h, y0 + j·h), distances exact below `cap`.
+pub(super) struct Raster {
+    pub x0: f64,
+    pub y0: f64,
+    pub h: f64,
+    pub nx: usize,
+    pub ny: usize,
+    pub cap: f64,
+    /// d0/2: a point is in the colony when it is closer than this to a backbone.
+    pub radius: f64,
+}
+
+/// Grid-point box of a rod, inclusive (empty when lo > hi).
+struct RodBox {
+    i_lo: usize,
+    i_hi: usize,
+    j_lo: usize,
+    j_hi: usize,
+}
+
+/// Colours of one point for every labelling of a group: bit m of `blue` (`yellow`) is set
+/// when labelling m has d_B < d_Y (d_B > d_Y); neither bit: a tie.
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct Colours {
+    blue: u64,
+    yellow: u64,
+}
+
+/// One band's entries and what follows from them, reused from band to band.
+#[derive(Default)]
+struct Band {
+    /// (point, rod, d) as the rods give them.
+    found: Vec<(u32, u32, f32)>,
+    /// Entries of point p: `rod[start[p]..start[p + 1]]`, `d[…]`.
+    start: Vec<u32>,
+    rod: Vec<u32>,
+    d: Vec<f32>,
+    /// min(d_B, d_Y) (the same for every labelling) and the colours of each point.
+    nearest: Vec<f32>,
+    colours: Vec<Colours>,
+}
+
+impl Raster {
+    /// The boxes of [`super::contact_line`]'s scan, one per backbone.
+    fn boxes(&self, bbs: &[(Vec2, Vec2)]) -> Vec<RodBox> {
+        let (x0, y0, h, cap) = (self.x0, self.y0, self.h, self.cap);
+        bbs.iter()
+            .map(|&(a, b)| RodBox {
+                i_lo: ((a[0].min(b[0]) - cap - x0) / h).floor().max(0.0) as usize,
+                i_hi: (((a[0].max(b[0]) + cap - x0) / h).ceil() as usize).min(self.nx - 1),
+                j_lo: ((a[1].min(b[1]) - cap - y0) / h).floor().max(0.0) as usize,
+                j_hi: (((a[1].max(b[1]) + cap - y0) / h).ceil() as usize).min(self.ny - 1),
+            })
+            .collect()
+    }
+
+    /// The points of row `j` in the box of backbone (a, b) that can be closer than cap to
+    /// it: the box's columns, narrowed to the strip within cap of the backbone's line (a
+    /// point outside it is further than cap from the segment) widened by a grid step on each
+    /// side, far more than any rounding. The distance test decides for the points kept.
+    fn columns(&self, a: Vec2, b: Vec2, bx: &RodBox, j: usize) -> (usize, usize) {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = dx.hypot(dy);
+        // Below |sin| = 1/8 the strip is nearly as long as the box: keep the box.
+        if !(len > 0.0 && dy.abs() > 0.125 * len) {
+            return (bx.i_lo, bx.i_hi);
+        }
+        // |(x − a_x)·dy − (y − a_y)·dx| / len < cap
+        let y = self.y0 + j as f64 * self.h;
+        let mid = a[0] + (y - a[1]) * dx / dy;
+        let half = self.cap * len / dy.abs() + 2.0 * self.h;
+        let lo = ((mid - half - self.x0) / self.h).floor();
+        let hi = ((mid + half - self.x0) / self.h).ceil();
+        let lo = if lo > bx.i_lo as f64 { lo as usize } else { bx.i_lo };
+        let hi = if hi < bx.i_hi as f64 { hi.max(0.0) as usize } else { bx.i_hi };
+        (lo, hi)
+    }
+
+    /// The contacts of each labelling of `group` (at most [`GROUP`]).
+    pub(super) fn measure(&self, bbs: &[(Vec2, Vec2)], group: &[&[u32]]) -> Vec<Contact> {
+        debug_assert!(group.len() <= GROUP);
+        let (nx, ny, h) = (self.nx, self.ny, self.h);
+        let members = group.len();
+        // Bit m of yellow[rod]: the rod is yellow (label 1) in labelling m.
+        let yellow: Vec<u64> = (0..bbs.len())
+            .map(|r| group.iter().enumerate().fold(0u64, |acc, (m, l)| acc | ((l[r] as u64 & 1) << m)))
+            .collect();
+        let all = if members == 64 { !0u64 } else { (1u64 << members) - 1 };
+        let boxes = self.boxes(bbs);
+        let bands = ny.div_ceil(BAND);
+        // Rods by the bands (rows ja − 1 ..= jb of band [ja, jb)) their boxes reach.
+        let mut by_band: Vec<Vec<u32>> = vec![Vec::new(); bands];
+        for (r, bx) in boxes.iter().enumerate() {
+            if bx.i_lo > bx.i_hi || bx.j_lo > bx.j_hi {
+                continue;
+            }
+            let first = (bx.j_lo / BAND).saturating_sub(1);
+            let last = ((bx.j_hi + 1) / BAND).min(bands - 1);
+            for list in &mut by_band[first..=last] {
+                list.push(r as u32);
+            }
+        }
+        let cap32 = self.cap as f32;
+        let r32 = self.radius as f32;
+        let (mut nb, mut ny_pts, mut length) = (vec![0.0f64; members], vec![0.0f64; members], vec![0.0f64; members]);
+        // Factors of w added to A_B and A_Y per labelling, for the colours of the last point.
+        let (mut fb, mut fy) = (vec![0.0f64; members], vec![0.0f64; members]);
+        let mut last: Option<Colours> = None;
+        let mut band = Band::default();
+        for (bi, rods) in by_band.iter().enumerate() {
+            let (ja, jb) = (bi * BAND, ((bi + 1) * BAND).min(ny));
+            let (ra, rb) = (ja.saturating_sub(1), (jb + 1).min(ny));
+            self.fill_band(&mut band, bbs, &boxes, rods, (&yellow, all), ra, rb);
+            let inside = |p: usize| band.nearest[p] < r32;
+            // Coverage (see the module docs of `interface`), rows ja..jb.
+            for j in ja..jb {
+                for i in 0..nx {
+                    let p = (j - ra) * nx + i;
+                    let psi = (band.nearest[p] - r32) as f64;
+                    let ramp = (0.5 - psi / h).clamp(0.0, 1.0);
+                    let w = if psi >= 0.0 {
+                        ramp
+                    } else {
+                        let edge = i == 0
+                            || j == 0
+                            || i + 1 == nx
+                            || j + 1 == ny
+                            || !inside(p - 1)
+                            || !inside(p + 1)
+                            || !inside(p - nx)
+                            || !inside(p + nx);
+                        if edge {
+                            ramp
+                        } else {
+                            1.0
+                        }
+                    };
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let c = band.colours[p];
+                    if last != Some(c) {
+                        for m in 0..members {
+                            let (b, y) = ((c.blue >> m) & 1 == 1, (c.yellow >> m) & 1 == 1);
+                            (fb[m], fy[m]) = if b {
+                                (1.0, 0.0)
+                            } else if y {
+                                (0.0, 1.0)
+                            } else {
+                                (0.5, 0.5)
+                            };
+                        }
+                        last = Some(c);
+                    }
+                    // w·1 = w, w·½ = ½w, and adding w·0 = +0 leaves the (non-negative) sum as it is.
+                    for m in 0..members {
+                        nb[m] += w * fb[m];
+                        ny_pts[m] += w * fy[m];
+                    }
+                }
+            }
+            // Marching squares with lower-left corner in rows ja..jb (below the last row).
+            for j in ja..jb.min(ny - 1) {
+                for i in 0..nx - 1 {
+                    let p0 = (j - ra) * nx + i;
+                    let corners = [p0, p0 + 1, p0 + nx + 1, p0 + nx];
+                    if !corners.iter().all(|&p| inside(p)) {
+                        continue;
+                    }
+                    let blue = corners.map(|p| band.colours[p].blue);
+                    // φ < 0 exactly where d_B < d_Y: blue corners are the negative ones.
+                    let mut mixed = (blue[0] | blue[1] | blue[2] | blue[3]) & !(blue[0] & blue[1] & blue[2] & blue[3]);
+                    while mixed != 0 {
+                        let m = mixed.trailing_zeros() as usize;
+                        mixed &= mixed - 1;
+                        let phi = corners.map(|p| {
+                            let (db, dy) = band.distances(p, &yellow, m, cap32);
+                            (db - dy) as f64
+                        });
+                        length[m] += square_length(phi) * h;
+                    }
+                }
+            }
+        }
+        (0..members)
+            .map(|m| Contact { c_by: length[m], a_b: nb[m] * h * h, a_y: ny_pts[m] * h * h, spacing: h })
+            .collect()
+    }
+
+    /// Entries, nearest distance and colours of rows ra..rb; `all` has a bit per labelling.
+    fn fill_band(
+        &self,
+        band: &mut Band,
+        bbs: &[(Vec2, Vec2)],
+        boxes: &[RodBox],
+        rods: &[u32],
+        (yellow, all): (&[u64], u64),
+        ra: usize,
+        rb: usize,
+    ) {
+        let (nx, h) = (self.nx, self.h);
+        let cap32 = self.cap as f32;
+        let points = (rb - ra) * nx;
+        band.found.clear();
+        for &r in rods {
+            let (bx, (a, b)) = (&boxes[r as usize], bbs[r as usize]);
+            for j in bx.j_lo.max(ra)..=bx.j_hi.min(rb - 1) {
+                let y = self.y0 + j as f64 * h;
+                let (lo, hi) = self.columns(a, b, bx, j);
+                let row = (j - ra) * nx;
+                for i in lo..=hi {
+                    let d = distance_point_segment([self.x0 + i as f64 * h, y], a, b) as f32;
+                    if d < cap32 {
+                        band.found.push(((row + i) as u32, r, d));
+                    }
+                }
+            }
+        }
+        // Counting sort by point.
+        band.start.clear();
+        band.start.resize(points + 1, 0);
+        for &(p, _, _) in &band.found {
+            band.start[p as usize + 1] += 1;
+        }
+        for p in 0..points {
+            band.start[p + 1] += band.start[p];
+        }
+        band.rod.resize(band.found.len(), 0);
+        band.d.resize(band.found.len(), 0.0);
+        band.nearest.clear();
+        band.nearest.resize(points, cap32);
+        band.colours.clear();
+        band.colours.resize(points, Colours { blue: 0, yellow: 0 });
+        {
+            let mut fill = band.start[..points].to_vec();
+            for &(p, r, d) in &band.found {
+                let k = &mut fill[p as usize];
+                band.rod[*k as usize] = r;
+                band.d[*k as usize] = d;
+                *k += 1;
+            }
+        }
+        for p in 0..points {
+            let (s, e) = (band.start[p] as usize, band.start[p + 1] as usize);
+            if s == e {
+                continue; // d_B = d_Y = cap: a tie
+            }
+            let dmin = band.d[s..e].iter().copied().fold(f32::INFINITY, f32::min);
+            let (mut any_yellow, mut all_yellow) = (0u64, !0u64);
+            for k in s..e {
+                if band.d[k] == dmin {
+                    let y = yellow[band.rod[k] as usize];
+                    any_yellow |= y;
+                    all_yellow &= y;
+                }
+            }
+            band.nearest[p] = dmin;
+            band.colours[p] = Colours { blue: !any_yellow & all, yellow: all_yellow & all };
+        }
+    }
+}
+
+impl Band {
+    /// (d_B, d_Y) of labelling `m` at point `p`: the least d of its blue (yellow) entries, cap if none.
+    fn distances(&self, p: usize, yellow: &[u64], m: usize, cap32: f32) -> (f32, f32) {
+        let (mut db, mut dy) = (cap32, cap32);
+        for k in self.start[p] as usize..self.start[p + 1] as usize {
+            let d = self.d[k];
+            if (yellow[self.rod[k] as usize] >> m) & 1 == 1 {
+                if d < dy {
+                    dy = d;
+                }
+            } else if d < db {
+                db = d;
+            }
+        }
+        (db, dy)
+    }
+}
