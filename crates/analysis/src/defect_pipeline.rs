@@ -75,10 +75,23 @@ impl DefectPipeline {
     /// finds and records its defects with the velocity field at each core, and returns the
     /// fields for whatever else the caller measures on them.
     pub fn push(&mut self, snap: &Snapshot) -> Result<Fields, FieldsError> {
-        let f = compute_fields(snap, &self.params.fields)?;
-        let d = find_defects(&f, &self.params.defects);
-        self.frames.push(FrameDefects::new(snap.time, snap.center_of_mass(), d, Some(&f)));
+        let (d, f) = Self::measure(&self.params, snap)?;
+        self.record(d);
         Ok(f)
+    }
+
+    /// What [`DefectPipeline::push`] computes for `snap` with `params`, without recording it:
+    /// the frame's defects and its fields. Frames measured in parallel are then [`DefectPipeline::record`]ed
+    /// in their order.
+    pub fn measure(params: &DefectAnalysisParams, snap: &Snapshot) -> Result<(FrameDefects, Fields), FieldsError> {
+        let f = compute_fields(snap, &params.fields)?;
+        let d = find_defects(&f, &params.defects);
+        Ok((FrameDefects::new(snap.time, snap.center_of_mass(), d, Some(&f)), f))
+    }
+
+    /// Records the defects of the next frame (as [`DefectPipeline::measure`] gave them).
+    pub fn record(&mut self, defects: FrameDefects) {
+        self.frames.push(defects);
     }
 
     /// The defects of the frames pushed so far.

@@ -1,10 +1,13 @@
 //! Everything `colony analyze DIR` measures, with defaults, on one [`Input`].
 //!
-//! Per frame (one frame's fields in memory at a time): continuum fields → defects (with
-//! the velocity field at each core), orientational order, τ_i (when there is a lineage).
-//! Over the frames: defect linking, motion and its distributions, per-charge MSD; the
-//! heterozygosity H0 (an ensemble of random two-allele assignments through the lineage, or
-//! the table's own `allele` column); FTLE over consecutive windows of frames.
+//! Per frame: continuum fields → defects (with the velocity field at each core),
+//! orientational order, τ_i (when there is a lineage); frames are measured in parallel,
+//! [`CHUNK`] at a time, so only that many frames' fields are in memory, besides the
+//! velocity and mask of the current FTLE window. Over the frames, in frame order: defect
+//! linking, motion and its distributions, per-charge MSD; FTLE over consecutive windows of
+//! frames. The heterozygosity H0 (an ensemble of random two-allele assignments through the
+//! lineage, or the table's own `allele` column) runs beside the frames. Every result is
+//! combined in frame order, so it does not depend on the number of threads.
 //! Writing the results is [`crate::outputs`].
 
 use crate::alleles::{heterozygosity_ensemble, mixing_from_alleles, Mixing, MixingError, MixingParams, MixingResult};
@@ -20,6 +23,7 @@ use crate::order::{orientational_order, OrderParams, OrderResult};
 use crate::phylo::{tau_map, Phylo, TauParams, TauResult};
 use crate::timings::Timings;
 use crate::tracking::{DefectMotion, DefectTrack, FrameDefects, LinkParams, MotionDistributions};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Which frames get their fields written as `.npy` grids.
@@ -167,34 +171,40 @@ pub fn analyze(
     let mut win_first = 0usize;
     let mut ftle = Vec::new();
     let mut frames = Vec::with_capacity(n);
-    let mut defect_pipeline = DefectPipeline::new(params.defect_params());
+    let defect_params = params.defect_params();
+    let mut defect_pipeline = DefectPipeline::new(defect_params.clone());
     let grid_dir = |k: usize| {
         grids.filter(|(_, w)| *w == GridOutput::All || (*w == GridOutput::Last && k + 1 == n)).map(|(d, _)| d)
     };
-    for (k, snap) in input.frames.iter().enumerate() {
-        progress("frames", k, n);
-        let ctx = |what: &str, e: &dyn std::fmt::Display| {
-            AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)))
-        };
-        // fields, defects and the velocity at their cores
-        let f = timings.time("fields+defects", || defect_pipeline.push(snap)).map_err(|e| ctx("fields", &e))?;
+    let ctx = |k: usize, what: &str, e: &dyn std::fmt::Display| {
+        AnalyzeError::Input(format!("{}: {what}: {e}", input.frame_name(k)))
+    };
+    // Everything of frame k that needs no other frame: fields, defects and the velocity at
+    // their cores, the grids, order, τ. Errors in the order one frame after the other meets them.
+    let measure = |k: usize| -> Result<Measured, AnalyzeError> {
+        let snap = &input.frames[k];
+        let mut times = Timings::default();
+        let (defects, f) = times
+            .time("fields+defects", || DefectPipeline::measure(&defect_params, snap))
+            .map_err(|e| ctx(k, "fields", &e))?;
         if let Some(dir) = grid_dir(k) {
             let sub = dir.join(format!("frame_{}", input.indices[k]));
-            timings.time("grids", || {
+            times.time("grids", || {
                 std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
                 f.write_npy(&sub, "").map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))
             })?;
         }
-        let order = timings.time("order", || orientational_order(snap, &params.order)).map_err(|e| ctx("order", &e))?;
+        let order =
+            times.time("order", || orientational_order(snap, &params.order)).map_err(|e| ctx(k, "order", &e))?;
         let tau = match &phylo {
             Some((lin, ph)) => {
-                Some(timings.time("tau", || tau_map(snap, lin, ph, &params.tau)).map_err(|e| ctx("tau", &e))?)
+                Some(times.time("tau", || tau_map(snap, lin, ph, &params.tau)).map_err(|e| ctx(k, "tau", &e))?)
             }
             None => None,
         };
         let in_mask: Vec<f64> =
             f.s.iter().zip(&f.mask).filter(|(s, m)| **m && s.is_finite()).map(|(s, _)| *s).collect();
-        frames.push(FrameResult {
+        let result = FrameResult {
             index: input.indices[k],
             time: snap.time,
             n_cells: snap.rods.len(),
@@ -208,49 +218,76 @@ pub fn analyze(
             },
             order,
             tau,
+        };
+        Ok(Measured { defects, result, flow: moving.then(|| slim(f)), times })
+    };
+    // The H0 ensemble needs no fields: it runs beside the frames (its own frames in parallel).
+    let mut mixing_out = None;
+    rayon::in_place_scope(|scope| -> Result<(), AnalyzeError> {
+        scope.spawn(|_| {
+            let mut t = Timings::default();
+            let mut mixing_notes = Vec::new();
+            let m = t.time("mixing", || mixing(input, params, &mut mixing_notes));
+            mixing_out = Some((m, mixing_notes, t));
         });
-        if moving {
-            if win.is_empty() {
-                win_first = input.indices[k];
-            }
-            win.push((snap.time, slim(f)));
-            // A shorter last window only when there is no full one: short T makes noisy FTLEs.
-            if win.len() == window || (k + 1 == n && win.len() >= 2 && ftle.is_empty()) {
-                let refs: Vec<(f64, &Fields)> = win.iter().map(|(t, f)| (*t, f)).collect();
-                let dt = (refs[1..].iter().zip(&refs).map(|(b, a)| b.0 - a.0).fold(f64::INFINITY, f64::min))
-                    / params.ftle.steps_per_frame.max(1) as f64;
-                let r = timings
-                    .time("ftle", || ftle_of_frames(&refs, params.ftle.seed_stride, dt))
-                    .map_err(|e| ctx("ftle", &e))?;
-                let last = input.indices[k];
-                if let Some(dir) = grid_dir(k).or_else(|| grids.filter(|(_, w)| *w == GridOutput::All).map(|(d, _)| d))
-                {
-                    let sub = dir.join(format!("ftle_{win_first}_{last}"));
-                    timings.time("grids", || {
-                        std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
-                        for (name, g) in [("ftle", r.grid()), ("ftle_relative", r.relative_grid())] {
-                            g.write_npy(&sub.join(format!("{name}.npy")), name)
-                                .map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
-                        }
-                        Ok::<(), AnalyzeError>(())
-                    })?;
+        // Frames in parallel, CHUNK at a time (bounding the fields in memory), then used in order.
+        for chunk in (0..n).collect::<Vec<_>>().chunks(CHUNK) {
+            progress("frames", chunk[0], n);
+            let measured: Vec<Result<Measured, AnalyzeError>> = chunk.par_iter().map(|&k| measure(k)).collect();
+            for (&k, m) in chunk.iter().zip(measured) {
+                let Measured { defects, result, flow, times } = m?;
+                timings.merge(&times);
+                defect_pipeline.record(defects);
+                let snap_time = result.time;
+                frames.push(result);
+                let Some(f) = flow else { continue };
+                if win.is_empty() {
+                    win_first = input.indices[k];
                 }
-                ftle.push((win_first, last, r));
-                let keep = win.pop().expect("window has frames");
-                win.clear();
-                win_first = last;
-                win.push(keep);
+                win.push((snap_time, f));
+                // A shorter last window only when there is no full one: short T makes noisy FTLEs.
+                if win.len() == window || (k + 1 == n && win.len() >= 2 && ftle.is_empty()) {
+                    let refs: Vec<(f64, &Fields)> = win.iter().map(|(t, f)| (*t, f)).collect();
+                    let dt = (refs[1..].iter().zip(&refs).map(|(b, a)| b.0 - a.0).fold(f64::INFINITY, f64::min))
+                        / params.ftle.steps_per_frame.max(1) as f64;
+                    let r = timings
+                        .time("ftle", || ftle_of_frames(&refs, params.ftle.seed_stride, dt))
+                        .map_err(|e| ctx(k, "ftle", &e))?;
+                    let last = input.indices[k];
+                    if let Some(dir) =
+                        grid_dir(k).or_else(|| grids.filter(|(_, w)| *w == GridOutput::All).map(|(d, _)| d))
+                    {
+                        let sub = dir.join(format!("ftle_{win_first}_{last}"));
+                        timings.time("grids", || {
+                            std::fs::create_dir_all(&sub).map_err(AnalyzeError::write(&sub))?;
+                            for (name, g) in [("ftle", r.grid()), ("ftle_relative", r.relative_grid())] {
+                                g.write_npy(&sub.join(format!("{name}.npy")), name)
+                                    .map_err(|e| AnalyzeError::Failure(format!("{}: {e}", sub.display())))?;
+                            }
+                            Ok::<(), AnalyzeError>(())
+                        })?;
+                    }
+                    ftle.push((win_first, last, r));
+                    let keep = win.pop().expect("window has frames");
+                    win.clear();
+                    win_first = last;
+                    win.push(keep);
+                }
             }
         }
-    }
-    progress("frames", n, n);
+        progress("frames", n, n);
+        progress("mixing", 0, 1);
+        Ok(())
+    })?;
     if moving && ftle.is_empty() {
         notes.push("ftle: needs at least two frames".to_string());
     }
     let DefectAnalysis { frames: defects, tracks, motion, plus, minus, msd_plus, msd_minus } =
         timings.time("tracking+msd", || defect_pipeline.finish());
-    progress("mixing", 0, 1);
-    let mixing = timings.time("mixing", || mixing(input, params, &mut notes))?;
+    let (mixing, mixing_notes, mixing_time) = mixing_out.expect("the scope ran the ensemble");
+    notes.extend(mixing_notes);
+    timings.merge(&mixing_time);
+    let mixing = mixing?;
     progress("mixing", 1, 1);
     Ok(Analysis {
         params: params.clone(),
@@ -267,6 +304,18 @@ pub fn analyze(
         notes,
         timings,
     })
+}
+
+/// Frames measured at once (in parallel) before they are used in order.
+const CHUNK: usize = 8;
+
+/// What [`analyze`] measures on one frame on its own.
+struct Measured {
+    defects: FrameDefects,
+    result: FrameResult,
+    /// The fields FTLE needs ([`slim`]), when the input moves.
+    flow: Option<Fields>,
+    times: Timings,
 }
 
 /// Only what `ftle_of_frames` reads (velocity, mask, grid), so a window of frames costs
@@ -296,11 +345,14 @@ fn mixing(
 ) -> Result<Option<MixingOutcome>, AnalyzeError> {
     let bad = |e: MixingError| AnalyzeError::Input(format!("{}: mixing: {e}", input.path.display()));
     if input.has_alleles() {
+        // Frames in parallel; the first error in frame order.
         let given = input
             .frames
-            .iter()
+            .par_iter()
             .enumerate()
             .map(|(k, f)| mixing_from_alleles(f, &params.mixing).map(|m| (k, m)))
+            .collect::<Vec<_>>()
+            .into_iter()
             .collect::<Result<Vec<_>, _>>()
             .map_err(bad)?;
         return Ok(Some(MixingOutcome::Given(given)));
