@@ -18,6 +18,16 @@ use crate::msd::fit_line;
 /// A velocity field v(t, x, y); `None` where it is undefined (outside the data).
 pub trait VelocityField: Sync {
     fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]>;
+    /// [`VelocityField::velocity`] at each of four `points` (FTLE's auxiliary tracers) at one
+    /// time `t`; `None` when it is undefined at any of them. A field may share the work that
+    /// depends on `t` alone.
+    fn velocities(&self, t: f64, points: [[f64; 2]; 4]) -> Option<[[f64; 2]; 4]> {
+        let mut out = [[0.0; 2]; 4];
+        for i in 0..4 {
+            out[i] = self.velocity(t, points[i][0], points[i][1])?;
+        }
+        Some(out)
+    }
 }
 
 /// Wraps a closure `|t, x, y| [vx, vy]` as a [`VelocityField`].
@@ -34,8 +44,9 @@ impl<F: Fn(f64, f64, f64) -> [f64; 2] + Sync> VelocityField for AnalyticFlow<F> 
 /// and after the last frame and where either frame's field is NaN/outside its grid.
 pub struct GriddedFlow {
     times: Vec<f64>,
-    vx: Vec<Grid>,
-    vy: Vec<Grid>,
+    /// Per frame its grid and (vx, vy) at each point (read together: one cell lookup).
+    specs: Vec<GridSpec>,
+    v: Vec<Vec<[f64; 2]>>,
 }
 
 /// Errors building a [`GriddedFlow`].
@@ -60,28 +71,49 @@ impl GriddedFlow {
         }
         Ok(GriddedFlow {
             times: frames.iter().map(|f| f.0).collect(),
-            vx: frames.iter().map(|f| Grid { spec: f.1.spec, data: f.1.vx.clone() }).collect(),
-            vy: frames.iter().map(|f| Grid { spec: f.1.spec, data: f.1.vy.clone() }).collect(),
+            specs: frames.iter().map(|f| f.1.spec).collect(),
+            v: frames.iter().map(|f| f.1.vx.iter().zip(&f.1.vy).map(|(a, b)| [*a, *b]).collect()).collect(),
         })
     }
 }
 
-impl VelocityField for GriddedFlow {
-    fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]> {
+impl GriddedFlow {
+    /// Frame k with times[k] ≤ t < times[k+1] (the last interval is closed) and the
+    /// fraction s of the way to frame k + 1; `None` outside the frames' times.
+    #[inline]
+    fn when(&self, t: f64) -> Option<(usize, f64)> {
         let n = self.times.len();
         if !(t >= self.times[0] && t <= self.times[n - 1]) {
             return None;
         }
-        // Frame k with times[k] ≤ t < times[k+1] (the last interval is closed).
         let k = self.times.partition_point(|&s| s <= t).saturating_sub(1).min(n - 2);
-        let s = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);
-        let at = |m: usize| Some([self.vx[m].at(x, y)?, self.vy[m].at(x, y)?]);
+        Some((k, (t - self.times[k]) / (self.times[k + 1] - self.times[k])))
+    }
+
+    /// The velocity at `p` a fraction `s` of the way from frame k to frame k + 1.
+    #[inline]
+    fn between(&self, (k, s): (usize, f64), p: [f64; 2]) -> Option<[f64; 2]> {
+        let at = |m: usize| self.specs[m].bilinear_pair(&self.v[m], p[0], p[1]);
         let a = at(k)?;
         if s == 0.0 {
             return Some(a);
         }
         let b = at(k + 1)?;
         Some([(1.0 - s) * a[0] + s * b[0], (1.0 - s) * a[1] + s * b[1]])
+    }
+}
+
+impl VelocityField for GriddedFlow {
+    fn velocity(&self, t: f64, x: f64, y: f64) -> Option<[f64; 2]> {
+        self.between(self.when(t)?, [x, y])
+    }
+    fn velocities(&self, t: f64, points: [[f64; 2]; 4]) -> Option<[[f64; 2]; 4]> {
+        let when = self.when(t)?;
+        let mut out = [[0.0; 2]; 4];
+        for i in 0..4 {
+            out[i] = self.between(when, points[i])?;
+        }
+        Some(out)
     }
 }
 
@@ -108,6 +140,50 @@ pub fn advect<V: VelocityField + ?Sized>(flow: &V, p: [f64; 2], t0: f64, duratio
         q = rk4(flow, t0 + n as f64 * h, q, h)?;
     }
     Some(q)
+}
+
+/// [`advect`] of four tracers in lock-step (the same steps and times), each the same to the bit
+/// as on its own; `None` as soon as one of them leaves the region where the field is defined.
+/// An RK4 step of one tracer is a chain of four dependent velocity lookups; the tracers'
+/// chains are independent, and interleaving them lets the processor overlap them (and the
+/// field look up what depends on the time once per stage, [`VelocityField::velocities`]).
+pub fn advect4<V: VelocityField + ?Sized>(
+    flow: &V,
+    ps: [[f64; 2]; 4],
+    t0: f64,
+    duration: f64,
+    dt: f64,
+) -> Option<[[f64; 2]; 4]> {
+    let steps = (duration.abs() / dt).ceil().max(1.0) as usize;
+    let h = duration / steps as f64;
+    let mut q = ps;
+    for n in 0..steps {
+        q = rk4_4(flow, t0 + n as f64 * h, q, h)?;
+    }
+    Some(q)
+}
+
+/// [`rk4`] of every tracer of `p`, stage by stage.
+fn rk4_4<V: VelocityField + ?Sized>(flow: &V, t: f64, p: [[f64; 2]; 4], h: f64) -> Option<[[f64; 2]; 4]> {
+    let k1: [[f64; 2]; 4] = flow.velocities(t, p)?;
+    let k2: [[f64; 2]; 4] = flow.velocities(
+        t + h / 2.0,
+        std::array::from_fn(|i| [p[i][0] + h / 2.0 * k1[i][0], p[i][1] + h / 2.0 * k1[i][1]]),
+    )?;
+    let k3: [[f64; 2]; 4] = flow.velocities(
+        t + h / 2.0,
+        std::array::from_fn(|i| [p[i][0] + h / 2.0 * k2[i][0], p[i][1] + h / 2.0 * k2[i][1]]),
+    )?;
+    let k4: [[f64; 2]; 4] =
+        flow.velocities(t + h, std::array::from_fn(|i| [p[i][0] + h * k3[i][0], p[i][1] + h * k3[i][1]]))?;
+    let mut out = [[0.0; 2]; 4];
+    for i in 0..4 {
+        out[i] = [
+            p[i][0] + h / 6.0 * (k1[i][0] + 2.0 * k2[i][0] + 2.0 * k3[i][0] + k4[i][0]),
+            p[i][1] + h / 6.0 * (k1[i][1] + 2.0 * k2[i][1] + 2.0 * k3[i][1] + k4[i][1]),
+        ];
+    }
+    Some(out)
 }
 
 /// FTLE parameters.
@@ -170,10 +246,9 @@ pub fn ftle<V: VelocityField + ?Sized>(
                 return f64::NAN;
             }
             let (x, y) = (seeds.x(k % seeds.nx), seeds.y(k / seeds.nx));
-            let go = |dx: f64, dy: f64| advect(flow, [x + dx, y + dy], params.t0, params.duration, params.dt);
-            let (Some(xp), Some(xm), Some(yp), Some(ym)) =
-                (go(delta, 0.0), go(-delta, 0.0), go(0.0, delta), go(0.0, -delta))
-            else {
+            // The four auxiliary tracers x0 ± δ·ê_x, x0 ± δ·ê_y (NaN when one is lost).
+            let start = [(delta, 0.0), (-delta, 0.0), (0.0, delta), (0.0, -delta)].map(|(dx, dy)| [x + dx, y + dy]);
+            let Some([xp, xm, yp, ym]) = advect4(flow, start, params.t0, params.duration, params.dt) else {
                 return f64::NAN;
             };
             // F columns: ∂φ/∂x0 and ∂φ/∂y0.
@@ -254,4 +329,52 @@ pub fn ftle_of_frames(frames: &[(f64, &Fields)], seed_stride: usize, dt: f64) ->
     let t0 = times[0];
     let params = FtleParams { t0, duration: times[times.len() - 1] - t0, dt, delta: Some(0.5 * s.spacing) };
     Ok(ftle(&flow, seeds, Some(&mask), &params, rate))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fields::{compute_fields, FieldParams};
+    use crate::{Rod, Snapshot};
+
+    fn bits(p: Option<[[f64; 2]; 4]>) -> Option<[[u64; 2]; 4]> {
+        p.map(|q| q.map(|v| v.map(f64::to_bits)))
+    }
+
+    /// `advect4` is `advect` of each tracer, to the bit, on an analytic flow and on gridded
+    /// fields (where tracers get lost at the colony's edge).
+    #[test]
+    fn tracers_in_lock_step_are_each_tracer_alone() {
+        let flow = AnalyticFlow(|t: f64, x: f64, y: f64| [(1.3 * y).sin() + 0.3 * x * t, (0.7 * x).cos() * y - 0.1]);
+        let start = [[0.1, 0.2], [-0.4, 0.9], [2.0, -1.0], [0.0, 0.0]];
+        for (t0, duration, dt) in [(0.0, 1.0, 0.01), (0.5, -0.7, 0.03), (1.0, 0.05, 0.1)] {
+            let one = start.map(|p| advect(&flow, p, t0, duration, dt).unwrap());
+            assert_eq!(bits(advect4(&flow, start, t0, duration, dt)), bits(Some(one)));
+        }
+        let frame = |t: f64| {
+            let rods = (0..60)
+                .map(|k| {
+                    let (x, y) = ((k % 10) as f64 * 0.3, (k / 10) as f64 * 0.12);
+                    Rod { vx: 0.2 * x, vy: 0.3 * y - 0.05 * x, ..Rod::new(x + t * 0.2 * x, y, 0.1 * k as f64, 0.5) }
+                })
+                .collect();
+            compute_fields(&Snapshot::new(rods, 0.1, t), &FieldParams::default()).unwrap()
+        };
+        let (f0, f1) = (frame(0.0), frame(0.5));
+        let flow = GriddedFlow::from_fields(&[(0.0, &f0), (0.5, &f1)]).unwrap();
+        let (mut kept, mut lost) = (0, 0);
+        for k in 0..200 {
+            let (x, y) = (-0.5 + 0.02 * k as f64, 0.05 + 0.003 * k as f64);
+            let start = [[x, y], [x + 0.05, y], [x, y + 0.05], [x - 0.05, y - 0.01]];
+            let one: Option<Vec<[f64; 2]>> = start.iter().map(|&p| advect(&flow, p, 0.0, 0.5, 0.01)).collect();
+            let want = one.map(|v| [v[0], v[1], v[2], v[3]]);
+            assert_eq!(bits(advect4(&flow, start, 0.0, 0.5, 0.01)), bits(want), "start {start:?}");
+            if want.is_some() {
+                kept += 1
+            } else {
+                lost += 1
+            }
+        }
+        assert!(kept > 20 && lost >= 10, "kept {kept}, lost {lost}");
+    }
 }

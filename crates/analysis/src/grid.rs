@@ -93,29 +93,45 @@ impl GridSpec {
     /// Bilinear interpolation of `data` (laid out on this grid) at `(x, y)`.
     /// Returns `None` outside the grid or when a corner value is not finite.
     pub fn bilinear(&self, data: &[f64], x: f64, y: f64) -> Option<f64> {
+        let (k, tx, ty) = self.cell(x, y)?;
+        let nx = self.nx;
+        let (v00, v10, v01, v11) = (data[k], data[k + 1], data[k + nx], data[k + nx + 1]);
+        let v = (1.0 - ty) * ((1.0 - tx) * v00 + tx * v10) + ty * ((1.0 - tx) * v01 + tx * v11);
+        v.is_finite().then_some(v)
+    }
+    /// [`GridSpec::bilinear`] of two fields stored as pairs (e.g. the velocity), each component
+    /// the same to the bit as on its own; `None` when either would be.
+    #[inline]
+    pub fn bilinear_pair(&self, data: &[[f64; 2]], x: f64, y: f64) -> Option<[f64; 2]> {
+        let (k, tx, ty) = self.cell(x, y)?;
+        let nx = self.nx;
+        let (v00, v10, v01, v11) = (data[k], data[k + 1], data[k + nx], data[k + nx + 1]);
+        let c = |n: usize| (1.0 - ty) * ((1.0 - tx) * v00[n] + tx * v10[n]) + ty * ((1.0 - tx) * v01[n] + tx * v11[n]);
+        let v = [c(0), c(1)];
+        (v[0].is_finite() && v[1].is_finite()).then_some(v)
+    }
+    /// The cell of `(x, y)`: flat index of its lower-left point and the fractions (tx, ty)
+    /// across it; `None` outside the grid (the last row and column belong to the cells
+    /// below and left of them).
+    #[inline]
+    fn cell(&self, x: f64, y: f64) -> Option<(usize, f64, f64)> {
         let fx = (x - self.origin[0]) / self.spacing;
         let fy = (y - self.origin[1]) / self.spacing;
         if !(fx >= 0.0 && fy >= 0.0) || self.nx < 2 || self.ny < 2 {
             return None;
         }
-        let (mut i, mut j) = (fx.floor() as usize, fy.floor() as usize);
-        // The last row/column belongs to the cell below it.
+        // fx, fy ≥ 0: truncation is the floor (and saturates like it).
+        let (mut i, mut j) = (fx as usize, fy as usize);
         if i == self.nx - 1 && fx <= (self.nx - 1) as f64 {
             i -= 1;
         }
         if j == self.ny - 1 && fy <= (self.ny - 1) as f64 {
             j -= 1;
         }
-        if i + 1 >= self.nx || j + 1 >= self.ny {
+        if i >= self.nx - 1 || j >= self.ny - 1 {
             return None;
         }
-        let (tx, ty) = (fx - i as f64, fy - j as f64);
-        let v00 = data[self.index(i, j)];
-        let v10 = data[self.index(i + 1, j)];
-        let v01 = data[self.index(i, j + 1)];
-        let v11 = data[self.index(i + 1, j + 1)];
-        let v = (1.0 - ty) * ((1.0 - tx) * v00 + tx * v10) + ty * ((1.0 - tx) * v01 + tx * v11);
-        v.is_finite().then_some(v)
+        Some((self.index(i, j), fx - i as f64, fy - j as f64))
     }
 }
 
@@ -214,6 +230,32 @@ mod tests {
         assert_eq!(g.at(0.0, 4.01), None);
         g.data[0] = f64::NAN;
         assert_eq!(g.at(-0.9, 2.1), None);
+    }
+
+    #[test]
+    fn bilinear_pair_is_two_bilinears_to_the_bit() {
+        let spec = GridSpec { origin: [-0.3, 1.1], spacing: 0.07, nx: 9, ny: 6 };
+        let a: Vec<f64> = (0..spec.len()).map(|k| ((k * 37 % 11) as f64).sin() * 1.3).collect();
+        let mut b: Vec<f64> = (0..spec.len()).map(|k| ((k * 13 % 7) as f64).cos() - 0.2).collect();
+        b[20] = f64::NAN;
+        let pairs: Vec<[f64; 2]> = a.iter().zip(&b).map(|(x, y)| [*x, *y]).collect();
+        let mut checked = [0usize; 2];
+        for n in 0..4000 {
+            // points inside, on the edges and last row/column, and outside
+            let x = -0.35 + 0.65 * ((n * 7919 % 4001) as f64 / 4000.0);
+            let y = 1.05 + 0.45 * ((n * 104_729 % 3989) as f64 / 3988.0);
+            let want = match (spec.bilinear(&a, x, y), spec.bilinear(&b, x, y)) {
+                (Some(u), Some(v)) => Some([u.to_bits(), v.to_bits()]),
+                _ => None,
+            };
+            let got = spec.bilinear_pair(&pairs, x, y).map(|v| v.map(f64::to_bits));
+            assert_eq!(got, want, "at ({x}, {y})");
+            checked[want.is_some() as usize] += 1;
+        }
+        assert!(checked[0] > 100 && checked[1] > 1000, "{checked:?}");
+        for (x, y) in [(spec.x(8), spec.y(5)), (spec.x(8), 1.2), (0.0, spec.y(5))] {
+            assert_eq!(spec.bilinear_pair(&pairs, x, y).map(|v| v[0]), spec.bilinear(&a, x, y));
+        }
     }
 
     #[test]
