@@ -65,10 +65,9 @@ pub fn for_each_pair_within(
         let (pi, (cx, cy)) = (points[i], grid.cell_of(points[i]));
         for gy in cy.saturating_sub(1)..=cy.saturating_add(1).min(grid.ny - 1) {
             for gx in cx.saturating_sub(1)..=cx.saturating_add(1).min(grid.nx - 1) {
-                for &j in grid.members(gx, gy) {
-                    if (j as usize) <= i {
-                        continue;
-                    }
+                // Members are ascending: skip those ≤ i at once.
+                let cell = grid.members(gx, gy);
+                for &j in &cell[cell.partition_point(|&j| (j as usize) <= i)..] {
                     let pj = points[j as usize];
                     let d2 = (pi.0 - pj.0).powi(2) + (pi.1 - pj.1).powi(2);
                     if d2 < r2 {

@@ -125,7 +125,9 @@ pub fn orientational_order(snap: &Snapshot, p: &OrderParams) -> Result<OrderResu
     let inv_w = 1.0 / p.bin_width;
     if centres.len() >= 2 {
         for_each_pair_within(&centres, p.r_max, |i, j, d2| {
-            let k = ((d2.sqrt() * inv_w) as usize).min(nb - 1);
+            // r·inv_w ≥ 0: through i64 (one instruction) it is the same bin as through usize,
+            // values beyond either range ending in the last bin alike.
+            let k = ((d2.sqrt() * inv_w) as i64 as usize).min(nb - 1);
             let (a, b) = (cs[i as usize], cs[j as usize]);
             let c2 = a.0 * b.0 + a.1 * b.1;
             sum_p2[k] += 0.25 + 0.75 * c2;
