@@ -28,7 +28,7 @@ use colony_geometry::{distance_point_segment, Vec2};
 pub(super) const GROUP: usize = 64;
 
 /// Rows per band.
-const BAND: usize = 16;
+const BAND: usize = 32;
 
 /// The raster of one frame: point (i, j) at (x0 + i·h, y0 + j·h), distances exact below `cap`.
 pub(super) struct Raster {
@@ -63,6 +63,10 @@ struct Colours {
 struct Band {
     /// (point, rod, d) as the rods give them.
     found: Vec<(u32, u32, f32)>,
+    /// Distances along one row of one rod's box.
+    row: Vec<f32>,
+    /// x of each column, x0 + i·h.
+    xs: Vec<f64>,
     /// Entries of point p: `rod[start[p]..start[p + 1]]`, `d[…]`.
     start: Vec<u32>,
     rod: Vec<u32>,
@@ -138,7 +142,7 @@ impl Raster {
         // Factors of w added to A_B and A_Y per labelling, for the colours of the last point.
         let (mut fb, mut fy) = (vec![0.0f64; members], vec![0.0f64; members]);
         let mut last: Option<Colours> = None;
-        let mut band = Band::default();
+        let mut band = Band { xs: (0..nx).map(|i| self.x0 + i as f64 * h).collect(), ..Band::default() };
         for (bi, rods) in by_band.iter().enumerate() {
             let (ja, jb) = (bi * BAND, ((bi + 1) * BAND).min(ny));
             let (ra, rb) = (ja.saturating_sub(1), (jb + 1).min(ny));
@@ -233,15 +237,24 @@ impl Raster {
         let (nx, h) = (self.nx, self.h);
         let cap32 = self.cap as f32;
         let points = (rb - ra) * nx;
+        let xs = &band.xs;
         band.found.clear();
         for &r in rods {
             let (bx, (a, b)) = (&boxes[r as usize], bbs[r as usize]);
             for j in bx.j_lo.max(ra)..=bx.j_hi.min(rb - 1) {
                 let y = self.y0 + j as f64 * h;
                 let (lo, hi) = self.columns(a, b, bx, j);
+                if lo > hi {
+                    continue;
+                }
                 let row = (j - ra) * nx;
-                for i in lo..=hi {
-                    let d = distance_point_segment([self.x0 + i as f64 * h, y], a, b) as f32;
+                // The row's distances first (a loop the compiler can vectorise), then the entries.
+                band.row.clear();
+                band.row.resize(hi + 1 - lo, 0.0);
+                for (d, &x) in band.row.iter_mut().zip(&xs[lo..=hi]) {
+                    *d = distance_point_segment([x, y], a, b) as f32;
+                }
+                for (i, &d) in (lo..=hi).zip(&band.row) {
                     if d < cap32 {
                         band.found.push(((row + i) as u32, r, d));
                     }
