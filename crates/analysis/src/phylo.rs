@@ -30,6 +30,35 @@ pub struct Phylo {
     root: Vec<u32>,
     /// levels[k][i] = min of tour[i .. i + 2^k], as (depth << 32 | node).
     levels: Vec<Vec<u64>>,
+    /// Each node's path from its root, one bit per division from the top bit down (0: the
+    /// first child, 1: the second), when every node has at most two children and no node is
+    /// deeper than [`MAX_PATH_DEPTH`] (a division tree); empty otherwise.
+    path: Vec<u64>,
+}
+
+/// Deepest node a [`PathKey`] describes.
+pub const MAX_PATH_DEPTH: u32 = 63;
+
+/// What τ needs of a node of a division tree: its root, depth and path from the root
+/// ([`Phylo::path_key`]). The depth of the common ancestor of two nodes is the length of the
+/// common beginning of their paths, so τ costs two keys and no table lookup.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PathKey {
+    path: u64,
+    depth: u32,
+    root: u32,
+}
+
+impl PathKey {
+    /// τ between the two nodes, as [`Phylo::tau`]; `None` across different founders.
+    #[inline]
+    pub fn tau(self, other: PathKey) -> Option<u32> {
+        if self.root != other.root {
+            return None;
+        }
+        let common = (self.path ^ other.path).leading_zeros().min(self.depth).min(other.depth);
+        Some(self.depth + other.depth - 2 * common)
+    }
 }
 
 impl Phylo {
@@ -91,7 +120,27 @@ impl Phylo {
             levels.push(next);
             width *= 2;
         }
-        Phylo { first, depth, root, levels }
+        // Paths, parents before children (the tour visits them in that order).
+        let binary = (0..n).all(|v| start[v + 1] - start[v] <= 2) && depth.iter().all(|&d| d <= MAX_PATH_DEPTH);
+        let mut path = Vec::new();
+        if binary {
+            path = vec![0u64; n];
+            let mut order: Vec<usize> = (0..n).collect();
+            order.sort_by_key(|&k| first[k]);
+            for v in order {
+                for (q, &c) in kids[start[v]..start[v + 1]].iter().enumerate() {
+                    path[c as usize] = path[v] | ((q as u64) << (63 - depth[v]));
+                }
+            }
+        }
+        Phylo { first, depth, root, levels, path }
+    }
+
+    /// The [`PathKey`] of node `v`; `None` when the lineage is not a division tree (a node
+    /// with more than two children, or deeper than [`MAX_PATH_DEPTH`]).
+    pub fn path_key(&self, v: usize) -> Option<PathKey> {
+        let path = *self.path.get(v)?;
+        Some(PathKey { path, depth: self.depth[v], root: self.root[v] })
     }
 
     /// Number of nodes.
@@ -230,9 +279,16 @@ pub fn tau_map(snap: &Snapshot, lin: &Lineage, ph: &Phylo, p: &TauParams) -> Res
     let (mut sum, mut cnt, mut unrel) = (vec![0u64; n], vec![0u32; n], vec![0u32; n]);
     if n >= 2 {
         let centres: Vec<(f64, f64)> = snap.rods.iter().map(|r| (r.x, r.y)).collect();
+        // Each rod's path key once (a division tree), else the table lookup per pair: the
+        // same integers either way.
+        let keys: Option<Vec<PathKey>> = nodes.iter().map(|&v| ph.path_key(v)).collect();
+        let tau = |i: usize, j: usize| match &keys {
+            Some(k) => k[i].tau(k[j]),
+            None => ph.tau(nodes[i], nodes[j]),
+        };
         for_each_pair_within(&centres, r_cut, |i, j, _| {
             let (i, j) = (i as usize, j as usize);
-            match ph.tau(nodes[i], nodes[j]) {
+            match tau(i, j) {
                 Some(t) => {
                     sum[i] += t as u64;
                     sum[j] += t as u64;
@@ -302,4 +358,61 @@ pub fn write_tau_time_csv<W: Write>(rows: &[TauSummary], mut w: W) -> std::io::R
         writeln!(w, "{},{},{},{},{},{}", s.time, s.n_cells, s.n_defined, opt(s.tau_mean), opt(s.tau_sd), s.r_cut)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::alleles::splitmix64;
+    use crate::lineage::{LineageRecord, MissingParents};
+
+    fn lineage(parents: &[Option<u64>]) -> Lineage {
+        let recs = parents.iter().enumerate().map(|(i, &p)| LineageRecord::new(i as u64, p)).collect();
+        Lineage::from_records(recs, MissingParents::Error, "test", None).unwrap()
+    }
+
+    /// Path keys give the τ of the Euler-tour table for every pair of a random division
+    /// forest (three founders, divisions of random cells).
+    #[test]
+    fn path_keys_agree_with_the_table_on_a_division_forest() {
+        let mut parents: Vec<Option<u64>> = vec![None, None, None];
+        let mut alive: Vec<u64> = vec![0, 1, 2];
+        let mut x = 7u64;
+        for _ in 0..120 {
+            x = splitmix64(x);
+            let k = (x % alive.len() as u64) as usize;
+            let mother = alive.swap_remove(k);
+            for _ in 0..2 {
+                alive.push(parents.len() as u64);
+                parents.push(Some(mother));
+            }
+        }
+        let lin = lineage(&parents);
+        let ph = Phylo::new(&lin);
+        let mut unrelated = 0;
+        for a in 0..lin.len() {
+            for b in 0..lin.len() {
+                let (ka, kb) = (ph.path_key(a).unwrap(), ph.path_key(b).unwrap());
+                assert_eq!(ka.tau(kb), ph.tau(a, b), "nodes {a} and {b}");
+                unrelated += ph.tau(a, b).is_none() as usize;
+            }
+        }
+        assert!(unrelated > 0);
+    }
+
+    #[test]
+    fn no_path_keys_beyond_a_division_tree() {
+        // three children of one node
+        let ph = Phylo::new(&lineage(&[None, Some(0), Some(0), Some(0)]));
+        assert_eq!(ph.path_key(1), None);
+        // a chain deeper than MAX_PATH_DEPTH
+        let chain: Vec<Option<u64>> = (0..70u64).map(|k| k.checked_sub(1)).collect();
+        let ph = Phylo::new(&lineage(&chain));
+        assert_eq!(ph.path_key(0), None);
+        assert_eq!(ph.tau(0, 69), Some(69));
+        let chain: Vec<Option<u64>> = (0..=MAX_PATH_DEPTH as u64).map(|k| k.checked_sub(1)).collect();
+        let ph = Phylo::new(&lineage(&chain));
+        let (a, b) = (ph.path_key(0).unwrap(), ph.path_key(MAX_PATH_DEPTH as usize).unwrap());
+        assert_eq!(a.tau(b), Some(MAX_PATH_DEPTH));
+    }
 }
