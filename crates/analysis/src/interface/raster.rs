@@ -6,11 +6,13 @@
 //!
 //! 1. every rod whose box (the backbone's bounding box grown by `cap`, in whole grid
 //!    points: the box a single labelling scans) reaches the band gives an entry
-//!    (point, rod, d) for each point of its box with d = |point − backbone| (as f32) < cap;
-//!    a rod further than cap never lowers d_B or d_Y below their start value cap, so a
-//!    labelling's d_B at a point is the least d of its entries with a blue rod (cap if none);
-//! 2. per point, the least d over all entries is min(d_B, d_Y) for every labelling, and the
-//!    rods at that distance give each labelling's colour at the point (blue, yellow or a tie);
+//!    (point, rod, d) for each point of its box with d = |point − backbone| (as f32) below
+//!    [`Raster::reach`] (< cap); a labelling's d_B at a point is the least d of its entries
+//!    with a blue rod (cap if none) wherever d_B matters, which is within reach;
+//! 2. per point, the least d over all entries is min(d_B, d_Y) for every labelling (where it
+//!    is within reach; beyond, the point is outside the colony with coverage 0 either way),
+//!    and the rods at that distance give each labelling's colour at the point (blue, yellow
+//!    or a tie);
 //! 3. coverage weights, the sums A_B and A_Y and the marching squares run over the points
 //!    and squares in the same row-major order as for one labelling, each labelling with its
 //!    own sums; a square adds to C_BY only when its corners differ in colour (otherwise the
@@ -77,23 +79,59 @@ struct Band {
 }
 
 impl Raster {
-    /// The boxes of [`super::contact_line`]'s scan, one per backbone.
+    /// How far from a backbone a distance can matter: a point further than radius + h/2
+    /// from every rod has coverage 0 and is outside the colony, and on a square with corners
+    /// of both colours every corner is within h√2 of a corner of the other colour, which lies
+    /// inside a rod of that colour, so its d_B and d_Y are below radius + h√2. Entries stop at
+    /// radius + 1.5h (below cap = radius + 3h; the margin 0.09h is far above any rounding).
+    fn reach(&self) -> f64 {
+        debug_assert!(self.radius + 1.5 * self.h < self.cap);
+        self.radius + 1.5 * self.h
+    }
+
+    /// The boxes of [`super::contact_line`]'s scan (the backbone's bounding box grown by cap),
+    /// one per backbone, cut to the points within [`Raster::reach`] of the bounding box
+    /// (and a grid step more).
     fn boxes(&self, bbs: &[(Vec2, Vec2)]) -> Vec<RodBox> {
-        let (x0, y0, h, cap) = (self.x0, self.y0, self.h, self.cap);
+        let (x0, y0, h, cap, reach) = (self.x0, self.y0, self.h, self.cap, self.reach());
+        let lo = |v: f64, o: f64, cap_lo: usize| {
+            let k = ((v - reach - o) / h).floor() - 1.0;
+            if k > cap_lo as f64 {
+                k as usize
+            } else {
+                cap_lo
+            }
+        };
+        let hi = |v: f64, o: f64, cap_hi: usize| {
+            let k = ((v + reach - o) / h).ceil() + 1.0;
+            if k < cap_hi as f64 {
+                k.max(0.0) as usize
+            } else {
+                cap_hi
+            }
+        };
         bbs.iter()
-            .map(|&(a, b)| RodBox {
-                i_lo: ((a[0].min(b[0]) - cap - x0) / h).floor().max(0.0) as usize,
-                i_hi: (((a[0].max(b[0]) + cap - x0) / h).ceil() as usize).min(self.nx - 1),
-                j_lo: ((a[1].min(b[1]) - cap - y0) / h).floor().max(0.0) as usize,
-                j_hi: (((a[1].max(b[1]) + cap - y0) / h).ceil() as usize).min(self.ny - 1),
+            .map(|&(a, b)| {
+                let (xa, xb, ya, yb) = (a[0].min(b[0]), a[0].max(b[0]), a[1].min(b[1]), a[1].max(b[1]));
+                let i_lo = ((xa - cap - x0) / h).floor().max(0.0) as usize;
+                let i_hi = (((xb + cap - x0) / h).ceil() as usize).min(self.nx - 1);
+                let j_lo = ((ya - cap - y0) / h).floor().max(0.0) as usize;
+                let j_hi = (((yb + cap - y0) / h).ceil() as usize).min(self.ny - 1);
+                RodBox {
+                    i_lo: lo(xa, x0, i_lo),
+                    i_hi: hi(xb, x0, i_hi),
+                    j_lo: lo(ya, y0, j_lo),
+                    j_hi: hi(yb, y0, j_hi),
+                }
             })
             .collect()
     }
 
-    /// The points of row `j` in the box of backbone (a, b) that can be closer than cap to
-    /// it: the box's columns, narrowed to the strip within cap of the backbone's line (a
-    /// point outside it is further than cap from the segment) widened by a grid step on each
-    /// side, far more than any rounding. The distance test decides for the points kept.
+    /// The points of row `j` in the box of backbone (a, b) that can be closer than
+    /// [`Raster::reach`] to it: the box's columns, narrowed to the strip within reach of the
+    /// backbone's line (a point outside it is further from the segment) widened by two grid
+    /// steps on each side, far more than any rounding. The distance test decides for the
+    /// points kept.
     fn columns(&self, a: Vec2, b: Vec2, bx: &RodBox, j: usize) -> (usize, usize) {
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len = dx.hypot(dy);
@@ -101,10 +139,10 @@ impl Raster {
         if !(len > 0.0 && dy.abs() > 0.125 * len) {
             return (bx.i_lo, bx.i_hi);
         }
-        // |(x − a_x)·dy − (y − a_y)·dx| / len < cap
+        // |(x − a_x)·dy − (y − a_y)·dx| / len < reach
         let y = self.y0 + j as f64 * self.h;
         let mid = a[0] + (y - a[1]) * dx / dy;
-        let half = self.cap * len / dy.abs() + 2.0 * self.h;
+        let half = self.reach() * len / dy.abs() + 2.0 * self.h;
         let lo = ((mid - half - self.x0) / self.h).floor();
         let hi = ((mid + half - self.x0) / self.h).ceil();
         let lo = if lo > bx.i_lo as f64 { lo as usize } else { bx.i_lo };
@@ -235,7 +273,7 @@ impl Raster {
         rb: usize,
     ) {
         let (nx, h) = (self.nx, self.h);
-        let cap32 = self.cap as f32;
+        let (cap32, reach32) = (self.cap as f32, self.reach() as f32);
         let points = (rb - ra) * nx;
         let xs = &band.xs;
         band.found.clear();
@@ -255,7 +293,7 @@ impl Raster {
                     *d = distance_point_segment([x, y], a, b) as f32;
                 }
                 for (i, &d) in (lo..=hi).zip(&band.row) {
-                    if d < cap32 {
+                    if d < reach32 {
                         band.found.push(((row + i) as u32, r, d));
                     }
                 }
