@@ -150,29 +150,28 @@ pub fn contact_lines(snap: &Snapshot, labellings: &[&[u32]], spacing: f64) -> Re
 pub(crate) fn square_length(phi: [f64; 4]) -> f64 {
     let neg = phi.map(|v| v < 0.0);
     let corner = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
-    // Crossing point on edge e (corner e → corner e+1), if its ends differ in sign.
-    let cross = |e: usize| -> Option<(f64, f64)> {
+    // Crossing point on edge e (corner e → corner e+1); its ends differ in sign.
+    let cross = |e: usize| -> (f64, f64) {
         let (a, b) = (e, (e + 1) % 4);
-        (neg[a] != neg[b]).then(|| {
-            let t = phi[a] / (phi[a] - phi[b]);
-            let (pa, pb) = (corner[a], corner[b]);
-            (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1))
-        })
+        let t = phi[a] / (phi[a] - phi[b]);
+        let (pa, pb) = (corner[a], corner[b]);
+        (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1))
     };
-    let pts: [Option<(f64, f64)>; 4] = [cross(0), cross(1), cross(2), cross(3)];
     let dist = |p: (f64, f64), q: (f64, f64)| ((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt();
-    let (mut found, mut n) = ([(0.0, 0.0); 4], 0);
-    for p in pts.iter().flatten() {
-        found[n] = *p;
-        n += 1;
-    }
-    match n {
-        2 => dist(found[0], found[1]),
+    // Bit e: edge e is crossed (neg[e] ≠ neg[e + 1 mod 4]).
+    let mask = neg.iter().enumerate().fold(0u32, |m, (e, &n)| m | ((n as u32) << e));
+    let crossed = mask ^ ((mask >> 1) | ((mask & 1) << 3));
+    match crossed.count_ones() {
+        2 => {
+            let first = crossed.trailing_zeros() as usize;
+            let second = (crossed & (crossed - 1)).trailing_zeros() as usize;
+            dist(cross(first), cross(second))
+        }
         4 => {
             // Saddle: corners 0 and 2 share a sign. If the centre has that sign too,
             // 0 and 2 are joined and the lines cut off corners 1 and 3.
             let centre_neg = phi.iter().sum::<f64>() < 0.0;
-            let (p0, p1, p2, p3) = (found[0], found[1], found[2], found[3]);
+            let (p0, p1, p2, p3) = (cross(0), cross(1), cross(2), cross(3));
             if centre_neg == neg[0] {
                 dist(p0, p1) + dist(p2, p3)
             } else {

@@ -44,12 +44,16 @@ pub(super) struct Raster {
     pub radius: f64,
 }
 
-/// Grid-point box of a rod, inclusive (empty when lo > hi).
+/// Grid-point box of a rod, inclusive (empty when lo > hi), and the strip of its rows
+/// ([`Raster::columns`]).
 struct RodBox {
     i_lo: usize,
     i_hi: usize,
     j_lo: usize,
     j_hi: usize,
+    /// A point (x, y) of the backbone's line, dx/dy along it, and the strip's half width
+    /// along x; `None`: the whole box (a backbone near the x axis, or a point).
+    strip: Option<(Vec2, f64, f64)>,
 }
 
 /// Colours of one point for every labelling of a group: bit m of `blue` (`yellow`) is set
@@ -117,32 +121,32 @@ impl Raster {
                 let i_hi = (((xb + cap - x0) / h).ceil() as usize).min(self.nx - 1);
                 let j_lo = ((ya - cap - y0) / h).floor().max(0.0) as usize;
                 let j_hi = (((yb + cap - y0) / h).ceil() as usize).min(self.ny - 1);
+                // |(x − a_x)·dy − (y − a_y)·dx| / len < reach, for |sin| above 1/8 (below, the
+                // strip is nearly as long as the box).
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let len = (dx * dx + dy * dy).sqrt();
+                let strip =
+                    (len > 0.0 && dy.abs() > 0.125 * len).then(|| (a, dx / dy, reach * len / dy.abs() + 2.0 * h));
                 RodBox {
                     i_lo: lo(xa, x0, i_lo),
                     i_hi: hi(xb, x0, i_hi),
                     j_lo: lo(ya, y0, j_lo),
                     j_hi: hi(yb, y0, j_hi),
+                    strip,
                 }
             })
             .collect()
     }
 
-    /// The points of row `j` in the box of backbone (a, b) that can be closer than
-    /// [`Raster::reach`] to it: the box's columns, narrowed to the strip within reach of the
-    /// backbone's line (a point outside it is further from the segment) widened by two grid
-    /// steps on each side, far more than any rounding. The distance test decides for the
-    /// points kept.
-    fn columns(&self, a: Vec2, b: Vec2, bx: &RodBox, j: usize) -> (usize, usize) {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let len = dx.hypot(dy);
-        // Below |sin| = 1/8 the strip is nearly as long as the box: keep the box.
-        if !(len > 0.0 && dy.abs() > 0.125 * len) {
+    /// The points of row `j` in a rod's box that can be closer than [`Raster::reach`] to its
+    /// backbone: the box's columns, narrowed to the strip within reach of the backbone's line
+    /// (a point outside it is further from the segment) widened by two grid steps on each
+    /// side, far more than any rounding. The distance test decides for the points kept.
+    fn columns(&self, bx: &RodBox, j: usize) -> (usize, usize) {
+        let Some((a, slope, half)) = bx.strip else {
             return (bx.i_lo, bx.i_hi);
-        }
-        // |(x − a_x)·dy − (y − a_y)·dx| / len < reach
-        let y = self.y0 + j as f64 * self.h;
-        let mid = a[0] + (y - a[1]) * dx / dy;
-        let half = self.reach() * len / dy.abs() + 2.0 * self.h;
+        };
+        let mid = a[0] + (self.y0 + j as f64 * self.h - a[1]) * slope;
         let lo = ((mid - half - self.x0) / self.h).floor();
         let hi = ((mid + half - self.x0) / self.h).ceil();
         let lo = if lo > bx.i_lo as f64 { lo as usize } else { bx.i_lo };
@@ -176,9 +180,10 @@ impl Raster {
         }
         let cap32 = self.cap as f32;
         let r32 = self.radius as f32;
-        let (mut nb, mut ny_pts, mut length) = (vec![0.0f64; members], vec![0.0f64; members], vec![0.0f64; members]);
+        // Per labelling (A_B, A_Y) point sums and C_BY.
+        let (mut areas, mut length) = (vec![[0.0f64; 2]; members], vec![0.0f64; members]);
         // Factors of w added to A_B and A_Y per labelling, for the colours of the last point.
-        let (mut fb, mut fy) = (vec![0.0f64; members], vec![0.0f64; members]);
+        let mut factors = vec![[0.0f64; 2]; members];
         let mut last: Option<Colours> = None;
         let mut band = Band { xs: (0..nx).map(|i| self.x0 + i as f64 * h).collect(), ..Band::default() };
         for (bi, rods) in by_band.iter().enumerate() {
@@ -216,20 +221,20 @@ impl Raster {
                     if last != Some(c) {
                         for m in 0..members {
                             let (b, y) = ((c.blue >> m) & 1 == 1, (c.yellow >> m) & 1 == 1);
-                            (fb[m], fy[m]) = if b {
-                                (1.0, 0.0)
+                            factors[m] = if b {
+                                [1.0, 0.0]
                             } else if y {
-                                (0.0, 1.0)
+                                [0.0, 1.0]
                             } else {
-                                (0.5, 0.5)
+                                [0.5, 0.5]
                             };
                         }
                         last = Some(c);
                     }
                     // w·1 = w, w·½ = ½w, and adding w·0 = +0 leaves the (non-negative) sum as it is.
-                    for m in 0..members {
-                        nb[m] += w * fb[m];
-                        ny_pts[m] += w * fy[m];
+                    for (a, f) in areas.iter_mut().zip(&factors) {
+                        a[0] += w * f[0];
+                        a[1] += w * f[1];
                     }
                 }
             }
@@ -257,7 +262,7 @@ impl Raster {
             }
         }
         (0..members)
-            .map(|m| Contact { c_by: length[m], a_b: nb[m] * h * h, a_y: ny_pts[m] * h * h, spacing: h })
+            .map(|m| Contact { c_by: length[m], a_b: areas[m][0] * h * h, a_y: areas[m][1] * h * h, spacing: h })
             .collect()
     }
 
@@ -281,7 +286,7 @@ impl Raster {
             let (bx, (a, b)) = (&boxes[r as usize], bbs[r as usize]);
             for j in bx.j_lo.max(ra)..=bx.j_hi.min(rb - 1) {
                 let y = self.y0 + j as f64 * h;
-                let (lo, hi) = self.columns(a, b, bx, j);
+                let (lo, hi) = self.columns(bx, j);
                 if lo > hi {
                     continue;
                 }

@@ -261,6 +261,23 @@ mod tests {
     }
 
     #[test]
+    fn square_length_is_the_reference_to_the_bit() {
+        let mut g = Rng(11);
+        let mut saddles = 0;
+        for k in 0..200_000 {
+            let phi: [f64; 4] = std::array::from_fn(|_| match k % 5 {
+                0 => (g.unit() - 0.5) * 0.2,
+                1 => [0.0, -0.01, 0.01, 0.03][(g.unit() * 4.0) as usize],
+                _ => ((g.unit() - 0.5) * 1e3).round() * 1e-4,
+            });
+            let (got, want) = (crate::interface::square_length(phi), super::square_length(phi));
+            assert_eq!(got.to_bits(), want.to_bits(), "phi {phi:?}");
+            saddles += (phi[0] < 0.0 && phi[2] < 0.0 && phi[1] >= 0.0 && phi[3] >= 0.0) as usize;
+        }
+        assert!(saddles > 1000, "{saddles} saddles");
+    }
+
+    #[test]
     fn more_labellings_than_one_group() {
         let s = random_colony(7, 60, 0.7);
         check(&s, &labellings(&s, 8, 70), 0.02);
