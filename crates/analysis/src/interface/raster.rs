@@ -184,6 +184,7 @@ impl Raster {
         let (mut areas, mut length) = (vec![[0.0f64; 2]; members], vec![0.0f64; members]);
         // Factors of w added to A_B and A_Y per labelling, for the colours of the last point.
         let mut factors = vec![[0.0f64; 2]; members];
+        let mut right: Vec<(usize, f64, f64)> = vec![(usize::MAX, 0.0, 0.0); members];
         let mut last: Option<Colours> = None;
         let mut band = Band { xs: (0..nx).map(|i| self.x0 + i as f64 * h).collect(), ..Band::default() };
         for (bi, rods) in by_band.iter().enumerate() {
@@ -239,7 +240,15 @@ impl Raster {
                 }
             }
             // Marching squares with lower-left corner in rows ja..jb (below the last row).
+            let phi_at = |p: usize, m: usize| {
+                let (db, dy) = band.distances(p, &yellow, m, cap32);
+                (db - dy) as f64
+            };
             for j in ja..jb.min(ny - 1) {
+                // Per labelling, φ at the right corners (p0 + 1, p0 + nx + 1) of the last
+                // square it crossed in this row, with p0 + 1: the left corners of the next
+                // square when that is the neighbour.
+                right.fill((usize::MAX, 0.0, 0.0));
                 for i in 0..nx - 1 {
                     let p0 = (j - ra) * nx + i;
                     let corners = [p0, p0 + 1, p0 + nx + 1, p0 + nx];
@@ -252,10 +261,12 @@ impl Raster {
                     while mixed != 0 {
                         let m = mixed.trailing_zeros() as usize;
                         mixed &= mixed - 1;
-                        let phi = corners.map(|p| {
-                            let (db, dy) = band.distances(p, &yellow, m, cap32);
-                            (db - dy) as f64
-                        });
+                        let (left0, left3) = match right[m] {
+                            (next, a, b) if next == p0 => (a, b),
+                            _ => (phi_at(p0, m), phi_at(p0 + nx, m)),
+                        };
+                        let phi = [left0, phi_at(p0 + 1, m), phi_at(p0 + nx + 1, m), left3];
+                        right[m] = (p0 + 1, phi[1], phi[2]);
                         length[m] += square_length(phi) * h;
                     }
                 }
