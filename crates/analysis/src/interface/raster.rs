@@ -67,15 +67,15 @@ struct Colours {
 /// One band's entries and what follows from them, reused from band to band.
 #[derive(Default)]
 struct Band {
-    /// (point, rod, d) as the rods give them.
-    found: Vec<(u32, u32, f32)>,
+    /// (point, d, the rod's yellow bits) as the rods give them.
+    found: Vec<(u32, f32, u64)>,
     /// Distances along one row of one rod's box.
     row: Vec<f32>,
     /// x of each column, x0 + i·h.
     xs: Vec<f64>,
-    /// Entries of point p: `rod[start[p]..start[p + 1]]`, `d[…]`.
+    /// Entries of point p: `yellow[start[p]..start[p + 1]]` (its rod's yellow bits), `d[…]`.
     start: Vec<u32>,
-    rod: Vec<u32>,
+    yellow: Vec<u64>,
     d: Vec<f32>,
     /// min(d_B, d_Y) (the same for every labelling) and the colours of each point.
     nearest: Vec<f32>,
@@ -241,7 +241,7 @@ impl Raster {
             }
             // Marching squares with lower-left corner in rows ja..jb (below the last row).
             let phi_at = |p: usize, m: usize| {
-                let (db, dy) = band.distances(p, &yellow, m, cap32);
+                let (db, dy) = band.distances(p, m, cap32);
                 (db - dy) as f64
             };
             for j in ja..jb.min(ny - 1) {
@@ -294,7 +294,7 @@ impl Raster {
         let xs = &band.xs;
         band.found.clear();
         for &r in rods {
-            let (bx, (a, b)) = (&boxes[r as usize], bbs[r as usize]);
+            let (bx, (a, b), ybits) = (&boxes[r as usize], bbs[r as usize], yellow[r as usize]);
             for j in bx.j_lo.max(ra)..=bx.j_hi.min(rb - 1) {
                 let y = self.y0 + j as f64 * h;
                 let (lo, hi) = self.columns(bx, j);
@@ -310,7 +310,7 @@ impl Raster {
                 }
                 for (i, &d) in (lo..=hi).zip(&band.row) {
                     if d < reach32 {
-                        band.found.push(((row + i) as u32, r, d));
+                        band.found.push(((row + i) as u32, d, ybits));
                     }
                 }
             }
@@ -324,7 +324,7 @@ impl Raster {
         for p in 0..points {
             band.start[p + 1] += band.start[p];
         }
-        band.rod.resize(band.found.len(), 0);
+        band.yellow.resize(band.found.len(), 0);
         band.d.resize(band.found.len(), 0.0);
         band.nearest.clear();
         band.nearest.resize(points, cap32);
@@ -332,9 +332,9 @@ impl Raster {
         band.colours.resize(points, Colours { blue: 0, yellow: 0 });
         {
             let mut fill = band.start[..points].to_vec();
-            for &(p, r, d) in &band.found {
+            for &(p, d, y) in &band.found {
                 let k = &mut fill[p as usize];
-                band.rod[*k as usize] = r;
+                band.yellow[*k as usize] = y;
                 band.d[*k as usize] = d;
                 *k += 1;
             }
@@ -348,7 +348,7 @@ impl Raster {
             let (mut any_yellow, mut all_yellow) = (0u64, !0u64);
             for k in s..e {
                 if band.d[k] == dmin {
-                    let y = yellow[band.rod[k] as usize];
+                    let y = band.yellow[k];
                     any_yellow |= y;
                     all_yellow &= y;
                 }
@@ -361,11 +361,11 @@ impl Raster {
 
 impl Band {
     /// (d_B, d_Y) of labelling `m` at point `p`: the least d of its blue (yellow) entries, cap if none.
-    fn distances(&self, p: usize, yellow: &[u64], m: usize, cap32: f32) -> (f32, f32) {
+    fn distances(&self, p: usize, m: usize, cap32: f32) -> (f32, f32) {
         let (mut db, mut dy) = (cap32, cap32);
         for k in self.start[p] as usize..self.start[p + 1] as usize {
             let d = self.d[k];
-            if (yellow[self.rod[k] as usize] >> m) & 1 == 1 {
+            if (self.yellow[k] >> m) & 1 == 1 {
                 if d < dy {
                     dy = d;
                 }
