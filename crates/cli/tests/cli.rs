@@ -150,6 +150,68 @@ fn same_seed_same_colony_with_one_and_two_threads() {
     assert!(read(&ra.join("lineage.csv")) != read(&rc.join("lineage.csv")));
 }
 
+/// Every file under `dir` (relative path, bytes), sorted by path.
+fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                out.push((p.strip_prefix(dir).unwrap().to_path_buf(), read(&p)));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// `colony analyze` measures frames and the H0 ensemble in parallel: every byte it writes
+/// is the same with one thread and with two (a run of 300 cells: several chunks of frames,
+/// FTLE windows and an ensemble from the 100-cell frame on; grids of every frame).
+#[test]
+fn analyze_is_the_same_with_one_and_two_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    run_ok(&[
+        "run",
+        "-q",
+        "--aspect-ratio",
+        "5",
+        "--max-cells",
+        "300",
+        "--frame-interval",
+        "0.1",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let analyse = |threads: &str, name: &str| {
+        let out = tmp.path().join(name);
+        run_ok(&[
+            "--threads",
+            threads,
+            "analyze",
+            "-q",
+            "--grids",
+            "all",
+            run.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        tree(&out)
+    };
+    let (one, two) = (analyse("1", "one"), analyse("2", "two"));
+    assert!(one.iter().any(|(p, _)| p.ends_with("mixing.csv")) && one.iter().any(|(p, _)| p.ends_with("ftle.csv")));
+    assert!(one.len() > 100, "{} files", one.len());
+    assert_eq!(one.len(), two.len());
+    for ((pa, a), (pb, b)) in one.iter().zip(&two) {
+        assert_eq!(pa, pb);
+        assert!(a == b, "{} differs between 1 and 2 threads", pa.display());
+    }
+}
+
 fn frames_in(run_json: &Path) -> u64 {
     std::fs::read(run_json)
         .ok()
