@@ -6,8 +6,8 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `progress`, `command`, `braid_command` — the
-//!   `colony analyze` command.
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command` —
+//!   the `colony analyze` command.
 
 pub mod snapshot;
 
@@ -38,6 +38,7 @@ pub mod outputs;
 pub mod pipeline;
 pub mod progress;
 pub mod run_dir;
+pub mod timings;
 
 pub use analyze_error::AnalyzeError;
 pub use command::{
