@@ -6,8 +6,9 @@
 //! velocity and mask of the current FTLE window. Over the frames, in frame order: defect
 //! linking, motion and its distributions, per-charge MSD; FTLE over consecutive windows of
 //! frames. The heterozygosity H0 (an ensemble of random two-allele assignments through the
-//! lineage, or the table's own `allele` column) runs beside the frames. Every result is
-//! combined in frame order, so it does not depend on the number of threads.
+//! lineage, or the table's own `allele` column) runs beside the frames when there is more
+//! than one thread. Every result is combined in frame order, so it does not depend on the
+//! number of threads.
 //! Writing the results is [`crate::outputs`].
 
 use crate::alleles::{heterozygosity_ensemble, mixing_from_alleles, Mixing, MixingError, MixingParams, MixingResult};
@@ -221,15 +222,20 @@ pub fn analyze(
         };
         Ok(Measured { defects, result, flow: moving.then(|| slim(f)), times })
     };
-    // The H0 ensemble needs no fields: it runs beside the frames (its own frames in parallel).
+    // The H0 ensemble needs no fields: with more than one thread it runs beside the frames
+    // (its own frames in parallel); with one, after them (so that each stage's time is its own).
     let mut mixing_out = None;
+    let run_mixing = || {
+        let mut t = Timings::default();
+        let mut mixing_notes = Vec::new();
+        let m = t.time("mixing", || mixing(input, params, &mut mixing_notes));
+        (m, mixing_notes, t)
+    };
+    let beside = rayon::current_num_threads() > 1;
     rayon::in_place_scope(|scope| -> Result<(), AnalyzeError> {
-        scope.spawn(|_| {
-            let mut t = Timings::default();
-            let mut mixing_notes = Vec::new();
-            let m = t.time("mixing", || mixing(input, params, &mut mixing_notes));
-            mixing_out = Some((m, mixing_notes, t));
-        });
+        if beside {
+            scope.spawn(|_| mixing_out = Some(run_mixing()));
+        }
         // Frames in parallel, CHUNK at a time (bounding the fields in memory), then used in order.
         for chunk in (0..n).collect::<Vec<_>>().chunks(CHUNK) {
             progress("frames", chunk[0], n);
@@ -284,7 +290,7 @@ pub fn analyze(
     }
     let DefectAnalysis { frames: defects, tracks, motion, plus, minus, msd_plus, msd_minus } =
         timings.time("tracking+msd", || defect_pipeline.finish());
-    let (mixing, mixing_notes, mixing_time) = mixing_out.expect("the scope ran the ensemble");
+    let (mixing, mixing_notes, mixing_time) = mixing_out.unwrap_or_else(run_mixing);
     notes.extend(mixing_notes);
     timings.merge(&mixing_time);
     let mixing = mixing?;

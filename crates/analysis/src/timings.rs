@@ -1,7 +1,8 @@
 //! Where the time of `colony analyze` goes (`colony analyze INPUT --timings`): seconds per
-//! stage, in the order the stages first ran. A stage that runs on several frames at once
-//! (one rayon task per frame) reports the sum over its tasks, so with more than one thread
-//! the stages may add up to more than the wall time.
+//! stage, in the order the stages first ran. With more than one thread stages overlap (frames
+//! are measured in parallel, and a per-frame stage reports its sum over frames; the H0
+//! ensemble runs beside them), so they may add up to more than the wall time; with one thread
+//! they add up to it.
 
 use std::time::{Duration, Instant};
 
