@@ -74,7 +74,7 @@ struct Band {
     /// x of each column, x0 + i·h.
     xs: Vec<f64>,
     /// Entries of point p: `yellow[start[p]..start[p + 1]]` (its rod's yellow bits), `d[…]`.
-    start: Vec<u32>,
+    start: Vec<usize>,
     yellow: Vec<u64>,
     d: Vec<f32>,
     /// min(d_B, d_Y) (the same for every labelling) and the colours of each point.
@@ -334,13 +334,13 @@ impl Raster {
             let mut fill = band.start[..points].to_vec();
             for &(p, d, y) in &band.found {
                 let k = &mut fill[p as usize];
-                band.yellow[*k as usize] = y;
-                band.d[*k as usize] = d;
+                band.yellow[*k] = y;
+                band.d[*k] = d;
                 *k += 1;
             }
         }
         for p in 0..points {
-            let (s, e) = (band.start[p] as usize, band.start[p + 1] as usize);
+            let (s, e) = (band.start[p], band.start[p + 1]);
             if s == e {
                 continue; // d_B = d_Y = cap: a tie
             }
@@ -363,7 +363,7 @@ impl Band {
     /// (d_B, d_Y) of labelling `m` at point `p`: the least d of its blue (yellow) entries, cap if none.
     fn distances(&self, p: usize, m: usize, cap32: f32) -> (f32, f32) {
         let (mut db, mut dy) = (cap32, cap32);
-        for k in self.start[p] as usize..self.start[p + 1] as usize {
+        for k in self.start[p]..self.start[p + 1] {
             let d = self.d[k];
             if (self.yellow[k] >> m) & 1 == 1 {
                 if d < dy {
