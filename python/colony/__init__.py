@@ -1,2 +1,85 @@
-"""colony from Python. Today: the OVITO helpers (`colony.ovito`); the engine and the analysis come with the
-Rust bindings of issue 21."""
+"""colony from Python: open a run and get its frames, lineage and parameters as numpy/pandas; find the defects of
+any table of rods. Install: ``python -m pip install ./python`` (builds the Rust extension with maturin).
+
+    import colony
+    run = colony.open("runs/default")
+    len(run), run.times, run.params["aspect_ratio"]
+    df = run.frame(-1)            # DataFrame: x, y, theta, length, id, parent_id, generation, growth_rate, vx, vy, omega
+    colony.analysis.defects(df, run.diameter)
+
+The OVITO helpers are in ``colony.ovito``."""
+
+import builtins
+import json
+import os
+
+import numpy as np
+import pandas as pd
+
+from . import analysis  # noqa: F401  (colony.analysis)
+from ._colony import Trajectory
+
+__all__ = ["open", "Run", "analysis"]
+
+
+class Run:
+    """A `colony run` directory: trajectory.gsd, lineage.csv and run.json, read on demand."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        gsd = os.path.join(self.path, "trajectory.gsd")
+        if not os.path.isfile(gsd):
+            raise ValueError(f"{self.path}: not a colony run directory (no trajectory.gsd)")
+        self._trajectory = Trajectory(gsd)
+        self._lineage = None
+        self._params = None
+
+    def __len__(self):
+        return len(self._trajectory)
+
+    def __repr__(self):
+        return f"colony.Run({self.path!r}, frames={len(self)})"
+
+    @property
+    def times(self):
+        """The time of every frame (l0/g), a numpy array."""
+        return np.asarray(self._trajectory.times())
+
+    def frame(self, i):
+        """Frame i (negative counts from the end) as a DataFrame, one row per rod; its time, step and diameter
+        are in ``df.attrs``."""
+        cols = self._trajectory.frame(int(i))
+        attrs = {k: cols.pop(k) for k in ("time", "step", "diameter")}
+        df = pd.DataFrame(cols)
+        df.attrs.update(attrs)
+        return df
+
+    @property
+    def diameter(self):
+        """The rod diameter d0 (l0)."""
+        return self._trajectory.frame(0)["diameter"]
+
+    @property
+    def lineage(self):
+        """lineage.csv as a DataFrame (one row per cell that ever lived)."""
+        if self._lineage is None:
+            self._lineage = pd.read_csv(os.path.join(self.path, "lineage.csv"))
+        return self._lineage
+
+    @property
+    def info(self):
+        """run.json as a dict (status, stop reason, steps, wall time, the parameters)."""
+        with builtins.open(os.path.join(self.path, "run.json")) as f:
+            return json.load(f)
+
+    @property
+    def params(self):
+        """The run's parameters (run.json's "params"), a dict."""
+        if self._params is None:
+            self._params = self.info["params"]
+        return self._params
+
+
+def open(path):  # noqa: A001  (colony.open, as gsd.hoomd.open)
+    """Open a `colony run` directory."""
+    return Run(path)

@@ -1,0 +1,40 @@
+//! The Python package (python/, issue 21) against the command line: `colony.open` reads a run's frames, times,
+//! lineage and parameters as its files have them, and `colony.analysis.defects` gives the numbers of
+//! `colony analyze defects --json` bit for bit (python/tests/package_check.py). scripts/test.sh installs the
+//! package into the test venv (`python -m pip install ./python`) before the suite runs.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[test]
+fn the_python_package_reads_runs_and_finds_defects_as_the_command_line_does() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let py =
+        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    let probe = Command::new(&py).args(["-c", "import colony._colony"]).output();
+    assert!(
+        matches!(&probe, Ok(o) if o.status.success()),
+        "the colony Python package is not installed in {}: run `{} -m pip install ./python` (scripts/test.sh does)",
+        py.display(),
+        py.display()
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let out = Command::new(env!("CARGO_BIN_EXE_colony"))
+        .args(["run", "-q", "--max-cells", "2000", "--frame-interval", "0.1", "--out"])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "colony run: {}", String::from_utf8_lossy(&out.stderr));
+    // from outside the repository, so `import colony` is the installed package, not python/colony
+    let check = Command::new(&py)
+        .current_dir(tmp.path())
+        .arg(root.join("python/tests/package_check.py"))
+        .arg(&run)
+        .arg(env!("CARGO_BIN_EXE_colony"))
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&check.stdout), String::from_utf8_lossy(&check.stderr));
+    assert!(check.status.success(), "python/tests/package_check.py:\n{text}");
+    assert!(text.starts_with("ok:"), "{text}");
+}

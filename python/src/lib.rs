@@ -1,0 +1,129 @@
+//! `colony._colony`: the Rust side of the Python package (python/colony/). Plain functions on numpy arrays and
+//! paths; the Python side builds DataFrames from them. Errors on bad input are `ValueError` naming what was wrong.
+use colony_analysis::defects::{find_defects, DefectParams};
+use colony_analysis::fields::{compute_fields, FieldParams};
+use colony_analysis::{Rod, Snapshot};
+use colony_format::trajectory::TrajectoryReader;
+use numpy::{IntoPyArray, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::Path;
+
+fn bad(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// A run's trajectory.gsd, read frame by frame.
+#[pyclass(module = "colony._colony")]
+struct Trajectory {
+    reader: TrajectoryReader,
+}
+
+#[pymethods]
+impl Trajectory {
+    #[new]
+    fn new(path: &str) -> PyResult<Self> {
+        Ok(Trajectory { reader: TrajectoryReader::open(Path::new(path)).map_err(bad)? })
+    }
+
+    fn __len__(&self) -> usize {
+        self.reader.frame_count()
+    }
+
+    /// The time of every frame (NaN where a frame has none).
+    fn times(&self) -> PyResult<Vec<f64>> {
+        (0..self.reader.frame_count()).map(|k| Ok(self.reader.time(k).map_err(bad)?.unwrap_or(f64::NAN))).collect()
+    }
+
+    /// Frame k (negative counts from the end) as a dict of numpy columns, plus "time", "step" and "diameter".
+    fn frame<'py>(&self, py: Python<'py>, k: isize) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.reader.frame_count() as isize;
+        let i = if k < 0 { k + n } else { k };
+        if i < 0 || i >= n {
+            return Err(PyValueError::new_err(format!("frame: index {k} out of range for a trajectory of {n} frames")));
+        }
+        let f = self.reader.read(i as usize).map_err(bad)?;
+        let d = PyDict::new(py);
+        d.set_item("x", f.x.into_pyarray(py))?;
+        d.set_item("y", f.y.into_pyarray(py))?;
+        d.set_item("theta", f.theta.into_pyarray(py))?;
+        d.set_item("length", f.length.into_pyarray(py))?;
+        if let Some(v) = f.cell_id {
+            d.set_item("id", v.into_iter().map(|x| x as i64).collect::<Vec<_>>().into_pyarray(py))?;
+        }
+        if let Some(v) = f.parent_id {
+            d.set_item("parent_id", v.into_iter().map(|p| p.map_or(-1, |x| x as i64)).collect::<Vec<_>>().into_pyarray(py))?;
+        }
+        if let Some(v) = f.generation {
+            d.set_item("generation", v.into_iter().map(i64::from).collect::<Vec<_>>().into_pyarray(py))?;
+        }
+        if let Some(v) = f.growth_rate {
+            d.set_item("growth_rate", v.into_pyarray(py))?;
+        }
+        if let Some(v) = f.velocity {
+            d.set_item("vx", v.iter().map(|p| p[0]).collect::<Vec<_>>().into_pyarray(py))?;
+            d.set_item("vy", v.iter().map(|p| p[1]).collect::<Vec<_>>().into_pyarray(py))?;
+        }
+        if let Some(v) = f.angular_velocity {
+            d.set_item("omega", v.into_pyarray(py))?;
+        }
+        d.set_item("time", f.time.unwrap_or(f64::NAN))?;
+        d.set_item("step", f.step)?;
+        d.set_item("diameter", f.diameter)?;
+        Ok(d)
+    }
+}
+
+fn snapshot(x: &[f64], y: &[f64], theta: &[f64], length: &[f64], diameter: f64) -> PyResult<Snapshot> {
+    let n = x.len();
+    for (name, len) in [("y", y.len()), ("theta", theta.len()), ("length", length.len())] {
+        if len != n {
+            return Err(PyValueError::new_err(format!("rods: column {name} has {len} values, x has {n}")));
+        }
+    }
+    if !(diameter.is_finite() && diameter > 0.0) {
+        return Err(PyValueError::new_err(format!("diameter: expected a positive number, got {diameter}")));
+    }
+    for (name, col) in [("x", x), ("y", y), ("theta", theta), ("length", length)] {
+        if let Some(i) = col.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!("rods: column {name}, row {i}: expected a finite number, got {}", col[i])));
+        }
+    }
+    if let Some(i) = length.iter().position(|&l| l <= 0.0) {
+        return Err(PyValueError::new_err(format!("rods: column length, row {i}: expected a positive length, got {}", length[i])));
+    }
+    let rods = (0..n).map(|i| Rod::new(x[i], y[i], theta[i], length[i])).collect();
+    Ok(Snapshot::new(rods, diameter, 0.0))
+}
+
+/// ±1/2 defects of one frame of rods with the command line's defaults (`colony analyze defects`): a dict of
+/// columns x, y, charge, heading_x, heading_y (NaN without a heading), candidates.
+#[pyfunction]
+fn defects<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+    theta: PyReadonlyArray1<'py, f64>,
+    length: PyReadonlyArray1<'py, f64>,
+    diameter: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    let fields = compute_fields(&snap, &FieldParams::default()).map_err(bad)?;
+    let list = find_defects(&fields, &DefectParams::default());
+    let d = PyDict::new(py);
+    d.set_item("x", list.iter().map(|v| v.x).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("y", list.iter().map(|v| v.y).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("charge", list.iter().map(|v| v.charge).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("heading_x", list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[0])).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("heading_y", list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[1])).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("candidates", list.iter().map(|v| v.candidates as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    Ok(d)
+}
+
+#[pymodule]
+fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Trajectory>()?;
+    m.add_function(wrap_pyfunction!(defects, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,67 @@
+"""The colony Python package against the command line and the run's own files (run by
+crates/cli/tests/python_package.rs): python package_check.py RUN_DIR COLONY_BINARY WORK_DIR."""
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+
+import colony
+
+run_dir, binary, work = sys.argv[1], sys.argv[2], sys.argv[3]
+info = json.load(open(os.path.join(run_dir, "run.json")))
+run = colony.open(run_dir)
+
+# the run's frames, times and cells, as run.json and lineage.csv have them
+assert len(run) == info["frames"], (len(run), info["frames"])
+assert np.all(np.diff(run.times) > 0) and run.times[0] == 0.0, run.times[:5]
+last = run.frame(-1)
+assert len(last) == info["cells"], (len(last), info["cells"])
+assert list(last.columns[:4]) == ["x", "y", "theta", "length"], list(last.columns)
+alive = run.lineage[run.lineage["division_time"].isna()]["cell_id"]
+assert sorted(last["id"]) == sorted(alive), "frame ids against lineage.csv"
+assert last.attrs["time"] == run.times[-1] and run.params["max_cells"] == info["params"]["max_cells"]
+assert run.frame(0).equals(run.frame(-len(run)))
+
+# defects: the same numbers as `colony analyze defects rods.csv --diameter D --json`, bit for bit
+csv = os.path.join(work, "rods.csv")
+with open(csv, "w") as f:
+    f.write("x,y,theta,length\n")
+    for r in last[["x", "y", "theta", "length"]].itertuples(index=False):
+        f.write(",".join(repr(float(v)) for v in r) + "\n")
+cli = json.loads(subprocess.run([binary, "analyze", "defects", csv, "--diameter", repr(run.diameter), "--json", "-q"],
+                                check=True, capture_output=True, text=True).stdout)
+want = cli["defects"] if "defects" in cli else cli["frames"][0]["defects"]
+got = colony.analysis.defects(last, run.diameter)
+assert len(got) == len(want) and len(want) > 0, (len(got), len(want))
+for k, w in enumerate(want):
+    g = got.iloc[k]
+    assert (g.x, g.y, g.charge, g.candidates) == (w["x"], w["y"], w["charge"], w["candidates"]), (k, g, w)
+    h = w.get("heading")
+    assert (np.isnan(g.heading_x) and h is None) or [g.heading_x, g.heading_y] == h, (k, g, h)
+# a dict of arrays works as a DataFrame does
+same = colony.analysis.defects({k: last[k].to_numpy() for k in ("x", "y", "theta", "length")}, run.diameter)
+assert same.equals(got)
+
+# bad input is a ValueError naming what is wrong
+for call, words in [
+    (lambda: colony.analysis.defects({"x": [0.0]}, 0.1), ["missing column", "'y'"]),
+    (lambda: colony.analysis.defects(last, 0), ["diameter"]),
+    (lambda: colony.analysis.defects(last.assign(length=-1.0), 0.1), ["length", "positive"]),
+    (lambda: colony.analysis.defects(last.assign(x=np.nan), 0.1), ["column x", "finite"]),
+    (lambda: run.frame(len(run)), ["frame", "out of range"]),
+    (lambda: colony.open(work), ["not a colony run directory"]),
+]:
+    try:
+        call()
+    except ValueError as e:
+        assert all(w in str(e) for w in words), (str(e), words)
+    else:
+        raise AssertionError(f"no ValueError for {words}")
+
+t0 = time.perf_counter()
+run.frame(-1)
+print(f"ok: {len(run)} frames, {len(last)} rods, {len(got)} defects; frame to DataFrame {1e3 * (time.perf_counter() - t0):.1f} ms")
