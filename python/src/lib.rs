@@ -53,7 +53,10 @@ impl Trajectory {
             d.set_item("id", v.into_iter().map(|x| x as i64).collect::<Vec<_>>().into_pyarray(py))?;
         }
         if let Some(v) = f.parent_id {
-            d.set_item("parent_id", v.into_iter().map(|p| p.map_or(-1, |x| x as i64)).collect::<Vec<_>>().into_pyarray(py))?;
+            d.set_item(
+                "parent_id",
+                v.into_iter().map(|p| p.map_or(-1, |x| x as i64)).collect::<Vec<_>>().into_pyarray(py),
+            )?;
         }
         if let Some(v) = f.generation {
             d.set_item("generation", v.into_iter().map(i64::from).collect::<Vec<_>>().into_pyarray(py))?;
@@ -87,11 +90,17 @@ fn snapshot(x: &[f64], y: &[f64], theta: &[f64], length: &[f64], diameter: f64) 
     }
     for (name, col) in [("x", x), ("y", y), ("theta", theta), ("length", length)] {
         if let Some(i) = col.iter().position(|v| !v.is_finite()) {
-            return Err(PyValueError::new_err(format!("rods: column {name}, row {i}: expected a finite number, got {}", col[i])));
+            return Err(PyValueError::new_err(format!(
+                "rods: column {name}, row {i}: expected a finite number, got {}",
+                col[i]
+            )));
         }
     }
     if let Some(i) = length.iter().position(|&l| l <= 0.0) {
-        return Err(PyValueError::new_err(format!("rods: column length, row {i}: expected a positive length, got {}", length[i])));
+        return Err(PyValueError::new_err(format!(
+            "rods: column length, row {i}: expected a positive length, got {}",
+            length[i]
+        )));
     }
     let rods = (0..n).map(|i| Rod::new(x[i], y[i], theta[i], length[i])).collect();
     Ok(Snapshot::new(rods, diameter, 0.0))
@@ -115,8 +124,14 @@ fn defects<'py>(
     d.set_item("x", list.iter().map(|v| v.x).collect::<Vec<_>>().into_pyarray(py))?;
     d.set_item("y", list.iter().map(|v| v.y).collect::<Vec<_>>().into_pyarray(py))?;
     d.set_item("charge", list.iter().map(|v| v.charge).collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("heading_x", list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[0])).collect::<Vec<_>>().into_pyarray(py))?;
-    d.set_item("heading_y", list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[1])).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item(
+        "heading_x",
+        list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[0])).collect::<Vec<_>>().into_pyarray(py),
+    )?;
+    d.set_item(
+        "heading_y",
+        list.iter().map(|v| v.heading.map_or(f64::NAN, |h| h[1])).collect::<Vec<_>>().into_pyarray(py),
+    )?;
     d.set_item("candidates", list.iter().map(|v| v.candidates as i64).collect::<Vec<_>>().into_pyarray(py))?;
     Ok(d)
 }
