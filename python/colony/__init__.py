@@ -2,6 +2,7 @@
 any table of rods. Install: ``python -m pip install ./python`` (builds the Rust extension with maturin).
 
     import colony
+    run = colony.run("runs/x", max_cells=2000, aspect_ratio=5)   # the engine in-process; returns colony.open(out)
     run = colony.open("runs/default")
     len(run), run.times, run.params["aspect_ratio"]
     df = run.frame(-1)            # DataFrame: x, y, theta, length, id, parent_id, generation, growth_rate, vx, vy, omega
@@ -17,9 +18,10 @@ import numpy as np
 import pandas as pd
 
 from . import analysis  # noqa: F401  (colony.analysis)
+from . import _colony
 from ._colony import Trajectory
 
-__all__ = ["open", "Run", "analysis"]
+__all__ = ["open", "run", "Run", "analysis"]
 
 
 class Run:
@@ -83,3 +85,55 @@ class Run:
 def open(path):  # noqa: A001  (colony.open, as gsd.hoomd.open)
     """Open a `colony run` directory."""
     return Run(path)
+
+
+def _jsonable(v):
+    """numpy scalars and arrays as the JSON numbers and lists the parameter table takes."""
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, os.PathLike):
+        return os.fspath(v)
+    raise ValueError(f"parameter value {v!r}: expected a number, string, bool, list or dict")
+
+
+def run(out="runs/default", force=False, progress=True, **params):
+    """Grow a colony into the directory `out` in this process and return ``colony.open(out)``.
+
+    The keyword parameters are those of ``colony run`` (``colony run --help``: the same names with underscores,
+    units and defaults, e.g. ``aspect_ratio=5, max_cells=2000, seed=3, integrator="explicit"``), validated the
+    same way: a bad value raises ValueError naming the field, before anything is written. `out` must be empty
+    or new unless ``force=True``. `progress`: a progress bar (tqdm, in a terminal or in Jupyter; a line of text
+    without tqdm), False for none, or a callable f(cells, max_cells, time, max_time). The files are those of
+    ``colony run``, byte for byte; a run interrupted here is continued by ``colony run --resume out``."""
+    try:
+        text = json.dumps(params, default=_jsonable)
+    except (TypeError, ValueError) as e:
+        raise ValueError(str(e)) from None
+    bar, callback = None, None
+    if callable(progress):
+        callback = progress
+    elif progress:
+        try:
+            from tqdm.auto import tqdm
+
+            bar = tqdm(total=int(params.get("max_cells", 25000)), unit="cells", desc=f"colony → {os.fspath(out)}")
+
+            def callback(cells, max_cells, time, max_time):
+                bar.total = max_cells
+                bar.n = min(cells, max_cells)
+                bar.set_postfix_str(f"t = {time:.2f}", refresh=False)
+                bar.refresh()
+        except ImportError:
+
+            def callback(cells, max_cells, time, max_time):
+                print(f"\rcolony: {cells} / {max_cells} cells, t = {time:.2f}", end="", flush=True)
+    try:
+        _colony.run(os.fspath(out), text, bool(force), callback)
+    finally:
+        if bar is not None:
+            bar.close()
+        elif callback is not None and not callable(progress):
+            print()
+    return Run(out)

@@ -62,6 +62,34 @@ for call, words in [
     else:
         raise AssertionError(f"no ValueError for {words}")
 
+# colony.run: the engine in-process gives the command line's files byte for byte (the Rust test ran
+# `colony run --max-cells 2000 --frame-interval 0.1`)
+again = colony.run(os.path.join(work, "again"), progress=False, max_cells=2000, frame_interval=0.1)
+for name in ("trajectory.gsd", "lineage.csv"):
+    a, b = (open(os.path.join(d, name), "rb").read() for d in (run_dir, again.path))
+    assert a == b, f"colony.run's {name} differs from colony run's"
+assert again.params == run.params
+for kwargs, words in [
+    (dict(aspect_ratio=0.5), ["aspect_ratio"]),
+    (dict(max_cells="many"), ["max_cells"]),
+    (dict(no_such_parameter=1), ["no_such_parameter"]),
+    (dict(seed=None), ["seed", "None"]),
+]:
+    target = os.path.join(work, "refused")
+    try:
+        colony.run(target, progress=False, **kwargs)
+    except ValueError as e:
+        assert all(w in str(e) for w in words), (str(e), words)
+    else:
+        raise AssertionError(f"no ValueError for {kwargs}")
+    assert not os.path.exists(target), "a refused run wrote its directory"
+try:
+    colony.run(again.path, progress=False, max_cells=10)
+except ValueError as e:
+    assert "not empty" in str(e) and "force=True" in str(e), str(e)
+else:
+    raise AssertionError("colony.run replaced a run without force=True")
+
 t0 = time.perf_counter()
 run.frame(-1)
 print(f"ok: {len(run)} frames, {len(last)} rods, {len(got)} defects; frame to DataFrame {1e3 * (time.perf_counter() - t0):.1f} ms")

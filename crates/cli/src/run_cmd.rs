@@ -3,9 +3,9 @@
 
 use crate::progress::Reporter;
 use crate::UsageError;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches, Command};
-use colony_format::layout::{CHECKPOINT, RUN_FILES, RUN_LOCK};
+use colony_format::layout::CHECKPOINT;
 use colony_format::lock::RunLock;
 use colony_sim::params::{Params, FIELDS};
 use colony_sim::run;
@@ -134,49 +134,22 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     Ok(params)
 }
 
-/// Whether `dir` holds anything but its lock file.
-fn holds_files(dir: &Path) -> bool {
-    std::fs::read_dir(dir)
-        .map(|d| d.filter_map(|e| e.ok()).any(|e| e.file_name() != std::ffi::OsStr::new(RUN_LOCK)))
-        .unwrap_or(false)
-}
-
-/// Make `out` ready for a fresh run and take its lock, before anything in it is removed: refuse
-/// a non-directory, and a directory holding files (the lock file aside) unless `force`, which
-/// removes the files of a run (and nothing else) once the lock is held. A directory another
-/// `colony run` writes is refused with the holder named (exit 1).
+/// Make `out` ready for a fresh run and take its lock ([`run::prepare_fresh`]); a wrong directory is bad input
+/// (exit 2), a directory another `colony run` writes is refused with the holder named (exit 1).
 fn prepare_out(out: &Path, force: bool) -> Result<RunLock> {
-    if out.exists() && !out.is_dir() {
-        return Err(UsageError(format!("--out {} exists and is not a directory", out.display())).into());
-    }
-    let not_empty = || -> anyhow::Error {
-        UsageError(format!(
-            "output directory {} is not empty (use --force to replace its run, or --resume to continue it)",
-            out.display()
-        ))
-        .into()
-    };
-    // refused before the lock file is created, so a refusal writes nothing
-    if !force && holds_files(out) {
-        return Err(not_empty());
-    }
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let lock = RunLock::acquire(out)?;
+    let lock = run::prepare_fresh(out, force).map_err(|e| -> anyhow::Error {
+        match e {
+            run::FreshDirError::NotADirectory(_) => UsageError(format!("--out {e}")).into(),
+            e if e.is_bad_input() => UsageError(e.to_string()).into(),
+            run::FreshDirError::Locked(l) => l.into(),
+            e => e.into(),
+        }
+    })?;
     if !lock.is_exclusive() {
         eprintln!(
             "warning: {}: this file system has no file locks; nothing stops a second writer in this directory",
             out.display()
         );
-    }
-    // again under the lock: another run may have written here since
-    if !force && holds_files(out) {
-        return Err(not_empty());
-    }
-    for f in RUN_FILES {
-        let p = out.join(f);
-        if p.exists() {
-            std::fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
-        }
     }
     Ok(lock)
 }

@@ -15,7 +15,10 @@
 //! as one never interrupted (docs/OUTPUT.md).
 
 pub mod checkpoint;
+pub mod fresh;
 pub mod output;
+
+pub use fresh::{prepare_fresh, FreshDirError};
 
 use crate::colony::State;
 use crate::initial::InitialError;
