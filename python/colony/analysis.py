@@ -27,3 +27,25 @@ def defects(rods, diameter):
     except (TypeError, ValueError):
         raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
     return pd.DataFrame(_colony.defects(*_columns(rods), diameter))
+
+
+class Order:
+    """Orientational order of one frame: ``table`` (DataFrame r, g_N, cos2, pairs per bin of r) and the frame's
+    ``S``, ``director`` (radians) and ``correlation_length`` (NaN if none within r_max)."""
+
+    def __init__(self, d):
+        self.S, self.director, self.correlation_length = d.pop("S"), d.pop("director"), d.pop("correlation_length")
+        self.table = pd.DataFrame(d)
+
+    def __repr__(self):
+        return f"Order(S={self.S:.3f}, correlation_length={self.correlation_length:.3f}, bins={len(self.table)})"
+
+
+def order(rods, diameter):
+    """g_N(r) = ⟨P2(cos Δθ)⟩ and ⟨cos 2Δθ⟩ over rod pairs at distance r, the global nematic order S and the
+    correlation length: the numbers of ``colony analyze order``."""
+    try:
+        diameter = float(diameter)
+    except (TypeError, ValueError):
+        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    return Order(_colony.order(*_columns(rods), diameter))

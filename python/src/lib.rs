@@ -2,6 +2,7 @@
 //! paths; the Python side builds DataFrames from them. Errors on bad input are `ValueError` naming what was wrong.
 use colony_analysis::defects::{find_defects, DefectParams};
 use colony_analysis::fields::{compute_fields, FieldParams};
+use colony_analysis::order::{orientational_order, OrderParams};
 use colony_analysis::{Rod, Snapshot};
 use colony_format::trajectory::TrajectoryReader;
 use numpy::{IntoPyArray, PyReadonlyArray1};
@@ -138,10 +139,37 @@ fn defects<'py>(
     Ok(d)
 }
 
+/// Orientational order of one frame with the command line's defaults (`colony analyze order`): r (bin centres),
+/// g_N and cos2 per bin (NaN for an empty bin), pairs per bin, and the frame's S, director and correlation length
+/// (NaN if ⟨cos 2Δθ⟩ never falls below 1/e within r_max).
+#[pyfunction]
+fn order<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+    theta: PyReadonlyArray1<'py, f64>,
+    length: PyReadonlyArray1<'py, f64>,
+    diameter: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    let res = orientational_order(&snap, &OrderParams::default()).map_err(bad)?;
+    let values = |v: &[Option<f64>]| v.iter().map(|x| x.unwrap_or(f64::NAN)).collect::<Vec<_>>();
+    let d = PyDict::new(py);
+    d.set_item("r", res.g_n.r.clone().into_pyarray(py))?;
+    d.set_item("g_N", values(&res.g_n.value).into_pyarray(py))?;
+    d.set_item("cos2", values(&res.cos2.value).into_pyarray(py))?;
+    d.set_item("pairs", res.g_n.pairs.iter().map(|&p| p as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("S", res.s)?;
+    d.set_item("director", res.director)?;
+    d.set_item("correlation_length", res.correlation_length.unwrap_or(f64::NAN))?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory>()?;
     m.add_function(wrap_pyfunction!(defects, m)?)?;
+    m.add_function(wrap_pyfunction!(order, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     Ok(())
 }

@@ -42,6 +42,17 @@ for k, w in enumerate(want):
     assert (g.x, g.y, g.charge, g.candidates) == (w["x"], w["y"], w["charge"], w["candidates"]), (k, g, w)
     h = w.get("heading")
     assert (np.isnan(g.heading_x) and h is None) or [g.heading_x, g.heading_y] == h, (k, g, h)
+# order: `colony analyze order rods.csv --diameter D --json`, bit for bit
+cli = json.loads(subprocess.run([binary, "analyze", "order", csv, "--diameter", repr(run.diameter), "--json", "-q"],
+                                check=True, capture_output=True, text=True).stdout)
+o = colony.analysis.order(last, run.diameter)
+xi = np.nan if cli["correlation_length"] is None else cli["correlation_length"]
+assert (o.S, o.director) == (cli["S"], cli["director"]), (o, cli["S"])
+assert o.correlation_length == xi or (np.isnan(o.correlation_length) and np.isnan(xi)), (o, xi)
+for col, key in (("g_N", "g_N"), ("cos2", "cos2")):
+    want = [np.nan if v is None else v for v in cli[key]["value"]]
+    assert np.array_equal(o.table[col].to_numpy(), np.array(want), equal_nan=True), col
+assert o.table["r"].tolist() == cli["g_N"]["r"] and o.table["pairs"].tolist() == cli["g_N"]["pairs"]
 # a dict of arrays works as a DataFrame does
 same = colony.analysis.defects({k: last[k].to_numpy() for k in ("x", "y", "theta", "length")}, run.diameter)
 assert same.equals(got)
