@@ -49,3 +49,13 @@ def order(rods, diameter):
     except (TypeError, ValueError):
         raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
     return Order(_colony.order(*_columns(rods), diameter))
+
+
+def tau(run, frames="all"):
+    """τ̄(t), the mean phylogenetic distance of each cell to its neighbours, per frame of a run (a `colony.Run` or
+    its directory): a DataFrame with frame, time, n_cells, n_defined, tau_mean, tau_sd, r_cut — the numbers of
+    ``colony analyze tau RUN``. `frames` as the command line's --frames (``"all"``, ``"-1"``, ``"::5"``)."""
+    import os
+
+    path = run.path if hasattr(run, "path") else os.fspath(run)
+    return pd.DataFrame(_colony.tau_time(path, str(frames)))

@@ -2,7 +2,10 @@
 //! paths; the Python side builds DataFrames from them. Errors on bad input are `ValueError` naming what was wrong.
 use colony_analysis::defects::{find_defects, DefectParams};
 use colony_analysis::fields::{compute_fields, FieldParams};
+use colony_analysis::input::load_input;
 use colony_analysis::order::{orientational_order, OrderParams};
+use colony_analysis::phylo::{tau_map, Phylo, TauParams};
+use colony_analysis::pipeline::AnalysisParams;
 use colony_analysis::{Rod, Snapshot};
 use colony_format::trajectory::TrajectoryReader;
 use numpy::{IntoPyArray, PyReadonlyArray1};
@@ -165,11 +168,40 @@ fn order<'py>(
     Ok(d)
 }
 
+/// τ̄(t) of a run with the command line's defaults (`colony analyze tau RUN`): per analysed frame its index,
+/// time, cells, cells with τ_i defined, τ̄ and the s.d. of τ_i (NaN where undefined), and the neighbourhood radius.
+#[pyfunction]
+#[pyo3(signature = (run, frames = "all"))]
+fn tau_time<'py>(py: Python<'py>, run: &str, frames: &str) -> PyResult<Bound<'py, PyDict>> {
+    let input = load_input(Path::new(run), None, frames, AnalysisParams::default().mixing.n_min).map_err(bad)?;
+    let lin = input
+        .lineage
+        .as_ref()
+        .ok_or_else(|| PyValueError::new_err(format!("{run}: no lineage.csv: τ needs the lineage")))?;
+    let ph = Phylo::new(lin);
+    let rows = input
+        .frames
+        .iter()
+        .map(|f| tau_map(f, lin, &ph, &TauParams::default()).map(|r| r.summary).map_err(bad))
+        .collect::<PyResult<Vec<_>>>()?;
+    let nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    let d = PyDict::new(py);
+    d.set_item("frame", input.indices.iter().map(|&k| k as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("time", rows.iter().map(|r| r.time).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("n_cells", rows.iter().map(|r| r.n_cells as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("n_defined", rows.iter().map(|r| r.n_defined as i64).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("tau_mean", rows.iter().map(|r| nan(r.tau_mean)).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("tau_sd", rows.iter().map(|r| nan(r.tau_sd)).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("r_cut", rows.iter().map(|r| r.r_cut).collect::<Vec<_>>().into_pyarray(py))?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory>()?;
     m.add_function(wrap_pyfunction!(defects, m)?)?;
     m.add_function(wrap_pyfunction!(order, m)?)?;
+    m.add_function(wrap_pyfunction!(tau_time, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     Ok(())
 }

@@ -53,6 +53,15 @@ for col, key in (("g_N", "g_N"), ("cos2", "cos2")):
     want = [np.nan if v is None else v for v in cli[key]["value"]]
     assert np.array_equal(o.table[col].to_numpy(), np.array(want), equal_nan=True), col
 assert o.table["r"].tolist() == cli["g_N"]["r"] and o.table["pairs"].tolist() == cli["g_N"]["pairs"]
+# tau: `colony analyze tau RUN --json`, bit for bit, frame by frame
+cli = json.loads(subprocess.run([binary, "analyze", "tau", run_dir, "--frames=::4", "--json", "-q"],
+                                check=True, capture_output=True, text=True).stdout)["frames"]
+t = colony.analysis.tau(run, frames="::4")
+assert t["frame"].tolist() == [f["frame"] for f in cli] and len(cli) > 3
+for col in ("time", "n_cells", "n_defined", "tau_mean", "tau_sd", "r_cut"):
+    want = np.array([np.nan if f["summary"][col] is None else f["summary"][col] for f in cli], dtype=float)
+    assert np.array_equal(t[col].to_numpy(dtype=float), want, equal_nan=True), col
+assert t["tau_mean"].dropna().is_monotonic_increasing  # claim 10 of the study, on this run too
 # a dict of arrays works as a DataFrame does
 same = colony.analysis.defects({k: last[k].to_numpy() for k in ("x", "y", "theta", "length")}, run.diameter)
 assert same.equals(got)
