@@ -8,6 +8,7 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::{CHECKPOINT, RUN_FILES, RUN_LOCK};
 use colony_format::lock::RunLock;
 use colony_sim::params::{Params, FIELDS};
+use colony_sim::strain::STRAIN_FIELDS;
 use colony_sim::run;
 use std::path::{Path, PathBuf};
 
@@ -17,15 +18,29 @@ fn flag(name: &str) -> String {
     name.replace('_', "-")
 }
 
+/// The keys of a `[[strains]]` entry, for `--help` (the table is in the config file only).
+fn strain_help() -> String {
+    let mut h = String::from(
+        "Strains (config file only; docs/MODEL.md \"Strains\"): [[strains]] entries, the first one the founders'\n\
+         strain unless --initial rods.csv has a `strain` column (a name or an index). Keys:\n",
+    );
+    for f in STRAIN_FIELDS {
+        let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };
+        h.push_str(&format!("  {}{unit}: {}\n", f.name, f.help));
+    }
+    h
+}
+
 pub fn command() -> Command {
     let mut c = Command::new("run")
         .about("Grow a colony from its initial condition, writing trajectory.gsd, lineage.csv and run.json")
         .args_override_self(true)
-        .after_help(
+        .after_help(format!(
             "Units: lengths in l0 (division length), time in l0/g (g = mean growth rate), friction ζ = 1.\n\
              Precedence: built-in defaults < --config FILE.toml < flags. Unknown keys, wrong types and\n\
-             out-of-range values are errors (exit code 2) and nothing is written.",
-        )
+             out-of-range values are errors (exit code 2) and nothing is written.\n\n{}",
+            strain_help()
+        ))
         .arg(
             Arg::new("config")
                 .long("config")
@@ -58,13 +73,14 @@ pub fn command() -> Command {
         )
         .arg(Arg::new("quiet").long("quiet").short('q').action(ArgAction::SetTrue).help("no progress output"));
     for f in FIELDS {
-        if f.name == "initial_csv" {
+        // initial_csv is spelled `--initial PATH`; the strain table is an array of tables
+        if f.name == "initial_csv" || f.name == "strains" {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };
         let mut help = format!("{}{unit}", f.help);
         if f.name == "initial" {
-            help.push_str("; or a path to a CSV of rods (x, y, theta, length), which implies csv");
+            help.push_str("; or a path to a CSV of rods (x, y, theta, length, optional strain), which implies csv");
         }
         c = c.arg(
             Arg::new(f.name)

@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `configuration/step` | [`CellFrame::step`] |
 //! | `configuration/box` | written: a square centred on the origin holding every rod with a margin of d0, rounded up to a whole l0 (so it changes only occasionally) |
-//! | `particles/types`, `typeid` | one type, `rod` |
+//! | `particles/types`, `typeid` | [`CellFrame::strain_names`], [`CellFrame::strain`]; without them (a run without a strain table) one type, `rod`, and every typeid 0 (read back as `None`) |
 //! | `particles/position` (N×3 f32) | x, y (z = 0) |
 //! | `particles/orientation` (N×4 f32, quaternion (w, x, y, z)) | θ: a rotation by θ about z is (cos θ/2, 0, 0, sin θ/2), read back as θ = 2·atan2(z, w) |
 //! | `particles/diameter` (N f32) | d0, the same for every rod |
@@ -28,7 +28,7 @@ use crate::frame::CellFrame;
 use colony_gsd::hoomd::{HoomdFrame, LogArray};
 use std::path::Path;
 
-/// The one particle type.
+/// The one particle type of a frame without strains.
 pub const ROD_TYPE: &str = "rod";
 
 /// The hoomd frame of `f`. Every optional column that is `Some` is written.
@@ -66,12 +66,16 @@ pub fn encode(f: &CellFrame) -> HoomdFrame {
     if let Some(v) = &f.angular_velocity {
         log.push(("angular_velocity".into(), f32s(v)));
     }
+    let (types, typeid) = match (&f.strain, &f.strain_names) {
+        (Some(s), Some(names)) => (names.clone(), s.clone()),
+        _ => (vec![ROD_TYPE.to_string()], vec![0; n]),
+    };
     HoomdFrame {
         step: f.step,
         box_: [l, l, 0.0, 0.0, 0.0, 0.0],
         dimensions: 2,
-        types: vec![ROD_TYPE.to_string()],
-        typeid: vec![0; n],
+        types,
+        typeid,
         position: (0..n).map(|i| [f.x[i] as f32, f.y[i] as f32, 0.0]).collect(),
         orientation: f
             .theta
@@ -206,6 +210,18 @@ pub fn decode(f: &HoomdFrame, path: &Path, frame: u64) -> Result<CellFrame, Fram
                 .map_err(|_| bad("log/particles/generation", i, format!("{g} is not a generation (0 … 2³²−1)")))
         });
         out.generation = Some(gens.collect::<Result<_, _>>()?);
+    }
+    // one type `rod` is a frame without strains; any other type list names the strains
+    if f.types != [ROD_TYPE] {
+        if let Some(i) = f.typeid.iter().position(|&t| t as usize >= f.types.len()) {
+            return Err(bad(
+                "particles/typeid",
+                i,
+                format!("{} but particles/types names only {} types", f.typeid[i], f.types.len()),
+            ));
+        }
+        out.strain = Some(f.typeid.clone());
+        out.strain_names = Some(f.types.clone());
     }
     Ok(out)
 }

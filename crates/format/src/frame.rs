@@ -31,6 +31,11 @@ pub struct CellFrame {
     pub generation: Option<Vec<u32>>,
     /// Elongation rate dl/dt.
     pub growth_rate: Option<Vec<f64>>,
+    /// Strain index per rod (GSD `particles/typeid`); `None` for a run without a strain table,
+    /// whose one GSD type is `rod`.
+    pub strain: Option<Vec<u32>>,
+    /// Strain names, indexed by strain (GSD `particles/types`); `Some` exactly when `strain` is.
+    pub strain_names: Option<Vec<String>>,
 }
 
 impl CellFrame {

@@ -1,7 +1,8 @@
 //! `lineage.csv`: every cell ever born, one row each.
 //!
-//! Header `cell_id,parent_id,birth_time,division_time,generation,growth_rate`; `parent_id`
-//! empty for a founder, `division_time` empty while the cell lives. Reals are written in
+//! Header `cell_id,parent_id,birth_time,division_time,generation,growth_rate`, and `,strain`
+//! after it when the rows carry a strain (a run with a strain table; the first row decides);
+//! `parent_id` empty for a founder, `division_time` empty while the cell lives. Reals are written in
 //! Rust's shortest round-trip form, so the file reproduces the engine's f64 values exactly.
 //! The reader accepts the columns in any order and ignores extra ones; `cell_id` and
 //! `parent_id` are required, the others optional (a lineage from elsewhere may lack them).
@@ -25,18 +26,29 @@ pub struct LineageRow {
     /// Divisions since the founder (founders: 0).
     pub generation: Option<u64>,
     pub growth_rate: Option<f64>,
+    /// Strain index at birth (into run.json's `params.strains`, as the GSD's `typeid`);
+    /// `None` for a run without a strain table.
+    pub strain: Option<u64>,
 }
 
 impl LineageRow {
     /// A row with only identity and parent.
     pub fn new(cell_id: u64, parent_id: Option<u64>) -> Self {
-        LineageRow { cell_id, parent_id, birth_time: None, division_time: None, generation: None, growth_rate: None }
+        LineageRow { cell_id, parent_id, birth_time: None, division_time: None, generation: None, growth_rate: None, strain: None }
     }
 }
 
-/// Writes the rows as `lineage.csv` (an absent optional value is an empty field).
+/// Writes the rows as `lineage.csv` (an absent optional value is an empty field). The `strain`
+/// column is written when the first row has a strain, so a run without a strain table keeps
+/// the bytes it had before strains existed.
 pub fn write_csv<W: Write>(mut w: W, rows: impl IntoIterator<Item = LineageRow>) -> std::io::Result<()> {
-    writeln!(w, "{HEADER}")?;
+    let mut rows = rows.into_iter().peekable();
+    let strain_column = rows.peek().is_some_and(|r| r.strain.is_some());
+    if strain_column {
+        writeln!(w, "{HEADER},strain")?;
+    } else {
+        writeln!(w, "{HEADER}")?;
+    }
     for r in rows {
         write!(w, "{},", r.cell_id)?;
         if let Some(p) = r.parent_id {
@@ -58,6 +70,12 @@ pub fn write_csv<W: Write>(mut w: W, rows: impl IntoIterator<Item = LineageRow>)
         if let Some(g) = r.growth_rate {
             write!(w, "{g:?}")?;
         }
+        if strain_column {
+            write!(w, ",")?;
+            if let Some(s) = r.strain {
+                write!(w, "{s}")?;
+            }
+        }
         writeln!(w)?;
     }
     Ok(())
@@ -78,6 +96,7 @@ pub fn parse_csv(text: &str, file: &str) -> Result<(Vec<LineageRow>, Vec<usize>)
     let (cid, cpar) = (need("cell_id")?, need("parent_id")?);
     let (cb, cd, cg, cr) =
         (head.find("birth_time"), head.find("division_time"), head.find("generation"), head.find("growth_rate"));
+    let cs = head.find("strain");
     let mut out = Vec::new();
     let mut lines = Vec::new();
     for (line, fields) in recs {
@@ -91,6 +110,7 @@ pub fn parse_csv(text: &str, file: &str) -> Result<(Vec<LineageRow>, Vec<usize>)
             division_time: real(cd)?,
             generation: cg.map(|c| cell(c).uint()).transpose()?,
             growth_rate: real(cr)?,
+            strain: cs.map(|c| cell(c).uint_or_none()).transpose()?.flatten(),
         });
         lines.push(line);
     }
@@ -109,6 +129,7 @@ mod tests {
             division_time: div,
             generation: Some(gen),
             growth_rate: Some(g),
+            strain: None,
         }
     }
 
@@ -122,6 +143,21 @@ mod tests {
         let (back, lines) = parse_csv(&text, "lineage.csv").unwrap();
         assert_eq!(back, rows);
         assert_eq!(lines, vec![2, 3]);
+    }
+
+    #[test]
+    fn the_strain_column_is_written_only_when_rows_carry_a_strain_and_read_back() {
+        let with = vec![
+            LineageRow { strain: Some(1), ..row(0, None, 0.0, Some(0.5), 0, 1.0) },
+            LineageRow { strain: Some(0), ..row(1, Some(0), 0.5, None, 1, 0.75) },
+        ];
+        let mut buf = Vec::new();
+        write_csv(&mut buf, with.clone()).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        assert_eq!(text, format!("{HEADER},strain\n0,,0.0,0.5,0,1.0,1\n1,0,0.5,,1,0.75,0\n"));
+        assert_eq!(parse_csv(&text, "lineage.csv").unwrap().0, with);
+        let e = parse_csv(&format!("{HEADER},strain\n0,,0.0,,0,1.0,x\n"), "l.csv").unwrap_err().to_string();
+        assert!(e.contains("strain") && e.contains("line 2"), "{e}");
     }
 
     #[test]

@@ -24,6 +24,8 @@ fn frame(n: usize, seed: f64) -> CellFrame {
         parent_id: Some((0..n as u64).map(|i| if i == 0 { None } else { Some(i - 1) }).collect()),
         generation: Some((0..n as u32).collect()),
         growth_rate: Some((0..n).map(|i| 1.0 + 0.5 * r(i, 0.8)).collect()),
+        strain: None,
+        strain_names: None,
     }
 }
 
@@ -55,6 +57,32 @@ fn assert_round_trip(f: &CellFrame, back: &CellFrame) {
     let v: Vec<[f64; 2]> =
         f.velocity.as_ref().unwrap().iter().map(|&[a, b]| [a as f32 as f64, b as f32 as f64]).collect();
     assert_eq!(back.velocity.as_ref(), Some(&v));
+    assert_eq!(back.strain, f.strain);
+    assert_eq!(back.strain_names, f.strain_names);
+}
+
+/// Strains are the GSD's types: `typeid` the index, `types` the names; a frame without them
+/// has the one type `rod` (the bytes of a run without a strain table) and reads back as `None`.
+#[test]
+fn strains_are_typeid_and_types_and_a_frame_without_them_is_one_rod_type() {
+    let plain = frame(5, 0.3);
+    let h = encode(&plain);
+    assert_eq!((h.types.clone(), h.typeid.clone()), (vec!["rod".to_string()], vec![0; 5]));
+    assert_eq!(decode(&h, Path::new("t.gsd"), 0).unwrap().strain, None);
+    let mixed = CellFrame {
+        strain: Some(vec![1, 0, 2, 2, 1]),
+        strain_names: Some(vec!["wild".into(), "fast".into(), "long".into()]),
+        ..frame(5, 0.3)
+    };
+    let h = encode(&mixed);
+    assert_eq!(h.typeid, vec![1, 0, 2, 2, 1]);
+    assert_eq!(h.types, vec!["wild", "fast", "long"]);
+    assert_round_trip(&mixed, &decode(&h, Path::new("t.gsd"), 0).unwrap());
+    // a typeid beyond the type list is refused, naming the chunk and the particle
+    let mut bad = h.clone();
+    bad.typeid[3] = 7;
+    let e = decode(&bad, Path::new("t.gsd"), 0).unwrap_err().to_string();
+    assert!(e.contains("particles/typeid") && e.contains("7"), "{e}");
 }
 
 #[test]

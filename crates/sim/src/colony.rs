@@ -17,6 +17,8 @@ pub struct Colony {
     pub growth_rate: Vec<f64>,
     /// cell id (index into the lineage)
     pub id: Vec<u64>,
+    /// strain: index into the run's strain table (`Params::strains`), inherited at division
+    pub strain: Vec<u32>,
     /// velocity and angular velocity of the most recent step
     pub vx: Vec<f64>,
     pub vy: Vec<f64>,
@@ -32,8 +34,15 @@ impl Colony {
         self.x.is_empty()
     }
 
-    /// Append a cell at rest.
+    /// Append a cell at rest, of strain 0.
     pub fn push(&mut self, x: f64, y: f64, theta: f64, length: f64, growth_rate: f64, id: u64) {
+        self.push_of_strain(x, y, theta, length, growth_rate, id, 0);
+    }
+
+    /// Append a cell at rest, of strain `strain`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_of_strain(&mut self, x: f64, y: f64, theta: f64, length: f64, growth_rate: f64, id: u64, strain: u32) {
+        self.strain.push(strain);
         self.x.push(x);
         self.y.push(y);
         self.theta.push(theta);
@@ -57,6 +66,7 @@ impl Colony {
         apply(&mut self.length, perm);
         apply(&mut self.growth_rate, perm);
         apply(&mut self.id, perm);
+        apply(&mut self.strain, perm);
         apply(&mut self.vx, perm);
         apply(&mut self.vy, perm);
         apply(&mut self.omega, perm);
@@ -80,6 +90,8 @@ pub struct LineageRecord {
     /// number of divisions since the founder (founders: 0)
     pub generation: u32,
     pub growth_rate: f64,
+    /// strain index at birth (a cell's strain never changes during its life)
+    pub strain: u32,
 }
 
 /// Every cell ever born, indexed by id (ids are 0, 1, 2, … in birth order).
@@ -103,15 +115,16 @@ impl Lineage {
         self.records.push(rec);
     }
 
-    /// Write the lineage as `lineage.csv` (colony-format's layout).
-    pub fn write_csv<W: std::io::Write>(&self, w: W) -> std::io::Result<()> {
-        colony_format::lineage::write_csv(w, self.records.iter().map(LineageRecord::row))
+    /// Write the lineage as `lineage.csv` (colony-format's layout); with `strain_column` (a run
+    /// with a strain table) each row carries its strain index.
+    pub fn write_csv<W: std::io::Write>(&self, w: W, strain_column: bool) -> std::io::Result<()> {
+        colony_format::lineage::write_csv(w, self.records.iter().map(|r| r.row(strain_column)))
     }
 }
 
 impl LineageRecord {
-    /// The record as a row of the lineage file.
-    pub fn row(&self) -> colony_format::LineageRow {
+    /// The record as a row of the lineage file (its strain only with `strain_column`).
+    pub fn row(&self, strain_column: bool) -> colony_format::LineageRow {
         colony_format::LineageRow {
             cell_id: self.id,
             parent_id: self.parent,
@@ -119,6 +132,7 @@ impl LineageRecord {
             division_time: self.division_time,
             generation: Some(self.generation as u64),
             growth_rate: Some(self.growth_rate),
+            strain: strain_column.then_some(self.strain as u64),
         }
     }
 }

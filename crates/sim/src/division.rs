@@ -1,17 +1,18 @@
 //! Division (growth is [`crate::growth`]'s).
 //!
-//! Division: a cell with l_i ≥ l0 is replaced by two daughters of length l_i/2
-//! (= l0/2 up to the overshoot g_i·Δt of the last step; halving l_i rather than
-//! setting l0/2 conserves total length exactly) centred at r_i ∓ (l_i/4)·e_i,
-//! each with its orientation perturbed by a uniform angle in [−η, η].
-//! Cells divide in increasing id order, so daughter ids are deterministic.
+//! Division: a cell with l_i ≥ L_s, its strain's division length (l0 without a strain
+//! table), is replaced by two daughters of length l_i/2 (= L_s/2 up to the overshoot g_i·Δt
+//! of the last step; halving l_i rather than setting L_s/2 conserves total length exactly)
+//! centred at r_i ∓ (l_i/4)·e_i, each with its orientation perturbed by a uniform angle in
+//! [−η, η]. Daughters inherit the parent's strain. Cells divide in increasing id order, so
+//! daughter ids are deterministic.
 
 use crate::colony::{LineageRecord, State};
-use crate::growth::newborn_growth_rate;
+use crate::growth::strain_growth_rate;
 use crate::params::Params;
 use crate::rng::{uniform, Purpose};
 
-/// The division length l0 (the unit of length).
+/// The division length l0 (the unit of length; the division length of the wild type).
 pub const L0: f64 = 1.0;
 
 /// Orientation perturbation of a newborn cell: η·(2U − 1).
@@ -19,11 +20,14 @@ pub fn newborn_angle_kick(seed: u64, id: u64, noise: f64) -> f64 {
     noise * (2.0 * uniform(seed, id, Purpose::DivisionAngle, 0) - 1.0)
 }
 
-/// Divide every cell with l ≥ l0. Returns the indices of the cells that divided (each
-/// now holds its first daughter; the second daughters are appended), in id order.
+/// Divide every cell with l ≥ its strain's division length. Returns the indices of the cells
+/// that divided (each now holds its first daughter; the second daughters are appended), in id
+/// order.
 pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
+    let traits = params.traits();
     let c = &state.colony;
-    let mut ready: Vec<usize> = (0..c.len()).filter(|&i| c.length[i] >= L0).collect();
+    let mut ready: Vec<usize> =
+        (0..c.len()).filter(|&i| c.length[i] >= traits.division_length[c.strain[i] as usize]).collect();
     if ready.is_empty() {
         return ready;
     }
@@ -34,12 +38,13 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
         let parent = c.id[i];
         let (x, y, th, l) = (c.x[i], c.y[i], c.theta[i], c.length[i]);
         let (vx, vy, om, g_parent) = (c.vx[i], c.vy[i], c.omega[i], c.growth_rate[i]);
+        let strain = c.strain[i];
         let (s, co) = th.sin_cos();
         let generation = state.lineage.get(parent).generation + 1;
         state.lineage.records[parent as usize].division_time = Some(time);
         for (k, sign) in [(0u8, -1.0), (1u8, 1.0)] {
             let id = state.lineage.next_id();
-            let g = newborn_growth_rate(params.seed, id);
+            let g = strain_growth_rate(params.seed, id, traits.growth_factor[strain as usize]);
             let theta = th + newborn_angle_kick(params.seed, id, params.division_noise);
             let (dx, dy) = (sign * 0.25 * l * co, sign * 0.25 * l * s);
             state.lineage.push(LineageRecord {
@@ -49,6 +54,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
                 division_time: None,
                 generation,
                 growth_rate: g,
+                strain,
             });
             let c = &mut state.colony;
             // each daughter keeps the velocity the parent's material had at its centre:
@@ -65,7 +71,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
                 c.growth_rate[i] = g;
                 c.id[i] = id;
             } else {
-                c.push(x + dx, y + dy, theta, 0.5 * l, g, id);
+                c.push_of_strain(x + dx, y + dy, theta, 0.5 * l, g, id, strain);
                 let j = c.len() - 1;
                 c.vx[j] = dvx;
                 c.vy[j] = dvy;
@@ -91,6 +97,7 @@ mod tests {
                 division_time: None,
                 generation: 0,
                 growth_rate: 1.0,
+                strain: 0,
             });
             s.colony.push(i as f64 * 3.0, 0.0, 0.2 * i as f64, 0.5 + 0.2 * i as f64, 1.0, i);
         }

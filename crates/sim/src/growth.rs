@@ -1,4 +1,5 @@
-//! The growth stage: dl_i/dt = g_i, with g_i ~ U[g/2, 3g/2] drawn once per newborn cell.
+//! The growth stage: dl_i/dt = g_i, with g_i = f_s·g·(1/2 + U), U ~ U[0, 1) drawn once per
+//! newborn cell and f_s its strain's growth factor (docs/MODEL.md, "Strains").
 //!
 //! [`grow`] is the one place lengths grow: the simulation calls it after the mechanics
 //! step, and the implicit integrator, which relaxes the mechanics against the grown
@@ -10,6 +11,12 @@ use crate::rng::{uniform, Purpose};
 /// Growth rate of a newborn cell: g·(1/2 + U), U ~ U[0,1), g = 1.
 pub fn newborn_growth_rate(seed: u64, id: u64) -> f64 {
     0.5 + uniform(seed, id, Purpose::GrowthRate, 0)
+}
+
+/// Growth rate of a newborn cell of a strain with growth factor f: f × the same draw, so
+/// f = 1 is [`newborn_growth_rate`] bit for bit (1.0 × x = x exactly).
+pub fn strain_growth_rate(seed: u64, id: u64, growth_factor: f64) -> f64 {
+    growth_factor * newborn_growth_rate(seed, id)
 }
 
 /// Advance every length by g_i·dt.

@@ -1,8 +1,13 @@
 //! Initial conditions: one rod, an isolated ±1/2 defect, or a user's CSV.
+//!
+//! Founders are of the first strain unless a CSV's `strain` column says otherwise; their
+//! lengths are in units of that strain's division length where the condition draws them
+//! (one rod of half the division length; a patch of lengths in [L/2, L)).
 
 use crate::colony::{LineageRecord, State};
-use crate::growth::newborn_growth_rate;
+use crate::growth::strain_growth_rate;
 use crate::params::{InitialKind, Params};
+use crate::strain::Traits;
 use crate::rng::{uniform, Purpose};
 use colony_geometry::closest_points_segment_segment;
 use std::path::Path;
@@ -37,11 +42,14 @@ pub struct InitialRod {
 
 /// Build the founders' state for the configured initial condition.
 pub fn initial_state(p: &Params) -> Result<State, InitialError> {
-    let rods = match p.initial {
-        InitialKind::Single => vec![InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }],
-        InitialKind::PlusHalfDefect => defect_patch(p, 0.5),
-        InitialKind::MinusHalfDefect => defect_patch(p, -0.5),
-        InitialKind::Csv => read_rods_csv(p.initial_csv.as_deref().expect("validated"), p)?,
+    let traits = p.traits();
+    // half the first strain's division length: 0.5 (= 0.5 × 1.0 exactly) without a table
+    let single = 0.5 * traits.division_length[0];
+    let (rods, strains) = match p.initial {
+        InitialKind::Single => (vec![InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: single }], vec![0]),
+        InitialKind::PlusHalfDefect => of_first_strain(defect_patch(p, 0.5)),
+        InitialKind::MinusHalfDefect => of_first_strain(defect_patch(p, -0.5)),
+        InitialKind::Csv => read_founders_csv(p.initial_csv.as_deref().expect("validated"), p)?,
     };
     // an empty colony would write empty frames until max_time (a CSV without rods is refused
     // by read_rods_csv, naming the file)
@@ -49,15 +57,27 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
         let kind = if p.initial == InitialKind::PlusHalfDefect { "plus-half-defect" } else { "minus-half-defect" };
         return Err(InitialError::EmptyPatch { kind, radius: p.defect_radius, d0: p.diameter() });
     }
-    Ok(state_from_rods(&rods, p.seed))
+    Ok(state_of_strains(&rods, &strains, &traits, p.seed))
 }
 
-/// Founders at time 0, ids in the given order.
+fn of_first_strain(rods: Vec<InitialRod>) -> (Vec<InitialRod>, Vec<u32>) {
+    let n = rods.len();
+    (rods, vec![0; n])
+}
+
+/// Founders at time 0 of the one strain of a run without a strain table, ids in the given order.
 pub fn state_from_rods(rods: &[InitialRod], seed: u64) -> State {
+    state_of_strains(rods, &vec![0; rods.len()], &Traits::of(&[]), seed)
+}
+
+/// Founders at time 0, rod k of strain `strains[k]` (an index into `traits`), ids in the given
+/// order.
+pub fn state_of_strains(rods: &[InitialRod], strains: &[u32], traits: &Traits, seed: u64) -> State {
+    assert_eq!(rods.len(), strains.len(), "one strain per founder");
     let mut s = State::default();
-    for (i, r) in rods.iter().enumerate() {
+    for (i, (r, &strain)) in rods.iter().zip(strains).enumerate() {
         let id = i as u64;
-        let g = newborn_growth_rate(seed, id);
+        let g = strain_growth_rate(seed, id, traits.growth_factor[strain as usize]);
         s.lineage.push(LineageRecord {
             id,
             parent: None,
@@ -65,8 +85,9 @@ pub fn state_from_rods(rods: &[InitialRod], seed: u64) -> State {
             division_time: None,
             generation: 0,
             growth_rate: g,
+            strain,
         });
-        s.colony.push(r.x, r.y, r.theta, r.length, g, id);
+        s.colony.push_of_strain(r.x, r.y, r.theta, r.length, g, id, strain);
     }
     s
 }
@@ -80,6 +101,7 @@ pub fn state_from_rods(rods: &[InitialRod], seed: u64) -> State {
 /// field exactly at every rod's centre.
 pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
     let d0 = p.diameter();
+    let division_length = p.traits().division_length[0];
     let r_disk = p.defect_radius;
     let step = 0.5 * d0;
     let m = (r_disk / step).ceil() as i64;
@@ -136,7 +158,8 @@ pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
     for (n, &(key, x, y)) in cands.iter().enumerate() {
         let phi = y.atan2(x);
         let theta = k * phi;
-        let drawn = 0.5 + 0.5 * uniform(p.seed, key ^ n as u64, Purpose::Initial, 1);
+        // in units of the first strain's division length (× 1.0, bit for bit, without a table)
+        let drawn = (0.5 + 0.5 * uniform(p.seed, key ^ n as u64, Purpose::Initial, 1)) * division_length;
         // try the drawn length, then shorter ones: the greedy packing fills gaps better
         let mut placed = None;
         for length in [drawn, 0.75 * drawn, 0.5 * drawn, 0.25 * drawn] {
@@ -160,6 +183,16 @@ pub fn defect_patch(p: &Params, k: f64) -> Vec<InitialRod> {
 
 /// Read rods from a CSV with a header naming the columns x, y, theta, length (any order).
 pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, InitialError> {
+    Ok(read_founders_csv(path, p)?.0)
+}
+
+/// The columns of an initial CSV: four required, `strain` optional.
+const CSV_COLUMNS: [&str; 5] = ["x", "y", "theta", "length", "strain"];
+
+/// Read rods and their strains from a CSV with a header naming the columns x, y, theta, length
+/// and optionally strain (a name of the strain table, or its index; without the column every
+/// rod is of the first strain).
+pub fn read_founders_csv(path: &Path, p: &Params) -> Result<(Vec<InitialRod>, Vec<u32>), InitialError> {
     let ps = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| InitialError::Io { path: ps.clone(), source: e })?;
     let err = |line: usize, message: String| InitialError::Csv { path: ps.clone(), line, message };
@@ -167,16 +200,20 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
     let (hl, header) = lines.next().ok_or_else(|| err(1, "empty file (expected a header x,y,theta,length)".into()))?;
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_ascii_lowercase()).collect();
     let mut col = [usize::MAX; 4];
-    for (k, want) in ["x", "y", "theta", "length"].iter().enumerate() {
+    for (k, want) in CSV_COLUMNS[..4].iter().enumerate() {
         col[k] = names
             .iter()
             .position(|n| n == want)
             .ok_or_else(|| err(hl + 1, format!("missing column `{want}` (header must name x, y, theta, length)")))?;
     }
-    if let Some(extra) = names.iter().find(|n| !["x", "y", "theta", "length"].contains(&n.as_str())) {
-        return Err(err(hl + 1, format!("unknown column `{extra}` (expected only x, y, theta, length)")));
+    if let Some(extra) = names.iter().find(|n| !CSV_COLUMNS.contains(&n.as_str())) {
+        return Err(err(hl + 1, format!("unknown column `{extra}` (expected only x, y, theta, length, strain)")));
     }
+    let strain_col = names.iter().position(|n| n == "strain");
+    let strain_names = p.strain_names();
+    let traits = p.traits();
     let mut rods = Vec::new();
+    let mut strains = Vec::new();
     let mut lineno = Vec::new();
     for (ln, line) in lines {
         let fields: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
@@ -184,7 +221,7 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
             return Err(err(ln + 1, format!("expected {} fields, found {}", names.len(), fields.len())));
         }
         let mut v = [0.0; 4];
-        for (k, want) in ["x", "y", "theta", "length"].iter().enumerate() {
+        for (k, want) in CSV_COLUMNS[..4].iter().enumerate() {
             let s = fields[col[k]];
             let x: f64 = s.parse().map_err(|_| err(ln + 1, format!("column `{want}`: `{s}` is not a number")))?;
             if !x.is_finite() {
@@ -192,13 +229,23 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
             }
             v[k] = x;
         }
-        if !(v[3] > 0.0 && v[3] <= 1.0) {
+        let strain = match strain_col {
+            None => 0,
+            Some(c) => strain_of(fields[c], &strain_names).map_err(|m| err(ln + 1, m))?,
+        };
+        let division_length = traits.division_length[strain as usize];
+        if !(v[3] > 0.0 && v[3] <= division_length) {
             return Err(err(
                 ln + 1,
-                format!("column `length`: {} is outside (0, 1] (lengths are in l0; cells divide at l0)", v[3]),
+                format!(
+                    "column `length`: {} is outside (0, {division_length}] (lengths are in l0; cells of strain `{}` \
+                     divide at {division_length})",
+                    v[3], strain_names[strain as usize]
+                ),
             ));
         }
         rods.push(InitialRod { x: v[0], y: v[1], theta: v[2], length: v[3] });
+        strains.push(strain);
         lineno.push(ln + 1);
     }
     if rods.is_empty() {
@@ -208,7 +255,7 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
     // up to a few thousand rods; larger tables use a grid)
     let d0 = p.diameter();
     let lim = p.max_overlap * d0;
-    let st = state_from_rods(&rods, p.seed);
+    let st = state_of_strains(&rods, &strains, &traits, p.seed);
     let mut c = st.colony.clone();
     let mut vl = crate::neighbor::VerletList::default();
     vl.rebuild(&mut c, d0, 0.0);
@@ -229,7 +276,25 @@ pub fn read_rods_csv(path: &Path, p: &Params) -> Result<Vec<InitialRod>, Initial
             return Err(InitialError::Overlap { path: ps.clone(), a: a.min(b), b: a.max(b), overlap: ov });
         }
     }
-    Ok(rods)
+    Ok((rods, strains))
+}
+
+/// The strain index a CSV cell names: an index into the table, or a strain's name (names are
+/// never all digits, so the two cannot be confused).
+fn strain_of(cell: &str, names: &[String]) -> Result<u32, String> {
+    let known = || format!("the strains are {} (or their indices 0…{})", names.join(", "), names.len() - 1);
+    if let Ok(k) = cell.parse::<u64>() {
+        return if (k as usize) < names.len() {
+            Ok(k as u32)
+        } else {
+            Err(format!("column `strain`: index {k} is no strain ({})", known()))
+        };
+    }
+    names
+        .iter()
+        .position(|n| n == cell)
+        .map(|k| k as u32)
+        .ok_or_else(|| format!("column `strain`: `{cell}` is no strain ({})", known()))
 }
 
 #[cfg(test)]

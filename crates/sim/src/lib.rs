@@ -22,6 +22,7 @@ pub mod params;
 pub mod rng;
 pub mod run;
 pub mod simulation;
+pub mod strain;
 
 pub use colony::{Colony, Lineage, LineageRecord, State};
 pub use params::Params;

@@ -5,6 +5,7 @@
 //! ([`FIELDS`]) is the single source of the documentation the command line
 //! shows, so `colony run --help` and the config file cannot drift apart.
 
+use crate::strain::{self, Strain, StrainError, Traits};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -60,6 +61,10 @@ pub struct Params {
     /// None: the integrator's default ([`Params::blend_angle`]). (No `skip_serializing_if`:
     /// the checkpoint's bincode is not self-describing; TOML omits a None by itself.)
     pub contact_blend_angle: Option<f64>,
+    /// The strain table (`[[strains]]`, docs/MODEL.md "Strains"); empty: one strain,
+    /// [`strain::WILD_TYPE`], today's model. Serialised even when empty (bincode needs every
+    /// field; run.json lists the table).
+    pub strains: Vec<Strain>,
 }
 
 impl Default for Params {
@@ -86,6 +91,7 @@ impl Default for Params {
             implicit_tolerance: 3e-2,
             implicit_max_iterations: 30,
             contact_blend_angle: None,
+            strains: Vec::new(),
         }
     }
 }
@@ -144,6 +150,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range [1e-3, 10]. Default 0.05" },
     FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range [1e-6, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
+    FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -154,12 +161,16 @@ pub enum ParamsError {
     Invalid { field: &'static str, value: String, expected: String },
     #[error("{0}")]
     Parse(String),
+    #[error(transparent)]
+    Strain(#[from] StrainError),
 }
 
 impl Params {
     /// Parse a TOML table (unknown keys and wrong types are errors) and validate.
     /// Integer literals are accepted for float fields (`aspect_ratio = 5`).
     pub fn from_toml_table(mut table: toml::Table) -> Result<Params, ParamsError> {
+        // the strain table is an array of tables, checked entry by entry (naming `strains[k].key`)
+        let strains = table.remove("strains").map(|v| strain::from_toml(&v)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -208,9 +219,10 @@ impl Params {
                 });
             }
         }
-        let p: Params = toml::Value::Table(table)
+        let mut p: Params = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
+        p.strains = strains.unwrap_or_default();
         p.validate()?;
         Ok(p)
     }
@@ -229,6 +241,20 @@ impl Params {
             IntegratorKind::Explicit => 0.0,
             IntegratorKind::Implicit => IMPLICIT_BLEND_ANGLE,
         })
+    }
+
+    /// The per-strain traits the engine reads (one wild-type strain without a table).
+    pub fn traits(&self) -> Traits {
+        Traits::of(&self.strains)
+    }
+
+    /// The strain names, indexed by strain (`wild-type` without a table).
+    pub fn strain_names(&self) -> Vec<String> {
+        if self.strains.is_empty() {
+            vec![strain::WILD_TYPE.to_string()]
+        } else {
+            self.strains.iter().map(|s| s.name.clone()).collect()
+        }
     }
 
     /// Rod diameter d0 = l0 / aspect ratio.
@@ -262,6 +288,7 @@ impl Params {
             self.aspect_ratio,
             "a finite number ≥ 1",
         )?;
+        strain::validate(&self.strains, self.diameter())?;
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;

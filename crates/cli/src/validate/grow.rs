@@ -52,6 +52,7 @@ pub fn lineage(lin: &colony_sim::Lineage) -> Result<Lineage> {
             division_time: r.division_time,
             generation: Some(r.generation as u64),
             growth_rate: Some(r.growth_rate),
+            strain: None,
         })
         .collect();
     Ok(Lineage::from_records(records, MissingParents::Error, "simulation lineage", None)?)

@@ -325,7 +325,8 @@ impl Driver<'_> {
 
     fn checkpoint(&mut self, complete: bool) -> Result<(), RunError> {
         let lin = self.out.join(LINEAGE);
-        write_atomic(&lin, |w| self.sim.state.lineage.write_csv(w)).map_err(io_err(&lin))?;
+        let strain_column = output::has_strain_table(&self.sim.params);
+        write_atomic(&lin, |w| self.sim.state.lineage.write_csv(w, strain_column)).map_err(io_err(&lin))?;
         let st = &self.sim.stats;
         let ck = Checkpoint {
             params: self.sim.params.clone(),

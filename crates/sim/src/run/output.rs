@@ -6,7 +6,8 @@ use crate::params::Params;
 use colony_format::CellFrame;
 
 /// The frame of a state, every per-cell column included. The simulation runs in f64; the
-/// codec stores the schema's f32.
+/// codec stores the schema's f32. The strains are written only for a run with a strain table:
+/// without one the frame keeps the one GSD type `rod` it had before strains existed.
 pub fn cell_frame(state: &State, params: &Params) -> CellFrame {
     let c = &state.colony;
     let lin = &state.lineage;
@@ -24,5 +25,12 @@ pub fn cell_frame(state: &State, params: &Params) -> CellFrame {
         parent_id: Some(c.id.iter().map(|&v| lin.get(v).parent).collect()),
         generation: Some(c.id.iter().map(|&v| lin.get(v).generation).collect()),
         growth_rate: Some(c.growth_rate.clone()),
+        strain: has_strain_table(params).then(|| c.strain.clone()),
+        strain_names: has_strain_table(params).then(|| params.strain_names()),
     }
+}
+
+/// Whether the run declares strains (and so writes them to the trajectory and the lineage).
+pub fn has_strain_table(params: &Params) -> bool {
+    !params.strains.is_empty()
 }
