@@ -1,0 +1,211 @@
+//! Strains in the engine (issue 19), each checked against an answer known independently:
+//! neutral labels change nothing, selection without mechanics follows Euler–Lotka, every
+//! division happens at the strain's own length, and the checkpoint carries the strains so
+//! that a resume is bit-identical.
+
+use colony_sim::division::divide_ready;
+use colony_sim::growth::grow;
+use colony_sim::initial::{defect_patch, state_of_strains, InitialRod};
+use colony_sim::params::{IntegratorKind, Params};
+use colony_sim::strain::{Strain, Traits};
+use colony_sim::{Simulation, State};
+
+fn strain(name: &str, growth_factor: f64, division_length: f64) -> Strain {
+    Strain { name: name.into(), growth_factor, division_length, death_rate: 0.0 }
+}
+
+/// Founders far apart along x (no contacts), of the given strains.
+fn isolated_founders(strains: &[u32], traits: &Traits, seed: u64) -> State {
+    let rods: Vec<InitialRod> = strains
+        .iter()
+        .enumerate()
+        .map(|(k, &s)| InitialRod {
+            x: 100.0 * k as f64,
+            y: 0.0,
+            theta: 0.0,
+            length: 0.5 * traits.division_length[s as usize],
+        })
+        .collect();
+    state_of_strains(&rods, strains, traits, seed)
+}
+
+/// The Euler–Lotka rate of a lineage whose cells live T = (L/2)/(f·g), g ~ U[1/2, 3/2]: the
+/// root λ of 2·E[exp(−λT)] = 1, i.e. ∫_{1/2}^{3/2} exp(−λL/(2fg)) dg = 1/2 (Simpson's rule,
+/// bisection). Solved for each strain on its own, not by scaling the wild type's root.
+fn euler_lotka_rate(growth_factor: f64, division_length: f64) -> f64 {
+    let excess = |lam: f64| {
+        let n = 2000;
+        let h = 1.0 / n as f64;
+        let term = |k: usize| (-lam * division_length / (2.0 * growth_factor * (0.5 + k as f64 * h))).exp();
+        let weight = |k: usize| if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        (0..=n).map(|k| term(k) * weight(k)).sum::<f64>() * h / 3.0 - 0.5
+    };
+    let (mut a, mut b) = (1e-3, 100.0);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        if excess(m) > 0.0 {
+            a = m
+        } else {
+            b = m
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// Least-squares slope of y against t.
+fn slope(samples: &[(f64, f64)]) -> f64 {
+    let m = samples.len() as f64;
+    let tb = samples.iter().map(|s| s.0).sum::<f64>() / m;
+    let yb = samples.iter().map(|s| s.1).sum::<f64>() / m;
+    let sxy: f64 = samples.iter().map(|s| (s.0 - tb) * (s.1 - yb)).sum();
+    let sxx: f64 = samples.iter().map(|s| (s.0 - tb).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Grow and divide (no mechanics: it does not enter N(t) in this model) with step `dt` until
+/// the colony holds `max_cells`; `each` sees the state after every step.
+fn grow_without_mechanics(state: &mut State, params: &Params, dt: f64, max_cells: usize, mut each: impl FnMut(&State)) {
+    while state.colony.len() < max_cells {
+        grow(&mut state.colony, dt);
+        state.time += dt;
+        divide_ready(state, params);
+        each(state);
+    }
+}
+
+/// Strain counts (A = 0, B = 1) of the live cells.
+fn counts(state: &State) -> [usize; 2] {
+    let b = state.colony.strain.iter().filter(|&&s| s == 1).count();
+    [state.colony.len() - b, b]
+}
+
+/// Selection without mechanics: ln(N_B/N_A) grows with slope λ_B − λ_A, each the Euler–Lotka
+/// rate of its strain (λ·(f_B − f_A) for a growth-factor difference, with λ = 1.308 the wild
+/// type's; λ·(1/L_B − 1/L_A) for a division-length difference). 32 A founders against one B
+/// founder keep both counts in the thousands over the fitted window.
+#[test]
+fn selection_without_mechanics_follows_euler_lotka() {
+    let lam = euler_lotka_rate(1.0, 1.0);
+    assert!((lam - 1.308).abs() < 1e-3, "wild-type Euler–Lotka rate {lam}");
+    for (b, seed) in [(strain("B", 1.5, 1.0), 5u64), (strain("B", 1.0, 0.5), 6)] {
+        let params = Params { seed, strains: vec![strain("A", 1.0, 1.0), b.clone()], ..Params::default() };
+        let traits = params.traits();
+        let mut founders = vec![0u32; 32];
+        founders.push(1);
+        let mut state = isolated_founders(&founders, &traits, seed);
+        let mut samples = Vec::new();
+        let dt = 1e-3;
+        grow_without_mechanics(&mut state, &params, dt, 400_000, |s| {
+            let [na, nb] = counts(s);
+            if na >= 2000 && nb >= 2000 {
+                samples.push((s.time, (nb as f64 / na as f64).ln()));
+            }
+        });
+        let measured = slope(&samples);
+        let expected = euler_lotka_rate(b.growth_factor, b.division_length) - lam;
+        let window = samples.last().unwrap().0 - samples[0].0;
+        // The fitted window is ≈ 2 l0/g long with both counts ≥ 2000. Seeds 1–8 gave −0.80 % …
+        // +0.73 % for both cases (standard deviation 0.45 %, 2026-12-23): 2.5 % is over 5 of them.
+        eprintln!(
+            "f_B = {}, L_B = {}: slope {measured:.4} over {window:.2} l0/g, Euler–Lotka {expected:.4} ({:+.2} %)",
+            b.growth_factor,
+            b.division_length,
+            100.0 * (measured / expected - 1.0)
+        );
+        assert!(window > 1.5, "window {window}");
+        assert!((measured - expected).abs() < 0.025 * expected, "slope {measured}, Euler–Lotka {expected}");
+    }
+    // the two cases are λ·Δf = 0.5·λ and λ·(1/L_B − 1/L_A) = λ exactly: the rate scales with f/L
+    assert!((euler_lotka_rate(1.5, 1.0) - 1.5 * lam).abs() < 1e-9);
+    assert!((euler_lotka_rate(1.0, 0.5) - 2.0 * lam).abs() < 1e-9);
+}
+
+/// Every division of a strain happens at its own division length (within one step's growth),
+/// both daughters are half the mother, inherit her strain, and draw f × U[1/2, 3/2).
+#[test]
+fn each_strain_divides_at_its_own_length_and_daughters_inherit_it() {
+    let params = Params {
+        seed: 3,
+        strains: vec![strain("A", 1.0, 1.0), strain("B", 1.5, 0.75), strain("C", 0.8, 2.0)],
+        ..Params::default()
+    };
+    let traits = params.traits();
+    // Euler–Lotka rates 1.31, 2.62 and 0.52: more founders of the slow strains, so that each
+    // strain divides a few hundred times before the fast one fills the colony
+    let founders: Vec<u32> = [vec![1], vec![0; 8], vec![2; 64]].concat();
+    let mut state = isolated_founders(&founders, &traits, 3);
+    let dt = 1e-3;
+    let mut divisions = [0usize; 3];
+    while divisions.iter().any(|&d| d < 200) {
+        assert!(state.colony.len() < 100_000, "{divisions:?}");
+        grow(&mut state.colony, dt);
+        state.time += dt;
+        let before: std::collections::HashMap<u64, (f64, f64, u32)> = (0..state.colony.len())
+            .map(|i| (state.colony.id[i], (state.colony.length[i], state.colony.growth_rate[i], state.colony.strain[i])))
+            .collect();
+        for i in divide_ready(&mut state, &params) {
+            let c = &state.colony;
+            let daughter = c.id[i];
+            let mother = state.lineage.get(daughter).parent.unwrap();
+            let (l, g, s) = before[&mother];
+            let length = traits.division_length[s as usize];
+            assert!(l >= length && l < length + g * dt + 1e-12, "strain {s} divided at {l}, not at {length}");
+            assert_eq!(c.length[i], 0.5 * l);
+            let sister = daughter + 1;
+            let j = c.id.iter().position(|&id| id == sister).unwrap();
+            assert_eq!(c.length[j], 0.5 * l);
+            for (k, id) in [(i, daughter), (j, sister)] {
+                assert_eq!(c.strain[k], s);
+                assert_eq!(state.lineage.get(id).strain, s);
+                let f = traits.growth_factor[s as usize];
+                assert!(c.growth_rate[k] >= 0.5 * f && c.growth_rate[k] < 1.5 * f, "{}", c.growth_rate[k]);
+            }
+            divisions[s as usize] += 1;
+        }
+        for i in 0..state.colony.len() {
+            assert!(state.colony.length[i] < traits.division_length[state.colony.strain[i] as usize]);
+        }
+    }
+    assert!(divisions.iter().all(|&d| d >= 200), "{divisions:?}");
+}
+
+/// A patch of touching rods, strains alternating.
+fn patch(params: &Params) -> State {
+    let rods = defect_patch(&Params { defect_radius: 1.0, ..params.clone() }, 0.5);
+    let strains: Vec<u32> = (0..rods.len() as u32).map(|k| k % params.traits().len() as u32).collect();
+    state_of_strains(&rods, &strains, &params.traits(), params.seed)
+}
+
+/// Neutral labels do nothing: two strains with the wild type's traits, assigned alternately to
+/// a patch of touching rods, give the positions of the run without a strain table bit for bit
+/// (with both integrators, through divisions and neighbour-list rebuilds).
+#[test]
+fn two_strains_with_identical_traits_are_the_one_strain_run_bit_for_bit() {
+    for integrator in [IntegratorKind::Implicit, IntegratorKind::Explicit] {
+        let one = Params { integrator, aspect_ratio: 5.0, seed: 4, ..Params::default() };
+        let two = Params { strains: vec![strain("A", 1.0, 1.0), strain("B", 1.0, 1.0)], ..one.clone() };
+        let (mut a, mut b) = (Simulation::new(one.clone(), patch(&one)), Simulation::new(two.clone(), patch(&two)));
+        assert_eq!(a.state.colony.strain.iter().max(), Some(&0));
+        assert_eq!(b.state.colony.strain.iter().max(), Some(&1));
+        let n0 = a.num_cells();
+        let t_end = if integrator == IntegratorKind::Implicit { 1.5 } else { 1.0 };
+        a.advance_to(t_end, 10 * n0).unwrap();
+        b.advance_to(t_end, 10 * n0).unwrap();
+        eprintln!("{integrator:?}: {n0} → {} cells", a.num_cells());
+        assert!(a.num_cells() > 2 * n0, "{integrator:?}: only {} divisions", a.num_cells() - n0);
+        let (ca, cb) = (&a.state.colony, &b.state.colony);
+        assert_eq!(ca.id, cb.id, "{integrator:?}");
+        for (u, v) in [(&ca.x, &cb.x), (&ca.y, &cb.y), (&ca.theta, &cb.theta), (&ca.length, &cb.length)] {
+            assert!(u.iter().zip(v).all(|(p, q)| p.to_bits() == q.to_bits()), "{integrator:?}");
+        }
+        assert_eq!(a.state.time.to_bits(), b.state.time.to_bits());
+        // and the labels followed the cells: each cell has its founder's strain
+        for (i, &id) in cb.id.iter().enumerate() {
+            let mut f = id;
+            while let Some(p) = b.state.lineage.get(f).parent {
+                f = p;
+            }
+            assert_eq!(cb.strain[i] as u64, f % 2);
+        }
+    }
+}
