@@ -8,8 +8,8 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::{CHECKPOINT, RUN_FILES, RUN_LOCK};
 use colony_format::lock::RunLock;
 use colony_sim::params::{Params, FIELDS};
-use colony_sim::strain::STRAIN_FIELDS;
 use colony_sim::run;
+use colony_sim::strain::STRAIN_FIELDS;
 use std::path::{Path, PathBuf};
 
 pub const DEFAULT_OUT: &str = "runs/default";

@@ -34,7 +34,15 @@ pub struct LineageRow {
 impl LineageRow {
     /// A row with only identity and parent.
     pub fn new(cell_id: u64, parent_id: Option<u64>) -> Self {
-        LineageRow { cell_id, parent_id, birth_time: None, division_time: None, generation: None, growth_rate: None, strain: None }
+        LineageRow {
+            cell_id,
+            parent_id,
+            birth_time: None,
+            division_time: None,
+            generation: None,
+            growth_rate: None,
+            strain: None,
+        }
     }
 }
 

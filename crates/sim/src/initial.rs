@@ -7,8 +7,8 @@
 use crate::colony::{LineageRecord, State};
 use crate::growth::strain_growth_rate;
 use crate::params::{InitialKind, Params};
-use crate::strain::Traits;
 use crate::rng::{uniform, Purpose};
+use crate::strain::Traits;
 use colony_geometry::closest_points_segment_segment;
 use std::path::Path;
 
@@ -343,6 +343,51 @@ mod tests {
         }
         let p = Params { initial: InitialKind::PlusHalfDefect, defect_radius: 0.3, ..Params::default() };
         assert!(!initial_state(&p).unwrap().colony.is_empty());
+    }
+
+    /// A `strain` column names each founder's strain by name or index; an unknown one is an
+    /// error naming the line and the value, and lengths are bounded by that strain's division
+    /// length. Without the column every founder is of the first strain.
+    #[test]
+    fn csv_strain_column_by_name_or_index() {
+        use crate::strain::Strain;
+        let dir = tempfile::tempdir().unwrap();
+        let strain = |name: &str, f: f64, l: f64| Strain {
+            name: name.into(),
+            growth_factor: f,
+            division_length: l,
+            death_rate: 0.0,
+        };
+        let p = Params { strains: vec![strain("A", 1.0, 1.0), strain("long", 2.0, 2.0)], ..Params::default() };
+        let f = dir.path().join("s.csv");
+        std::fs::write(&f, "x,y,theta,length,strain\n0,0,0,0.5,long\n3,0,0,1.5,1\n6,0,0,0.5,A\n9,0,0,0.5,0\n").unwrap();
+        let (rods, strains) = read_founders_csv(&f, &p).unwrap();
+        assert_eq!((rods.len(), strains), (4, vec![1, 1, 0, 0]));
+        let p = Params { initial: InitialKind::Csv, initial_csv: Some(f.clone()), ..p };
+        let s = initial_state(&p).unwrap();
+        assert_eq!(s.colony.strain, vec![1, 1, 0, 0]);
+        assert_eq!(s.lineage.get(1).strain, 1);
+        // f = 2 doubles the drawn rate of the same id
+        assert_eq!(s.colony.growth_rate[0], 2.0 * crate::growth::newborn_growth_rate(p.seed, 0));
+        assert_eq!(s.colony.growth_rate[2], crate::growth::newborn_growth_rate(p.seed, 2));
+        for (text, want) in [
+            (
+                "x,y,theta,length,strain\n0,0,0,0.5,B\n",
+                ":2: column `strain`: `B` is no strain (the strains are A, long",
+            ),
+            ("x,y,theta,length,strain\n0,0,0,0.5,A\n3,0,0,0.5,2\n", ":3: column `strain`: index 2 is no strain"),
+            ("x,y,theta,length,strain\n0,0,0,1.5,A\n", "outside (0, 1] (lengths are in l0; cells of strain `A` divide"),
+            ("x,y,theta,length,strain\n0,0,0,2.5,long\n", "outside (0, 2]"),
+        ] {
+            std::fs::write(&f, text).unwrap();
+            let e = read_founders_csv(&f, &p).unwrap_err().to_string();
+            assert!(e.contains(want), "{text:?}: {e}");
+        }
+        // no strain table: the column may name the wild type only
+        std::fs::write(&f, "x,y,theta,length,strain\n0,0,0,0.5,wild-type\n3,0,0,0.5,0\n").unwrap();
+        assert_eq!(read_founders_csv(&f, &Params::default()).unwrap().1, vec![0, 0]);
+        std::fs::write(&f, "x,y,theta,length,strain\n0,0,0,0.5,A\n").unwrap();
+        assert!(read_founders_csv(&f, &Params::default()).is_err());
     }
 
     #[test]

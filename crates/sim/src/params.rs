@@ -498,6 +498,34 @@ mod tests {
         }
     }
 
+    /// A strain table in a config: parsed with defaults for missing traits, checked against
+    /// this run's d0, errors naming `strains[k].key`; it survives JSON (run.json) and bincode
+    /// (the checkpoint) unchanged.
+    #[test]
+    fn a_strain_table_parses_validates_and_round_trips() {
+        let text = "aspect_ratio = 4\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"\ngrowth_factor = 1.5";
+        let p = Params::from_toml_str(text).unwrap();
+        assert_eq!(p.strain_names(), vec!["A", "B"]);
+        assert_eq!(p.traits().growth_factor, vec![1.0, 1.5]);
+        let json = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<Params>(&json).unwrap(), p);
+        assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+        // no table: one strain, the wild type; run.json from before strains (no key) still reads
+        assert_eq!(Params::default().strain_names(), vec![strain::WILD_TYPE]);
+        let mut old: serde_json::Value = serde_json::to_value(Params::default()).unwrap();
+        old.as_object_mut().unwrap().remove("strains");
+        assert_eq!(serde_json::from_value::<Params>(old).unwrap(), Params::default());
+        // d0 is this run's: 0.2 l0 at aspect ratio 5
+        let e = Params::from_toml_str("aspect_ratio = 5\n[[strains]]\nname = \"A\"\ndivision_length = 0.15")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`strains[0].division_length`: 0.15") && e.contains("[0.2, 10]"), "{e}");
+        let e = Params::from_toml_str("[[strains]]\nname = \"A\"\ndeath_rate = 0.5").unwrap_err().to_string();
+        assert!(e.contains("`strains[0].death_rate`") && e.contains("not implemented"), "{e}");
+        let e = Params::from_toml_str("strains = []").unwrap_err().to_string();
+        assert!(e.contains("`strains`"), "{e}");
+    }
+
     #[test]
     fn blend_angle_defaults_by_integrator_and_is_validated() {
         assert_eq!(Params::default().integrator, IntegratorKind::Implicit);

@@ -55,10 +55,26 @@ pub struct StrainFieldDoc {
 
 /// Every key of a `[[strains]]` entry.
 pub const STRAIN_FIELDS: &[StrainFieldDoc] = &[
-    StrainFieldDoc { name: "name", unit: "", help: "unique name (letters, digits, - _ .; not all digits); the GSD type name. Required" },
-    StrainFieldDoc { name: "growth_factor", unit: "", help: "f: growth rate = f × the cell's draw from U[g/2, 3g/2]. Range > 0 (finite). Default 1" },
-    StrainFieldDoc { name: "division_length", unit: "l0", help: "cells divide at this length, newborns are half of it. Range [d0, 10]. Default 1" },
-    StrainFieldDoc { name: "death_rate", unit: "g/l0", help: "death hazard per unit time. Range ≥ 0; death is not implemented yet, so only 0 is accepted. Default 0" },
+    StrainFieldDoc {
+        name: "name",
+        unit: "",
+        help: "unique name (letters, digits, - _ .; not all digits); the GSD type name. Required",
+    },
+    StrainFieldDoc {
+        name: "growth_factor",
+        unit: "",
+        help: "f: growth rate = f × the cell's draw from U[g/2, 3g/2]. Range > 0 (finite). Default 1",
+    },
+    StrainFieldDoc {
+        name: "division_length",
+        unit: "l0",
+        help: "cells divide at this length, newborns are half of it. Range [d0, 10]. Default 1",
+    },
+    StrainFieldDoc {
+        name: "death_rate",
+        unit: "g/l0",
+        help: "death hazard per unit time. Range ≥ 0; death is not implemented yet, so only 0 is accepted. Default 0",
+    },
 ];
 
 /// A strain table that cannot be used, naming the entry and its key.
@@ -78,6 +94,14 @@ pub fn from_toml(value: &toml::Value) -> Result<Vec<Strain>, StrainError> {
     let toml::Value::Array(entries) = value else {
         return Err(invalid("strains", value, "an array of tables ([[strains]] entries)"));
     };
+    if entries.is_empty() {
+        // an empty table would silently be the wild type: say so instead
+        return Err(invalid(
+            "strains",
+            "[]",
+            "at least one [[strains]] entry (leave `strains` out for the one wild-type strain)",
+        ));
+    }
     let mut out = Vec::with_capacity(entries.len());
     for (k, entry) in entries.iter().enumerate() {
         let toml::Value::Table(t) = entry else {
@@ -230,6 +254,7 @@ mod tests {
     fn each_invalid_field_is_named() {
         for (text, field, needle) in [
             ("strains = 3", "`strains`", "array of tables"),
+            ("strains = []", "`strains`", "at least one"),
             ("strains = [1]", "`strains[0]`", "a table"),
             ("[[strains]]\ngrowth_factor = 1.0", "`strains[0].name`", "a name for every strain"),
             ("[[strains]]\nname = 3", "`strains[0].name`", "a string"),

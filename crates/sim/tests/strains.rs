@@ -37,7 +37,15 @@ fn euler_lotka_rate(growth_factor: f64, division_length: f64) -> f64 {
         let n = 2000;
         let h = 1.0 / n as f64;
         let term = |k: usize| (-lam * division_length / (2.0 * growth_factor * (0.5 + k as f64 * h))).exp();
-        let weight = |k: usize| if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        let weight = |k: usize| {
+            if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            }
+        };
         (0..=n).map(|k| term(k) * weight(k)).sum::<f64>() * h / 3.0 - 0.5
     };
     let (mut a, mut b) = (1e-3, 100.0);
@@ -141,7 +149,9 @@ fn each_strain_divides_at_its_own_length_and_daughters_inherit_it() {
         grow(&mut state.colony, dt);
         state.time += dt;
         let before: std::collections::HashMap<u64, (f64, f64, u32)> = (0..state.colony.len())
-            .map(|i| (state.colony.id[i], (state.colony.length[i], state.colony.growth_rate[i], state.colony.strain[i])))
+            .map(|i| {
+                (state.colony.id[i], (state.colony.length[i], state.colony.growth_rate[i], state.colony.strain[i]))
+            })
             .collect();
         for i in divide_ready(&mut state, &params) {
             let c = &state.colony;
@@ -208,4 +218,66 @@ fn two_strains_with_identical_traits_are_the_one_strain_run_bit_for_bit() {
             assert_eq!(cb.strain[i] as u64, f % 2);
         }
     }
+}
+
+/// Two founders side by side (soon in contact), one of each strain.
+fn two_founders(params: &Params) -> State {
+    let rods = [
+        InitialRod { x: 0.0, y: -0.15, theta: 0.0, length: 0.5 },
+        InitialRod { x: 0.05, y: 0.15, theta: 0.1, length: 0.375 },
+    ];
+    state_of_strains(&rods, &[0, 1], &params.traits(), params.seed)
+}
+
+/// A run with strains killed mid-way (a panic in its progress callback, after a frame that no
+/// checkpoint follows) and resumed ends with the trajectory and lineage of the uninterrupted
+/// run byte for byte; the checkpoint carries each cell's strain.
+#[test]
+fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them() {
+    use colony_format::lock::RunLock;
+    use colony_sim::run;
+    let params = Params {
+        aspect_ratio: 5.0,
+        max_cells: 120,
+        frame_interval: 0.1,
+        checkpoint_every: 2,
+        seed: 9,
+        strains: vec![strain("A", 1.0, 1.0), strain("B", 1.5, 0.75)],
+        ..Params::default()
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let (reference, killed) = (tmp.path().join("ref"), tmp.path().join("killed"));
+    for d in [&reference, &killed] {
+        std::fs::create_dir(d).unwrap();
+    }
+    let lock = RunLock::acquire(&reference).unwrap();
+    run::start(params.clone(), two_founders(&params), &lock, &mut |_: &run::Progress| {}).unwrap();
+    drop(lock);
+    // killed with 11 frames written, the last checkpoint taken after the 10th
+    let lock = RunLock::acquire(&killed).unwrap();
+    let died = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let mut kill = |p: &run::Progress| assert!(p.frames < 11, "killed");
+        run::start(params.clone(), two_founders(&params), &lock, &mut kill)
+    }));
+    assert!(died.is_err(), "the run ended before it was killed");
+    drop(lock);
+    let ck = run::checkpoint::load(&killed.join("checkpoint.bin")).unwrap();
+    assert_eq!(ck.frames_written, 10);
+    let c = &ck.state.colony;
+    assert!(c.strain.contains(&0) && c.strain.contains(&1), "{:?}", c.strain);
+    for (i, &id) in c.id.iter().enumerate() {
+        assert_eq!(c.strain[i], ck.state.lineage.get(id).strain);
+    }
+    run::resume(&killed, &mut |_: &run::Progress| {}).unwrap();
+    for f in ["trajectory.gsd", "lineage.csv"] {
+        let (a, b) = (std::fs::read(reference.join(f)).unwrap(), std::fs::read(killed.join(f)).unwrap());
+        assert!(a == b, "{f} differs after the resume");
+    }
+    // what was written carries the strains: the lineage's column and the GSD's types
+    let lineage = std::fs::read_to_string(reference.join("lineage.csv")).unwrap();
+    assert!(lineage.starts_with("cell_id,parent_id,birth_time,division_time,generation,growth_rate,strain\n"));
+    let reader = colony_format::TrajectoryReader::open(&reference.join("trajectory.gsd")).unwrap();
+    let frame = reader.read(reader.frame_count() - 1).unwrap();
+    assert_eq!(frame.strain_names, Some(vec!["A".to_string(), "B".to_string()]));
+    assert_eq!(frame.strain.as_ref().map(|s| s.len()), Some(frame.len()));
 }
