@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! "COLONYCK"        8 bytes, magic
-//! version           u32 LE  (3; 2 and earlier had no parameter hash and no checksum)
+//! version           u32 LE  (4; 3 held a body without strains, 2 and earlier had no parameter
+//!                           hash and no checksum)
 //! params_hash       u64 LE  FNV-1a of the parameters' JSON (run_json::params_hash)
 //! body length       u64 LE
 //! body              the engine's state (bincode)
@@ -16,8 +17,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"COLONYCK";
-/// The envelope version this build writes and reads.
-pub const CHECKPOINT_FORMAT: u32 = 3;
+/// The envelope version this build writes and reads. The body is the engine's bincode, which is
+/// not self-describing, so a change of the engine's state (4: every cell's strain and the strain
+/// table, 2026-12-23) bumps it: an older checkpoint is then refused with its version named
+/// rather than misread.
+pub const CHECKPOINT_FORMAT: u32 = 4;
 const HEAD: usize = 8 + 4 + 8 + 8;
 
 /// A checkpoint's verified contents.
@@ -38,9 +42,19 @@ pub enum CheckpointError {
         "{}: checkpoint format {found} (this colony reads format {CHECKPOINT_FORMAT}); it was written by {}; \
          resume it with the colony that wrote it, or start the run again",
         path.display(),
-        if *found < CHECKPOINT_FORMAT { "an older colony (before the run-format crate, 2026-12-20)" } else { "a newer colony" }
+        written_by(*found)
     )]
     Version { path: PathBuf, found: u32 },
+}
+
+/// Which colony wrote a checkpoint of format `found` (for the error message).
+fn written_by(found: u32) -> &'static str {
+    match found {
+        0..=2 => "an older colony (before the run-format crate, 2026-12-20)",
+        3 => "an older colony (before strains, 2026-12-23)",
+        f if f < CHECKPOINT_FORMAT => "an older colony",
+        _ => "a newer colony",
+    }
 }
 
 /// Writes the checkpoint atomically (temporary file, sync, rename).
@@ -119,8 +133,13 @@ mod tests {
         let mut old = b"COLONYCK".to_vec();
         old.extend_from_slice(&2u32.to_le_bytes());
         old.extend_from_slice(&[0; 16]);
-        std::fs::write(&p, old).unwrap();
+        std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
         assert!(e.contains("format 2") && e.contains("older colony") && e.contains("start the run again"), "{e}");
+        // format 3: the body before strains, which this build's bincode cannot read
+        old[8..12].copy_from_slice(&3u32.to_le_bytes());
+        std::fs::write(&p, &old).unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("format 3 (this colony reads format 4)") && e.contains("before strains"), "{e}");
     }
 }
