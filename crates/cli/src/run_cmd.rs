@@ -28,6 +28,9 @@ fn strain_help() -> String {
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };
         h.push_str(&format!("  {}{unit}: {}\n", f.name, f.help));
     }
+    if let Some(m) = FIELDS.iter().find(|f| f.name == "mutation") {
+        h.push_str(&format!("mutation = [[…], …] [{}]: {}\n", m.unit, m.help));
+    }
     h
 }
 
@@ -73,8 +76,9 @@ pub fn command() -> Command {
         )
         .arg(Arg::new("quiet").long("quiet").short('q').action(ArgAction::SetTrue).help("no progress output"));
     for f in FIELDS {
-        // initial_csv is spelled `--initial PATH`; the strain table is an array of tables
-        if f.name == "initial_csv" || f.name == "strains" {
+        // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
+        // arrays, set in the config file only (and documented after the flags)
+        if ["initial_csv", "strains", "mutation"].contains(&f.name) {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

@@ -4,11 +4,13 @@
 //! table), is replaced by two daughters of length l_i/2 (= L_s/2 up to the overshoot g_i·Δt
 //! of the last step; halving l_i rather than setting L_s/2 conserves total length exactly)
 //! centred at r_i ∓ (l_i/4)·e_i, each with its orientation perturbed by a uniform angle in
-//! [−η, η]. Daughters inherit the parent's strain. Cells divide in increasing id order, so
-//! daughter ids are deterministic.
+//! [−η, η]. Daughters inherit the parent's strain, or switch with the probabilities of the
+//! mutation matrix ([`crate::mutation`]), and grow at their own strain's rate. Cells divide in
+//! increasing id order, so daughter ids are deterministic.
 
 use crate::colony::{LineageRecord, State};
 use crate::growth::strain_growth_rate;
+use crate::mutation::daughter_strain;
 use crate::params::Params;
 use crate::rng::{uniform, Purpose};
 
@@ -38,12 +40,13 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
         let parent = c.id[i];
         let (x, y, th, l) = (c.x[i], c.y[i], c.theta[i], c.length[i]);
         let (vx, vy, om, g_parent) = (c.vx[i], c.vy[i], c.omega[i], c.growth_rate[i]);
-        let strain = c.strain[i];
+        let mother_strain = c.strain[i];
         let (s, co) = th.sin_cos();
         let generation = state.lineage.get(parent).generation + 1;
         state.lineage.records[parent as usize].division_time = Some(time);
         for (k, sign) in [(0u8, -1.0), (1u8, 1.0)] {
             let id = state.lineage.next_id();
+            let strain = daughter_strain(params.seed, id, mother_strain, &params.mutation);
             let g = strain_growth_rate(params.seed, id, traits.growth_factor[strain as usize]);
             let theta = th + newborn_angle_kick(params.seed, id, params.division_noise);
             let (dx, dy) = (sign * 0.25 * l * co, sign * 0.25 * l * s);
@@ -70,6 +73,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
                 c.length[i] = 0.5 * l;
                 c.growth_rate[i] = g;
                 c.id[i] = id;
+                c.strain[i] = strain;
             } else {
                 c.push_of_strain(x + dx, y + dy, theta, 0.5 * l, g, id, strain);
                 let j = c.len() - 1;

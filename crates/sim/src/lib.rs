@@ -16,6 +16,7 @@ pub mod forces;
 pub mod growth;
 pub mod initial;
 pub mod integrator;
+pub mod mutation;
 pub mod neighbor;
 pub mod parallel;
 pub mod params;

@@ -65,6 +65,8 @@ pub struct Params {
     /// [`strain::WILD_TYPE`], today's model. Serialised even when empty (bincode needs every
     /// field; run.json lists the table).
     pub strains: Vec<Strain>,
+    /// The mutation matrix, per division and daughter (`crate::mutation`); empty: none.
+    pub mutation: Vec<Vec<f64>>,
 }
 
 impl Default for Params {
@@ -92,6 +94,7 @@ impl Default for Params {
             implicit_max_iterations: 30,
             contact_blend_angle: None,
             strains: Vec::new(),
+            mutation: Vec::new(),
         }
     }
 }
@@ -151,6 +154,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range [1e-6, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
     FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
+    FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -171,6 +175,7 @@ impl Params {
     pub fn from_toml_table(mut table: toml::Table) -> Result<Params, ParamsError> {
         // the strain table is an array of tables, checked entry by entry (naming `strains[k].key`)
         let strains = table.remove("strains").map(|v| strain::from_toml(&v)).transpose()?;
+        let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -223,6 +228,7 @@ impl Params {
             .try_into()
             .map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
         p.strains = strains.unwrap_or_default();
+        p.mutation = mutation.unwrap_or_default();
         p.validate()?;
         Ok(p)
     }
@@ -289,6 +295,7 @@ impl Params {
             "a finite number ≥ 1",
         )?;
         strain::validate(&self.strains, self.diameter())?;
+        crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;

@@ -19,6 +19,8 @@ pub enum Purpose {
     DivisionAngle = 2,
     /// Orientation noise of initial conditions.
     Initial = 3,
+    /// Whether a newborn cell switches strain (`crate::mutation`).
+    Mutation = 4,
 }
 
 #[inline]

@@ -281,3 +281,79 @@ fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them()
     assert_eq!(frame.strain_names, Some(vec!["A".to_string(), "B".to_string()]));
     assert_eq!(frame.strain.as_ref().map(|s| s.len()), Some(frame.len()));
 }
+
+/// Mutation: over many divisions the fraction of daughters of strain-i mothers born of strain j
+/// matches M[i][j] (a binomial test at 4 standard deviations: the draws are deterministic, so
+/// this either always passes or always fails); a zero entry never fires, and a mutant grows at
+/// its new strain's rate from birth.
+#[test]
+fn mutant_daughters_follow_the_mutation_matrix() {
+    let m = vec![vec![0.0, 0.1, 0.05], vec![0.2, 0.0, 0.0], vec![0.0, 0.0, 0.0]];
+    let params = Params {
+        seed: 11,
+        strains: vec![strain("A", 1.0, 1.0), strain("B", 1.0, 1.0), strain("C", 0.5, 1.0)],
+        mutation: m.clone(),
+        ..Params::default()
+    };
+    params.validate().unwrap();
+    let traits = params.traits();
+    let mut state = isolated_founders(&[0, 0, 1, 2], &traits, 11);
+    grow_without_mechanics(&mut state, &params, 1e-3, 60_000, |_| {});
+    let mut born = [[0u64; 3]; 3];
+    for r in &state.lineage.records {
+        if let Some(p) = r.parent {
+            born[state.lineage.get(p).strain as usize][r.strain as usize] += 1;
+            let g = colony_sim::growth::newborn_growth_rate(params.seed, r.id);
+            assert_eq!(r.growth_rate, traits.growth_factor[r.strain as usize] * g, "cell {}", r.id);
+        }
+    }
+    for i in 0..3 {
+        let n: u64 = born[i].iter().sum();
+        assert!(n > 2_000, "{born:?}");
+        for j in 0..3 {
+            let p = if i == j { 1.0 - m[i].iter().sum::<f64>() } else { m[i][j] };
+            let (k, mean) = (born[i][j] as f64, n as f64 * p);
+            let sd = (n as f64 * p * (1.0 - p)).sqrt();
+            eprintln!("{i} → {j}: {k} of {n} daughters, expected {mean:.1} ± {sd:.1}");
+            if p == 0.0 {
+                assert_eq!(k, 0.0, "{i} → {j} has probability 0");
+            } else {
+                assert!((k - mean).abs() < 4.0 * sd.max(1.0), "{i} → {j}: {k} of {n}, expected {mean} ± {sd}");
+            }
+        }
+    }
+    // every live cell is of its lineage record's strain
+    for (i, &id) in state.colony.id.iter().enumerate() {
+        assert_eq!(state.colony.strain[i], state.lineage.get(id).strain);
+    }
+}
+
+/// Neutral labels with mutation: two strains of the wild type's traits that mutate into each
+/// other (so the labels change throughout the run) give the one-strain run's positions bit for
+/// bit.
+#[test]
+fn neutral_mutation_changes_nothing_but_the_labels() {
+    let one = Params { aspect_ratio: 5.0, seed: 4, ..Params::default() };
+    let two = Params {
+        strains: vec![strain("A", 1.0, 1.0), strain("B", 1.0, 1.0)],
+        mutation: vec![vec![0.0, 0.3], vec![0.2, 0.0]],
+        ..one.clone()
+    };
+    two.validate().unwrap();
+    let (mut a, mut b) = (Simulation::new(one.clone(), patch(&one)), Simulation::new(two.clone(), patch(&two)));
+    a.advance_to(1.5, 1000).unwrap();
+    b.advance_to(1.5, 1000).unwrap();
+    let (ca, cb) = (&a.state.colony, &b.state.colony);
+    assert_eq!(ca.id, cb.id);
+    for (u, v) in [(&ca.x, &cb.x), (&ca.y, &cb.y), (&ca.theta, &cb.theta), (&ca.length, &cb.length)] {
+        assert!(u.iter().zip(v).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+    let mutants = b
+        .state
+        .lineage
+        .records
+        .iter()
+        .filter(|r| r.parent.is_some_and(|p| b.state.lineage.get(p).strain != r.strain))
+        .count();
+    assert!(mutants > 10, "{mutants} mutants");
+}
