@@ -126,3 +126,25 @@ print("ok")
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("analysis/summary.json").is_file());
 }
+
+/// The README's two-strain example runs as documented, and the faster strain outgrows the other.
+#[test]
+fn the_documented_two_strain_example_runs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s");
+    let o = colony()
+        .args(["run", "-q", "--max-cells", "300"])
+        .arg("--config")
+        .arg(root.join("docs/examples/two-strains.toml"))
+        .arg("--initial")
+        .arg(root.join("docs/examples/two-founders.csv"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (rows, _) = colony_format::lineage::read_csv(&out.join("lineage.csv")).unwrap();
+    let fast = rows.iter().filter(|r| r.strain == Some(1)).count();
+    assert!(fast > 2 * (rows.len() - fast), "fast {fast} of {}", rows.len());
+}
