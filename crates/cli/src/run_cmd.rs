@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::{CHECKPOINT, RUN_FILES, RUN_LOCK};
 use colony_format::lock::RunLock;
+use colony_sim::assignment::ASSIGN_FIELDS;
 use colony_sim::params::{Params, FIELDS};
 use colony_sim::run;
 use colony_sim::strain::STRAIN_FIELDS;
@@ -30,6 +31,10 @@ fn strain_help() -> String {
     }
     if let Some(m) = FIELDS.iter().find(|f| f.name == "mutation") {
         h.push_str(&format!("mutation = [[…], …] [{}]: {}\n", m.unit, m.help));
+    }
+    h.push_str("[assign_strains] (strains given to the live cells once, at N0 cells). Keys:\n");
+    for (name, help) in ASSIGN_FIELDS {
+        h.push_str(&format!("  {name}: {help}\n"));
     }
     h
 }
@@ -78,7 +83,7 @@ pub fn command() -> Command {
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
         // arrays, set in the config file only (and documented after the flags)
-        if ["initial_csv", "strains", "mutation"].contains(&f.name) {
+        if ["initial_csv", "strains", "mutation", "assign_strains"].contains(&f.name) {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

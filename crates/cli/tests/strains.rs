@@ -41,6 +41,7 @@ fn a_bad_strain_table_is_exit_code_2_naming_the_field_and_writes_nothing() {
         ("mutation = [[0, 0.1], [0, 0]]", "`mutation`"),
         ("mutation = [[0, 0.1], [0.5, 0]]\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"\n[[strains]]\nname = \"C\"", "`mutation`"),
         ("mutation = [[0, 1.5], [0, 0]]\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"", "`mutation[0][1]`"),
+        ("[assign_strains]\nmode = \"mutant\"\nmutant = \"Z\"\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"", "`assign_strains.mutant`"),
     ] {
         std::fs::write(&cfg, table).unwrap();
         expect_usage_error(&["run", "--config", c, "--out", o], field);
@@ -57,7 +58,9 @@ fn a_bad_strain_table_is_exit_code_2_naming_the_field_and_writes_nothing() {
     // the table's keys are in --help
     let help = colony().args(["run", "--help"]).output().unwrap();
     let help = String::from_utf8_lossy(&help.stdout);
-    for key in ["[[strains]]", "growth_factor", "division_length", "death_rate", "mutation = "] {
+    for key in
+        ["[[strains]]", "growth_factor", "division_length", "death_rate", "mutation = ", "[assign_strains]", "place"]
+    {
         assert!(help.contains(key), "--help lacks {key}");
     }
 }

@@ -148,10 +148,20 @@ pub struct State {
     /// adapted from the Newton iterations of the last step (kept here, in the
     /// checkpoint, so a resumed run takes the same steps); 1 for the explicit one
     pub step_scale: f64,
+    /// when the strains were assigned at N0 (`crate::assignment`); `None` before, or without
+    /// an assignment
+    pub strains_assigned_at: Option<f64>,
 }
 
 impl Default for State {
     fn default() -> State {
-        State { colony: Colony::default(), lineage: Lineage::default(), time: 0.0, step: 0, step_scale: 1.0 }
+        State {
+            colony: Colony::default(),
+            lineage: Lineage::default(),
+            time: 0.0,
+            step: 0,
+            step_scale: 1.0,
+            strains_assigned_at: None,
+        }
     }
 }

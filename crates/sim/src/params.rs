@@ -67,6 +67,8 @@ pub struct Params {
     pub strains: Vec<Strain>,
     /// The mutation matrix, per division and daughter (`crate::mutation`); empty: none.
     pub mutation: Vec<Vec<f64>>,
+    /// Strain assignment at N0 (`[assign_strains]`, `crate::assignment`); `None`: none.
+    pub assign_strains: Option<crate::assignment::Assignment>,
 }
 
 impl Default for Params {
@@ -95,6 +97,7 @@ impl Default for Params {
             contact_blend_angle: None,
             strains: Vec::new(),
             mutation: Vec::new(),
+            assign_strains: None,
         }
     }
 }
@@ -155,6 +158,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
     FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
     FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
+    FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -176,6 +180,8 @@ impl Params {
         // the strain table is an array of tables, checked entry by entry (naming `strains[k].key`)
         let strains = table.remove("strains").map(|v| strain::from_toml(&v)).transpose()?;
         let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
+        let names: Vec<String> = strains.iter().flatten().map(|s| s.name.clone()).collect();
+        let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -229,6 +235,7 @@ impl Params {
             .map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
         p.strains = strains.unwrap_or_default();
         p.mutation = mutation.unwrap_or_default();
+        p.assign_strains = assign;
         p.validate()?;
         Ok(p)
     }
@@ -296,6 +303,9 @@ impl Params {
         )?;
         strain::validate(&self.strains, self.diameter())?;
         crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
+        if let Some(a) = &self.assign_strains {
+            crate::assignment::validate(a, self.strains.len(), self.max_cells)?;
+        }
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
@@ -425,8 +435,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv and contact_blend_angle (None) are not serialised, every other field is
-        assert_eq!(keys.len() + 2, FIELDS.len());
+        // initial_csv, contact_blend_angle and assign_strains (None) are not serialised, every
+        // other field is
+        assert_eq!(keys.len() + 3, FIELDS.len());
     }
 
     #[test]

@@ -21,6 +21,8 @@ pub enum Purpose {
     Initial = 3,
     /// Whether a newborn cell switches strain (`crate::mutation`).
     Mutation = 4,
+    /// Strain assignment at N0 (`crate::assignment`).
+    Assignment = 5,
 }
 
 #[inline]

@@ -55,7 +55,10 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    pub fn new(params: Params, state: State) -> Simulation {
+    pub fn new(params: Params, mut state: State) -> Simulation {
+        // founders that are already N0 or more get their strains before the first step (a
+        // resumed state that has them keeps them)
+        crate::assignment::assign_once(&mut state, &params);
         let law = ContactLaw::of(&params);
         let integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
@@ -204,6 +207,7 @@ impl Simulation {
             }
             self.stats.divisions += mothers.len() as u64;
         }
+        crate::assignment::assign_once(&mut self.state, &self.params);
         self.stats.steps += 1;
         self.stats.last_dt = dt;
         Ok(dt)

@@ -231,12 +231,12 @@ fn two_founders(params: &Params) -> State {
 
 /// A run with strains killed mid-way (a panic in its progress callback, after a frame that no
 /// checkpoint follows) and resumed ends with the trajectory and lineage of the uninterrupted
-/// run byte for byte; the checkpoint carries each cell's strain.
+/// run byte for byte; the checkpoint carries each cell's strain. Also across an assignment of
+/// strains at N0 that happens after the resume.
 #[test]
 fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them() {
-    use colony_format::lock::RunLock;
-    use colony_sim::run;
-    let params = Params {
+    use colony_sim::assignment::{AssignMode, Assignment, MutantPlace};
+    let plain = Params {
         aspect_ratio: 5.0,
         max_cells: 120,
         frame_interval: 0.1,
@@ -245,19 +245,36 @@ fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them()
         strains: vec![strain("A", 1.0, 1.0), strain("B", 1.5, 0.75)],
         ..Params::default()
     };
+    let at_n0 = Assignment {
+        at_cells: 40,
+        mode: AssignMode::Fractions,
+        fractions: vec![0.5, 0.5],
+        mutant: 0,
+        place: MutantPlace::Random,
+    };
+    let assigned = Params { assign_strains: Some(at_n0), ..plain.clone() };
+    for params in [plain, assigned] {
+        resume_is_bit_identical(&params);
+    }
+}
+
+fn resume_is_bit_identical(params: &Params) {
+    use colony_format::lock::RunLock;
+    use colony_sim::run;
+    params.validate().unwrap();
     let tmp = tempfile::tempdir().unwrap();
     let (reference, killed) = (tmp.path().join("ref"), tmp.path().join("killed"));
     for d in [&reference, &killed] {
         std::fs::create_dir(d).unwrap();
     }
     let lock = RunLock::acquire(&reference).unwrap();
-    run::start(params.clone(), two_founders(&params), &lock, &mut |_: &run::Progress| {}).unwrap();
+    run::start(params.clone(), two_founders(params), &lock, &mut |_: &run::Progress| {}).unwrap();
     drop(lock);
     // killed with 11 frames written, the last checkpoint taken after the 10th
     let lock = RunLock::acquire(&killed).unwrap();
     let died = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         let mut kill = |p: &run::Progress| assert!(p.frames < 11, "killed");
-        run::start(params.clone(), two_founders(&params), &lock, &mut kill)
+        run::start(params.clone(), two_founders(params), &lock, &mut kill)
     }));
     assert!(died.is_err(), "the run ended before it was killed");
     drop(lock);
@@ -267,6 +284,12 @@ fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them()
     assert!(c.strain.contains(&0) && c.strain.contains(&1), "{:?}", c.strain);
     for (i, &id) in c.id.iter().enumerate() {
         assert_eq!(c.strain[i], ck.state.lineage.get(id).strain);
+    }
+    // an assignment at N0 is still ahead of the killed run, and behind the finished one
+    let done = run::checkpoint::load(&reference.join("checkpoint.bin")).unwrap();
+    if params.assign_strains.is_some() {
+        assert_eq!(ck.state.strains_assigned_at, None);
+        assert!(done.state.strains_assigned_at.is_some());
     }
     run::resume(&killed, &mut |_: &run::Progress| {}).unwrap();
     for f in ["trajectory.gsd", "lineage.csv"] {
