@@ -19,7 +19,7 @@ pub enum AssignMode {
     /// By the angle of its centre about the colony's centroid: strain k in a sector of
     /// 2π·`fractions[k]`, the sectors in table order counter-clockwise from the +x axis.
     Sectors,
-    /// One cell becomes `mutant`; every other keeps the first strain.
+    /// One cell becomes `mutant`; every other keeps its strain (the first, from one founder).
     Mutant,
 }
 
@@ -53,7 +53,7 @@ pub const ASSIGN_FIELDS: &[(&str, &str)] = &[
     ("at_cells", "N0: assign once the colony first holds this many cells. Range [1, max_cells]. Default 100 (the study's alleles)"),
     ("mode", "fractions (each cell at random) | sectors (angular sectors about the centroid) | mutant (one cell). Required"),
     ("fractions", "one number per strain, ≥ 0, summing to 1: the probabilities (fractions) or sector widths / 2π (sectors)"),
-    ("mutant", "mode mutant: the mutant's strain (a name); every other cell keeps the first strain"),
+    ("mutant", "mode mutant: the mutant's strain (a name); every other cell keeps its strain (the first, from one founder)"),
     ("place", "mode mutant: rim (farthest from the centroid) | centre (nearest) | random. Default random"),
 ];
 
