@@ -71,6 +71,7 @@ pub fn snapshot_of(f: &CellFrame, frame: usize) -> Snapshot {
             }
             rod.id = f.cell_id.as_ref().map(|v| v[i]);
             rod.parent = f.parent_id.as_ref().and_then(|v| v[i]);
+            rod.strain = f.strain.as_ref().map(|v| v[i]);
             rod
         })
         .collect();

@@ -23,12 +23,15 @@ pub struct Rod {
     pub parent: Option<u64>,
     /// Allele label when given by the input table.
     pub allele: Option<u32>,
+    /// Strain index (the trajectory's `particles/typeid`) of a run with a strain table; `None`
+    /// otherwise. Kept apart from `allele`: alleles are the analysis's labels, painted at N0.
+    pub strain: Option<u32>,
 }
 
 impl Rod {
     /// A rod at rest with no identity.
     pub fn new(x: f64, y: f64, theta: f64, length: f64) -> Self {
-        Rod { x, y, theta, length, vx: 0.0, vy: 0.0, id: None, parent: None, allele: None }
+        Rod { x, y, theta, length, vx: 0.0, vy: 0.0, id: None, parent: None, allele: None, strain: None }
     }
     /// Unit vector along the long axis.
     pub fn axis(&self) -> (f64, f64) {

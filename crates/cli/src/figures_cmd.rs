@@ -160,7 +160,7 @@ pub fn movie_command() -> Command {
                 .long("color")
                 .value_name("BY")
                 .default_value("orientation")
-                .value_parser(["orientation", "allele", "tau"])
+                .value_parser(["orientation", "allele", "tau", "strain"])
                 .help("rod colouring"),
         )
         .arg(
@@ -201,6 +201,7 @@ pub fn execute_movie(m: &ArgMatches) -> anyhow::Result<u8> {
     let color = match m.get_one::<String>("color").map(String::as_str) {
         Some("allele") => MovieColor::Allele,
         Some("tau") => MovieColor::Tau,
+        Some("strain") => MovieColor::Strain,
         _ => MovieColor::Orientation,
     };
     let opts = MovieOptions {

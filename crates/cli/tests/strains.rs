@@ -124,10 +124,25 @@ print("ok")
         String::from_utf8_lossy(&o.stdout),
         String::from_utf8_lossy(&o.stderr)
     );
-    // the analysis reads a run with strains
+    // the analysis reads a run with strains: each rod's strain is its lineage row's
     let o = colony().args(["analyze", "-q", out.to_str().unwrap()]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("analysis/summary.json").is_file());
+    let reader = colony_analysis::run_dir::RunReader::open(&out).unwrap();
+    let snap = reader.snapshot(reader.frame_count() - 1).unwrap();
+    let (rows, _) = colony_format::lineage::read_csv(&out.join("lineage.csv")).unwrap();
+    for rod in &snap.rods {
+        assert_eq!(rod.strain.map(u64::from), rows[rod.id.unwrap() as usize].strain);
+    }
+    // and a movie coloured by strain is made
+    let gif = tmp.path().join("s.gif");
+    let o = colony()
+        .args(["movie", out.to_str().unwrap(), "--color", "strain", "--frames", "3", "--size", "64", "--out"])
+        .arg(&gif)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::metadata(&gif).unwrap().len() > 100);
 }
 
 /// The README's two-strain example runs as documented, and the faster strain outgrows the other.

@@ -25,6 +25,9 @@ pub enum MovieColor {
     Allele,
     /// τ_i (viridis, one scale for the whole movie: 0 to the last frame's largest τ_i).
     Tau,
+    /// The strain of a run with a strain table (the categorical palette, in table order; grey
+    /// for a run without one).
+    Strain,
 }
 
 impl MovieColor {
@@ -34,6 +37,7 @@ impl MovieColor {
             MovieColor::Orientation => "orientation",
             MovieColor::Allele => "allele",
             MovieColor::Tau => "tau",
+            MovieColor::Strain => "strain",
         }
     }
 }
@@ -119,12 +123,14 @@ enum Colorer {
     /// Allele of every lineage node (None before the assignment), and the assignment frame.
     Allele(Vec<Option<u32>>, usize),
     Tau(Phylo, ScalarMap),
+    Strain,
 }
 
 impl Colorer {
     fn new(ctx: &RunContext, c: MovieColor) -> Result<Colorer, FiguresError> {
         Ok(match c {
             MovieColor::Orientation => Colorer::Orientation,
+            MovieColor::Strain => Colorer::Strain,
             MovieColor::Allele => {
                 let lin = ctx.run.lineage()?;
                 let at = ctx.run.frame_with_at_least(100);
@@ -152,6 +158,12 @@ impl Colorer {
     ) -> Result<Option<Vec<Color>>, FiguresError> {
         Ok(match self {
             Colorer::Orientation => None,
+            Colorer::Strain => Some(
+                snap.rods
+                    .iter()
+                    .map(|r| r.strain.map_or(Color::GREY, |s| colony_render::color::palette(s as usize)))
+                    .collect(),
+            ),
             Colorer::Allele(lab, at) => {
                 let lin = ctx.run.lineage()?;
                 Some(
