@@ -380,3 +380,38 @@ fn neutral_mutation_changes_nothing_but_the_labels() {
         .count();
     assert!(mutants > 10, "{mutants} mutants");
 }
+
+/// Selection with mechanics on (opt-in, ≈ 1 min): the same Euler–Lotka slope from isolated
+/// colonies grown by the full engine (implicit integrator, contacts within each colony), since
+/// growth does not depend on pressure. `cargo test --release -p colony-sim --test strains --
+/// --ignored`; result in docs/MODEL.md, "Strains".
+#[test]
+#[ignore]
+fn selection_with_mechanics_follows_euler_lotka() {
+    let seed = 12;
+    let params = Params {
+        aspect_ratio: 5.0,
+        seed,
+        strains: vec![strain("A", 1.0, 1.0), strain("B", 1.5, 1.0)],
+        ..Params::default()
+    };
+    let mut founders = vec![0u32; 16];
+    founders.push(1);
+    let mut sim = Simulation::new(params.clone(), isolated_founders(&founders, &params.traits(), seed));
+    let mut samples = Vec::new();
+    while sim.num_cells() < 12_000 {
+        sim.step(0.01).unwrap();
+        let [na, nb] = counts(&sim.state);
+        if na >= 500 && nb >= 500 {
+            samples.push((sim.state.time, (nb as f64 / na as f64).ln()));
+        }
+    }
+    let measured = slope(&samples);
+    let expected = euler_lotka_rate(1.5, 1.0) - euler_lotka_rate(1.0, 1.0);
+    let window = samples.last().unwrap().0 - samples[0].0;
+    eprintln!(
+        "with mechanics: slope {measured:.4} over {window:.2} l0/g, Euler–Lotka {expected:.4} ({:+.2} %)",
+        100.0 * (measured / expected - 1.0)
+    );
+    assert!((measured - expected).abs() < 0.05 * expected, "slope {measured}, Euler–Lotka {expected}");
+}
