@@ -415,3 +415,28 @@ fn selection_with_mechanics_follows_euler_lotka() {
     );
     assert!((measured - expected).abs() < 0.05 * expected, "slope {measured}, Euler–Lotka {expected}");
 }
+
+/// A daughter that mutates to a strain shorter than herself divides again at the next division
+/// stages, until her descendants are shorter than their division length; total length is
+/// conserved.
+#[test]
+fn a_mutant_longer_than_its_division_length_divides_until_shorter() {
+    let params = Params {
+        strains: vec![strain("long", 1.0, 2.0), strain("short", 1.0, 0.5)],
+        mutation: vec![vec![0.0, 1.0], vec![0.0, 0.0]],
+        ..Params::default()
+    };
+    params.validate().unwrap();
+    let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 2.0 }];
+    let mut state = state_of_strains(&rods, &[0], &params.traits(), 1);
+    let mut sizes = Vec::new();
+    for _ in 0..4 {
+        divide_ready(&mut state, &params);
+        sizes.push(state.colony.len());
+        assert_eq!(state.colony.total_length(), 2.0);
+    }
+    // 2.0 → two mutants of 1.0 → four of 0.5 (≥ 0.5: again) → eight of 0.25, then no more
+    assert_eq!(sizes, vec![2, 4, 8, 8]);
+    assert!(state.colony.strain.iter().all(|&s| s == 1));
+    assert!(state.colony.length.iter().all(|&l| l == 0.25));
+}
