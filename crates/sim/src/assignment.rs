@@ -5,9 +5,8 @@
 
 use crate::colony::State;
 use crate::growth::strain_growth_rate;
-use crate::params::Params;
 use crate::rng::{random_u64, uniform, Purpose};
-use crate::strain::StrainError;
+use crate::strain::{StrainError, Traits};
 use serde::{Deserialize, Serialize};
 
 /// How the live cells get their strains at N0.
@@ -157,11 +156,11 @@ pub fn validate(a: &Assignment, strains: usize, max_cells: u64) -> Result<(), St
     Ok(())
 }
 
-/// Assign the strains if the colony has reached N0 and they were not assigned before; returns
-/// whether it assigned. Each assigned cell takes its new strain's growth rate (f × its own
-/// draw) and division length from then on; its lineage row records the assigned strain.
-pub fn assign_once(state: &mut State, params: &Params) -> bool {
-    let Some(a) = &params.assign_strains else { return false };
+/// Assign the strains by `a` if the colony has reached N0 and they were not assigned before;
+/// returns whether it assigned. Each assigned cell takes its new strain's growth rate (f × its
+/// own draw, `traits`) and division length from then on; its lineage row records the assigned
+/// strain. (The run's parameters are passed in pieces: `params` owns this module's types.)
+pub fn assign_once(state: &mut State, a: &Assignment, traits: &Traits, seed: u64) -> bool {
     if state.strains_assigned_at.is_some() || (state.colony.len() as u64) < a.at_cells {
         return false;
     }
@@ -181,7 +180,7 @@ pub fn assign_once(state: &mut State, params: &Params) -> bool {
     };
     let strains: Vec<u32> = match a.mode {
         AssignMode::Fractions => {
-            c.id.iter().map(|&id| by_fraction(uniform(params.seed, id, Purpose::Assignment, 0))).collect()
+            c.id.iter().map(|&id| by_fraction(uniform(seed, id, Purpose::Assignment, 0))).collect()
         }
         AssignMode::Sectors => (0..n)
             .map(|i| {
@@ -194,16 +193,15 @@ pub fn assign_once(state: &mut State, params: &Params) -> bool {
             let key = |i: usize| match a.place {
                 MutantPlace::Rim => (-r2(i), c.id[i]),
                 MutantPlace::Centre => (r2(i), c.id[i]),
-                MutantPlace::Random => (random_u64(params.seed, c.id[i], Purpose::Assignment, 1) as f64, c.id[i]),
+                MutantPlace::Random => (random_u64(seed, c.id[i], Purpose::Assignment, 1) as f64, c.id[i]),
             };
             let chosen = (0..n).min_by(|&i, &j| key(i).partial_cmp(&key(j)).expect("finite")).expect("cells");
             (0..n).map(|i| if i == chosen { a.mutant } else { c.strain[i] }).collect()
         }
     };
-    let traits = params.traits();
     for (i, s) in strains.into_iter().enumerate() {
         let id = state.colony.id[i];
-        let g = strain_growth_rate(params.seed, id, traits.growth_factor[s as usize]);
+        let g = strain_growth_rate(seed, id, traits.growth_factor[s as usize]);
         state.colony.strain[i] = s;
         state.colony.growth_rate[i] = g;
         let r = &mut state.lineage.records[id as usize];

@@ -54,11 +54,18 @@ pub struct Simulation {
     pub stats: Stats,
 }
 
+/// The assignment of strains at N0, if the run has one and it is still ahead.
+fn assign_strains(state: &mut State, params: &Params) {
+    if let (Some(a), None) = (&params.assign_strains, state.strains_assigned_at) {
+        crate::assignment::assign_once(state, a, &params.traits(), params.seed);
+    }
+}
+
 impl Simulation {
     pub fn new(params: Params, mut state: State) -> Simulation {
         // founders that are already N0 or more get their strains before the first step (a
         // resumed state that has them keeps them)
-        crate::assignment::assign_once(&mut state, &params);
+        assign_strains(&mut state, &params);
         let law = ContactLaw::of(&params);
         let integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
@@ -207,7 +214,7 @@ impl Simulation {
             }
             self.stats.divisions += mothers.len() as u64;
         }
-        crate::assignment::assign_once(&mut self.state, &self.params);
+        assign_strains(&mut self.state, &self.params);
         self.stats.steps += 1;
         self.stats.last_dt = dt;
         Ok(dt)

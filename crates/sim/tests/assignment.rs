@@ -60,7 +60,7 @@ fn fractions_assign_each_cell_at_random_once() {
         s.time += 1e-3;
         divide_ready(&mut s, &p);
         assert_eq!(s.colony.strain.iter().max(), Some(&0), "assigned before N0");
-        assign_once(&mut s, &p);
+        assign_once(&mut s, p.assign_strains.as_ref().unwrap(), &p.traits(), p.seed);
     }
     let n = s.colony.len() as f64;
     assert!(n >= 4000.0);
@@ -74,7 +74,7 @@ fn fractions_assign_each_cell_at_random_once() {
         assert_eq!((s.lineage.get(id).strain, s.lineage.get(id).growth_rate), (k, g));
     }
     let before: Vec<u32> = s.colony.strain.clone();
-    assert!(!assign_once(&mut s, &p), "assigned twice");
+    assert!(!assign_once(&mut s, p.assign_strains.as_ref().unwrap(), &p.traits(), p.seed), "assigned twice");
     assert_eq!(s.colony.strain, before);
 }
 
