@@ -8,6 +8,7 @@
 //! [`integrator`]; randomness in [`rng`] (counter-based, keyed by seed, cell id and purpose).
 //! See docs/MODEL.md for the equations and every modelling choice.
 
+pub mod assignment;
 pub mod colony;
 pub mod contact;
 pub mod contact_smoothed;
@@ -16,12 +17,14 @@ pub mod forces;
 pub mod growth;
 pub mod initial;
 pub mod integrator;
+pub mod mutation;
 pub mod neighbor;
 pub mod parallel;
 pub mod params;
 pub mod rng;
 pub mod run;
 pub mod simulation;
+pub mod strain;
 
 pub use colony::{Colony, Lineage, LineageRecord, State};
 pub use params::Params;

@@ -5,6 +5,7 @@
 //! ([`FIELDS`]) is the single source of the documentation the command line
 //! shows, so `colony run --help` and the config file cannot drift apart.
 
+use crate::strain::{self, Strain, StrainError, Traits};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -60,6 +61,14 @@ pub struct Params {
     /// None: the integrator's default ([`Params::blend_angle`]). (No `skip_serializing_if`:
     /// the checkpoint's bincode is not self-describing; TOML omits a None by itself.)
     pub contact_blend_angle: Option<f64>,
+    /// The strain table (`[[strains]]`, docs/MODEL.md "Strains"); empty: one strain,
+    /// [`strain::WILD_TYPE`], today's model. Serialised even when empty (bincode needs every
+    /// field; run.json lists the table).
+    pub strains: Vec<Strain>,
+    /// The mutation matrix, per division and daughter (`crate::mutation`); empty: none.
+    pub mutation: Vec<Vec<f64>>,
+    /// Strain assignment at N0 (`[assign_strains]`, `crate::assignment`); `None`: none.
+    pub assign_strains: Option<crate::assignment::Assignment>,
 }
 
 impl Default for Params {
@@ -86,6 +95,9 @@ impl Default for Params {
             implicit_tolerance: 3e-2,
             implicit_max_iterations: 30,
             contact_blend_angle: None,
+            strains: Vec::new(),
+            mutation: Vec::new(),
+            assign_strains: None,
         }
     }
 }
@@ -144,6 +156,9 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "implicit_growth_per_step", unit: "d0", help: "implicit step: the fastest-growing cell grows at most this much per step (the accuracy bound on Δt). Range [1e-3, 10]. Default 0.05" },
     FieldDoc { name: "implicit_tolerance", unit: "", help: "implicit solve: rms per-cell force residual relative to the mean contact force (no cell above 30×). Range [1e-6, 0.1]. Default 3e-2" },
     FieldDoc { name: "implicit_max_iterations", unit: "", help: "implicit solve: Newton iterations before the step is retried with half the step. Range ≥ 1. Default 30" },
+    FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
+    FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
+    FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -154,12 +169,19 @@ pub enum ParamsError {
     Invalid { field: &'static str, value: String, expected: String },
     #[error("{0}")]
     Parse(String),
+    #[error(transparent)]
+    Strain(#[from] StrainError),
 }
 
 impl Params {
     /// Parse a TOML table (unknown keys and wrong types are errors) and validate.
     /// Integer literals are accepted for float fields (`aspect_ratio = 5`).
     pub fn from_toml_table(mut table: toml::Table) -> Result<Params, ParamsError> {
+        // the strain table is an array of tables, checked entry by entry (naming `strains[k].key`)
+        let strains = table.remove("strains").map(|v| strain::from_toml(&v)).transpose()?;
+        let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
+        let names: Vec<String> = strains.iter().flatten().map(|s| s.name.clone()).collect();
+        let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -208,9 +230,12 @@ impl Params {
                 });
             }
         }
-        let p: Params = toml::Value::Table(table)
+        let mut p: Params = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| ParamsError::Parse(e.message().to_string()))?;
+        p.strains = strains.unwrap_or_default();
+        p.mutation = mutation.unwrap_or_default();
+        p.assign_strains = assign;
         p.validate()?;
         Ok(p)
     }
@@ -229,6 +254,20 @@ impl Params {
             IntegratorKind::Explicit => 0.0,
             IntegratorKind::Implicit => IMPLICIT_BLEND_ANGLE,
         })
+    }
+
+    /// The per-strain traits the engine reads (one wild-type strain without a table).
+    pub fn traits(&self) -> Traits {
+        Traits::of(&self.strains)
+    }
+
+    /// The strain names, indexed by strain (`wild-type` without a table).
+    pub fn strain_names(&self) -> Vec<String> {
+        if self.strains.is_empty() {
+            vec![strain::WILD_TYPE.to_string()]
+        } else {
+            self.strains.iter().map(|s| s.name.clone()).collect()
+        }
     }
 
     /// Rod diameter d0 = l0 / aspect ratio.
@@ -262,6 +301,11 @@ impl Params {
             self.aspect_ratio,
             "a finite number ≥ 1",
         )?;
+        strain::validate(&self.strains, self.diameter())?;
+        crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
+        if let Some(a) = &self.assign_strains {
+            crate::assignment::validate(a, self.strains.len(), self.max_cells)?;
+        }
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
@@ -391,8 +435,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv and contact_blend_angle (None) are not serialised, every other field is
-        assert_eq!(keys.len() + 2, FIELDS.len());
+        // initial_csv, contact_blend_angle and assign_strains (None) are not serialised, every
+        // other field is
+        assert_eq!(keys.len() + 3, FIELDS.len());
     }
 
     #[test]
@@ -469,6 +514,34 @@ mod tests {
         ] {
             Params::from_toml_str(text).unwrap_or_else(|e| panic!("{text}: {e}"));
         }
+    }
+
+    /// A strain table in a config: parsed with defaults for missing traits, checked against
+    /// this run's d0, errors naming `strains[k].key`; it survives JSON (run.json) and bincode
+    /// (the checkpoint) unchanged.
+    #[test]
+    fn a_strain_table_parses_validates_and_round_trips() {
+        let text = "aspect_ratio = 4\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"\ngrowth_factor = 1.5";
+        let p = Params::from_toml_str(text).unwrap();
+        assert_eq!(p.strain_names(), vec!["A", "B"]);
+        assert_eq!(p.traits().growth_factor, vec![1.0, 1.5]);
+        let json = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<Params>(&json).unwrap(), p);
+        assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+        // no table: one strain, the wild type; run.json from before strains (no key) still reads
+        assert_eq!(Params::default().strain_names(), vec![strain::WILD_TYPE]);
+        let mut old: serde_json::Value = serde_json::to_value(Params::default()).unwrap();
+        old.as_object_mut().unwrap().remove("strains");
+        assert_eq!(serde_json::from_value::<Params>(old).unwrap(), Params::default());
+        // d0 is this run's: 0.2 l0 at aspect ratio 5
+        let e = Params::from_toml_str("aspect_ratio = 5\n[[strains]]\nname = \"A\"\ndivision_length = 0.15")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`strains[0].division_length`: 0.15") && e.contains("[0.2, 10]"), "{e}");
+        let e = Params::from_toml_str("[[strains]]\nname = \"A\"\ndeath_rate = 0.5").unwrap_err().to_string();
+        assert!(e.contains("`strains[0].death_rate`") && e.contains("not implemented"), "{e}");
+        let e = Params::from_toml_str("strains = []").unwrap_err().to_string();
+        assert!(e.contains("`strains`"), "{e}");
     }
 
     #[test]

@@ -19,6 +19,10 @@ pub enum Purpose {
     DivisionAngle = 2,
     /// Orientation noise of initial conditions.
     Initial = 3,
+    /// Whether a newborn cell switches strain (`crate::mutation`).
+    Mutation = 4,
+    /// Strain assignment at N0 (`crate::assignment`).
+    Assignment = 5,
 }
 
 #[inline]
