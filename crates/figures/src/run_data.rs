@@ -104,10 +104,13 @@ impl RunData {
 }
 
 /// At most `max` of the indices 0..n spread evenly, always including the first and the last
-/// (increasing, no repeats).
+/// (increasing, no repeats); for `max` = 1 only the last (the grown colony), for 0 none.
 pub fn sample_evenly(n: usize, max: usize) -> Vec<usize> {
-    if n <= max.max(2) {
+    if n <= max {
         return (0..n).collect();
+    }
+    if max <= 1 {
+        return (n - max..n).collect();
     }
     let mut v: Vec<usize> = (0..max).map(|i| i * (n - 1) / (max - 1)).collect();
     v.dedup();
@@ -152,4 +155,21 @@ pub fn discover_runs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FiguresError> {
         out.extend(found);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sample_evenly;
+
+    /// Regression: `colony movie --frames 1` divided by zero here (max − 1 = 0).
+    #[test]
+    fn one_frame_is_the_last_and_none_is_none() {
+        assert_eq!(sample_evenly(10, 1), vec![9]);
+        assert_eq!(sample_evenly(10, 0), Vec::<usize>::new());
+        assert_eq!(sample_evenly(1, 1), vec![0]);
+        assert_eq!(sample_evenly(0, 1), Vec::<usize>::new());
+        assert_eq!(sample_evenly(10, 2), vec![0, 9]);
+        assert_eq!(sample_evenly(10, 4), vec![0, 3, 6, 9]);
+        assert_eq!(sample_evenly(3, 5), vec![0, 1, 2]);
+    }
 }
