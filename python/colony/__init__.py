@@ -48,11 +48,16 @@ class Run:
         return np.asarray(self._trajectory.times())
 
     def frame(self, i):
-        """Frame i (negative counts from the end) as a DataFrame, one row per rod; its time, step and diameter
-        are in ``df.attrs``."""
+        """Frame i (negative counts from the end) as a DataFrame, one row per rod (with a ``strain`` column of
+        the strain names, categorical, in a run with a strain table); its time, step and diameter are in
+        ``df.attrs``."""
         cols = self._trajectory.frame(int(i))
         attrs = {k: cols.pop(k) for k in ("time", "step", "diameter")}
+        names = cols.pop("strain_names", None)
         df = pd.DataFrame(cols)
+        if names is not None:
+            # a run with a strain table: the strain as a categorical of the table's names
+            df["strain"] = pd.Categorical.from_codes(df["strain"], categories=names)
         df.attrs.update(attrs)
         return df
 

@@ -77,6 +77,10 @@ impl Trajectory {
         if let Some(v) = f.angular_velocity {
             d.set_item("omega", v.into_pyarray(py))?;
         }
+        if let (Some(v), Some(names)) = (f.strain, f.strain_names) {
+            d.set_item("strain", v.into_iter().map(i64::from).collect::<Vec<_>>().into_pyarray(py))?;
+            d.set_item("strain_names", names)?;
+        }
         d.set_item("time", f.time.unwrap_or(f64::NAN))?;
         d.set_item("step", f.step)?;
         d.set_item("diameter", f.diameter)?;

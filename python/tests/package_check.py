@@ -110,6 +110,16 @@ except ValueError as e:
 else:
     raise AssertionError("colony.run replaced a run without force=True")
 
+# strains: colony.run takes the strain table as config keys; frames carry the strain, as lineage.csv does
+mixed = colony.run(os.path.join(work, "mixed"), progress=False, max_cells=300,
+                   strains=[{"name": "slow"}, {"name": "fast", "growth_factor": 1.5}],
+                   assign_strains={"mode": "fractions", "fractions": [0.5, 0.5]})
+f = mixed.frame(-1)
+assert list(f["strain"].cat.categories) == ["slow", "fast"] and "strain" not in last.columns
+lin = mixed.lineage.set_index("cell_id")
+assert (f["strain"].cat.codes.to_numpy() == lin.loc[f["id"], "strain"].to_numpy()).all(), "strain against lineage.csv"
+assert (f["strain"] == "fast").sum() > (f["strain"] == "slow").sum(), "the faster strain outgrows the other"
+
 t0 = time.perf_counter()
 run.frame(-1)
 print(f"ok: {len(run)} frames, {len(last)} rods, {len(got)} defects; frame to DataFrame {1e3 * (time.perf_counter() - t0):.1f} ms")
