@@ -59,3 +59,39 @@ def tau(run, frames="all"):
 
     path = run.path if hasattr(run, "path") else os.fspath(run)
     return pd.DataFrame(_colony.tau_time(path, str(frames)))
+
+
+class Fields:
+    """Coarse-grained fields of one frame on a grid: attributes ``Qxx``, ``Qxy``, ``S``, ``angle`` (the director),
+    ``vx``, ``vy``, ``vorticity``, ``density``, ``mask``, ``speed`` and the raw sums, each a (ny, nx) array whose
+    row j, column i sits at ``origin + (i, j)·spacing``; ``x`` and ``y`` give the grid's coordinates."""
+
+    def __init__(self, d):
+        self.origin, self.spacing, self.sigma = d.pop("origin"), d.pop("spacing"), d.pop("sigma")
+        self.names = list(d)
+        for k, v in d.items():
+            setattr(self, k, v)
+        ny, nx = self.S.shape
+        self.x = self.origin[0] + self.spacing * np.arange(nx)
+        self.y = self.origin[1] + self.spacing * np.arange(ny)
+
+    def __repr__(self):
+        return f"Fields({self.S.shape[1]} × {self.S.shape[0]} points, spacing {self.spacing:g}, σ = {self.sigma:g})"
+
+
+def fields(rods, diameter, spacing=None):
+    """Q, S, the director, velocity and vorticity coarse-grained with the seed's kernel (σ = 2 d0) on a grid of
+    `spacing` × d0 (default 1): the numbers of ``colony analyze fields``. Velocities come from the columns vx, vy
+    when `rods` has them (a frame of a run does), else zero."""
+    try:
+        diameter = float(diameter)
+    except (TypeError, ValueError):
+        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    v = {}
+    for k in ("vx", "vy"):
+        try:
+            v[k] = np.ascontiguousarray(np.asarray(rods[k], dtype=np.float64)).ravel()
+        except (KeyError, IndexError):
+            pass
+    return Fields(_colony.fields(*_columns(rods), diameter, v.get("vx"), v.get("vy"),
+                                 None if spacing is None else float(spacing)))

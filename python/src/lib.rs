@@ -1,14 +1,14 @@
 //! `colony._colony`: the Rust side of the Python package (python/colony/). Plain functions on numpy arrays and
 //! paths; the Python side builds DataFrames from them. Errors on bad input are `ValueError` naming what was wrong.
 use colony_analysis::defects::{find_defects, DefectParams};
-use colony_analysis::fields::{compute_fields, FieldParams};
+use colony_analysis::fields::{compute_fields, FieldParams, FIELD_NAMES};
 use colony_analysis::input::load_input;
 use colony_analysis::order::{orientational_order, OrderParams};
 use colony_analysis::phylo::{tau_map, Phylo, TauParams};
 use colony_analysis::pipeline::AnalysisParams;
 use colony_analysis::{Rod, Snapshot};
 use colony_format::trajectory::TrajectoryReader;
-use numpy::{IntoPyArray, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -200,11 +200,77 @@ fn tau_time<'py>(py: Python<'py>, run: &str, frames: &str) -> PyResult<Bound<'py
     Ok(d)
 }
 
+/// The coarse-grained fields of one frame with the command line's defaults (`colony analyze fields`, Eqs. 4–6 of
+/// the seed): every grid of its `FIELD_NAMES` as a (ny, nx) array (row j at y = origin_y + j·spacing), plus
+/// "origin", "spacing" and "sigma". `vx`, `vy`: the rods' velocities (zero when not given); `spacing` in units
+/// of the diameter overrides the default grid spacing (1 d0).
+#[pyfunction]
+#[pyo3(signature = (x, y, theta, length, diameter, vx = None, vy = None, spacing = None))]
+fn fields<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+    theta: PyReadonlyArray1<'py, f64>,
+    length: PyReadonlyArray1<'py, f64>,
+    diameter: f64,
+    vx: Option<PyReadonlyArray1<'py, f64>>,
+    vy: Option<PyReadonlyArray1<'py, f64>>,
+    spacing: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    for (name, col) in [("vx", &vx), ("vy", &vy)] {
+        if let Some(c) = col {
+            let c = c.as_slice()?;
+            if c.len() != snap.rods.len() {
+                return Err(PyValueError::new_err(format!(
+                    "rods: column {name} has {} values, x has {}",
+                    c.len(),
+                    snap.rods.len()
+                )));
+            }
+            if let Some(i) = c.iter().position(|v| !v.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "rods: column {name}, row {i}: expected a finite number, got {}",
+                    c[i]
+                )));
+            }
+            for (r, v) in snap.rods.iter_mut().zip(c) {
+                if name == "vx" {
+                    r.vx = *v
+                } else {
+                    r.vy = *v
+                }
+            }
+        }
+    }
+    let mut params = FieldParams::default();
+    if let Some(s) = spacing {
+        if !(s.is_finite() && s > 0.0) {
+            return Err(PyValueError::new_err(format!(
+                "spacing: expected a positive number (in units of the diameter), got {s}"
+            )));
+        }
+        params.spacing_over_d0 = s;
+    }
+    let f = compute_fields(&snap, &params).map_err(bad)?;
+    let d = PyDict::new(py);
+    for name in FIELD_NAMES {
+        let g = f.grid(name).expect("a known field name");
+        let arr = PyArray1::from_vec(py, g.data).reshape([g.spec.ny, g.spec.nx])?;
+        d.set_item(name, arr)?;
+    }
+    d.set_item("origin", (f.spec.origin[0], f.spec.origin[1]))?;
+    d.set_item("spacing", f.spec.spacing)?;
+    d.set_item("sigma", f.sigma)?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory>()?;
     m.add_function(wrap_pyfunction!(defects, m)?)?;
     m.add_function(wrap_pyfunction!(order, m)?)?;
+    m.add_function(wrap_pyfunction!(fields, m)?)?;
     m.add_function(wrap_pyfunction!(tau_time, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     Ok(())

@@ -62,6 +62,22 @@ for col in ("time", "n_cells", "n_defined", "tau_mean", "tau_sd", "r_cut"):
     want = np.array([np.nan if f["summary"][col] is None else f["summary"][col] for f in cli], dtype=float)
     assert np.array_equal(t[col].to_numpy(dtype=float), want, equal_nan=True), col
 assert t["tau_mean"].dropna().is_monotonic_increasing  # claim 10 of the study, on this run too
+# fields: the grids `colony analyze fields rods.csv --diameter D` writes, bit for bit (velocities included)
+vcsv = os.path.join(work, "rods_v.csv")
+with open(vcsv, "w") as f:
+    f.write("x,y,theta,length,vx,vy\n")
+    for r in last[["x", "y", "theta", "length", "vx", "vy"]].itertuples(index=False):
+        f.write(",".join(repr(float(v)) for v in r) + "\n")
+subprocess.run([binary, "analyze", "fields", vcsv, "--diameter", repr(run.diameter), "--out", os.path.join(work, "fields"),
+                "-q"], check=True, capture_output=True)
+grids = [os.path.join(dp, f) for dp, _, fs in os.walk(os.path.join(work, "fields")) for f in fs if f.endswith(".npy")]
+fl = colony.analysis.fields(last, run.diameter)
+assert len(grids) == len(fl.names) == 14, (len(grids), fl.names)
+for g in grids:
+    name = os.path.basename(g)[: -len(".npy")]
+    want_grid, got_grid = np.load(g), getattr(fl, name)
+    assert got_grid.shape == want_grid.shape and np.array_equal(got_grid, want_grid, equal_nan=True), name
+assert np.isfinite(fl.vorticity[fl.mask.astype(bool)]).all() and np.nanmax(np.abs(fl.vx)) > 0
 # a dict of arrays works as a DataFrame does
 same = colony.analysis.defects({k: last[k].to_numpy() for k in ("x", "y", "theta", "length")}, run.diameter)
 assert same.equals(got)
