@@ -9,12 +9,17 @@ from ovito.io import import_file
 from ovito.qt_compat import QtGui
 from ovito.vis import TachyonRenderer, Viewport
 
-sys.path.insert(0, __file__.rsplit("/tests/", 1)[0])
-import colony.ovito  # noqa: E402
+# loaded from its file, as OVITO's GUI loads it: the module needs neither the package's Rust extension nor an
+# installed `colony` in OVITO's Python
+import importlib.util  # noqa: E402
+
+_spec = importlib.util.spec_from_file_location("colony_ovito", __file__.rsplit("/tests/", 1)[0] + "/colony/ovito.py")
+rods = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(rods)
 
 run, out = sys.argv[1], sys.argv[2]
 pipeline = import_file(f"{run}/trajectory.gsd")
-pipeline.modifiers.append(colony.ovito.rods_modifier)
+pipeline.modifiers.append(rods.rods_modifier)
 
 
 def hide_cell(frame, data):
