@@ -7,6 +7,8 @@
 //!   measure; `--json` prints it to stdout, otherwise its files go to `--out`.
 //! - `colony analyze braid INPUT [--window T] [--axis DEG] [--json]`: the braid of the +½
 //!   defect trajectories ([`crate::braid_command`]).
+//! - `colony analyze strains RUN… [--json]`: strain counts, fractions and fates; over several
+//!   runs or a sweep, fixation and extinction probabilities ([`crate::strains_command`]).
 //!
 //! INPUT is a `colony run` directory, a `.gsd` trajectory (lineage.csv beside it), or a
 //! CSV rod table (`--diameter` unless it has a `diameter` column).
@@ -22,6 +24,8 @@ use crate::input::{load_input, Input};
 use crate::outputs::write_outputs;
 use crate::pipeline::{analyze, AnalysisParams, GridOutput};
 pub use crate::progress::Bar;
+use crate::strains_command::run_strains;
+pub use crate::strains_command::StrainsOptions;
 use crate::timings::Timings;
 use crate::tracking::FrameDefects;
 use serde_json::{json, Value};
@@ -39,6 +43,9 @@ pub enum AnalyzeCommand {
     /// The braid of the +½ defect trajectories (`colony analyze braid INPUT`; not part of
     /// `All`, whose outputs stay as they are).
     Braid(BraidOptions),
+    /// Strain counts and fates of one run, or their statistics over runs
+    /// (`colony analyze strains RUN…`; [`crate::strains_command`]).
+    Strains(StrainsOptions),
 }
 
 /// `colony analyze INPUT`: everything.
@@ -156,6 +163,7 @@ pub fn run_analyze_with(cmd: &AnalyzeCommand, stdout: &mut dyn Write) -> Result<
         AnalyzeCommand::All(a) => (&a.input, &a.common),
         AnalyzeCommand::Measure(_, a) => (&a.input, &a.common),
         AnalyzeCommand::Braid(b) => return run_braid(b, stdout),
+        AnalyzeCommand::Strains(s) => return run_strains(s, stdout),
     };
     let out = common.out.clone().unwrap_or_else(|| default_out(input));
     let guard = colony_format::fsutil::NewOutputs::watch(&out);
@@ -163,6 +171,7 @@ pub fn run_analyze_with(cmd: &AnalyzeCommand, stdout: &mut dyn Write) -> Result<
         AnalyzeCommand::All(a) => run_all(a, stdout),
         AnalyzeCommand::Measure(m, a) => run_measure(*m, a, stdout),
         AnalyzeCommand::Braid(b) => run_braid(b, stdout),
+        AnalyzeCommand::Strains(s) => run_strains(s, stdout),
     }?;
     guard.keep();
     Ok(())

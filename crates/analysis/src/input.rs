@@ -36,6 +36,9 @@ pub struct Input {
     /// The first frame of the whole source with at least `n_min` cells, where alleles are
     /// assigned (it may lie outside the selection): (source index, frame).
     pub assignment: Option<(usize, Snapshot)>,
+    /// The strain table's names (the trajectory's `particles/types`) of a run with one; `None`
+    /// for a run without a strain table and for rod tables.
+    pub strain_names: Option<Vec<String>>,
 }
 
 impl Input {
@@ -62,6 +65,7 @@ impl Input {
             frames,
             lineage,
             assignment,
+            strain_names: None,
         }
     }
 }
@@ -90,7 +94,22 @@ fn load_run(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) -> R
     let r = RunReader::open(path)?;
     let count = r.frame_count();
     let indices = select_frames(frames, count)?;
-    let snaps = indices.iter().map(|&k| r.snapshot(k)).collect::<Result<Vec<_>, _>>()?;
+    let mut snaps = Vec::with_capacity(indices.len());
+    let mut strain_names = None;
+    for (j, &k) in indices.iter().enumerate() {
+        let (snap, names) = r.snapshot_and_strain_names(k)?;
+        // one run has one strain table: a frame that disagrees is a corrupt or spliced file
+        if j == 0 {
+            strain_names = names;
+        } else if names != strain_names {
+            return Err(AnalyzeError::Input(format!(
+                "{} frame {k}: its strain names (particles/types) {names:?} differ from frame {}'s {strain_names:?}",
+                r.path().display(),
+                indices[0]
+            )));
+        }
+        snaps.push(snap);
+    }
     if let (Some(d), Some(s)) = (diameter, snaps.first()) {
         if (d - s.diameter).abs() > 1e-6 * s.diameter {
             return Err(AnalyzeError::Input(format!(
@@ -128,6 +147,7 @@ fn load_run(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) -> R
         source_frames: count,
         lineage,
         assignment,
+        strain_names,
     })
 }
 
@@ -152,6 +172,7 @@ fn load_table(path: &Path, diameter: Option<f64>, frames: &str, n_min: usize) ->
         source_frames: count,
         lineage,
         assignment,
+        strain_names: None,
     })
 }
 

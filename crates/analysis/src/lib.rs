@@ -27,6 +27,8 @@ pub mod lineage;
 pub mod neighbors;
 pub mod order;
 pub mod phylo;
+pub mod strain_ensemble;
+pub mod strains;
 pub mod table;
 
 // `colony analyze`: reading runs, the pipeline of all measures, outputs, the command.
@@ -38,10 +40,12 @@ pub mod outputs;
 pub mod pipeline;
 pub mod progress;
 pub mod run_dir;
+pub mod strains_command;
 pub mod timings;
 
 pub use analyze_error::AnalyzeError;
 pub use command::{
-    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions,
+    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, BraidOptions, CommonOptions, Measure,
+    MeasureOptions, StrainsOptions,
 };
 pub use snapshot::{Rod, Snapshot};

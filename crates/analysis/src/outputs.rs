@@ -129,6 +129,9 @@ pub fn write_outputs(a: &Analysis, out: &Path) -> Result<(), AnalyzeError> {
             Ok(())
         })?;
     }
+    if let Some(s) = &a.strains {
+        write_file(&out.join("strains.csv"), |w| s.write_csv(w))?;
+    }
     let params = serde_json::to_string_pretty(&a.params).map_err(|e| AnalyzeError::Failure(e.to_string()))?;
     write_file(&out.join("params.json"), |w| writeln!(w, "{params}"))?;
     let summary =
@@ -265,5 +268,9 @@ pub fn summary(a: &Analysis) -> Map<String, Value> {
     put("ftle_max", w.iter().map(|(_, _, r)| r.max).filter(|v| v.is_finite()).reduce(f64::max));
     put("dilation_rate", mean(w.iter().map(|(_, _, r)| r.dilation_rate)));
     put("ftle_relative_mean", mean(w.iter().map(|(_, _, r)| r.mean_relative)));
+    // only a run with a strain table has the key, so the summary of any other run is unchanged
+    if let Some(s) = &a.strains {
+        m.insert("strains".into(), s.fates_json());
+    }
     m
 }

@@ -22,6 +22,7 @@ use crate::input::Input;
 use crate::msd::{MsdParams, MsdResult};
 use crate::order::{orientational_order, OrderParams, OrderResult};
 use crate::phylo::{tau_map, Phylo, TauParams, TauResult};
+use crate::strains::{strains_of_input, StrainSeries};
 use crate::timings::Timings;
 use crate::tracking::{DefectMotion, DefectTrack, FrameDefects, LinkParams, MotionDistributions};
 use rayon::prelude::*;
@@ -132,6 +133,8 @@ pub struct Analysis {
     pub notes: Vec<String>,
     /// Seconds per stage (`colony analyze --timings`).
     pub timings: Timings,
+    /// Strain counts per frame, for a run with a strain table (`strains.csv`).
+    pub strains: Option<StrainSeries>,
 }
 
 /// Progress callback: (what, done, total).
@@ -150,6 +153,8 @@ pub fn analyze(
     if n == 0 {
         return Err(AnalyzeError::Input(format!("{}: no frames to analyse", input.path.display())));
     }
+    // counted first: a strain table that does not fit the frames is bad input, found before the work
+    let strains = strains_of_input(input)?;
     let mut notes = Vec::new();
     let mut timings = Timings::default();
     let phylo = match &input.lineage {
@@ -296,6 +301,7 @@ pub fn analyze(
     let mixing = mixing?;
     progress("mixing", 1, 1);
     Ok(Analysis {
+        strains,
         params: params.clone(),
         plus,
         minus,

@@ -59,6 +59,13 @@ impl RunReader {
     pub fn snapshot(&self, k: usize) -> Result<Snapshot, RunDirError> {
         Ok(snapshot_of(&self.reader.read(k)?, k))
     }
+
+    /// Frame `k` as a [`Snapshot`] with its strain names (`particles/types`; `None` for a run
+    /// without a strain table).
+    pub fn snapshot_and_strain_names(&self, k: usize) -> Result<(Snapshot, Option<Vec<String>>), RunDirError> {
+        let f = self.reader.read(k)?;
+        Ok((snapshot_of(&f, k), f.strain_names))
+    }
 }
 
 /// A decoded frame as a snapshot; `frame` is its index (its time when it has none).

@@ -4,14 +4,14 @@
 use clap::{ArgMatches, Command, FromArgMatches};
 use colony_analysis::pipeline::GridOutput;
 use colony_analysis::{
-    AnalyzeCommand, AnalyzeError, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions,
+    AnalyzeCommand, AnalyzeError, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions, StrainsOptions,
 };
 use std::path::PathBuf;
 
 /// Measure a run or a rod table: continuum fields, defects and their motion, orientational
-/// order, phylogenetic distance τ, two-allele mixing H0, FTLE; and the braid of the +1/2 defect
-/// trajectories. Without a sub-command every measure but the braid is computed and written to
-/// --out.
+/// order, phylogenetic distance τ, two-allele mixing H0, FTLE, strain counts and fates (a run
+/// with a strain table); and the braid of the +1/2 defect trajectories. Without a sub-command
+/// every measure but the braid is computed and written to --out.
 #[derive(clap::Args, Clone, Debug)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct AnalyzeArgs {
@@ -121,6 +121,30 @@ pub enum MeasureCommand {
     /// Braid of the +1/2 defect trajectories (or of a t,id,x,y table): word, strands and
     /// finite-time braiding exponent per window (docs/ANALYSIS.md, "Braiding").
     Braid(BraidArgs),
+    /// Strain counts, fractions and each strain's fixation and extinction time of a run with a
+    /// strain table; over several runs or a sweep root, the fraction of runs where each strain
+    /// fixed or went extinct with Wilson 95 % intervals (docs/ANALYSIS.md, "Strains").
+    Strains(StrainsArgs),
+}
+
+/// Arguments of `colony analyze strains`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct StrainsArgs {
+    /// One run (directory or .gsd trajectory), several run directories, or sweep roots.
+    #[arg(required = true, num_args = 1..)]
+    pub inputs: Vec<PathBuf>,
+    /// Output directory [default: RUN/analysis, or ROOT/analysis for one sweep root; required for several RUNs].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Frames to count (as for the other measures); fixation and extinction are read off these.
+    #[arg(long, default_value_t = CommonOptions::default().frames, allow_hyphen_values = true)]
+    pub frames: String,
+    /// Print the result as JSON on stdout instead of writing files.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress display on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Arguments of `colony analyze braid`.
@@ -190,6 +214,15 @@ impl AnalyzeArgs {
                     quiet: b.quiet,
                 }))
             }
+            Some(MeasureCommand::Strains(s)) => {
+                return Ok(AnalyzeCommand::Strains(StrainsOptions {
+                    inputs: s.inputs,
+                    out: s.out,
+                    frames: s.frames,
+                    json: s.json,
+                    quiet: s.quiet,
+                }))
+            }
         };
         Ok(AnalyzeCommand::Measure(m, MeasureOptions { input: a.input, common: a.common.into(), json: a.json }))
     }
@@ -250,6 +283,19 @@ mod tests {
                     axis_degrees: -30.0,
                     json: true,
                     quiet: true,
+                };
+                assert_eq!(o, want);
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse(&["strains", "a", "b", "--frames", "::2", "--json"]) {
+            AnalyzeCommand::Strains(o) => {
+                let want = StrainsOptions {
+                    inputs: vec!["a".into(), "b".into()],
+                    out: None,
+                    frames: "::2".into(),
+                    json: true,
+                    quiet: false,
                 };
                 assert_eq!(o, want);
             }
