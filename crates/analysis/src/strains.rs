@@ -202,8 +202,9 @@ mod tests {
     #[test]
     fn an_empty_last_frame_fixes_nothing_and_extinguishes_everything() {
         let s = count_strains(&names(), &[0, 1], &[frame(0.0, &[0]), frame(1.0, &[])]).unwrap();
-        for f in s.fates() {
-            assert_eq!((f.fixation_time, f.extinction_time, f.final_fraction), (None, Some(1.0), None));
+        // A is gone from t = 1; B and C never were there
+        for (f, gone) in s.fates().iter().zip([1.0, 0.0, 0.0]) {
+            assert_eq!((f.fixation_time, f.extinction_time, f.final_fraction), (None, Some(gone), None));
         }
     }
 

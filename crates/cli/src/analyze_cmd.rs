@@ -131,7 +131,7 @@ pub enum MeasureCommand {
 #[derive(clap::Args, Clone, Debug)]
 pub struct StrainsArgs {
     /// One run (directory or .gsd trajectory), several run directories, or sweep roots.
-    #[arg(required = true, num_args = 1..)]
+    #[arg(required = true, num_args = 1.., value_name = "RUN")]
     pub inputs: Vec<PathBuf>,
     /// Output directory [default: RUN/analysis, or ROOT/analysis for one sweep root; required for several RUNs].
     #[arg(long)]
