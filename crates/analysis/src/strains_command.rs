@@ -11,7 +11,7 @@ use crate::input::default_out;
 use crate::run_dir::{select_frames, RunReader};
 use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strains::{count_strains, StrainSeries};
-use colony_format::fsutil::NewOutputs;
+use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
 use colony_format::layout::{discover_runs, DiscoverError, RunDir};
 use serde_json::{json, Value};
 use std::io::Write;
@@ -118,7 +118,8 @@ pub fn run_strains(o: &StrainsOptions, stdout: &mut dyn Write) -> Result<(), Ana
     std::fs::create_dir_all(&out).map_err(AnalyzeError::write(&out))?;
     for (name, bytes) in files {
         let path = out.join(name);
-        std::fs::write(&path, bytes).map_err(AnalyzeError::write(&path))?;
+        // replaced whole, as braid.csv is: a reader never sees half a table
+        write_atomic_bytes(&path, &bytes).map_err(AnalyzeError::write(&path))?;
     }
     guard.keep();
     if !o.quiet {
