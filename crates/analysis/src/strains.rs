@@ -70,6 +70,12 @@ pub fn strains_of_input(input: &crate::input::Input) -> Result<Option<StrainSeri
         .map_err(|e| crate::AnalyzeError::Input(format!("{}: strains: {e}", input.path.display())))
 }
 
+/// `{"names": names, "fates": {NAME: fate, …}}` (see [`StrainSeries::fates_json`]).
+pub fn fates_json(names: &[String], fates: &[StrainFate]) -> serde_json::Value {
+    let by_name = fates.iter().map(|f| (f.name.clone(), serde_json::to_value(f).expect("fates serialise"))).collect();
+    serde_json::json!({ "names": names, "fates": serde_json::Value::Object(by_name) })
+}
+
 /// Counts the strains of `frames` (with their source `indices`) against the table `names`.
 pub fn count_strains(names: &[String], indices: &[usize], frames: &[Snapshot]) -> Result<StrainSeries, StrainError> {
     if frames.is_empty() {
@@ -134,10 +140,12 @@ impl StrainSeries {
         Ok(())
     }
 
-    /// The fates as JSON: `{"names": […], "fates": [{name, fixation_time, …}, …]}` (the
-    /// `strains` key of summary.json).
+    /// The fates as JSON: `{"names": […], "fates": {NAME: {name, fixation_time, …}, …}}`, the
+    /// `strains` key of summary.json. Keyed by name, not listed, so that the sweep aggregator,
+    /// which flattens objects and skips arrays, gets columns `strains.fates.NAME.final_fraction`, …;
+    /// `names` keeps the table's order.
     pub fn fates_json(&self) -> serde_json::Value {
-        serde_json::json!({ "names": self.names, "fates": self.fates() })
+        fates_json(&self.names, &self.fates())
     }
 }
 

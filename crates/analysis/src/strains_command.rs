@@ -10,7 +10,7 @@ use crate::analyze_error::AnalyzeError;
 use crate::input::default_out;
 use crate::run_dir::{select_frames, RunReader};
 use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
-use crate::strains::{count_strains, StrainSeries};
+use crate::strains::{count_strains, fates_json, StrainSeries};
 use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
 use colony_format::layout::{discover_runs, DiscoverError, RunDir};
 use serde_json::{json, Value};
@@ -61,7 +61,8 @@ pub fn read_strains(path: &Path, frames: &str) -> Result<StrainSeries, AnalyzeEr
         .map_err(|e| AnalyzeError::Input(format!("{}: strains: {e}", path.display())))
 }
 
-/// The JSON of one run: names, per frame counts and fractions by name, and the fates.
+/// The JSON of one run: names, fates by name (as in summary.json), per frame counts and
+/// fractions by name.
 pub fn series_json(run: &Path, s: &StrainSeries) -> Value {
     let frames: Vec<Value> = s
         .frames
@@ -74,7 +75,10 @@ pub fn series_json(run: &Path, s: &StrainSeries) -> Value {
                    "counts": by_name(&|k| json!(f.counts[k])), "fractions": by_name(&|k| json!(f.fraction(k)))})
         })
         .collect();
-    json!({"run": run.display().to_string(), "names": s.names, "frames": frames, "fates": s.fates()})
+    let mut v = s.fates_json();
+    v["run"] = json!(run.display().to_string());
+    v["frames"] = Value::Array(frames);
+    v
 }
 
 /// Runs `colony analyze strains`, printing JSON into `stdout` when asked. On an error nothing
@@ -156,8 +160,11 @@ fn ensemble(runs: &[PathBuf], frames: &str) -> Result<(Value, Vec<EnsembleStrain
         fates.push(s.fates());
     }
     let (_, names) = names.expect("discover_runs gives at least one run");
-    let per_run: Vec<Value> =
-        runs.iter().zip(&fates).map(|(r, f)| json!({"run": r.display().to_string(), "fates": f})).collect();
+    let per_run: Vec<Value> = runs
+        .iter()
+        .zip(&fates)
+        .map(|(r, f)| json!({"run": r.display().to_string(), "fates": fates_json(&names, f)["fates"]}))
+        .collect();
     let rows = ensemble_statistics(&fates);
     let v = json!({"runs": runs.len(), "names": names, "confidence": 0.95, "strains": rows, "per_run": per_run});
     Ok((v, rows))

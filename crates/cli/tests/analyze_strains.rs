@@ -111,7 +111,10 @@ with gsd.hoomd.open(sys.argv[1], 'r') as t:
     let summary = read_json(&run.join("analysis/summary.json"));
     let last = want.last().unwrap();
     assert_eq!(summary["strains"]["names"], serde_json::json!(["A", "B"]));
-    assert_eq!(summary["strains"]["fates"][1]["final_count"].as_f64(), Some(last[3]));
+    assert_eq!(summary["strains"]["fates"]["B"]["final_count"].as_f64(), Some(last[3]));
+    // keyed by name, so the sweep aggregator's flattening makes a column of it
+    let flat = colony_sweep::flatten_numeric(&summary);
+    assert_eq!(flat["strains.fates.A.final_count"], last[2]);
     let o = ok(colony().args(["analyze", "strains", "--json", "--frames", "::3"]).arg(&run).output().unwrap());
     let one: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(one["fates"], summary["strains"]["fates"]);
@@ -139,7 +142,7 @@ fn a_mutation_that_converts_every_daughter_fixes_the_mutant_at_the_first_divisio
     let t = first_division_frame_time(&conv[0]);
     assert!(t > 0.0);
     let v = strains_json(&[&conv[0]]);
-    let (a, b) = (&v["fates"][0], &v["fates"][1]);
+    let (a, b) = (&v["fates"]["A"], &v["fates"]["B"]);
     assert_eq!((a["fixation_time"].as_f64(), a["extinction_time"].as_f64()), (None, Some(t)));
     assert_eq!((b["fixation_time"].as_f64(), b["extinction_time"].as_f64()), (Some(t), None));
     assert_eq!(v["frames"][0]["fractions"]["A"].as_f64(), Some(1.0));
