@@ -6,8 +6,9 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command` —
-//!   the `colony analyze` command.
+//! - `strains`, `strain_ensemble` — strain counts, fixation and extinction, across runs (issue 19).
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command`,
+//!   `strains_command` — the `colony analyze` command.
 
 pub mod snapshot;
 
