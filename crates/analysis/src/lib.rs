@@ -6,8 +6,9 @@
 //! - `snapshot` (shared input types) — do not change existing fields without need.
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
-//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command` —
-//!   the `colony analyze` command.
+//! - `strains`, `strain_ensemble` — strain counts, fixation and extinction, across runs (issue 19).
+//! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command`,
+//!   `strains_command` — the `colony analyze` command.
 
 pub mod snapshot;
 
@@ -27,6 +28,8 @@ pub mod lineage;
 pub mod neighbors;
 pub mod order;
 pub mod phylo;
+pub mod strain_ensemble;
+pub mod strains;
 pub mod table;
 
 // `colony analyze`: reading runs, the pipeline of all measures, outputs, the command.
@@ -38,10 +41,12 @@ pub mod outputs;
 pub mod pipeline;
 pub mod progress;
 pub mod run_dir;
+pub mod strains_command;
 pub mod timings;
 
 pub use analyze_error::AnalyzeError;
 pub use command::{
-    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, BraidOptions, CommonOptions, Measure, MeasureOptions,
+    run_analyze, run_analyze_with, AnalyzeCommand, AnalyzeOptions, BraidOptions, CommonOptions, Measure,
+    MeasureOptions, StrainsOptions,
 };
 pub use snapshot::{Rod, Snapshot};
