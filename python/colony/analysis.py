@@ -95,3 +95,28 @@ def fields(rods, diameter, spacing=None):
             pass
     return Fields(_colony.fields(*_columns(rods), diameter, v.get("vx"), v.get("vy"),
                                  None if spacing is None else float(spacing)))
+
+
+def mixing(rods, diameter):
+    """Heterozygosity of a frame whose rods carry two labels — an ``allele`` column of 0/1, or a ``strain`` column
+    with exactly two strains (the first is 0): a dict with H0 = C_BY/A_B (the interface length between the two per
+    area of allele 0, 1/length), H0_pairs (the share of touching pairs with different labels), C_BY, A_B, A_Y,
+    touching_pairs, different_pairs — the numbers of ``colony analyze mixing`` of a table with an allele column."""
+    try:
+        diameter = float(diameter)
+    except (TypeError, ValueError):
+        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    if "allele" in rods:
+        labels = np.asarray(rods["allele"])
+    elif "strain" in rods:
+        s = pd.Categorical(rods["strain"])
+        if len(s.categories) != 2:
+            raise ValueError(f"strain: mixing needs exactly two strains, got {len(s.categories)} ({list(s.categories)})")
+        labels = s.codes
+    else:
+        raise ValueError("rods: mixing needs an 'allele' column (0/1) or a 'strain' column with two strains")
+    try:
+        labels = np.ascontiguousarray(labels, dtype=np.int64).ravel()
+    except (TypeError, ValueError):
+        raise ValueError("allele: expected integers 0 or 1") from None
+    return _colony.mixing(*_columns(rods), labels, diameter)

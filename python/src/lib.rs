@@ -1,5 +1,6 @@
 //! `colony._colony`: the Rust side of the Python package (python/colony/). Plain functions on numpy arrays and
 //! paths; the Python side builds DataFrames from them. Errors on bad input are `ValueError` naming what was wrong.
+use colony_analysis::alleles::{mixing_with_labels, MixingParams};
 use colony_analysis::defects::{find_defects, DefectParams};
 use colony_analysis::fields::{compute_fields, FieldParams, FIELD_NAMES};
 use colony_analysis::input::load_input;
@@ -265,12 +266,51 @@ fn fields<'py>(
     Ok(d)
 }
 
+/// Heterozygosity of one labelled frame with the command line's defaults (`colony analyze mixing` of a table with
+/// an `allele` column): H0 = C_BY/A_B, the pair form H0_pairs, C_BY, A_B, A_Y, touching and different pairs.
+/// `labels`: 0 or 1 per rod.
+#[pyfunction]
+fn mixing<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray1<'py, f64>,
+    y: PyReadonlyArray1<'py, f64>,
+    theta: PyReadonlyArray1<'py, f64>,
+    length: PyReadonlyArray1<'py, f64>,
+    labels: PyReadonlyArray1<'py, i64>,
+    diameter: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    let labels = labels.as_slice()?;
+    if labels.len() != snap.rods.len() {
+        return Err(PyValueError::new_err(format!(
+            "rods: the labels have {} values, x has {}",
+            labels.len(),
+            snap.rods.len()
+        )));
+    }
+    if let Some(i) = labels.iter().position(|&a| a != 0 && a != 1) {
+        return Err(PyValueError::new_err(format!("rods: allele, row {i}: expected 0 or 1, got {}", labels[i])));
+    }
+    let labels: Vec<u32> = labels.iter().map(|&a| a as u32).collect();
+    let m = mixing_with_labels(&snap, &labels, &MixingParams::default()).map_err(bad)?;
+    let d = PyDict::new(py);
+    d.set_item("H0", m.h0.unwrap_or(f64::NAN))?;
+    d.set_item("H0_pairs", m.h0_pairs.unwrap_or(f64::NAN))?;
+    d.set_item("C_BY", m.c_by)?;
+    d.set_item("A_B", m.a_b)?;
+    d.set_item("A_Y", m.a_y)?;
+    d.set_item("touching_pairs", m.touching_pairs)?;
+    d.set_item("different_pairs", m.different_pairs)?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory>()?;
     m.add_function(wrap_pyfunction!(defects, m)?)?;
     m.add_function(wrap_pyfunction!(order, m)?)?;
     m.add_function(wrap_pyfunction!(fields, m)?)?;
+    m.add_function(wrap_pyfunction!(mixing, m)?)?;
     m.add_function(wrap_pyfunction!(tau_time, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     Ok(())

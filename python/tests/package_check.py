@@ -78,6 +78,18 @@ for g in grids:
     want_grid, got_grid = np.load(g), getattr(fl, name)
     assert got_grid.shape == want_grid.shape and np.array_equal(got_grid, want_grid, equal_nan=True), name
 assert np.isfinite(fl.vorticity[fl.mask.astype(bool)]).all() and np.nanmax(np.abs(fl.vx)) > 0
+# mixing: `colony analyze mixing rods.csv --diameter D --json` of the same rods with an allele column, bit for bit
+acsv = os.path.join(work, "rods_allele.csv")
+labelled = last.assign(allele=(last["x"] > last["x"].median()).astype(int))
+with open(acsv, "w") as f:
+    f.write("x,y,theta,length,allele\n")
+    for r in labelled[["x", "y", "theta", "length", "allele"]].itertuples(index=False):
+        f.write(",".join([repr(float(v)) for v in r[:4]] + [str(int(r[4]))]) + "\n")
+cli = json.loads(subprocess.run([binary, "analyze", "mixing", acsv, "--diameter", repr(run.diameter), "--json", "-q"],
+                                check=True, capture_output=True, text=True).stdout)
+mx = colony.analysis.mixing(labelled, run.diameter)
+assert mx == cli, (mx, cli)
+assert 0 < mx["H0"] and mx["different_pairs"] > 0
 # a dict of arrays works as a DataFrame does
 same = colony.analysis.defects({k: last[k].to_numpy() for k in ("x", "y", "theta", "length")}, run.diameter)
 assert same.equals(got)
@@ -89,6 +101,8 @@ for call, words in [
     (lambda: colony.analysis.defects(last.assign(length=-1.0), 0.1), ["length", "positive"]),
     (lambda: colony.analysis.defects(last.assign(x=np.nan), 0.1), ["column x", "finite"]),
     (lambda: run.frame(len(run)), ["frame", "out of range"]),
+    (lambda: colony.analysis.mixing(last, 0.1), ["allele", "strain"]),
+    (lambda: colony.analysis.mixing(last.assign(allele=2), 0.1), ["allele", "0 or 1"]),
     (lambda: colony.open(work), ["not a colony run directory"]),
 ]:
     try:
@@ -135,6 +149,8 @@ assert list(f["strain"].cat.categories) == ["slow", "fast"] and "strain" not in 
 lin = mixed.lineage.set_index("cell_id")
 assert (f["strain"].cat.codes.to_numpy() == lin.loc[f["id"], "strain"].to_numpy()).all(), "strain against lineage.csv"
 assert (f["strain"] == "fast").sum() > (f["strain"] == "slow").sum(), "the faster strain outgrows the other"
+mixed_h0 = colony.analysis.mixing(f, mixed.diameter)
+assert mixed_h0["touching_pairs"] > 0 and 0 <= mixed_h0["H0_pairs"] <= 1
 
 t0 = time.perf_counter()
 run.frame(-1)
