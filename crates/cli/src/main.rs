@@ -19,7 +19,7 @@ use std::process::ExitCode;
 
 fn cli() -> Command {
     Command::new("colony")
-        .version(env!("CARGO_PKG_VERSION"))
+        .version(concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("COLONY_COMMIT"), ")"))
         .about("Growing colonies of rod-shaped bacteria as active nematics: simulation and analysis")
         .subcommand_required(true)
         .arg_required_else_help(true)

@@ -757,3 +757,14 @@ fn a_failed_write_is_recorded_in_run_json() {
     }
     assert_eq!(json(&out.join("run.json"))["status"], "complete");
 }
+
+/// `colony --version` names the version and the commit it was built from (issue 21, item 5).
+#[test]
+fn version_names_the_version_and_the_commit() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_colony")).arg("--version").output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(out.status.success(), "{text}");
+    assert!(text.starts_with(&format!("colony {} (commit ", env!("CARGO_PKG_VERSION"))), "{text}");
+    let commit = text.trim_end().trim_end_matches(')').rsplit(' ').next().unwrap();
+    assert!(commit == "unknown" || (commit.len() == 12 && commit.chars().all(|c| c.is_ascii_hexdigit())), "{text}");
+}
