@@ -9,7 +9,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
-bash scripts/setup-python.sh trackpy freud-analysis nbclient ipykernel matplotlib
+bash scripts/setup-python.sh trackpy freud-analysis nbclient ipykernel matplotlib pytest
 export COLONY_TEST_PYTHON="${COLONY_TEST_PYTHON:-$ROOT/.venv-test/bin/python}"
 # the colony Python package (python/: pyo3 + maturin, which pip fetches), for crates/cli/tests/python_package.rs
 "$COLONY_TEST_PYTHON" -m pip install --disable-pip-version-check -q "$ROOT/python"

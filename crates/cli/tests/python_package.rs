@@ -38,3 +38,23 @@ fn the_python_package_reads_runs_and_finds_defects_as_the_command_line_does() {
     assert!(check.status.success(), "python/tests/package_check.py:\n{text}");
     assert!(text.starts_with("ok:"), "{text}");
 }
+
+/// The package against answers known in closed form (python/tests/test_analytic.py, pytest): aligned rods have
+/// S = g_N = 1, a director winding by ±1/2 one defect of that charge at its centre, a uniform velocity no vorticity,
+/// two half-planes the H0 of one straight interface.
+#[test]
+fn the_python_package_gives_the_analytic_answers() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let py =
+        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = Command::new(&py)
+        .current_dir(tmp.path())
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
+        .arg(root.join("python/tests/test_analytic.py"))
+        .output()
+        .unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "pytest python/tests/test_analytic.py (needs the package and pytest):\n{text}");
+    assert!(text.contains("7 passed"), "{text}");
+}
