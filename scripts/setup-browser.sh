@@ -10,19 +10,7 @@ VENV="${COLONY_BROWSER_VENV:-$ROOT/.venv-browser}"
 
 find_chromium() { command -v chromium || command -v chromium-browser || true; }
 if [[ -z "$(find_chromium)" ]]; then
-    apt=(env DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium)
-    if [[ $(id -u) -ne 0 ]]; then
-        if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then apt=(sudo "${apt[@]}"); else apt=(); fi
-    fi
-    if [[ ${#apt[@]} -eq 0 ]] || ! command -v apt-get >/dev/null 2>&1; then
-        echo "setup-browser.sh: chromium is missing and this user cannot install it (apt-get install chromium)" >&2
-        exit 3
-    fi
-    if ! "${apt[@]}" >/dev/null 2>&1; then
-        update=(apt-get update -q); [[ $(id -u) -ne 0 ]] && update=(sudo "${update[@]}")
-        "${update[@]}" >/dev/null 2>&1 || true
-        "${apt[@]}" >/dev/null 2>&1 || { echo "setup-browser.sh: apt-get could not install chromium" >&2; exit 3; }
-    fi
+    bash "$ROOT/scripts/apt-install.sh" chromium
 fi
 CHROMIUM="$(find_chromium)"
 [[ -n "$CHROMIUM" ]] || { echo "setup-browser.sh: chromium installed but not on PATH" >&2; exit 3; }

@@ -18,14 +18,18 @@ def _columns(rods):
     return cols
 
 
+def _diameter(d):
+    try:
+        return float(d)
+    except (TypeError, ValueError):
+        raise ValueError(f"diameter: expected a positive number, got {d!r}") from None
+
+
 def defects(rods, diameter):
     """The ±1/2 defects of one frame: a DataFrame with x, y, charge, heading_x, heading_y (NaN for −1/2) and
     candidates (grid points in the defect's cluster). The same numbers as ``colony analyze defects rods.csv
     --diameter D``."""
-    try:
-        diameter = float(diameter)
-    except (TypeError, ValueError):
-        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    diameter = _diameter(diameter)
     return pd.DataFrame(_colony.defects(*_columns(rods), diameter))
 
 
@@ -44,10 +48,7 @@ class Order:
 def order(rods, diameter):
     """g_N(r) = ⟨P2(cos Δθ)⟩ and ⟨cos 2Δθ⟩ over rod pairs at distance r, the global nematic order S and the
     correlation length: the numbers of ``colony analyze order``."""
-    try:
-        diameter = float(diameter)
-    except (TypeError, ValueError):
-        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    diameter = _diameter(diameter)
     return Order(_colony.order(*_columns(rods), diameter))
 
 
@@ -83,10 +84,7 @@ def fields(rods, diameter, spacing=None):
     """Q, S, the director, velocity and vorticity coarse-grained with the seed's kernel (σ = 2 d0) on a grid of
     `spacing` × d0 (default 1): the numbers of ``colony analyze fields``. Velocities come from the columns vx, vy
     when `rods` has them (a frame of a run does), else zero."""
-    try:
-        diameter = float(diameter)
-    except (TypeError, ValueError):
-        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    diameter = _diameter(diameter)
     v = {}
     for k in ("vx", "vy"):
         try:
@@ -102,10 +100,7 @@ def mixing(rods, diameter):
     with exactly two strains (the first is 0): a dict with H0 = C_BY/A_B (the interface length between the two per
     area of allele 0, 1/length), H0_pairs (the share of touching pairs with different labels), C_BY, A_B, A_Y,
     touching_pairs, different_pairs — the numbers of ``colony analyze mixing`` of a table with an allele column."""
-    try:
-        diameter = float(diameter)
-    except (TypeError, ValueError):
-        raise ValueError(f"diameter: expected a positive number, got {diameter!r}") from None
+    diameter = _diameter(diameter)
     if "allele" in rods:
         labels = np.asarray(rods["allele"])
     elif "strain" in rods:
