@@ -1,6 +1,6 @@
 //! Cost of a field solve against the grid size (docs/BENCHMARKS.md, "Nutrient field"): a disk of Monod uptake
 //! inside a reservoir, solved cold, then warm after the capacity grows by 1 % (as between two steps of a colony).
-//! Usage: cargo run --release -p colony-field --example field_bench -- [N1,N2,...]
+//! Usage: cargo run --release -p colony-field --example field_bench -- [N1,N2,...]   (JACOBI=1: without multigrid)
 use colony_field::{solve, Grid, Problem, SolveOptions, Uptake};
 use std::time::Instant;
 
@@ -20,7 +20,7 @@ fn main() {
         let fixed: Vec<Option<f64>> = (0..g.len()).map(|k| (r(k) >= 1.0).then_some(1.0)).collect();
         let cap: Vec<f64> = (0..g.len()).map(|k| if r(k) < 0.8 { 50.0 } else { 0.0 }).collect();
         let law = Uptake::Monod { half_saturation: 0.2 };
-        let opts = SolveOptions::default();
+        let opts = SolveOptions { multigrid: std::env::var_os("JACOBI").is_none(), ..Default::default() };
         let p = Problem { grid: &g, diffusion: 1.0, fixed: &fixed, capacity: &cap, uptake: law };
         let t = Instant::now();
         let cold = solve(&p, None, &opts).unwrap();

@@ -6,12 +6,14 @@
 //! Discretised by finite volumes on the nodes (the 5-point Laplacian in the interior; half and quarter control
 //! volumes on the grid's edges and corners, which keeps the matrix symmetric), so the total uptake equals the
 //! diffusive flux out of the reservoir exactly at the discrete solution ([`Solution::reservoir_flux`]). Solved by
-//! Newton's method on the uptake law with a Jacobi-preconditioned conjugate-gradient solve per step, warm-started
-//! from the given field. Validated against the analytic steady states of a slab and a disk with linear uptake
+//! Newton's method on the uptake law with a conjugate-gradient solve per step, preconditioned by a geometric
+//! multigrid V-cycle where the grid coarsens (odd dimensions: 2^k + 1 nodes coarsen all the way), by Jacobi
+//! otherwise, warm-started from the given field. Validated against the analytic steady states of a slab and a disk with linear uptake
 //! (tests/analytic.rs).
 
 mod error;
 mod grid;
+mod multigrid;
 mod solve;
 mod uptake;
 

@@ -1,5 +1,6 @@
 use crate::error::{check, FieldError};
 use crate::grid::Grid;
+use crate::multigrid::Multigrid;
 use crate::uptake::Uptake;
 
 /// One field problem: D∇²c = q(x)·f(c) on the free nodes, c given on the reservoir nodes, no flux through the
@@ -22,11 +23,13 @@ pub struct SolveOptions {
     pub tolerance: f64,
     pub max_newton: usize,
     pub max_cg: usize,
+    /// precondition CG with a multigrid V-cycle where the grid coarsens (else, and when false: Jacobi)
+    pub multigrid: bool,
 }
 
 impl Default for SolveOptions {
     fn default() -> SolveOptions {
-        SolveOptions { tolerance: 1e-10, max_newton: 50, max_cg: 100_000 }
+        SolveOptions { tolerance: 1e-10, max_newton: 50, max_cg: 100_000, multigrid: true }
     }
 }
 
@@ -148,6 +151,8 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
     let (mut f, mut diag) = (vec![0.0; n], vec![0.0; n]);
     let mut uptake_diag = vec![0.0; n];
     let (mut x, mut r, mut z, mut d, mut q) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let fixed_mask: Vec<bool> = p.fixed.iter().map(|v| v.is_some()).collect();
+    let mut mg = if opts.multigrid { Multigrid::new(p.grid.nx, p.grid.ny, p.diffusion, &fixed_mask) } else { None };
     let (mut newton, mut cg) = (0, 0);
     loop {
         sys.residual(&c, &mut f, &mut diag);
@@ -166,12 +171,17 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
             let (_, du) = p.uptake.rate(c[k]);
             uptake_diag[k] = sys.volume[k] * p.capacity[k] * du;
         }
+        if let Some(mg) = mg.as_mut() {
+            mg.set_uptake(&uptake_diag);
+        }
+        let precondition = |r: &[f64], z: &mut [f64], mg: &mut Option<Multigrid>| match mg {
+            Some(mg) => mg.precondition(r, z),
+            None => (0..n).for_each(|k| z[k] = r[k] / diag[k]),
+        };
         // CG for J·x = f, from x = 0
         x.iter_mut().for_each(|v| *v = 0.0);
         r.copy_from_slice(&f);
-        for k in 0..n {
-            z[k] = r[k] / diag[k];
-        }
+        precondition(&r, &mut z, &mut mg);
         d.copy_from_slice(&z);
         let mut rz = dot(&r, &z);
         let stop = 1e-6 * dot(&r, &r).sqrt();
@@ -185,8 +195,8 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
             for k in 0..n {
                 x[k] += alpha * d[k];
                 r[k] -= alpha * q[k];
-                z[k] = r[k] / diag[k];
             }
+            precondition(&r, &mut z, &mut mg);
             let rz_new = dot(&r, &z);
             let beta = rz_new / rz;
             rz = rz_new;

@@ -195,3 +195,44 @@ fn bad_input_names_the_field() {
     let msg = p(0.0, &fixed, &cap, Uptake::Linear).unwrap_err().to_string();
     assert!(msg.contains("diffusion") && msg.contains("positive"), "{msg}");
 }
+
+/// The multigrid preconditioner changes the work, not the answer: on grids of 2^k + 1 nodes it gives Jacobi-CG's
+/// field to the solver tolerance, and its CG iterations stay flat as the grid is refined (Jacobi's double).
+#[test]
+fn multigrid_gives_the_same_field_with_iterations_that_do_not_grow() {
+    let run = |n: usize, multigrid: bool| {
+        let h = 2.4 / (n - 1) as f64;
+        let g = Grid::new(n, n, h, [-1.2, -1.2]).unwrap();
+        let r = |k: usize| {
+            let [x, y] = g.position(k);
+            (x * x + y * y).sqrt()
+        };
+        let fixed: Vec<Option<f64>> = (0..g.len()).map(|k| (r(k) >= 1.0).then_some(1.0)).collect();
+        let cap: Vec<f64> = (0..g.len()).map(|k| if r(k) < 0.8 { 50.0 } else { 0.0 }).collect();
+        let p = Problem {
+            grid: &g,
+            diffusion: 1.0,
+            fixed: &fixed,
+            capacity: &cap,
+            uptake: Uptake::Monod { half_saturation: 0.2 },
+        };
+        let s = solve(&p, None, &SolveOptions { tolerance: 1e-12, multigrid, ..Default::default() }).unwrap();
+        assert!(s.converged);
+        s
+    };
+    let (mg, jacobi) = (run(65, true), run(65, false));
+    let diff = mg.c.iter().zip(&jacobi.c).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(diff < 1e-9, "multigrid and Jacobi differ by {diff}");
+    let fine = run(257, true);
+    eprintln!(
+        "CG iterations: multigrid {} (65²), {} (257²); Jacobi {} (65²)",
+        mg.cg_iterations, fine.cg_iterations, jacobi.cg_iterations
+    );
+    assert!(mg.cg_iterations * 4 < jacobi.cg_iterations, "{} against {}", mg.cg_iterations, jacobi.cg_iterations);
+    assert!(
+        (fine.cg_iterations as f64) < 1.5 * mg.cg_iterations as f64,
+        "{} at 257² against {} at 65²",
+        fine.cg_iterations,
+        mg.cg_iterations
+    );
+}
