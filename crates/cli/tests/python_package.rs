@@ -58,3 +58,23 @@ fn the_python_package_gives_the_analytic_answers() {
     assert!(out.status.success(), "pytest python/tests/test_analytic.py (needs the package and pytest):\n{text}");
     assert!(text.contains("7 passed"), "{text}");
 }
+
+/// Issue 19: two neutral strains assigned at N0 = 100 give the H0 of the allele analysis's own ensemble, within
+/// the seed-to-seed error (python/tests/strains_vs_alleles.py: 8 colonies to 1,000 rods, paired over colonies).
+#[test]
+fn neutral_strains_have_the_heterozygosity_of_the_allele_analysis() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let py =
+        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = Command::new(&py)
+        .current_dir(tmp.path())
+        .arg(root.join("python/tests/strains_vs_alleles.py"))
+        .arg(env!("CARGO_BIN_EXE_colony"))
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "python/tests/strains_vs_alleles.py:\n{text}");
+    assert!(text.trim_end().ends_with("ok"), "{text}");
+}
