@@ -5,11 +5,25 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The test venv's interpreter (COLONY_TEST_PYTHON, else .venv-test/bin/python).
+fn python() -> PathBuf {
+    std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root().join(".venv-test/bin/python"))
+}
+
+/// Run the test venv's Python with `args` in `cwd` (outside the repository, so `import colony` is the installed
+/// package, not python/colony); its stdout and stderr, and whether it succeeded.
+fn run_python(cwd: &Path, args: &[&std::ffi::OsStr]) -> (bool, String) {
+    let out = Command::new(python()).current_dir(cwd).args(args).output().unwrap();
+    (out.status.success(), format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr)))
+}
+
 #[test]
 fn the_python_package_reads_runs_and_finds_defects_as_the_command_line_does() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py =
-        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
+    let py = python();
     let probe = Command::new(&py).args(["-c", "import colony._colony"]).output();
     assert!(
         matches!(&probe, Ok(o) if o.status.success()),
@@ -25,17 +39,12 @@ fn the_python_package_reads_runs_and_finds_defects_as_the_command_line_does() {
         .output()
         .unwrap();
     assert!(out.status.success(), "colony run: {}", String::from_utf8_lossy(&out.stderr));
-    // from outside the repository, so `import colony` is the installed package, not python/colony
-    let check = Command::new(&py)
-        .current_dir(tmp.path())
-        .arg(root.join("python/tests/package_check.py"))
-        .arg(&run)
-        .arg(env!("CARGO_BIN_EXE_colony"))
-        .arg(tmp.path())
-        .output()
-        .unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&check.stdout), String::from_utf8_lossy(&check.stderr));
-    assert!(check.status.success(), "python/tests/package_check.py:\n{text}");
+    let script = root().join("python/tests/package_check.py");
+    let (ok, text) = run_python(
+        tmp.path(),
+        &[script.as_os_str(), run.as_os_str(), env!("CARGO_BIN_EXE_colony").as_ref(), tmp.path().as_os_str()],
+    );
+    assert!(ok, "python/tests/package_check.py:\n{text}");
     assert!(text.starts_with("ok:"), "{text}");
 }
 
@@ -44,18 +53,18 @@ fn the_python_package_reads_runs_and_finds_defects_as_the_command_line_does() {
 /// two half-planes the H0 of one straight interface.
 #[test]
 fn the_python_package_gives_the_analytic_answers() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py =
-        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
     let tmp = tempfile::tempdir().unwrap();
-    let out = Command::new(&py)
-        .current_dir(tmp.path())
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
-        .arg(root.join("python/tests/test_analytic.py"))
-        .output()
-        .unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "pytest python/tests/test_analytic.py (needs the package and pytest):\n{text}");
+    let tests = root().join("python/tests/test_analytic.py");
+    let args = [
+        "-m".as_ref(),
+        "pytest".as_ref(),
+        "-q".as_ref(),
+        "-p".as_ref(),
+        "no:cacheprovider".as_ref(),
+        tests.as_os_str(),
+    ];
+    let (ok, text) = run_python(tmp.path(), &args);
+    assert!(ok, "pytest python/tests/test_analytic.py (needs the package and pytest):\n{text}");
     assert!(text.contains("7 passed"), "{text}");
 }
 
@@ -63,18 +72,10 @@ fn the_python_package_gives_the_analytic_answers() {
 /// the seed-to-seed error (python/tests/strains_vs_alleles.py: 8 colonies to 1,000 rods, paired over colonies).
 #[test]
 fn neutral_strains_have_the_heterozygosity_of_the_allele_analysis() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let py =
-        std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root.join(".venv-test/bin/python"));
     let tmp = tempfile::tempdir().unwrap();
-    let out = Command::new(&py)
-        .current_dir(tmp.path())
-        .arg(root.join("python/tests/strains_vs_alleles.py"))
-        .arg(env!("CARGO_BIN_EXE_colony"))
-        .arg(tmp.path())
-        .output()
-        .unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "python/tests/strains_vs_alleles.py:\n{text}");
+    let script = root().join("python/tests/strains_vs_alleles.py");
+    let (ok, text) =
+        run_python(tmp.path(), &[script.as_os_str(), env!("CARGO_BIN_EXE_colony").as_ref(), tmp.path().as_os_str()]);
+    assert!(ok, "python/tests/strains_vs_alleles.py:\n{text}");
     assert!(text.trim_end().ends_with("ok"), "{text}");
 }
