@@ -15,7 +15,7 @@ def _columns(rods):
         raise ValueError(f"rods: missing column {e.args[0]!r} (expected x, y, theta, length)") from None
     except (TypeError, ValueError) as e:
         raise ValueError(f"rods: columns x, y, theta, length must be numbers ({e})") from None
-    return cols
+    return tuple(cols)
 
 
 def _diameter(d):
@@ -30,7 +30,7 @@ def defects(rods, diameter):
     candidates (grid points in the defect's cluster). The same numbers as ``colony analyze defects rods.csv
     --diameter D``."""
     diameter = _diameter(diameter)
-    return pd.DataFrame(_colony.defects(*_columns(rods), diameter))
+    return pd.DataFrame(_colony.defects(_columns(rods), diameter))
 
 
 class Order:
@@ -49,7 +49,7 @@ def order(rods, diameter):
     """g_N(r) = ⟨P2(cos Δθ)⟩ and ⟨cos 2Δθ⟩ over rod pairs at distance r, the global nematic order S and the
     correlation length: the numbers of ``colony analyze order``."""
     diameter = _diameter(diameter)
-    return Order(_colony.order(*_columns(rods), diameter))
+    return Order(_colony.order(_columns(rods), diameter))
 
 
 def tau(run, frames="all"):
@@ -91,7 +91,7 @@ def fields(rods, diameter, spacing=None):
             v[k] = np.ascontiguousarray(np.asarray(rods[k], dtype=np.float64)).ravel()
         except (KeyError, IndexError):
             pass
-    return Fields(_colony.fields(*_columns(rods), diameter, v.get("vx"), v.get("vy"),
+    return Fields(_colony.fields(_columns(rods), diameter, v.get("vx"), v.get("vy"),
                                  None if spacing is None else float(spacing)))
 
 
@@ -114,4 +114,4 @@ def mixing(rods, diameter):
         labels = np.ascontiguousarray(labels, dtype=np.int64).ravel()
     except (TypeError, ValueError):
         raise ValueError("allele: expected integers 0 or 1") from None
-    return _colony.mixing(*_columns(rods), labels, diameter)
+    return _colony.mixing(_columns(rods), labels, diameter)

@@ -89,6 +89,21 @@ impl Trajectory {
     }
 }
 
+/// The columns x, y, theta, length of a table of rods (the Python side passes them as one tuple).
+#[derive(FromPyObject)]
+struct RodColumns<'py>(
+    PyReadonlyArray1<'py, f64>,
+    PyReadonlyArray1<'py, f64>,
+    PyReadonlyArray1<'py, f64>,
+    PyReadonlyArray1<'py, f64>,
+);
+
+impl RodColumns<'_> {
+    fn snapshot(&self, diameter: f64) -> PyResult<Snapshot> {
+        snapshot(self.0.as_slice()?, self.1.as_slice()?, self.2.as_slice()?, self.3.as_slice()?, diameter)
+    }
+}
+
 fn snapshot(x: &[f64], y: &[f64], theta: &[f64], length: &[f64], diameter: f64) -> PyResult<Snapshot> {
     let n = x.len();
     for (name, len) in [("y", y.len()), ("theta", theta.len()), ("length", length.len())] {
@@ -120,15 +135,8 @@ fn snapshot(x: &[f64], y: &[f64], theta: &[f64], length: &[f64], diameter: f64) 
 /// ±1/2 defects of one frame of rods with the command line's defaults (`colony analyze defects`): a dict of
 /// columns x, y, charge, heading_x, heading_y (NaN without a heading), candidates.
 #[pyfunction]
-fn defects<'py>(
-    py: Python<'py>,
-    x: PyReadonlyArray1<'py, f64>,
-    y: PyReadonlyArray1<'py, f64>,
-    theta: PyReadonlyArray1<'py, f64>,
-    length: PyReadonlyArray1<'py, f64>,
-    diameter: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+fn defects<'py>(py: Python<'py>, rods: RodColumns<'py>, diameter: f64) -> PyResult<Bound<'py, PyDict>> {
+    let snap = rods.snapshot(diameter)?;
     let fields = compute_fields(&snap, &FieldParams::default()).map_err(bad)?;
     let list = find_defects(&fields, &DefectParams::default());
     let d = PyDict::new(py);
@@ -151,15 +159,8 @@ fn defects<'py>(
 /// g_N and cos2 per bin (NaN for an empty bin), pairs per bin, and the frame's S, director and correlation length
 /// (NaN if ⟨cos 2Δθ⟩ never falls below 1/e within r_max).
 #[pyfunction]
-fn order<'py>(
-    py: Python<'py>,
-    x: PyReadonlyArray1<'py, f64>,
-    y: PyReadonlyArray1<'py, f64>,
-    theta: PyReadonlyArray1<'py, f64>,
-    length: PyReadonlyArray1<'py, f64>,
-    diameter: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+fn order<'py>(py: Python<'py>, rods: RodColumns<'py>, diameter: f64) -> PyResult<Bound<'py, PyDict>> {
+    let snap = rods.snapshot(diameter)?;
     let res = orientational_order(&snap, &OrderParams::default()).map_err(bad)?;
     let values = |v: &[Option<f64>]| v.iter().map(|x| x.unwrap_or(f64::NAN)).collect::<Vec<_>>();
     let d = PyDict::new(py);
@@ -206,19 +207,16 @@ fn tau_time<'py>(py: Python<'py>, run: &str, frames: &str) -> PyResult<Bound<'py
 /// "origin", "spacing" and "sigma". `vx`, `vy`: the rods' velocities (zero when not given); `spacing` in units
 /// of the diameter overrides the default grid spacing (1 d0).
 #[pyfunction]
-#[pyo3(signature = (x, y, theta, length, diameter, vx = None, vy = None, spacing = None))]
+#[pyo3(signature = (rods, diameter, vx = None, vy = None, spacing = None))]
 fn fields<'py>(
     py: Python<'py>,
-    x: PyReadonlyArray1<'py, f64>,
-    y: PyReadonlyArray1<'py, f64>,
-    theta: PyReadonlyArray1<'py, f64>,
-    length: PyReadonlyArray1<'py, f64>,
+    rods: RodColumns<'py>,
     diameter: f64,
     vx: Option<PyReadonlyArray1<'py, f64>>,
     vy: Option<PyReadonlyArray1<'py, f64>>,
     spacing: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    let mut snap = rods.snapshot(diameter)?;
     for (name, col) in [("vx", &vx), ("vy", &vy)] {
         if let Some(c) = col {
             let c = c.as_slice()?;
@@ -272,14 +270,11 @@ fn fields<'py>(
 #[pyfunction]
 fn mixing<'py>(
     py: Python<'py>,
-    x: PyReadonlyArray1<'py, f64>,
-    y: PyReadonlyArray1<'py, f64>,
-    theta: PyReadonlyArray1<'py, f64>,
-    length: PyReadonlyArray1<'py, f64>,
+    rods: RodColumns<'py>,
     labels: PyReadonlyArray1<'py, i64>,
     diameter: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let snap = snapshot(x.as_slice()?, y.as_slice()?, theta.as_slice()?, length.as_slice()?, diameter)?;
+    let snap = rods.snapshot(diameter)?;
     let labels = labels.as_slice()?;
     if labels.len() != snap.rods.len() {
         return Err(PyValueError::new_err(format!(
