@@ -33,6 +33,8 @@ pub enum PresetArg {
     Paper,
     /// A few aspect ratios, two seeds, 400-cell colonies: a smoke test of the whole pipeline.
     Quick,
+    /// Issue 19's study: one mutant (f = 0.9, 1, 1.1) at N0 = 100, aspect ratios 2, 5, 10, 20 seeds, 10,000 rods.
+    Genetics,
 }
 
 impl From<PresetArg> for Preset {
@@ -40,6 +42,7 @@ impl From<PresetArg> for Preset {
         match p {
             PresetArg::Paper => Preset::Paper,
             PresetArg::Quick => Preset::Quick,
+            PresetArg::Genetics => Preset::Genetics,
         }
     }
 }

@@ -101,6 +101,8 @@ pub enum Preset {
     Paper,
     /// A few aspect ratios, two seeds, 400-cell colonies: a smoke test of the whole pipeline.
     Quick,
+    /// Issue 19's study: one mutant (f = 0.9, 1, 1.1) at N0 = 100, aspect ratios 2, 5, 10, 20 seeds, 10,000 rods.
+    Genetics,
 }
 
 impl Preset {
@@ -109,6 +111,7 @@ impl Preset {
         match self {
             Preset::Paper => include_str!("presets/paper.toml"),
             Preset::Quick => include_str!("presets/quick.toml"),
+            Preset::Genetics => include_str!("presets/genetics.toml"),
         }
     }
 
@@ -117,6 +120,7 @@ impl Preset {
         match self {
             Preset::Paper => "paper",
             Preset::Quick => "quick",
+            Preset::Genetics => "genetics",
         }
     }
 }
@@ -208,9 +212,12 @@ impl Manifest {
     }
 }
 
-/// Sets `table[a][b][c] = value` for the dotted key `a.b.c`, creating intermediate tables.
+/// Sets `table[a][b][c] = value` for the dotted key `a.b.c`, creating intermediate tables. A
+/// component `name[k]` (e.g. `strains[1].growth_factor`) selects element k, counted from 0, of the
+/// array of tables `name`, which the base must already hold (an axis changes one trait of a strain
+/// the base declares; it cannot create strains).
 ///
-/// Errors if an intermediate key exists and is not a table.
+/// Errors if an intermediate key exists and is not a table, or an indexed element is missing.
 pub fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Result<(), SweepError> {
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
@@ -218,19 +225,55 @@ pub fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Res
     }
     let mut t = table;
     for (i, part) in parts[..parts.len() - 1].iter().enumerate() {
-        let entry = t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        t = match entry {
+        let here = parts[..=i].join(".");
+        let inner =
+            match indexed(part) {
+                Some((name, k)) => {
+                    let k = k.ok_or_else(|| {
+                        SweepError::invalid(
+                            format!("axes.{key}"),
+                            format!("`{part}`: the index must be a number, as `strains[1]`"),
+                        )
+                    })?;
+                    match t.get_mut(name) {
+                        Some(toml::Value::Array(items)) => {
+                            let n = items.len();
+                            items.get_mut(k).ok_or_else(|| {
+                                SweepError::invalid(
+                                    format!("axes.{key}"),
+                                    format!("base.{name} has {n} element(s), so it has no element [{k}]"),
+                                )
+                            })?
+                        }
+                        _ => return Err(SweepError::invalid(
+                            format!("axes.{key}"),
+                            format!(
+                                "base.{name} is not an array of tables (declare it in [base], e.g. [[base.{name}]])"
+                            ),
+                        )),
+                    }
+                }
+                None => t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new())),
+            };
+        t = match inner {
             toml::Value::Table(inner) => inner,
             _ => {
                 return Err(SweepError::invalid(
                     format!("axes.{key}"),
-                    format!("base.{} is not a table, so it cannot hold `{}`", parts[..=i].join("."), parts[i + 1]),
+                    format!("base.{here} is not a table, so it cannot hold `{}`", parts[i + 1]),
                 ))
             }
         };
     }
     t.insert(parts[parts.len() - 1].to_string(), value);
     Ok(())
+}
+
+/// `name[k]` → (name, Some(k)); `name[x]` with a non-number → (name, None); anything else → None.
+fn indexed(part: &str) -> Option<(&str, Option<usize>)> {
+    let (name, rest) = part.split_once('[')?;
+    let k = rest.strip_suffix(']')?;
+    Some((name, k.parse().ok()))
 }
 
 fn flatten_axes(prefix: &str, table: &toml::Table, out: &mut Vec<Axis>) -> Result<(), SweepError> {
@@ -369,6 +412,21 @@ mod tests {
     }
 
     #[test]
+    fn set_dotted_indexes_an_array_of_tables() {
+        let mut t: toml::Table = toml::from_str("[[strains]]\nname = 'wild'\n[[strains]]\nname = 'mutant'").unwrap();
+        set_dotted(&mut t, "strains[1].growth_factor", toml::Value::Float(1.1)).unwrap();
+        assert_eq!(t["strains"][1]["growth_factor"].as_float(), Some(1.1));
+        assert_eq!(t["strains"][1]["name"].as_str(), Some("mutant"));
+        assert!(t["strains"][0].get("growth_factor").is_none());
+        let e = set_dotted(&mut t, "strains[2].growth_factor", toml::Value::Float(1.0)).unwrap_err().to_string();
+        assert!(e.contains("axes.strains[2].growth_factor") && e.contains("2 element(s)"), "{e}");
+        let e = set_dotted(&mut t, "other[0].x", toml::Value::Float(1.0)).unwrap_err().to_string();
+        assert!(e.contains("not an array of tables"), "{e}");
+        let e = set_dotted(&mut t, "strains[a].x", toml::Value::Float(1.0)).unwrap_err().to_string();
+        assert!(e.contains("index must be a number"), "{e}");
+    }
+
+    #[test]
     fn set_dotted_creates_nested_tables() {
         let mut t = toml::Table::new();
         set_dotted(&mut t, "a.b.c", toml::Value::Integer(3)).unwrap();
@@ -388,9 +446,14 @@ mod tests {
 
     #[test]
     fn presets_parse() {
-        for p in [Preset::Paper, Preset::Quick] {
+        for p in [Preset::Paper, Preset::Quick, Preset::Genetics] {
             let m = Manifest::preset(p, Some(Path::new("/tmp/x"))).unwrap();
-            assert_eq!(m.group_by, ["aspect_ratio"]);
+            let groups = if p == Preset::Genetics {
+                &["aspect_ratio", "strains[1].growth_factor"][..]
+            } else {
+                &["aspect_ratio"]
+            };
+            assert_eq!(m.group_by, groups);
             assert!(m.axes.iter().any(|a| a.key == "seed"));
         }
     }
