@@ -65,6 +65,7 @@ pub const PANELS: &[PanelInfo] = &[
     p("fig6a_alleles", "Two alleles (blue/yellow) assigned at N = 100 and inherited (smallest aspect ratio when several runs).", false, fig6a),
     p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true, fig6b),
     p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true, fig6c),
+    p("gen1_mutant_fraction_vs_aspect_ratio", "Final fraction of a single mutant (growth factor f, given to one cell when the colony first holds N0 cells: [assign_strains] mode = \"mutant\") versus aspect ratio, one curve per f: mean ± standard error over the runs; dashed, each f's well-mixed law (1/N0)·(N/N0)^(f−1) at the runs' mean final N.", true, gen1),
 ];
 
 /// Panels selected by a comma-separated list of names or prefixes ("fig4", "fig3d"); all
@@ -340,6 +341,59 @@ fn fig6c(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     plots::finish(ax, has, "no run reached 100 cells")
 }
 
+/// One run's mutant for [`gen1`]: (aspect ratio, mutant fraction, cells, N0).
+type MutantRow = (f64, f64, usize, f64);
+
+fn gen1(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    // (f, its runs) in order of f
+    let mut by_f: Vec<(f64, Vec<MutantRow>)> = Vec::new();
+    for c in &set.runs {
+        let Some(m) = c.mutant()? else { continue };
+        let n0 = c.param("assign_strains").and_then(|a| a.get("at_cells")).and_then(|v| v.as_f64()).unwrap_or(100.0);
+        let row = (c.aspect_ratio(), m.fraction, m.cells, n0);
+        match by_f.iter_mut().find(|(f, _)| *f == m.growth_factor) {
+            Some((_, rows)) => rows.push(row),
+            None => by_f.push((m.growth_factor, vec![row])),
+        }
+    }
+    if by_f.is_empty() {
+        return Err(FiguresError::Unavailable(
+            "no run has a single mutant ([assign_strains] mode = \"mutant\")".into(),
+        ));
+    }
+    by_f.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut ax = plots::axes("aspect ratio l₀/d₀", "mutant fraction at the end", "A single mutant's final fraction")
+        .legend_at(Some(Corner::UpperRight));
+    let mut has = false;
+    for (k, (f, rows)) in by_f.iter().enumerate() {
+        let color = colony_render::color::palette(k);
+        let pts = mean_and_error_by_aspect_ratio(rows);
+        has |= plots::error_curve_in(&mut ax, &pts, &format!("f = {} ({} runs)", fmt_num(*f), rows.len()), color)?;
+        let n = rows.iter().map(|r| r.2 as f64).sum::<f64>() / rows.len() as f64;
+        let n0 = rows[0].3;
+        ax.hline((1.0 / n0) * (n / n0).powf(f - 1.0), LineSpec::new(color).dashed().width(1.0));
+    }
+    plots::finish(ax, has, "no mutant")
+}
+
+/// (aspect ratio, mean, standard error of the mean) of the fractions, per aspect ratio in
+/// increasing order (error 0 for a single run).
+fn mean_and_error_by_aspect_ratio(rows: &[MutantRow]) -> Vec<(f64, f64, f64)> {
+    let mut ars: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    ars.into_iter()
+        .map(|a| {
+            let v: Vec<f64> = rows.iter().filter(|r| r.0 == a).map(|r| r.1).collect();
+            let n = v.len() as f64;
+            let m = v.iter().sum::<f64>() / n;
+            let se =
+                if v.len() > 1 { (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt() } else { 0.0 };
+            (a, m, se)
+        })
+        .collect()
+}
+
 /// (aspect ratio, mean, error) per group: with several runs in a group, the mean and
 /// sample standard deviation of the per-run values; with one, its value and its own
 /// spread (τ_i within the colony, H0 over the allele ensemble).
@@ -440,4 +494,22 @@ fn allele_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
     let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
     let title = format!("{}{h0}", ar_label(src));
     maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Mean and standard error of the mean per aspect ratio, against values worked by hand.
+    #[test]
+    fn mutant_fractions_are_averaged_per_aspect_ratio() {
+        let rows = [(5.0, 0.01, 100, 100.0), (2.0, 0.03, 100, 100.0), (5.0, 0.02, 100, 100.0), (5.0, 0.03, 100, 100.0)];
+        let pts = mean_and_error_by_aspect_ratio(&rows);
+        assert_eq!(pts.len(), 2);
+        assert_eq!(pts[0], (2.0, 0.03, 0.0));
+        // 0.01, 0.02, 0.03: mean 0.02, s.d. 0.01, s.e. 0.01/√3
+        assert_eq!(pts[1].0, 5.0);
+        assert!((pts[1].1 - 0.02).abs() < 1e-15);
+        assert!((pts[1].2 - 0.01 / 3f64.sqrt()).abs() < 1e-15, "{:?}", pts[1]);
+    }
 }

@@ -63,6 +63,11 @@ pub fn curves(ax: &mut Axes, sets: &[(String, Vec<f64>, Vec<f64>)]) -> Result<bo
 
 /// Markers with error bars joined by a thin line: (x, mean, error) points.
 pub fn error_curve(ax: &mut Axes, pts: &[(f64, f64, f64)], label: &str) -> Result<bool, FiguresError> {
+    error_curve_in(ax, pts, label, palette(0))
+}
+
+/// [`error_curve`] in colour `color`.
+pub fn error_curve_in(ax: &mut Axes, pts: &[(f64, f64, f64)], label: &str, color: Color) -> Result<bool, FiguresError> {
     let pts: Vec<&(f64, f64, f64)> = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
     if pts.is_empty() {
         return Ok(false);
@@ -70,8 +75,8 @@ pub fn error_curve(ax: &mut Axes, pts: &[(f64, f64, f64)], label: &str) -> Resul
     let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = pts.iter().map(|p| p.1).collect();
     let es: Vec<f64> = pts.iter().map(|p| if p.2.is_finite() { p.2 } else { 0.0 }).collect();
-    ax.line(&xs, &ys, LineSpec::new(palette(0)).width(1.0))?;
-    ax.errorbar(&xs, &ys, &es, MarkerSpec::new(palette(0)).marker(Marker::Circle).size(5.0).label(label))?;
+    ax.line(&xs, &ys, LineSpec::new(color).width(1.0))?;
+    ax.errorbar(&xs, &ys, &es, MarkerSpec::new(color).marker(Marker::Circle).size(5.0).label(label))?;
     Ok(true)
 }
 

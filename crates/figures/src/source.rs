@@ -22,6 +22,14 @@ pub enum RunSource {
     Tables(Box<RunTables>),
 }
 
+/// A run's single mutant ([`RunSource::mutant`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mutant {
+    pub growth_factor: f64,
+    pub fraction: f64,
+    pub cells: usize,
+}
+
 /// The defect data Fig. 4 pools over runs: motion rows and per-charge MSD curves.
 pub struct DefectData<'a> {
     pub motion: &'a [DefectMotion],
@@ -119,6 +127,41 @@ impl RunSource {
             RunSource::Trajectory(c) => c.h0(),
             RunSource::Tables(t) => Ok(t.last().h0.map(|m| (m, t.last().h0_sd.unwrap_or(0.0)))),
         }
+    }
+
+    /// The single mutant of a run with `[assign_strains] mode = "mutant"` at the chosen frame
+    /// (the tables: summary.json's `strains.fates`, which is the last frame): its strain's
+    /// growth factor f, its fraction of the cells, and the number of cells. None for a run
+    /// without a mutant.
+    pub fn mutant(&self) -> Result<Option<Mutant>, FiguresError> {
+        let (Some(assign), Some(strains)) = (self.param("assign_strains"), self.param("strains")) else {
+            return Ok(None);
+        };
+        if assign.get("mode").and_then(|m| m.as_str()) != Some("mutant") {
+            return Ok(None);
+        }
+        let bad = |what: &str| {
+            FiguresError::Unavailable(format!("{}: run.json's {what} is not as colony writes it", self.dir().display()))
+        };
+        let k = assign.get("mutant").and_then(|m| m.as_u64()).ok_or_else(|| bad("assign_strains.mutant"))? as usize;
+        let strain = strains.get(k).ok_or_else(|| bad("strains"))?;
+        let growth_factor = strain.get("growth_factor").and_then(|g| g.as_f64()).unwrap_or(1.0);
+        let (fraction, cells) = match self {
+            RunSource::Trajectory(c) => {
+                let s = c.snap()?;
+                let m = s.rods.iter().filter(|r| r.strain == Some(k as u32)).count();
+                (m as f64 / s.rods.len().max(1) as f64, s.rods.len())
+            }
+            RunSource::Tables(t) => {
+                let name = strain.get("name").and_then(|n| n.as_str()).ok_or_else(|| bad("strains[].name"))?;
+                let f = t.summary.get("strains").and_then(|s| s.get("fates")).and_then(|f| f.get(name));
+                let fraction = f.and_then(|f| f.get("final_fraction")).and_then(|v| v.as_f64()).ok_or_else(|| {
+                    FiguresError::Unavailable(format!("{}: summary.json has no strains.fates.{name}", t.dir.display()))
+                })?;
+                (fraction, t.last().n_cells)
+            }
+        };
+        Ok(Some(Mutant { growth_factor, fraction, cells }))
     }
 
     /// Whether the run can give defect statistics (a trajectory always can; tables when

@@ -1,0 +1,82 @@
+//! The genetics panel (`gen1_mutant_fraction_vs_aspect_ratio`, issue 19's study): drawn from
+//! runs that give one cell a mutant strain at N0, byte for byte the same from the trajectories
+//! as from the committed tables (summary.json's `strains.fates`), and skipped with its reason
+//! for runs without a mutant.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn colony(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_colony")).args(args).output().expect("spawn colony")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = colony(args);
+    assert!(out.status.success(), "colony {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn mutant_config(dir: &Path, f: f64) -> String {
+    let path = dir.join(format!("mutant-{f}.toml"));
+    std::fs::write(
+        &path,
+        format!(
+            "max_cells = 250\n[assign_strains]\nmode = \"mutant\"\nmutant = \"mutant\"\nplace = \"random\"\n\
+             [[strains]]\nname = \"wild\"\n[[strains]]\nname = \"mutant\"\ngrowth_factor = {f}\n"
+        ),
+    )
+    .unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn the_mutant_panel_is_the_same_from_trajectories_and_tables() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (full, tables) = (tmp.path().join("full"), tmp.path().join("tables"));
+    for (task, a, seed, f) in [("0000", "5", "1", 1.1), ("0001", "5", "2", 1.1), ("0002", "2", "1", 0.9)] {
+        let run = full.join("tasks").join(task).join("run");
+        let r = run.to_str().unwrap();
+        let cfg = mutant_config(tmp.path(), f);
+        ok(&["run", "-q", "--config", &cfg, "--aspect-ratio", a, "--seed", seed, "--out", r]);
+        ok(&["analyze", "-q", r]);
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("analysis/summary.json")).unwrap()).unwrap();
+        let fraction = summary["strains"]["fates"]["mutant"]["final_fraction"].as_f64().unwrap();
+        assert!(fraction > 0.0 && fraction < 0.1, "{task}: {fraction}");
+        let dst = tables.join("tasks").join(task).join("run");
+        std::fs::create_dir_all(dst.join("analysis")).unwrap();
+        std::fs::copy(run.join("run.json"), dst.join("run.json")).unwrap();
+        for e in std::fs::read_dir(run.join("analysis")).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, dst.join("analysis").join(p.file_name().unwrap())).unwrap();
+            }
+        }
+    }
+    let (a, b) = (tmp.path().join("fig-a"), tmp.path().join("fig-b"));
+    for (src, out) in [(&full, &a), (&tables, &b)] {
+        ok(&["figures", src.to_str().unwrap(), "--panels", "gen1", "--out", out.to_str().unwrap()]);
+    }
+    let png = "gen1_mutant_fraction_vs_aspect_ratio.png";
+    let (pa, pb) = (std::fs::read(a.join(png)).unwrap(), std::fs::read(b.join(png)).unwrap());
+    assert!(pa == pb, "the panel differs between trajectories and tables");
+
+    // runs without a mutant: skipped, with the reason, exit 0
+    let plain = tmp.path().join("plain");
+    for seed in ["1", "2"] {
+        let r = plain.join(seed);
+        ok(&["run", "-q", "--max-cells", "50", "--seed", seed, "--out", r.to_str().unwrap()]);
+    }
+    let (p1, p2, fig_c) = (plain.join("1"), plain.join("2"), tmp.path().join("fig-c"));
+    let said = ok(&[
+        "figures",
+        p1.to_str().unwrap(),
+        p2.to_str().unwrap(),
+        "--panels",
+        "gen1",
+        "--out",
+        fig_c.to_str().unwrap(),
+    ]);
+    let line = said.lines().find(|l| l.starts_with("gen1")).unwrap();
+    assert!(line.contains("skipped") && line.contains("no run has a single mutant"), "{line}");
+}
