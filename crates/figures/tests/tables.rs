@@ -110,6 +110,11 @@ fn a_sweep_of_tables_draws_the_across_run_panels_and_skips_the_maps() {
     );
     for p in r.panels.iter().filter(|p| p.skipped.is_some()) {
         let why = p.skipped.as_deref().unwrap();
+        if p.id == "gen1_mutant_fraction_vs_aspect_ratio" {
+            // these runs have no strains: the genetics panel says so
+            assert!(why.contains("no run has a single mutant"), "{}: {why}", p.id);
+            continue;
+        }
         assert!(why.contains("has no trajectory.gsd") && why.contains("per-cell data"), "{}: {why}", p.id);
     }
     // Fig. 4 is pooled over the two runs of aspect ratio 4: the largest, 6, has no tracks.csv

@@ -226,35 +226,36 @@ pub fn set_dotted(table: &mut toml::Table, key: &str, value: toml::Value) -> Res
     let mut t = table;
     for (i, part) in parts[..parts.len() - 1].iter().enumerate() {
         let here = parts[..=i].join(".");
-        let inner =
-            match indexed(part) {
-                Some((name, k)) => {
-                    let k = k.ok_or_else(|| {
-                        SweepError::invalid(
-                            format!("axes.{key}"),
-                            format!("`{part}`: the index must be a number, as `strains[1]`"),
-                        )
-                    })?;
-                    match t.get_mut(name) {
-                        Some(toml::Value::Array(items)) => {
-                            let n = items.len();
-                            items.get_mut(k).ok_or_else(|| {
-                                SweepError::invalid(
-                                    format!("axes.{key}"),
-                                    format!("base.{name} has {n} element(s), so it has no element [{k}]"),
-                                )
-                            })?
-                        }
-                        _ => return Err(SweepError::invalid(
+        let inner = match indexed(part) {
+            Some((name, k)) => {
+                let k = k.ok_or_else(|| {
+                    SweepError::invalid(
+                        format!("axes.{key}"),
+                        format!("`{part}`: the index must be a number, as `strains[1]`"),
+                    )
+                })?;
+                match t.get_mut(name) {
+                    Some(toml::Value::Array(items)) => {
+                        let n = items.len();
+                        items.get_mut(k).ok_or_else(|| {
+                            SweepError::invalid(
+                                format!("axes.{key}"),
+                                format!("base.{name} has {n} element(s), so it has no element [{k}]"),
+                            )
+                        })?
+                    }
+                    _ => {
+                        return Err(SweepError::invalid(
                             format!("axes.{key}"),
                             format!(
                                 "base.{name} is not an array of tables (declare it in [base], e.g. [[base.{name}]])"
                             ),
-                        )),
+                        ))
                     }
                 }
-                None => t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new())),
-            };
+            }
+            None => t.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new())),
+        };
         t = match inner {
             toml::Value::Table(inner) => inner,
             _ => {
