@@ -32,6 +32,14 @@
 //! - [`distance_point_segment`]`(p, a, b)` (file `distance_point_segment.rs`),
 //!   endpoint form: |p − (a + t·(b − a))| with t = clamp((p − a)·(b − a)/|b − a|², 0, 1),
 //!   t = 0 when a = b.
+//! - [`closest_points_segment_circle`]`(c, u, h, o, r)` (file `distance_segment_circle.rs`),
+//!   centre form: the segment point nearest the circle from outside (the point–segment query
+//!   of the centre o) and its gap |p − o| − r ([`SegmentCircle`]).
+//! - [`farthest_points_segment_circle`]`(c, u, h, o, r)` (same file): seen from inside, the
+//!   segment's two ends (the minima of the concave gap r − |x − o|), each with its gap.
+//! - [`line_patch`]`(c, u, h, p, d, margin)` (file `distance_segment_line.rs`): the finite
+//!   piece of the line through p along d that holds the closest points to the segment.
+//! - [`distance_segment_line`]`(c, u, h, p, d)` (same file): the segment's distance to a line.
 //! - [`dot`], [`sub`], [`cross`] (z component of a × b) on [`Vec2`].
 //!
 //! # The two segment–segment distances are not interchangeable
@@ -49,9 +57,13 @@
 //! `distance_segment_segment.rs`).
 
 mod distance_point_segment;
+mod distance_segment_circle;
+mod distance_segment_line;
 mod distance_segment_segment;
 
 pub use distance_point_segment::{closest_point_on_segment, distance_point_segment, PointSegmentClosest};
+pub use distance_segment_circle::{closest_points_segment_circle, farthest_points_segment_circle, SegmentCircle};
+pub use distance_segment_line::{distance_segment_line, line_patch};
 pub use distance_segment_segment::{closest_points_segment_segment, distance_segment_segment, SegmentClosest};
 
 /// A 2D vector as a plain pair; the hot loops stay free of abstractions.
