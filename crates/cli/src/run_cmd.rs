@@ -36,6 +36,9 @@ fn strain_help() -> String {
     for (name, help) in ASSIGN_FIELDS {
         h.push_str(&format!("  {name}: {help}\n"));
     }
+    if let Some(w) = FIELDS.iter().find(|f| f.name == "walls") {
+        h.push_str(&format!("Walls (config file only; docs/MODEL.md \"Walls and obstacles\") [{}]: {}\n", w.unit, w.help));
+    }
     h
 }
 
@@ -83,7 +86,7 @@ pub fn command() -> Command {
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
         // arrays, set in the config file only (and documented after the flags)
-        if ["initial_csv", "strains", "mutation", "assign_strains"].contains(&f.name) {
+        if ["initial_csv", "strains", "mutation", "assign_strains", "walls"].contains(&f.name) {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

@@ -48,6 +48,10 @@ pub struct RunJson<P = serde_json::Value> {
     pub neighbor_rebuilds: u64,
     pub pair_evaluations: u64,
     pub error: Option<String>,
+    /// The run's walls and obstacles as drawable shapes (`{"units": "l0", "walls": [{"kind":
+    /// "segment", "a": [x, y], "b": [x, y]}, ...]}`, docs/OUTPUT.md); absent for a run without any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<serde_json::Value>,
 }
 
 impl<P> RunJson<P> {

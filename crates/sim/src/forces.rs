@@ -10,6 +10,7 @@ use crate::contact::{hertz_contact, Contact, ContactLaw, RodGeom};
 use crate::contact_smoothed::smoothed_contact;
 use crate::neighbor::VerletList;
 use crate::parallel::MIN_CHUNK;
+use crate::walls::{WallTerm, Walls};
 use rayon::prelude::*;
 
 /// Forces, torques and the quantities the integrators need, per cell.
@@ -26,11 +27,22 @@ pub struct Forces {
     pub max_overlap_pair: Option<[u32; 2]>,
     /// number of touching pairs
     pub contacts: usize,
+    /// the deepest wall overlap, its cell (memory index) and wall (None: no cell touches a wall)
+    pub max_wall_overlap: f64,
+    pub max_wall_contact: Option<(u32, u32)>,
     pairs: Vec<Contact>,
     geom: Vec<RodGeom>,
+    /// the walls ([`Forces::set_walls`]; none by default) and each cell's term from them
+    walls: Walls,
+    wall_terms: Vec<WallTerm>,
 }
 
 impl Forces {
+    /// The walls every later evaluation includes (docs/MODEL.md, "Walls and obstacles").
+    pub fn set_walls(&mut self, walls: Walls) {
+        self.walls = walls;
+    }
+
     /// Evaluate all contacts of `list` on `c`. Buffers are reused between calls;
     /// parallel loops split only into chunks of at least [`MIN_CHUNK`] items, so a
     /// small colony runs inline on the calling thread.
@@ -43,6 +55,17 @@ impl Forces {
             .enumerate()
             .for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
         let geom = &self.geom;
+        if !self.walls.is_empty() {
+            let walls = &*self.walls;
+            self.wall_terms.resize(n, WallTerm::default());
+            self.wall_terms
+                .par_iter_mut()
+                .with_min_len(MIN_CHUNK)
+                .enumerate()
+                .for_each(|(i, t)| *t = walls.cell_term(&geom[i], law));
+        } else {
+            self.wall_terms.clear();
+        }
         self.pairs.resize(list.pairs.len(), Contact::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
             let (a, b) = (&geom[p[0] as usize], &geom[p[1] as usize]);
@@ -61,6 +84,7 @@ impl Forces {
             };
         });
         let pairs = &self.pairs;
+        let wall_terms = &self.wall_terms;
         for v in [&mut self.fx, &mut self.fy, &mut self.torque, &mut self.relax_rate] {
             v.resize(n, 0.0);
         }
@@ -90,6 +114,13 @@ impl Forces {
                         t += pc.torque_j;
                     }
                     k += pc.stiffness * (mi + 4.0 / c.length[other]);
+                }
+                // the walls last (a one-body term: the stiffness against an immovable body, μ_i alone)
+                if let Some(w) = wall_terms.get(i).filter(|w| w.touching()) {
+                    fx += w.f[0];
+                    fy += w.f[1];
+                    t += w.f[2];
+                    k += w.stiffness * mi;
                 }
                 *fx_o = fx;
                 *fy_o = fy;
@@ -127,6 +158,18 @@ impl Forces {
             self.max_overlap = 0.0;
             self.max_overlap_pair = None;
         }
+        // the deepest wall contact, ties to the lowest cell index
+        (self.max_wall_overlap, self.max_wall_contact) = (0.0, None);
+        for (i, w) in self.wall_terms.iter().enumerate() {
+            if w.touching() && (self.max_wall_contact.is_none() || w.overlap > self.max_wall_overlap) {
+                (self.max_wall_overlap, self.max_wall_contact) = (w.overlap, Some((i as u32, w.wall)));
+            }
+        }
+    }
+
+    /// Each cell's wall term of the last evaluation (empty without walls).
+    pub fn wall_terms(&self) -> &[WallTerm] {
+        &self.wall_terms
     }
 
     /// Index of the first cell with a non-finite force or torque.

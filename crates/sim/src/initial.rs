@@ -29,6 +29,11 @@ pub enum InitialError {
          defect_radius, or aspect_ratio where d0 is close to l0)"
     )]
     EmptyPatch { kind: &'static str, radius: f64, d0: f64 },
+    #[error(
+        "invalid value for `walls[{wall}]`: it overlaps initial rod {rod} (at x = {x}, y = {y}) by {overlap:.3e} l0 \
+         (expected walls clear of every initial rod: d0/2 from its backbone)"
+    )]
+    Wall { wall: u32, rod: usize, x: f64, y: f64, overlap: f64 },
 }
 
 /// A rod given by an initial condition.
@@ -57,7 +62,34 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
         let kind = if p.initial == InitialKind::PlusHalfDefect { "plus-half-defect" } else { "minus-half-defect" };
         return Err(InitialError::EmptyPatch { kind, radius: p.defect_radius, d0: p.diameter() });
     }
+    clear_of_walls(&rods, p)?;
     Ok(state_of_strains(&rods, &strains, &traits, p.seed))
+}
+
+/// Every initial rod clear of every wall (no overlap at all: a rod born inside a wall, or
+/// across it, would be pushed out on either side).
+fn clear_of_walls(rods: &[InitialRod], p: &Params) -> Result<(), InitialError> {
+    if p.walls.is_empty() {
+        return Ok(());
+    }
+    let walls = crate::walls::WallSet::new(&p.walls);
+    let law = crate::contact::ContactLaw::of(p);
+    for (k, r) in rods.iter().enumerate() {
+        let g = crate::contact::RodGeom::new(r.x, r.y, r.theta, r.length, law.d0);
+        let t = walls.cell_term(&g, law);
+        if t.touching() {
+            return Err(InitialError::Wall { wall: t.wall, rod: k, x: r.x, y: r.y, overlap: t.overlap });
+        }
+        // a rod wholly inside a polygon touches none of its edges: its centre tells
+        for (w, wall) in p.walls.iter().enumerate() {
+            if let crate::walls::Wall::Polygon { points } = wall {
+                if crate::walls::inside_polygon([r.x, r.y], points) {
+                    return Err(InitialError::Wall { wall: w as u32, rod: k, x: r.x, y: r.y, overlap: f64::INFINITY });
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn of_first_strain(rods: Vec<InitialRod>) -> (Vec<InitialRod>, Vec<u32>) {

@@ -25,6 +25,7 @@ pub mod rng;
 pub mod run;
 pub mod simulation;
 pub mod strain;
+pub mod walls;
 
 pub use colony::{Colony, Lineage, LineageRecord, State};
 pub use params::Params;

@@ -69,6 +69,9 @@ pub struct Params {
     pub mutation: Vec<Vec<f64>>,
     /// Strain assignment at N0 (`[assign_strains]`, `crate::assignment`); `None`: none.
     pub assign_strains: Option<crate::assignment::Assignment>,
+    /// Walls and obstacles (`[[walls]]`, [`crate::walls`], docs/MODEL.md "Walls and
+    /// obstacles"); empty: none (today's model). Serialised even when empty (bincode).
+    pub walls: Vec<crate::walls::Wall>,
 }
 
 impl Default for Params {
@@ -98,6 +101,7 @@ impl Default for Params {
             strains: Vec::new(),
             mutation: Vec::new(),
             assign_strains: None,
+            walls: Vec::new(),
         }
     }
 }
@@ -159,6 +163,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
     FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
     FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
+    FieldDoc { name: "walls", unit: "l0", help: "walls and obstacles, config file only: [[walls]] entries, each kind = \"segment\" (a = [x, y], b = [x, y]; touched from both sides and at its ends) | \"line\" (point = [x, y], direction = [dx, dy]; infinite) | \"circle\" (center = [x, y], radius = r; inside = false: an obstacle the cells stay out of, true: a confinement they stay in) | \"polygon\" (points = [[x, y], ...], at least 3, closed; cells outside). Zero thickness; a rod overlaps a wall by d0/2 − (backbone distance) and feels the cell–cell Hertz force of that overlap (docs/MODEL.md). Two parallel walls closer than d0, or a wall overlapping an initial rod, are errors. None: no walls (today's model)" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -171,6 +176,8 @@ pub enum ParamsError {
     Parse(String),
     #[error(transparent)]
     Strain(#[from] StrainError),
+    #[error(transparent)]
+    Wall(#[from] crate::walls::WallError),
 }
 
 impl Params {
@@ -182,6 +189,7 @@ impl Params {
         let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
         let names: Vec<String> = strains.iter().flatten().map(|s| s.name.clone()).collect();
         let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
+        let walls = table.remove("walls").map(|v| crate::walls::from_toml(&v)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -236,6 +244,7 @@ impl Params {
         p.strains = strains.unwrap_or_default();
         p.mutation = mutation.unwrap_or_default();
         p.assign_strains = assign;
+        p.walls = walls.unwrap_or_default();
         p.validate()?;
         Ok(p)
     }
@@ -306,6 +315,7 @@ impl Params {
         if let Some(a) = &self.assign_strains {
             crate::assignment::validate(a, self.strains.len(), self.max_cells)?;
         }
+        crate::walls::validate(&self.walls, self.diameter())?;
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;

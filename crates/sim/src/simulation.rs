@@ -19,6 +19,8 @@ use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
 use crate::params::Params;
+use crate::walls::{WallSet, Walls};
+use std::sync::Arc;
 
 /// A numerical failure, with where and when it happened.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -27,6 +29,8 @@ pub enum SimError {
     Overlap { time: f64, step: u64, a: u64, b: u64, overlap: f64, limit: f64 },
     #[error("non-finite force or position on cell {id} at time {time} (step {step})")]
     NonFinite { time: f64, step: u64, id: u64 },
+    #[error("overlap {overlap:.4e} between cell {id} and wall {wall} (walls[{wall}]) exceeds max_overlap·d0 = {limit:.4e} at time {time} (step {step})")]
+    WallOverlap { time: f64, step: u64, id: u64, wall: u32, overlap: f64, limit: f64 },
 }
 
 /// Counters for diagnostics and benchmarks.
@@ -67,14 +71,20 @@ impl Simulation {
         // resumed state that has them keeps them)
         assign_strains(&mut state, &params);
         let law = ContactLaw::of(&params);
-        let integrator = make_integrator(params.integrator);
+        let mut integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
+        let mut forces = Forces::default();
+        if !params.walls.is_empty() {
+            let walls: Walls = Arc::new(WallSet::new(&params.walls));
+            forces.set_walls(walls.clone());
+            integrator.set_walls(walls);
+        }
         Simulation {
             params,
             state,
             law,
             neighbors,
-            forces: Forces::default(),
+            forces,
             forces_fresh: false,
             integrator,
             stats: Stats::default(),
@@ -157,6 +167,10 @@ impl Simulation {
                 limit,
             });
         }
+        if let Some((i, wall)) = self.forces.max_wall_contact.filter(|_| self.forces.max_wall_overlap > limit) {
+            let overlap = self.forces.max_wall_overlap;
+            return Err(SimError::WallOverlap { time: t, step, id: c.id[i as usize], wall, overlap, limit });
+        }
         Ok(())
     }
 
@@ -169,7 +183,13 @@ impl Simulation {
         let limit = self.params.max_overlap * self.law.d0;
         match check.pair {
             Some([a, b]) if check.max_overlap > limit => {
-                Err(SimError::Overlap { time, step, a, b, overlap: check.max_overlap, limit })
+                return Err(SimError::Overlap { time, step, a, b, overlap: check.max_overlap, limit })
+            }
+            _ => {}
+        }
+        match check.wall {
+            Some((id, wall)) if check.wall_overlap > limit => {
+                Err(SimError::WallOverlap { time, step, id, wall, overlap: check.wall_overlap, limit })
             }
             _ => Ok(()),
         }

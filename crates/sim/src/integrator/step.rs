@@ -51,6 +51,9 @@ pub trait Integrator: Send {
     fn final_contacts(&self) -> Option<ContactCheck> {
         None
     }
+    /// The walls its own force evaluations must include (an integrator that evaluates only
+    /// through the simulation's [`Forces`] has them there already).
+    fn set_walls(&mut self, _walls: crate::walls::Walls) {}
 }
 
 /// What the simulation's failure check needs of one configuration (cells by id).
@@ -61,4 +64,7 @@ pub struct ContactCheck {
     pub pair: Option<[u64; 2]>,
     /// a cell with a non-finite force or position
     pub non_finite: Option<u64>,
+    /// the deepest wall overlap and its cell (by id) and wall (None when no cell touches a wall)
+    pub wall_overlap: f64,
+    pub wall: Option<(u64, u32)>,
 }

@@ -398,6 +398,7 @@ impl Driver<'_> {
             neighbor_rebuilds: st.rebuilds,
             pair_evaluations: st.pair_evaluations,
             error,
+            geometry: (!self.sim.params.walls.is_empty()).then(|| crate::walls::geometry_json(&self.sim.params.walls)),
         }
     }
 }

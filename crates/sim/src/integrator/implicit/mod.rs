@@ -242,7 +242,7 @@ impl BackwardEuler {
     /// Preconditioned CG for A·p = r (A assembled here from the current evaluation's
     /// blocks, see [`operator`]); returns the iterations used.
     fn solve_direction(&mut self, list: &VerletList) -> usize {
-        self.matrix.assemble(list, &self.cur.blocks, &self.m_inv_dt);
+        self.matrix.assemble(list, &self.cur.blocks, &self.cur.wall_terms, &self.m_inv_dt);
         self.matrix.solve(&self.r, &mut self.p, CG_RELATIVE, CG_MAX, &mut self.work)
     }
 
@@ -422,13 +422,15 @@ impl BackwardEuler {
         let (ev, q) = (&self.cur, &self.q);
         let bad = |i: usize| !(q[i].iter().chain(ev.force[i].iter()).all(|v| v.is_finite()));
         let non_finite = (0..q.len()).into_par_iter().with_min_len(CHUNK).find_first(|&i| bad(i)).map(|i| c.id[i]);
-        let max_overlap = ev.max_overlap();
+        let max_overlap = ev.max_pair_overlap();
         let deepest = (0..ev.pairs.len())
             .into_par_iter()
             .with_min_len(CHUNK)
             .find_first(|&k| ev.pairs[k].overlap > 0.0 && ev.pairs[k].overlap == max_overlap);
         let pair = deepest.map(|k| list.pairs[k].map(|i| c.id[i as usize]));
-        ContactCheck { max_overlap, pair, non_finite }
+        let (wall_overlap, wall) = ev.max_wall_overlap();
+        let wall = wall.map(|(i, w)| (c.id[i], w));
+        ContactCheck { max_overlap, pair, non_finite, wall_overlap, wall }
     }
 
     /// Before the line search along α·p: the listed pairs that do not touch now but would
@@ -530,6 +532,8 @@ impl BackwardEuler {
                 .map(|k| list.pairs[k])
                 .collect();
             let mut back: Vec<usize> = deep.into_iter().flatten().map(|i| i as usize).collect();
+            let walls = &self.cur.wall_terms;
+            back.extend((0..walls.len()).filter(|&i| walls[i].touching() && walls[i].overlap > limit));
             back.sort_unstable();
             back.dedup();
             let c = &mut *ctx.colony;
@@ -680,6 +684,11 @@ impl Integrator for BackwardEuler {
 
     fn final_contacts(&self) -> Option<ContactCheck> {
         Some(self.last_check)
+    }
+
+    fn set_walls(&mut self, walls: crate::walls::Walls) {
+        self.cur.set_walls(walls.clone());
+        self.trial.set_walls(walls);
     }
 
     fn diagnostics(&self) -> Vec<(&'static str, u64)> {

@@ -23,6 +23,7 @@
 
 use super::linalg::{dot3, BLOCK, V3};
 use super::system::PairBlock;
+use crate::walls::WallTerm;
 use crate::neighbor::VerletList;
 use rayon::prelude::*;
 
@@ -75,13 +76,14 @@ fn ordered_sum<const K: usize>(parts: Vec<[f64; K]>) -> [f64; K] {
 }
 
 impl BlockMatrix {
-    /// Assemble A from the pair blocks of the touching pairs of `list` and the diagonal
+    /// Assemble A from the pair blocks of the touching pairs of `list`, the cells' wall blocks
+    /// `walls` (one-body terms, on the diagonal; empty without walls) and the diagonal
     /// friction `m_inv_dt` (M⁻¹/Δt per coordinate), reusing this matrix's storage.
     ///
     /// Two passes over the rows, both in parallel: count each row's touching pairs (their
     /// prefix sums are the row starts), then fill every row in place. (Filling per-chunk
     /// vectors and concatenating them cost a sequential copy of every block.)
-    pub fn assemble(&mut self, list: &VerletList, pairs: &[PairBlock], m_inv_dt: &[V3]) {
+    pub fn assemble(&mut self, list: &VerletList, pairs: &[PairBlock], walls: &[WallTerm], m_inv_dt: &[V3]) {
         let n = m_inv_dt.len();
         let entries = |i: usize| list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize].iter();
         self.row_start.resize(n + 1, 0);
@@ -134,6 +136,11 @@ impl BlockMatrix {
                         d[q] += f64::from(own[q]);
                     }
                     at += 1;
+                }
+                if let Some(w) = walls.get(i).filter(|w| w.touching()) {
+                    for q in 0..6 {
+                        d[q] += w.block[q];
+                    }
                 }
                 *d_out = d.map(|v| v as f32);
                 *inv_out = inverse_sym3(&d).map(|v| v as f32);
@@ -309,7 +316,7 @@ mod tests {
         let zero = vec![[0.0; 3]; 2];
         let mut hv = vec![[0.0; 3]; 2];
         let mut a = BlockMatrix::default();
-        a.assemble(&vl, &e0.blocks, &zero);
+        a.assemble(&vl, &e0.blocks, &[], &zero);
         a.apply(&v, &mut hv);
         let mut c2 = c.clone();
         c2.y[1] += eps;
@@ -353,7 +360,7 @@ mod tests {
         let v: Vec<V3> =
             (0..n).map(|i| [(i as f64 * 0.7).sin(), (i as f64 * 1.3).cos(), (i as f64 * 0.4).sin() * 3.0]).collect();
         let mut a = BlockMatrix::default();
-        a.assemble(&vl, &e.blocks, &m);
+        a.assemble(&vl, &e.blocks, &[], &m);
         let mut got = vec![[0.0; 3]; n];
         a.apply(&v, &mut got);
         let mut want: Vec<V3> = (0..n).map(|i| [m[i][0] * v[i][0], m[i][1] * v[i][1], m[i][2] * v[i][2]]).collect();

@@ -47,6 +47,7 @@ use super::operator::inverse_sym3;
 use super::system::{pair_term, Evaluation, PairBlock, PairTerm};
 use crate::contact::{ContactLaw, RodGeom};
 use crate::neighbor::VerletList;
+use crate::walls::{WallSet, WallTerm};
 use rayon::prelude::*;
 use std::collections::VecDeque;
 
@@ -93,6 +94,8 @@ struct Shared {
     pairs: *mut PairTerm,
     blocks: *mut PairBlock,
     queued: *mut bool,
+    /// each cell's wall term (valid only when `Fixed::walls` holds walls; then one per cell)
+    walls: *mut WallTerm,
 }
 
 unsafe impl Sync for Shared {}
@@ -106,6 +109,8 @@ struct Fixed<'a> {
     m_inv_dt: &'a [V3],
     length: &'a [f64],
     band: &'a [u32],
+    /// the walls, `None` without any (a cell's wall term is a one-body part of its Φ)
+    walls: Option<&'a WallSet>,
 }
 
 impl Shared {
@@ -120,13 +125,24 @@ impl Shared {
             s[1] += pt.f[o + 1];
             s[2] += pt.f[o + 2];
         }
+        if f.walls.is_some() {
+            let w = &*self.walls.add(i);
+            s[0] += w.f[0];
+            s[1] += w.f[1];
+            s[2] += w.f[2];
+        }
         let (q, qn, m) = (&*self.q.add(i), &f.qn[i], &f.m_inv_dt[i]);
         [s[0] - m[0] * (q[0] - qn[0]), s[1] - m[1] * (q[1] - qn[1]), s[2] - m[2] * (q[2] - qn[2])]
     }
 
     /// Σ of the energies of cell i's pairs.
     unsafe fn cell_energy(&self, f: &Fixed<'_>, i: usize) -> f64 {
-        f.list.neighbours(i).iter().map(|&e| (*self.pairs.add((e >> 1) as usize)).energy).sum()
+        let pairs: f64 = f.list.neighbours(i).iter().map(|&e| (*self.pairs.add((e >> 1) as usize)).energy).sum();
+        if f.walls.is_some() {
+            pairs + (*self.walls.add(i)).energy
+        } else {
+            pairs
+        }
     }
 
     /// Relax cell i (up to LOCAL_ITERATIONS local Newton moves, see the module
@@ -155,6 +171,14 @@ impl Shared {
                     let own = if e & 1 == 0 { &blk.ii } else { &blk.jj };
                     for t in 0..6 {
                         d[t] += f64::from(own[t]);
+                    }
+                }
+            }
+            if f.walls.is_some() {
+                let w = &*self.walls.add(i);
+                if w.touching() {
+                    for t in 0..6 {
+                        d[t] += w.block[t];
                     }
                 }
             }
@@ -192,6 +216,10 @@ impl Shared {
                     e1 += t.energy;
                     trial.push((k, t, blk));
                 }
+                let wall = f.walls.map(|w| w.cell_term(&g, f.law));
+                if let Some(w) = &wall {
+                    e1 += w.energy;
+                }
                 let noise = 1e-13 * (e0.abs() + e1.abs());
                 if e1 - e0 <= -ARMIJO * alpha * slope + noise {
                     *self.q.add(i) = qi;
@@ -199,6 +227,9 @@ impl Shared {
                     for &(k, t, blk) in trial.iter() {
                         *self.pairs.add(k) = t;
                         *self.blocks.add(k) = blk;
+                    }
+                    if let Some(w) = wall {
+                        *self.walls.add(i) = w;
                     }
                     accepted = true;
                     moves += 1;
@@ -302,8 +333,10 @@ pub fn relax_cells(
         pairs: ev.pairs.as_mut_ptr(),
         blocks: ev.blocks.as_mut_ptr(),
         queued: queued.as_mut_ptr(),
+        walls: ev.wall_terms.as_mut_ptr(),
     };
-    let fixed = Fixed { list, law, qn: p.qn, m_inv_dt: p.m_inv_dt, length: p.length, band: &band };
+    let wall_set = (!ev.walls.is_empty()).then_some(&*ev.walls);
+    let fixed = Fixed { list, law, qn: p.qn, m_inv_dt: p.m_inv_dt, length: p.length, band: &band, walls: wall_set };
     for phase in 0..MAX_PHASES {
         let parity = phase % 2;
         bands.par_iter_mut().enumerate().filter(|(b, st)| b % 2 == parity && !st.queue.is_empty()).for_each(

@@ -24,6 +24,7 @@ use crate::colony::Colony;
 use crate::contact::{ContactLaw, RodGeom};
 use crate::contact_smoothed::{smoothed_contact, PairContact};
 use crate::neighbor::VerletList;
+use crate::walls::{WallTerm, Walls};
 use rayon::prelude::*;
 
 /// One pair of the Verlet list at the current configuration.
@@ -144,9 +145,19 @@ pub struct Evaluation {
     mean_overlap: f64,
     /// the rods as the contact law sees them, at the configuration evaluated
     pub geom: Vec<RodGeom>,
+    /// the walls ([`Evaluation::set_walls`]; none by default) and each cell's term from them
+    /// (empty without walls): a one-body term per cell, its force in the cell's force, its
+    /// energy in U, its Gauss–Newton block on the cell's diagonal block
+    pub walls: Walls,
+    pub wall_terms: Vec<WallTerm>,
 }
 
 impl Evaluation {
+    /// The walls every later evaluation includes.
+    pub fn set_walls(&mut self, walls: Walls) {
+        self.walls = walls;
+    }
+
     fn geometry(&mut self, c: &Colony, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
@@ -155,6 +166,17 @@ impl Evaluation {
             .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        if self.walls.is_empty() {
+            self.wall_terms.clear();
+        } else {
+            let (walls, geom) = (&*self.walls, &self.geom);
+            self.wall_terms.resize(n, WallTerm::default());
+            self.wall_terms
+                .par_iter_mut()
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(i, t)| *t = walls.cell_term(&geom[i], law));
+        }
     }
 
     /// Evaluate energies, forces and Gauss–Newton blocks of every pair of `list` on the
@@ -191,6 +213,9 @@ impl Evaluation {
     pub fn update_cells(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, moved: &[usize]) {
         for &i in moved {
             self.geom[i] = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0);
+            if !self.walls.is_empty() {
+                self.wall_terms[i] = self.walls.cell_term(&self.geom[i], law);
+            }
         }
         let listed = self.pairs.len();
         self.pairs.resize(list.pairs.len(), PairTerm::default());
@@ -219,6 +244,11 @@ impl Evaluation {
             s[1] += pt.f[o + 1];
             s[2] += pt.f[o + 2];
         }
+        if let Some(w) = self.wall_terms.get(i) {
+            s[0] += w.f[0];
+            s[1] += w.f[1];
+            s[2] += w.f[2];
+        }
         s
     }
 
@@ -231,10 +261,16 @@ impl Evaluation {
         self.force = force;
         let pairs = &self.pairs;
         // one pass for the four sums (each in det_sum's order)
-        let [contacts, total, energy, overlap] = det_sums(pairs.len(), |k| {
+        let [mut contacts, mut total, mut energy, mut overlap] = det_sums(pairs.len(), |k| {
             let t = &pairs[k];
             [if t.force > 0.0 { 1.0 } else { 0.0 }, t.force, t.energy, t.overlap.max(0.0)]
         });
+        if !self.wall_terms.is_empty() {
+            // the wall contacts count as contacts of the same law (their overlap summed once per cell)
+            let w = &self.wall_terms;
+            let [c, f, e, h] = det_sums(w.len(), |i| [f64::from(w[i].contacts), w[i].force, w[i].energy, w[i].overlap]);
+            (contacts, total, energy, overlap) = (contacts + c, total + f, energy + e, overlap + h);
+        }
         self.contacts = contacts as usize;
         self.mean_force = if self.contacts > 0 { total / self.contacts as f64 } else { 0.0 };
         self.energy = energy;
@@ -246,12 +282,33 @@ impl Evaluation {
     /// of subtracting two large totals.
     pub fn energy_change_to(&self, other: &Evaluation) -> f64 {
         let (a, b) = (&self.pairs, &other.pairs);
-        det_sum(a.len(), |k| b[k].energy - a[k].energy)
+        let pairs = det_sum(a.len(), |k| b[k].energy - a[k].energy);
+        if self.wall_terms.is_empty() {
+            return pairs;
+        }
+        let (a, b) = (&self.wall_terms, &other.wall_terms);
+        pairs + det_sum(a.len(), |i| b[i].energy - a[i].energy)
     }
 
     /// The largest overlap of any pair.
-    pub fn max_overlap(&self) -> f64 {
+    pub fn max_pair_overlap(&self) -> f64 {
         super::linalg::det_max(self.pairs.len(), |k| self.pairs[k].overlap)
+    }
+
+    /// The largest overlap of any pair or wall contact.
+    pub fn max_overlap(&self) -> f64 {
+        self.max_pair_overlap().max(self.max_wall_overlap().0)
+    }
+
+    /// The deepest wall overlap and its cell and wall (0 and None when no cell touches a wall).
+    pub fn max_wall_overlap(&self) -> (f64, Option<(usize, u32)>) {
+        let mut best = (0.0, None);
+        for (i, w) in self.wall_terms.iter().enumerate() {
+            if w.touching() && (best.1.is_none() || w.overlap > best.0) {
+                best = (w.overlap, Some((i, w.wall)));
+            }
+        }
+        best
     }
 
     /// Σ_c E_c, the total contact energy (summed when the forces were gathered).
