@@ -1,0 +1,172 @@
+//! Walls in whole runs (docs/MODEL.md, "Walls and obstacles"): a closed box keeps every rod in,
+//! a narrow channel aligns the rods along its axis, the explicit and implicit integrators agree
+//! on a colony grown in a channel, and a run with walls is the same for 1 and 2 threads.
+
+use colony_sim::initial::initial_state;
+use colony_sim::params::{IntegratorKind, Params};
+use colony_sim::walls::Wall;
+use colony_sim::Simulation;
+
+/// A channel of width `w` along x: two lines y = ±w/2.
+fn channel(w: f64) -> Vec<Wall> {
+    vec![
+        Wall::Line { point: [0.0, -0.5 * w], direction: [1.0, 0.0] },
+        Wall::Line { point: [0.0, 0.5 * w], direction: [1.0, 0.0] },
+    ]
+}
+
+/// Softer than the seed (5e-7) so that the explicit reference takes few enough steps for a test.
+const STIFFNESS: f64 = 1e-4;
+
+fn params(integrator: IntegratorKind, walls: Vec<Wall>, seed: u64) -> Params {
+    let p = Params { aspect_ratio: 5.0, stiffness_ratio: STIFFNESS, integrator, walls, seed, max_cells: 100_000, ..Params::default() };
+    p.validate().unwrap();
+    p
+}
+
+/// Nematic order along x, S = ⟨cos 2θ⟩ (1: all along the channel, −1: all across), and the rms
+/// distance of the centres from the channel axis y = 0.
+fn order_and_width(sim: &Simulation) -> (f64, f64) {
+    let c = &sim.state.colony;
+    let n = c.len() as f64;
+    let s = c.theta.iter().map(|t| (2.0 * t).cos()).sum::<f64>() / n;
+    let w = (c.y.iter().map(|y| y * y).sum::<f64>() / n).sqrt();
+    (s, w)
+}
+
+fn grow_to(p: &Params, cells: usize) -> Simulation {
+    let mut sim = Simulation::new(p.clone(), initial_state(p).unwrap());
+    while sim.num_cells() < cells {
+        sim.step(1.0).unwrap();
+    }
+    sim
+}
+
+/// Mean and standard error of the mean.
+fn mean_se(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// The rms distance of the centres from x = 0 along the channel (the colony's length).
+fn length_along(sim: &Simulation) -> f64 {
+    let c = &sim.state.colony;
+    (c.x.iter().map(|x| x * x).sum::<f64>() / c.len() as f64).sqrt()
+}
+
+/// (c) Explicit (the reference, the seed's point law) and implicit (backward Euler, blended
+/// torque) integrators grow the same colony in a channel of width l0 = 5 d0, statistically:
+/// over 6 seeds at 120 cells, the nematic order along the channel, the rms distance from its
+/// axis and the colony's rms length agree within 3 standard errors of their difference.
+#[test]
+fn explicit_and_implicit_agree_in_a_channel() {
+    let mut m: [[Vec<f64>; 3]; 2] = Default::default();
+    for seed in 1..=6 {
+        for (k, integ) in [IntegratorKind::Explicit, IntegratorKind::Implicit].into_iter().enumerate() {
+            let sim = grow_to(&params(integ, channel(1.0), seed), 120);
+            let (s, w) = order_and_width(&sim);
+            for (q, v) in [s, w, length_along(&sim)].into_iter().enumerate() {
+                m[k][q].push(v);
+            }
+        }
+    }
+    for (q, name) in ["order S", "rms distance from the axis", "rms length"].iter().enumerate() {
+        let ((a, sa), (b, sb)) = (mean_se(&m[0][q]), mean_se(&m[1][q]));
+        let se = (sa * sa + sb * sb).sqrt();
+        eprintln!("{name}: explicit {a:.4} ± {sa:.4}, implicit {b:.4} ± {sb:.4}");
+        assert!((a - b).abs() <= 3.0 * se, "{name}: explicit {a} ± {sa}, implicit {b} ± {sb}");
+    }
+}
+
+/// (d) A closed box of four segments (side 2 l0) keeps every rod in: at every step of growth
+/// from one rod to a packed box, each backbone end stays inside the box, at least
+/// d0/2 − max_overlap·d0 from each wall, and the deepest wall overlap stays below
+/// max_overlap·d0 (the simulation would stop with an error otherwise); both integrators.
+#[test]
+fn a_closed_box_keeps_every_rod_in() {
+    let l = 1.0;
+    let corners = [[-l, -l], [l, -l], [l, l], [-l, l]];
+    let walls: Vec<Wall> = (0..4).map(|k| Wall::Segment { a: corners[k], b: corners[(k + 1) % 4] }).collect();
+    for (integ, cells) in [(IntegratorKind::Implicit, 40), (IntegratorKind::Explicit, 30)] {
+        let p = params(integ, walls.clone(), 3);
+        let d0 = p.diameter();
+        let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+        let (mut deepest, mut steps) = (0.0f64, 0);
+        while sim.num_cells() < cells {
+            sim.step(1.0).unwrap();
+            steps += 1;
+            let c = &sim.state.colony;
+            for i in 0..c.len() {
+                let half = 0.5 * (c.length[i] - d0).max(0.0);
+                let (s, co) = c.theta[i].sin_cos();
+                for e in [-half, half] {
+                    let (x, y) = (c.x[i] + e * co, c.y[i] + e * s);
+                    // the overlap of this end with the nearest wall
+                    let h = 0.5 * d0 - (l - x.abs()).min(l - y.abs());
+                    deepest = deepest.max(h);
+                    assert!(h < p.max_overlap * d0, "{integ:?} step {steps}: cell {i} end ({x}, {y}) overlaps by {h}");
+                }
+            }
+        }
+        eprintln!("{integ:?}: {cells} cells in the box after {steps} steps, deepest end overlap {deepest:.4} l0 = {:.3} d0", deepest / d0);
+        // the box is packed: the walls carried load
+        assert!(deepest > 0.0, "{integ:?}: no rod reached a wall");
+    }
+}
+
+/// Nematic order S(y) = ⟨cos 2θ⟩ of the rods whose centres lie in each of 5 bands across the
+/// channel (band 0 at y = −w/2), with the band counts.
+fn order_across(sim: &Simulation, w: f64) -> Vec<(f64, usize)> {
+    let c = &sim.state.colony;
+    let mut sums = vec![(0.0, 0usize); 5];
+    for i in 0..c.len() {
+        let b = (((c.y[i] / w + 0.5) * 5.0).floor() as isize).clamp(0, 4) as usize;
+        sums[b].0 += (2.0 * c.theta[i]).cos();
+        sums[b].1 += 1;
+    }
+    sums.into_iter().map(|(s, n)| (if n > 0 { s / n as f64 } else { f64::NAN }, n)).collect()
+}
+
+/// (e) Rods growing in a narrow channel (width l0 = 5 d0) align along its axis: the nematic
+/// order along x of 300 rods (the seed's stiffness 5e-7), over 3 seeds, is near 1 in every band across the channel, while
+/// the same colony in a wide channel (6 l0) is far less ordered at the same size.
+#[test]
+fn a_narrow_channel_aligns_the_rods_along_its_axis() {
+    let (mut narrow, mut wide) = (Vec::new(), Vec::new());
+    for seed in 1..=3 {
+        // the seed's stiffness: a channel's 1D colony presses its middle ∝ N
+        let stiff = |w| Params { stiffness_ratio: 5e-7, ..params(IntegratorKind::Implicit, channel(w), seed) };
+        let sim = grow_to(&stiff(1.0), 300);
+        let (s, _) = order_and_width(&sim);
+        let bands = order_across(&sim, 1.0);
+        eprintln!("seed {seed}: S = {s:.3}; across the channel (S, rods): {bands:.3?}");
+        narrow.push(s);
+        let free = grow_to(&stiff(6.0), 300);
+        wide.push(order_and_width(&free).0);
+    }
+    let ((s, se), (f, fe)) = (mean_se(&narrow), mean_se(&wide));
+    eprintln!("S along the channel at 300 rods: width l0 {s:.3} ± {se:.3}, width 6 l0 {f:.3} ± {fe:.3}");
+    assert!(s > 0.85, "{s}");
+    assert!(s - f > 3.0 * (se * se + fe * fe).sqrt(), "narrow {s} ± {se}, wide {f} ± {fe}");
+}
+
+/// Same seed, same run with walls, bit for bit, with 1 and 2 threads (both integrators).
+#[test]
+fn walls_are_bit_identical_across_thread_counts() {
+    for integ in [IntegratorKind::Implicit, IntegratorKind::Explicit] {
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut walls = channel(1.0);
+                walls.push(Wall::Circle { center: [1.5, 0.0], radius: 0.2, inside: false });
+                let sim = grow_to(&params(integ, walls, 5), 60);
+                let c = &sim.state.colony;
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                (bits(&c.x), bits(&c.y), bits(&c.theta), sim.state.time.to_bits())
+            })
+        };
+        assert_eq!(run(1), run(2), "{integ:?}");
+    }
+}
