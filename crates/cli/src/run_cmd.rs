@@ -37,7 +37,10 @@ fn strain_help() -> String {
         h.push_str(&format!("  {name}: {help}\n"));
     }
     if let Some(w) = FIELDS.iter().find(|f| f.name == "walls") {
-        h.push_str(&format!("Walls (config file only; docs/MODEL.md \"Walls and obstacles\") [{}]: {}\n", w.unit, w.help));
+        h.push_str(&format!(
+            "Walls (config file only; docs/MODEL.md \"Walls and obstacles\") [{}]: {}\n",
+            w.unit, w.help
+        ));
     }
     h
 }

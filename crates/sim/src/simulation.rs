@@ -79,16 +79,7 @@ impl Simulation {
             forces.set_walls(walls.clone());
             integrator.set_walls(walls);
         }
-        Simulation {
-            params,
-            state,
-            law,
-            neighbors,
-            forces,
-            forces_fresh: false,
-            integrator,
-            stats: Stats::default(),
-        }
+        Simulation { params, state, law, neighbors, forces, forces_fresh: false, integrator, stats: Stats::default() }
     }
 
     pub fn num_cells(&self) -> usize {

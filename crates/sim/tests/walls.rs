@@ -19,7 +19,15 @@ fn channel(w: f64) -> Vec<Wall> {
 const STIFFNESS: f64 = 1e-4;
 
 fn params(integrator: IntegratorKind, walls: Vec<Wall>, seed: u64) -> Params {
-    let p = Params { aspect_ratio: 5.0, stiffness_ratio: STIFFNESS, integrator, walls, seed, max_cells: 100_000, ..Params::default() };
+    let p = Params {
+        aspect_ratio: 5.0,
+        stiffness_ratio: STIFFNESS,
+        integrator,
+        walls,
+        seed,
+        max_cells: 100_000,
+        ..Params::default()
+    };
     p.validate().unwrap();
     p
 }
@@ -110,7 +118,10 @@ fn a_closed_box_keeps_every_rod_in() {
                 }
             }
         }
-        eprintln!("{integ:?}: {cells} cells in the box after {steps} steps, deepest end overlap {deepest:.4} l0 = {:.3} d0", deepest / d0);
+        eprintln!(
+            "{integ:?}: {cells} cells in the box after {steps} steps, deepest end overlap {deepest:.4} l0 = {:.3} d0",
+            deepest / d0
+        );
         // the box is packed: the walls carried load
         assert!(deepest > 0.0, "{integ:?}: no rod reached a wall");
     }

@@ -57,9 +57,15 @@ pub fn from_toml(value: &toml::Value) -> Result<Vec<Wall>, WallError> {
         };
         let keys = KEYS.iter().find(|(n, _)| *n == kind).expect("a known kind").1;
         if let Some(key) = t.keys().find(|key| !keys.contains(&key.as_str())) {
-            return Err(invalid(field(key), "(unknown key)", format!("with kind = \"{kind}\" one of: {}", keys.join(", "))));
+            return Err(invalid(
+                field(key),
+                "(unknown key)",
+                format!("with kind = \"{kind}\" one of: {}", keys.join(", ")),
+            ));
         }
-        let get = |key: &str| t.get(key).ok_or_else(|| invalid(field(key), "(none)", format!("a value for kind = \"{kind}\"")));
+        let get = |key: &str| {
+            t.get(key).ok_or_else(|| invalid(field(key), "(none)", format!("a value for kind = \"{kind}\"")))
+        };
         let wall = match kind {
             "segment" => Wall::Segment { a: point(&field("a"), get("a")?)?, b: point(&field("b"), get("b")?)? },
             "line" => Wall::Line {
@@ -148,7 +154,11 @@ pub fn validate(walls: &[Wall], d0: f64) -> Result<(), WallError> {
                 }
                 let n = points.len();
                 if let Some(i) = (0..n).find(|&i| len(points[i], points[(i + 1) % n]) == 0.0) {
-                    return Err(invalid(field("points"), format!("{:?} twice in a row", points[i]), "distinct consecutive points"));
+                    return Err(invalid(
+                        field("points"),
+                        format!("{:?} twice in a row", points[i]),
+                        "distinct consecutive points",
+                    ));
                 }
                 let area2: f64 = (0..n).map(|i| cross(points[i], points[(i + 1) % n])).sum();
                 if area2 == 0.0 {
@@ -207,4 +217,3 @@ pub fn geometry_json(walls: &[Wall]) -> serde_json::Value {
         .collect();
     serde_json::json!({ "units": "l0", "walls": list })
 }
-

@@ -216,7 +216,11 @@ impl WallSet {
                         let e_out = [next[0] - v[0], next[1] - v[1]];
                         // convex seen from outside: the turn has the polygon's orientation
                         if cross(e_in, e_out) * area2 > 0.0 {
-                            pieces.push(Piece { shape: Shape::Vertex { o: v, e_in, e_out }, wall, bbox: bbox_of(&[v], 0.0) });
+                            pieces.push(Piece {
+                                shape: Shape::Vertex { o: v, e_in, e_out },
+                                wall,
+                                bbox: bbox_of(&[v], 0.0),
+                            });
                         }
                     }
                 }

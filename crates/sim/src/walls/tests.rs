@@ -47,7 +47,12 @@ fn a_line_wall_is_the_cell_law_of_a_ghost_cell_behind_it() {
             assert_eq!(t.contacts, 1);
             assert!(close(t.overlap, pc.overlap, 1e-9), "{} vs {}", t.overlap, pc.overlap);
             for q in 0..3 {
-                assert!(close(t.f[q], pc.f[q], 1e-8) || (t.f[q] - pc.f[q]).abs() < 1e-9 * pc.f[1].abs(), "theta {theta} coord {q}: {:?} vs {:?}", t.f, pc.f);
+                assert!(
+                    close(t.f[q], pc.f[q], 1e-8) || (t.f[q] - pc.f[q]).abs() < 1e-9 * pc.f[1].abs(),
+                    "theta {theta} coord {q}: {:?} vs {:?}",
+                    t.f,
+                    pc.f
+                );
             }
             assert!(close(t.energy, pc.energy, 1e-8));
             checked += 1;
@@ -177,8 +182,16 @@ fn touching_cases() -> Vec<(WallSet, RodGeom, f64)> {
         (set(Wall::Line { point: [0.0, 0.0], direction: [1.0, 0.0] }), RodGeom::new(0.1, 0.3, 1.0, 0.8, D0), 0.02),
         (set(Wall::Line { point: [0.0, 0.0], direction: [1.0, 0.0] }), RodGeom::new(0.1, 0.043, 0.012, 0.8, D0), 0.02),
         (set(Wall::Segment { a: [-1.0, 0.0], b: [0.3, 0.0] }), RodGeom::new(0.62, 0.02, 0.1, 0.7, D0), 0.02),
-        (set(Wall::Circle { center: [0.0, 0.0], radius: 0.3, inside: false }), RodGeom::new(0.2, 0.33, 0.4, 0.8, D0), 0.02),
-        (set(Wall::Circle { center: [0.0, 0.0], radius: 1.0, inside: true }), RodGeom::new(0.55, 0.2, 0.5, 0.9, D0), 0.02),
+        (
+            set(Wall::Circle { center: [0.0, 0.0], radius: 0.3, inside: false }),
+            RodGeom::new(0.2, 0.33, 0.4, 0.8, D0),
+            0.02,
+        ),
+        (
+            set(Wall::Circle { center: [0.0, 0.0], radius: 1.0, inside: true }),
+            RodGeom::new(0.55, 0.2, 0.5, 0.9, D0),
+            0.02,
+        ),
         (
             set(Wall::Polygon { points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] }),
             RodGeom::new(1.232, 1.232, 0.7, 0.7, D0),

@@ -23,8 +23,8 @@
 
 use super::linalg::{dot3, BLOCK, V3};
 use super::system::PairBlock;
-use crate::walls::WallTerm;
 use crate::neighbor::VerletList;
+use crate::walls::WallTerm;
 use rayon::prelude::*;
 
 /// A in block-CSR form. Row i: diagonal block `diag[i]` (packed symmetric

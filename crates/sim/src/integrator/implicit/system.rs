@@ -375,6 +375,68 @@ mod tests {
         }
     }
 
+    /// With walls, the implicit solver's force is still −∇ of its total energy (pairs and
+    /// walls: central finite differences of `energy()`), the energy change between two
+    /// configurations includes the walls, and the assembled Newton matrix holds each cell's
+    /// wall block on its diagonal (a cell touching only a wall: diagonal = M⁻¹/Δt + block).
+    #[test]
+    fn walls_enter_the_energy_the_forces_and_the_newton_matrix() {
+        use crate::walls::{Wall, WallSet};
+        use std::sync::Arc;
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
+        let walls = Arc::new(WallSet::new(&[
+            Wall::Line { point: [0.0, -0.1], direction: [1.0, 0.0] },
+            Wall::Circle { center: [0.5, 0.5], radius: 0.2, inside: false },
+        ]));
+        let mut c = pair_colony();
+        // a fourth rod touching only the circle, tilted
+        c.push(0.5, 0.74, 0.3, 0.6, 0.0, 3);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, law.d0, 0.05);
+        let eval = |c: &Colony| {
+            let mut e = Evaluation::default();
+            e.set_walls(walls.clone());
+            e.compute(c, &vl, law);
+            e
+        };
+        let e0 = eval(&c);
+        assert!(e0.wall_terms.iter().filter(|w| w.touching()).count() >= 2);
+        let eps = 1e-7;
+        for i in 0..c.len() {
+            for k in 0..3 {
+                let mut cp = c.clone();
+                let mut cm = c.clone();
+                let (p, m) = match k {
+                    0 => (&mut cp.x[i], &mut cm.x[i]),
+                    1 => (&mut cp.y[i], &mut cm.y[i]),
+                    _ => (&mut cp.theta[i], &mut cm.theta[i]),
+                };
+                *p += eps;
+                *m -= eps;
+                let fd = -(eval(&cp).energy() - eval(&cm).energy()) / (2.0 * eps);
+                let f = e0.force[i][k];
+                assert!((fd - f).abs() < 1e-5 * f.abs().max(1.0), "cell {i} coord {k}: fd {fd} vs {f}");
+                let ec = eval(&cp);
+                let change = e0.energy_change_to(&ec);
+                assert!((change - (ec.energy() - e0.energy())).abs() < 1e-9 * e0.energy(), "{change}");
+            }
+        }
+        let i = 3;
+        let w = &e0.wall_terms[i];
+        assert!(w.touching() && vl.neighbours(i).iter().all(|&e| !e0.blocks[(e >> 1) as usize].touching));
+        let m = vec![[1.0, 2.0, 3.0]; c.len()];
+        let mut a = super::super::operator::BlockMatrix::default();
+        a.assemble(&vl, &e0.blocks, &e0.wall_terms, &m);
+        let want = [1.0 + w.block[0], w.block[1], w.block[2], 2.0 + w.block[3], w.block[4], 3.0 + w.block[5]];
+        for q in 0..6 {
+            assert!(
+                (f64::from(a.diag[i][q]) - want[q]).abs() <= 1e-6 * want[q].abs().max(1.0),
+                "{q}: {:?} vs {want:?}",
+                a.diag[i]
+            );
+        }
+    }
+
     /// 32 rows of 6 parallel rods of length 0.6, `spacing` apart along the row and 0.13 between
     /// rows (192 rods: a refresh handles at most 1/64 of the cells), with their list (skin 0.02).
     fn rows_of_rods(spacing: f64) -> (ContactLaw, Colony, VerletList) {
