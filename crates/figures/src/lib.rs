@@ -32,6 +32,7 @@ pub mod source;
 pub mod style;
 pub mod table_parse;
 pub mod tables;
+pub mod walls;
 
 pub use command::{
     make_figures, make_movie, make_report, panel_names, parse_zoom, FiguresOptions, FiguresOutcome, MovieOptions,

@@ -23,12 +23,14 @@ pub enum Coloring {
 }
 
 /// Rods of `snap` as spherocylinders, coloured by `coloring`, with a colour bar (or a
-/// legend) and optionally a magnified inset of `inset` in the upper-right corner.
+/// legend) and optionally a magnified inset of `inset` in the upper-right corner; the run's
+/// walls (run.json's `geometry`, if any) as dark grey lines over the rods.
 pub fn colony_map(
     snap: &Snapshot,
     coloring: &Coloring,
     title: &str,
     inset: Option<Region>,
+    geometry: Option<&serde_json::Value>,
 ) -> Result<Drawing, FiguresError> {
     let mut d = style::page(MAP_IN)?;
     let lim = style::colony_limits(snap);
@@ -39,6 +41,11 @@ pub fn colony_map(
     };
     let mut ax = style::map_axes(lim, title).legend_at(Some(Corner::LowerRight));
     ax.rods(&rods, snap.diameter, colors.clone())?;
+    let walls = crate::walls::polylines(geometry, lim);
+    let wall_line = LineSpec { color: Color::rgb(60, 60, 60), width: 1.5, dash: None, label: None };
+    for (xs, ys) in &walls {
+        ax.line(xs, ys, wall_line.clone())?;
+    }
     let area = d.bounds();
     let frame = match coloring {
         Coloring::Orientation => ax.render_with_colorbar(&mut d, area, &style::orientation_bar())?,
@@ -55,6 +62,9 @@ pub fn colony_map(
         let mut zoom =
             Axes::new().xlim(r.0, r.1).ylim(r.2, r.3).equal().hide_axes().background(Color::WHITE).legend_at(None);
         zoom.rods(&rods, snap.diameter, colors)?;
+        for (xs, ys) in &walls {
+            zoom.line(xs, ys, wall_line.clone())?;
+        }
         let inset = zoom.render(&mut d, frame.inset(0.66, 0.66, 0.99, 0.99))?;
         d.stroke(GPath::rect(inset.plot), StrokeStyle::solid(Color::BLACK, d.pt(0.8)));
         frame.indicate_zoom(&mut d, &inset, Color::rgb(40, 40, 40));
@@ -187,4 +197,30 @@ pub fn flow_map(f: &Fields, lim: Region, marks: &DefectMarks, title: &str) -> Re
     ax.title = format!("{title}; longest arrow |v| = {vmax:.2} g");
     ax.render_with_colorbar(&mut d, area, &bar)?;
     Ok(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use colony_analysis::snapshot::Rod;
+
+    /// A run's walls are drawn over the rods (the SVG gains their lines, in the wall colour);
+    /// without a geometry the map is what it was.
+    #[test]
+    fn walls_are_drawn_in_the_rod_map() {
+        let snap = Snapshot::new(vec![Rod::new(0.0, 0.0, 0.0, 1.0), Rod::new(0.0, 0.3, 0.1, 0.8)], 0.2, 1.0);
+        let g = serde_json::json!({"units": "l0", "walls": [
+            {"kind": "line", "point": [0.0, -0.5], "direction": [1.0, 0.0]},
+            {"kind": "circle", "center": [0.4, 0.0], "radius": 0.1, "inside": false}
+        ]});
+        let svg = |geometry| {
+            colony_render::svg::to_svg(&colony_map(&snap, &Coloring::Orientation, "t", None, geometry).unwrap())
+                .unwrap()
+        };
+        let (plain, walled) = (svg(None), svg(Some(&g)));
+        assert_eq!(plain, svg(None));
+        assert_ne!(plain, walled);
+        let grey = "#3c3c3c";
+        assert!(!plain.contains(grey) && walled.matches(grey).count() >= 2, "{}", walled.matches(grey).count());
+    }
 }

@@ -101,6 +101,11 @@ fn ar_label(c: &RunSource) -> String {
     format!("l₀/d₀ = {}", fmt_num(c.aspect_ratio()))
 }
 
+/// The run's walls (run.json's `geometry`), drawn in the rod maps.
+fn geometry(c: &RunContext) -> Option<&serde_json::Value> {
+    c.run.run_json.as_ref().and_then(|j| j.geometry.as_ref())
+}
+
 fn time_title(c: &RunContext, frame: usize, what: &str) -> String {
     format!("{what}t = {:.3} l₀/g, N = {}", c.run.times[frame], c.run.counts[frame])
 }
@@ -115,7 +120,7 @@ pub fn draw(id: &str, set: &RunSet, opt: &PanelOptions) -> Result<Option<Drawing
 
 fn fig2a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let r = set.reference().trajectory()?;
-    maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None)
+    maps::colony_map(r.snap()?, &Coloring::Orientation, &time_title(r, r.frame, ""), None, geometry(r))
 }
 
 /// Fig. 2b/c: the reference frame's fields, marked at the defect core nearest the centre.
@@ -151,7 +156,7 @@ fn fig3_snapshot(set: &RunSet, divisor: Option<usize>) -> Result<Drawing, Figure
         None => r.frame,
     };
     let s = if k == r.frame { r.snap()?.clone() } else { r.run.snapshot(k)? };
-    maps::colony_map(&s, &Coloring::Orientation, &time_title(r, k, ""), None)
+    maps::colony_map(&s, &Coloring::Orientation, &time_title(r, k, ""), None, geometry(r))
 }
 
 fn fig3a(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
@@ -419,7 +424,7 @@ fn tau_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
     if t.cells.iter().any(|x| x.tau.is_none()) {
         legend.push((Color::GREY, "τ_i undefined (no related neighbour)".to_string()));
     }
-    maps::colony_map(s, &Coloring::PerRod(colors, bar, legend), &title, Some(maps::centre_box(s, 0.2)))
+    maps::colony_map(s, &Coloring::PerRod(colors, bar, legend), &title, Some(maps::centre_box(s, 0.2)), geometry(c))
 }
 
 fn allele_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
@@ -439,5 +444,5 @@ fn allele_panel(src: &RunSource) -> Result<Drawing, FiguresError> {
     }
     let h0 = c.h0()?.map(|(m, s)| format!(", H₀ = {m:.2} ± {s:.2}")).unwrap_or_default();
     let title = format!("{}{h0}", ar_label(src));
-    maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None)
+    maps::colony_map(c.snap()?, &Coloring::Categories(colors, legend), &title, None, geometry(c))
 }

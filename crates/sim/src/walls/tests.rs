@@ -286,3 +286,39 @@ fn the_cull_skips_only_pieces_out_of_reach() {
     assert_eq!(all.contacts, 1);
     assert_eq!(all.wall, 2);
 }
+
+/// A wall table in a config: parsed into the parameters, round-tripping through JSON (run.json,
+/// the parameter hash) and bincode (the checkpoint); errors name `walls[k].key`; the help lists it.
+#[test]
+fn a_wall_table_parses_validates_and_round_trips() {
+    use crate::params::{Params, FIELDS};
+    let text = "aspect_ratio = 5\n[[walls]]\nkind = \"line\"\npoint = [0, -1]\ndirection = [1, 0]\n\
+                [[walls]]\nkind = \"circle\"\ncenter = [3, 0]\nradius = 0.5\n\
+                [[walls]]\nkind = \"polygon\"\npoints = [[5, 5], [6, 5], [6, 6]]\n\
+                [[walls]]\nkind = \"segment\"\na = [-3, 1]\nb = [3, 1]\n";
+    let p = Params::from_toml_str(text).unwrap();
+    assert_eq!(p.walls.len(), 4);
+    assert_eq!(p.walls[1], Wall::Circle { center: [3.0, 0.0], radius: 0.5, inside: false });
+    let json = serde_json::to_string(&p).unwrap();
+    assert_eq!(serde_json::from_str::<Params>(&json).unwrap(), p);
+    assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+    // the walls are in the parameter hash
+    assert_ne!(
+        colony_format::run_json::params_hash(&p),
+        colony_format::run_json::params_hash(&Params { walls: vec![], ..p.clone() })
+    );
+    assert!(FIELDS.iter().any(|f| f.name == "walls"));
+    for (text, needle) in [
+        ("[[walls]]\nkind = \"polygon\"\npoints = [[0, 0], [1, 0]]", "`walls[0].points`: 2 points"),
+        ("[[walls]]\nkind = \"polygon\"\npoints = [[0, 0], [1, 0], [2, 0]]", "`walls[0].points`"),
+        ("[[walls]]\nkind = \"line\"\npoint = [0, 0]\ndirection = [1, 0]\n[[walls]]\nkind = \"line\"\npoint = [0, 0.05]\ndirection = [-2, 0]", "`walls[1]`: 0.05 l0 from walls[0]"),
+        ("[[walls]]\nkind = \"circle\"\ncenter = [0, 0]", "`walls[0].radius`"),
+        ("[[walls]]\nkind = \"circle\"\ncenter = [0, 0]\nradius = 1\ninside = 1", "`walls[0].inside`"),
+    ] {
+        let e = Params::from_toml_str(text).unwrap_err().to_string();
+        assert!(e.contains(needle), "{text}: {e}");
+    }
+    // parallel walls that do not face each other, or are far enough apart, are fine
+    Params::from_toml_str("[[walls]]\nkind = \"segment\"\na = [0, 0]\nb = [1, 0]\n[[walls]]\nkind = \"segment\"\na = [2, 0.05]\nb = [3, 0.05]").unwrap();
+    Params::from_toml_str("[[walls]]\nkind = \"line\"\npoint = [0, 0]\ndirection = [1, 0]\n[[walls]]\nkind = \"line\"\npoint = [0, 0.1]\ndirection = [1, 0]").unwrap();
+}
