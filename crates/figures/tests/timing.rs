@@ -32,7 +32,7 @@ fn colony() -> Snapshot {
 fn draw_25k_rods() {
     let s = colony();
     let t = Instant::now();
-    let d = colony_map(&s, &Coloring::Orientation, "25k", None).unwrap();
+    let d = colony_map(&s, &Coloring::Orientation, "25k", None, None).unwrap();
     let build = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let png = raster::to_png(&d).unwrap();

@@ -31,7 +31,9 @@ fn a_line_wall_is_the_cell_law_of_a_ghost_cell_behind_it() {
     let walls = set(Wall::Line { point: [-3.0, 0.0], direction: [2.0, 0.0] });
     let mut checked = 0;
     for phi_c in [0.0, 0.02] {
-        for (k, theta) in [1.5707963f64, 1.2, 0.6, 0.2, 0.03, 0.01, 0.0, -0.005, -0.4].into_iter().enumerate() {
+        for (k, theta) in
+            [std::f64::consts::FRAC_PI_2, 1.2, 0.6, 0.2, 0.03, 0.01, 0.0, -0.005, -0.4].into_iter().enumerate()
+        {
             let (l, x) = (0.6 + 0.05 * k as f64, 0.37 - 0.1 * k as f64);
             let half = 0.5 * (l - D0);
             // the lowest backbone point at height 0.05 − 0.004·k: overlap 0.004·k (k = 0: touching exactly)
