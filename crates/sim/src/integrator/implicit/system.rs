@@ -24,6 +24,7 @@ use crate::colony::Colony;
 use crate::contact::{ContactLaw, RodGeom};
 use crate::contact_smoothed::{smoothed_contact, PairContact};
 use crate::neighbor::VerletList;
+use crate::walls::{WallTerm, Walls};
 use rayon::prelude::*;
 
 /// One pair of the Verlet list at the current configuration.
@@ -144,9 +145,19 @@ pub struct Evaluation {
     mean_overlap: f64,
     /// the rods as the contact law sees them, at the configuration evaluated
     pub geom: Vec<RodGeom>,
+    /// the walls ([`Evaluation::set_walls`]; none by default) and each cell's term from them
+    /// (empty without walls): a one-body term per cell, its force in the cell's force, its
+    /// energy in U, its Gauss–Newton block on the cell's diagonal block
+    pub walls: Walls,
+    pub wall_terms: Vec<WallTerm>,
 }
 
 impl Evaluation {
+    /// The walls every later evaluation includes.
+    pub fn set_walls(&mut self, walls: Walls) {
+        self.walls = walls;
+    }
+
     fn geometry(&mut self, c: &Colony, law: ContactLaw) {
         let n = c.len();
         self.geom.resize(n, RodGeom::new(0.0, 0.0, 0.0, 0.0, law.d0));
@@ -155,6 +166,17 @@ impl Evaluation {
             .with_min_len(CHUNK)
             .enumerate()
             .for_each(|(i, g)| *g = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0));
+        if self.walls.is_empty() {
+            self.wall_terms.clear();
+        } else {
+            let (walls, geom) = (&*self.walls, &self.geom);
+            self.wall_terms.resize(n, WallTerm::default());
+            self.wall_terms
+                .par_iter_mut()
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(i, t)| *t = walls.cell_term(&geom[i], law));
+        }
     }
 
     /// Evaluate energies, forces and Gauss–Newton blocks of every pair of `list` on the
@@ -191,6 +213,9 @@ impl Evaluation {
     pub fn update_cells(&mut self, c: &Colony, list: &VerletList, law: ContactLaw, moved: &[usize]) {
         for &i in moved {
             self.geom[i] = RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], law.d0);
+            if !self.walls.is_empty() {
+                self.wall_terms[i] = self.walls.cell_term(&self.geom[i], law);
+            }
         }
         let listed = self.pairs.len();
         self.pairs.resize(list.pairs.len(), PairTerm::default());
@@ -219,6 +244,11 @@ impl Evaluation {
             s[1] += pt.f[o + 1];
             s[2] += pt.f[o + 2];
         }
+        if let Some(w) = self.wall_terms.get(i) {
+            s[0] += w.f[0];
+            s[1] += w.f[1];
+            s[2] += w.f[2];
+        }
         s
     }
 
@@ -231,10 +261,16 @@ impl Evaluation {
         self.force = force;
         let pairs = &self.pairs;
         // one pass for the four sums (each in det_sum's order)
-        let [contacts, total, energy, overlap] = det_sums(pairs.len(), |k| {
+        let [mut contacts, mut total, mut energy, mut overlap] = det_sums(pairs.len(), |k| {
             let t = &pairs[k];
             [if t.force > 0.0 { 1.0 } else { 0.0 }, t.force, t.energy, t.overlap.max(0.0)]
         });
+        if !self.wall_terms.is_empty() {
+            // the wall contacts count as contacts of the same law (their overlap summed once per cell)
+            let w = &self.wall_terms;
+            let [c, f, e, h] = det_sums(w.len(), |i| [f64::from(w[i].contacts), w[i].force, w[i].energy, w[i].overlap]);
+            (contacts, total, energy, overlap) = (contacts + c, total + f, energy + e, overlap + h);
+        }
         self.contacts = contacts as usize;
         self.mean_force = if self.contacts > 0 { total / self.contacts as f64 } else { 0.0 };
         self.energy = energy;
@@ -246,12 +282,33 @@ impl Evaluation {
     /// of subtracting two large totals.
     pub fn energy_change_to(&self, other: &Evaluation) -> f64 {
         let (a, b) = (&self.pairs, &other.pairs);
-        det_sum(a.len(), |k| b[k].energy - a[k].energy)
+        let pairs = det_sum(a.len(), |k| b[k].energy - a[k].energy);
+        if self.wall_terms.is_empty() {
+            return pairs;
+        }
+        let (a, b) = (&self.wall_terms, &other.wall_terms);
+        pairs + det_sum(a.len(), |i| b[i].energy - a[i].energy)
     }
 
     /// The largest overlap of any pair.
-    pub fn max_overlap(&self) -> f64 {
+    pub fn max_pair_overlap(&self) -> f64 {
         super::linalg::det_max(self.pairs.len(), |k| self.pairs[k].overlap)
+    }
+
+    /// The largest overlap of any pair or wall contact.
+    pub fn max_overlap(&self) -> f64 {
+        self.max_pair_overlap().max(self.max_wall_overlap().0)
+    }
+
+    /// The deepest wall overlap and its cell and wall (0 and None when no cell touches a wall).
+    pub fn max_wall_overlap(&self) -> (f64, Option<(usize, u32)>) {
+        let mut best = (0.0, None);
+        for (i, w) in self.wall_terms.iter().enumerate() {
+            if w.touching() && (best.1.is_none() || w.overlap > best.0) {
+                best = (w.overlap, Some((i, w.wall)));
+            }
+        }
+        best
     }
 
     /// Σ_c E_c, the total contact energy (summed when the forces were gathered).
@@ -315,6 +372,68 @@ mod tests {
                 let f = e0.force[i][k];
                 assert!((fd - f).abs() < 1e-5 * f.abs().max(1.0), "cell {i} coord {k}: fd {fd} vs {f}");
             }
+        }
+    }
+
+    /// With walls, the implicit solver's force is still −∇ of its total energy (pairs and
+    /// walls: central finite differences of `energy()`), the energy change between two
+    /// configurations includes the walls, and the assembled Newton matrix holds each cell's
+    /// wall block on its diagonal (a cell touching only a wall: diagonal = M⁻¹/Δt + block).
+    #[test]
+    fn walls_enter_the_energy_the_forces_and_the_newton_matrix() {
+        use crate::walls::{Wall, WallSet};
+        use std::sync::Arc;
+        let law = ContactLaw { d0: 0.1, f0_sqrt_d0: 2e6 * 0.1f64.sqrt(), phi_c: 0.02 };
+        let walls = Arc::new(WallSet::new(&[
+            Wall::Line { point: [0.0, -0.1], direction: [1.0, 0.0] },
+            Wall::Circle { center: [0.5, 0.5], radius: 0.2, inside: false },
+        ]));
+        let mut c = pair_colony();
+        // a fourth rod touching only the circle, tilted
+        c.push(0.5, 0.74, 0.3, 0.6, 0.0, 3);
+        let mut vl = VerletList::default();
+        vl.rebuild(&mut c, law.d0, 0.05);
+        let eval = |c: &Colony| {
+            let mut e = Evaluation::default();
+            e.set_walls(walls.clone());
+            e.compute(c, &vl, law);
+            e
+        };
+        let e0 = eval(&c);
+        assert!(e0.wall_terms.iter().filter(|w| w.touching()).count() >= 2);
+        let eps = 1e-7;
+        for i in 0..c.len() {
+            for k in 0..3 {
+                let mut cp = c.clone();
+                let mut cm = c.clone();
+                let (p, m) = match k {
+                    0 => (&mut cp.x[i], &mut cm.x[i]),
+                    1 => (&mut cp.y[i], &mut cm.y[i]),
+                    _ => (&mut cp.theta[i], &mut cm.theta[i]),
+                };
+                *p += eps;
+                *m -= eps;
+                let fd = -(eval(&cp).energy() - eval(&cm).energy()) / (2.0 * eps);
+                let f = e0.force[i][k];
+                assert!((fd - f).abs() < 1e-5 * f.abs().max(1.0), "cell {i} coord {k}: fd {fd} vs {f}");
+                let ec = eval(&cp);
+                let change = e0.energy_change_to(&ec);
+                assert!((change - (ec.energy() - e0.energy())).abs() < 1e-9 * e0.energy(), "{change}");
+            }
+        }
+        let i = 3;
+        let w = &e0.wall_terms[i];
+        assert!(w.touching() && vl.neighbours(i).iter().all(|&e| !e0.blocks[(e >> 1) as usize].touching));
+        let m = vec![[1.0, 2.0, 3.0]; c.len()];
+        let mut a = super::super::operator::BlockMatrix::default();
+        a.assemble(&vl, &e0.blocks, &e0.wall_terms, &m);
+        let want = [1.0 + w.block[0], w.block[1], w.block[2], 2.0 + w.block[3], w.block[4], 3.0 + w.block[5]];
+        for q in 0..6 {
+            assert!(
+                (f64::from(a.diag[i][q]) - want[q]).abs() <= 1e-6 * want[q].abs().max(1.0),
+                "{q}: {:?} vs {want:?}",
+                a.diag[i]
+            );
         }
     }
 
