@@ -29,6 +29,8 @@ pub mod neighbors;
 pub mod order;
 pub mod phylo;
 pub mod strain_ensemble;
+pub mod strain_h0;
+pub mod strain_labels;
 pub mod strains;
 pub mod table;
 
