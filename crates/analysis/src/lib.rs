@@ -31,6 +31,7 @@ pub mod phylo;
 pub mod strain_ensemble;
 pub mod strain_h0;
 pub mod strain_labels;
+pub mod strain_tau;
 pub mod strains;
 pub mod table;
 
