@@ -23,11 +23,15 @@ pub mod npy;
 pub mod tracking;
 
 pub mod alleles;
+pub mod clone_shape;
 pub mod interface;
 pub mod lineage;
+pub mod nearest_rod;
 pub mod neighbors;
 pub mod order;
 pub mod phylo;
+pub mod sectors;
+pub mod segregation;
 pub mod strain_ensemble;
 pub mod strain_h0;
 pub mod strain_labels;
