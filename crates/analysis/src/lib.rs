@@ -35,6 +35,7 @@ pub mod segregation;
 pub mod strain_ensemble;
 pub mod strain_h0;
 pub mod strain_labels;
+pub mod strain_space;
 pub mod strain_tau;
 pub mod strains;
 pub mod table;
