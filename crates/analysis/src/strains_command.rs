@@ -8,7 +8,13 @@
 
 use crate::analyze_error::AnalyzeError;
 use crate::input::default_out;
-use crate::run_dir::{select_frames, RunReader};
+use crate::phylo::Phylo;
+use crate::run_dir::{read_lineage_beside, select_frames, RunReader};
+use crate::snapshot::Snapshot;
+use crate::strain_space::{
+    strain_space, write_clones_csv, write_pairs_csv, write_radial_csv, write_sectors_csv, write_space_csv,
+    StrainSpaceFrame, StrainSpaceParams,
+};
 use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strains::{count_strains, fates_json, StrainSeries};
 use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
@@ -28,6 +34,8 @@ pub struct StrainsOptions {
     pub frames: String,
     /// Print the result as JSON on stdout instead of writing files.
     pub json: bool,
+    /// Also the spatial measures (one run only).
+    pub spatial: bool,
     pub quiet: bool,
 }
 
@@ -39,6 +47,13 @@ fn is_one_run(path: &Path) -> bool {
 /// The strain counts of the frames `frames` of the run at `path`; a run without a strain table
 /// is bad input, named.
 pub fn read_strains(path: &Path, frames: &str) -> Result<StrainSeries, AnalyzeError> {
+    let (names, indices, snaps) = read_strain_frames(path, frames)?;
+    count_strains(&names, &indices, &snaps)
+        .map_err(|e| AnalyzeError::Input(format!("{}: strains: {e}", path.display())))
+}
+
+/// The strain names, frame indices and frames `frames` of the run at `path`.
+fn read_strain_frames(path: &Path, frames: &str) -> Result<(Vec<String>, Vec<usize>, Vec<Snapshot>), AnalyzeError> {
     let r = RunReader::open(path)?;
     let indices = select_frames(frames, r.frame_count())?;
     let mut snaps = Vec::with_capacity(indices.len());
@@ -56,9 +71,52 @@ pub fn read_strains(path: &Path, frames: &str) -> Result<StrainSeries, AnalyzeEr
         }
         snaps.push(snap);
     }
-    let names = names.expect("select_frames gives at least one frame");
-    count_strains(&names, &indices, &snaps)
-        .map_err(|e| AnalyzeError::Input(format!("{}: strains: {e}", path.display())))
+    Ok((names.expect("select_frames gives at least one frame"), indices, snaps))
+}
+
+/// The spatial measures of the frames `frames` of the run at `path` (τ when a lineage.csv lies
+/// beside the trajectory), with the strain names.
+pub fn read_strain_space(
+    path: &Path,
+    frames: &str,
+    p: &StrainSpaceParams,
+) -> Result<(Vec<String>, Vec<StrainSpaceFrame>), AnalyzeError> {
+    let (names, indices, snaps) = read_strain_frames(path, frames)?;
+    let lin = read_lineage_beside(RunReader::open(path)?.path())?;
+    let ph = lin.as_ref().map(Phylo::new);
+    let lineage = lin.as_ref().zip(ph.as_ref());
+    let out = indices
+        .iter()
+        .zip(&snaps)
+        .map(|(&k, s)| strain_space(s, k, names.len(), lineage, p))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| AnalyzeError::Input(format!("{}: strains in space: {e}", path.display())))?;
+    Ok((names, out))
+}
+
+/// The five tables and the JSON of [`read_strain_space`]'s result, as (file name, bytes).
+fn spatial_files(
+    names: &[String],
+    frames: &[StrainSpaceFrame],
+    p: &StrainSpaceParams,
+) -> Result<(Value, Vec<(&'static str, Vec<u8>)>), AnalyzeError> {
+    type Writer = fn(&[String], &[StrainSpaceFrame], &mut dyn Write) -> std::io::Result<()>;
+    let tables: [(&'static str, Writer); 5] = [
+        ("strain_space.csv", write_space_csv),
+        ("strain_pairs.csv", write_pairs_csv),
+        ("strain_radial.csv", write_radial_csv),
+        ("strain_sectors.csv", |_, f, w| write_sectors_csv(f, w)),
+        ("strain_clones.csv", write_clones_csv),
+    ];
+    let mut files = Vec::new();
+    for (name, write) in tables {
+        let mut bytes = Vec::new();
+        write(names, frames, &mut bytes).map_err(AnalyzeError::write(name))?;
+        files.push((name, bytes));
+    }
+    let v = json!({"names": names, "params": p, "frames": frames});
+    files.push(("strain_space.json", pretty(&v)));
+    Ok((v, files))
 }
 
 /// The JSON of one run: names, fates by name (as in summary.json), per frame counts and
@@ -90,12 +148,24 @@ pub fn run_strains(o: &StrainsOptions, stdout: &mut dyn Write) -> Result<(), Ana
             return Err(AnalyzeError::Input(format!("{}: no such file or directory", p.display())));
         }
     }
-    let (value, files) = if o.inputs.len() == 1 && is_one_run(first) {
+    let one_run = o.inputs.len() == 1 && is_one_run(first);
+    if o.spatial && !one_run {
+        return Err(AnalyzeError::Input("--spatial measures one run at a time (give one run directory or .gsd)".into()));
+    }
+    let (value, files) = if one_run {
         let s = read_strains(first, &o.frames)?;
-        let v = series_json(first, &s);
+        let mut v = series_json(first, &s);
         let mut csv = Vec::new();
         s.write_csv(&mut csv).map_err(AnalyzeError::write("strains.csv"))?;
-        (v.clone(), vec![("strains.csv", csv), ("strains.json", pretty(&v))])
+        let mut files = vec![("strains.csv", csv), ("strains.json", pretty(&v))];
+        if o.spatial {
+            let p = StrainSpaceParams::default();
+            let (names, frames) = read_strain_space(first, &o.frames, &p)?;
+            let (sv, sf) = spatial_files(&names, &frames, &p)?;
+            v["spatial"] = sv;
+            files.extend(sf);
+        }
+        (v, files)
     } else {
         let runs = discover_runs(&o.inputs).map_err(|e| match e {
             DiscoverError::NotADirectory(p) => AnalyzeError::Input(format!(

@@ -142,6 +142,10 @@ pub struct StrainsArgs {
     /// Print the result as JSON on stdout instead of writing files.
     #[arg(long)]
     pub json: bool,
+    /// Also the spatial measures of one run: strain-resolved H0, τ within and across strains,
+    /// sectors versus radius, clone shapes, radial segregation (docs/ANALYSIS.md, "Strains in space").
+    #[arg(long)]
+    pub spatial: bool,
     /// No progress display on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -220,6 +224,7 @@ impl AnalyzeArgs {
                     out: s.out,
                     frames: s.frames,
                     json: s.json,
+                    spatial: s.spatial,
                     quiet: s.quiet,
                 }))
             }
@@ -295,6 +300,7 @@ mod tests {
                     out: None,
                     frames: "::2".into(),
                     json: true,
+                    spatial: false,
                     quiet: false,
                 };
                 assert_eq!(o, want);
