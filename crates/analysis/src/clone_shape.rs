@@ -71,15 +71,8 @@ pub fn clone_shape(
     let rho = (0.5 + p.closing) * snap.diameter;
     let cap = rho + 2.0 * h;
     let mine: Vec<usize> = (0..snap.rods.len()).filter(|&i| labels[i] as usize == k).collect();
-    let empty = CloneShape {
-        strain: k,
-        cells: 0,
-        area: 0.0,
-        perimeter: 0.0,
-        r_min: None,
-        r_max: None,
-        compactness: None,
-    };
+    let empty =
+        CloneShape { strain: k, cells: 0, area: 0.0, perimeter: 0.0, r_min: None, r_max: None, compactness: None };
     if mine.is_empty() {
         return Ok(empty);
     }

@@ -51,9 +51,7 @@ impl NearestRod {
         let mut count = vec![0usize; nx * ny + 1];
         let boxes: Vec<_> = bbs
             .iter()
-            .map(|&(a, b)| {
-                (span(a[0].min(b[0]), a[0].max(b[0]), x0, nx), span(a[1].min(b[1]), a[1].max(b[1]), y0, ny))
-            })
+            .map(|&(a, b)| (span(a[0].min(b[0]), a[0].max(b[0]), x0, nx), span(a[1].min(b[1]), a[1].max(b[1]), y0, ny)))
             .collect();
         for (xs, ys) in &boxes {
             for j in ys.clone() {
@@ -123,7 +121,7 @@ mod tests {
         let mut hits = 0;
         for _ in 0..5000 {
             let p = [7.0 * u() - 0.5, 5.0 * u() - 0.5];
-            let even = |r: usize| r % 2 == 0;
+            let even = |r: usize| r.is_multiple_of(2);
             let brute = (0..snap.rods.len())
                 .filter(|&r| even(r))
                 .map(|r| {

@@ -243,9 +243,6 @@ mod tests {
         let p = StrainH0Params { spacing: 0.0, ..Default::default() };
         assert!(matches!(strain_h0(&s, 2, &p), Err(StrainSpaceError::BadParams(m)) if m.contains("spacing")));
         s.rods[3].strain = None;
-        assert_eq!(
-            strain_h0(&s, 2, &StrainH0Params::default()),
-            Err(StrainSpaceError::Missing { rod: 3, time: 0.0 })
-        );
+        assert_eq!(strain_h0(&s, 2, &StrainH0Params::default()), Err(StrainSpaceError::Missing { rod: 3, time: 0.0 }));
     }
 }

@@ -82,9 +82,8 @@ pub fn strain_tau(
         .collect::<Result<Vec<usize>, _>>()?;
     let r_cut = p.r_cut(snap.diameter);
     let index = |a: usize, b: usize| a * strains - a * (a + 1) / 2 + b; // a ≤ b, row-major upper triangle
-    let mut pairs: Vec<PairTau> = (0..strains)
-        .flat_map(|a| (a..strains).map(move |b| PairTau { a, b, class: TauClass::default() }))
-        .collect();
+    let mut pairs: Vec<PairTau> =
+        (0..strains).flat_map(|a| (a..strains).map(move |b| PairTau { a, b, class: TauClass::default() })).collect();
     let (mut same, mut different, mut unrelated) = (TauClass::default(), TauClass::default(), 0u64);
     let centres: Vec<(f64, f64)> = snap.rods.iter().map(|r| (r.x, r.y)).collect();
     if centres.len() >= 2 {

@@ -11,11 +11,11 @@ use crate::input::default_out;
 use crate::phylo::Phylo;
 use crate::run_dir::{read_lineage_beside, select_frames, RunReader};
 use crate::snapshot::Snapshot;
+use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strain_space::{
     strain_space, write_clones_csv, write_pairs_csv, write_radial_csv, write_sectors_csv, write_space_csv,
     StrainSpaceFrame, StrainSpaceParams,
 };
-use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strains::{count_strains, fates_json, StrainSeries};
 use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
 use colony_format::layout::{discover_runs, DiscoverError, RunDir};
@@ -52,8 +52,14 @@ pub fn read_strains(path: &Path, frames: &str) -> Result<StrainSeries, AnalyzeEr
         .map_err(|e| AnalyzeError::Input(format!("{}: strains: {e}", path.display())))
 }
 
+/// A run's strain names, the indices of the selected frames, and those frames.
+type StrainFrames = (Vec<String>, Vec<usize>, Vec<Snapshot>);
+
+/// Files to write: name and bytes.
+type Files = Vec<(&'static str, Vec<u8>)>;
+
 /// The strain names, frame indices and frames `frames` of the run at `path`.
-fn read_strain_frames(path: &Path, frames: &str) -> Result<(Vec<String>, Vec<usize>, Vec<Snapshot>), AnalyzeError> {
+fn read_strain_frames(path: &Path, frames: &str) -> Result<StrainFrames, AnalyzeError> {
     let r = RunReader::open(path)?;
     let indices = select_frames(frames, r.frame_count())?;
     let mut snaps = Vec::with_capacity(indices.len());
@@ -99,7 +105,7 @@ fn spatial_files(
     names: &[String],
     frames: &[StrainSpaceFrame],
     p: &StrainSpaceParams,
-) -> Result<(Value, Vec<(&'static str, Vec<u8>)>), AnalyzeError> {
+) -> Result<(Value, Files), AnalyzeError> {
     type Writer = fn(&[String], &[StrainSpaceFrame], &mut dyn Write) -> std::io::Result<()>;
     let tables: [(&'static str, Writer); 5] = [
         ("strain_space.csv", write_space_csv),
@@ -150,7 +156,9 @@ pub fn run_strains(o: &StrainsOptions, stdout: &mut dyn Write) -> Result<(), Ana
     }
     let one_run = o.inputs.len() == 1 && is_one_run(first);
     if o.spatial && !one_run {
-        return Err(AnalyzeError::Input("--spatial measures one run at a time (give one run directory or .gsd)".into()));
+        return Err(AnalyzeError::Input(
+            "--spatial measures one run at a time (give one run directory or .gsd)".into(),
+        ));
     }
     let (value, files) = if one_run {
         let s = read_strains(first, &o.frames)?;
