@@ -7,6 +7,8 @@
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
 //! - `strains`, `strain_ensemble` — strain counts, fixation and extinction, across runs (issue 19).
+//! - `strain_labels`, `strain_h0`, `strain_tau`, `sectors`, `clone_shape`, `segregation`, `nearest_rod`,
+//!   `strain_space` — strains in space: H0 per strain pair, τ by strain, sectors, clone shape, radial segregation.
 //! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command`,
 //!   `strains_command` — the `colony analyze` command.
 
