@@ -39,6 +39,8 @@ fn write_tables(dir: &Path, ar: f64, seed: u64, tau: f64, h0: f64, tracks: Optio
         neighbor_rebuilds: 0,
         pair_evaluations: 0,
         error: None,
+        deaths: None,
+        outflows: None,
     };
     colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
     std::fs::write(a.join(colony_format::layout::SUMMARY), format!("{{\"tau_bar\": {tau}, \"tracks_plus\": 1.0}}\n"))

@@ -34,7 +34,7 @@ pub use checkpoint::{CheckpointEnvelope, CheckpointError};
 pub use error::FrameError;
 pub use frame::CellFrame;
 pub use layout::RunDir;
-pub use lineage::LineageRow;
+pub use lineage::{LineageRow, RemovalReason};
 pub use lock::{LockError, LockHolder, RunLock};
 pub use run_json::{RunJson, RunJsonError, RUN_JSON_FORMAT};
 pub use trajectory::TrajectoryReader;

@@ -48,6 +48,13 @@ pub struct RunJson<P = serde_json::Value> {
     pub neighbor_rebuilds: u64,
     pub pair_evaluations: u64,
     pub error: Option<String>,
+    /// Cells removed by death and by outflow so far (docs/MODEL.md, "Death", "Outflow
+    /// boundaries"); absent for a run that removes no cells (and in every file from before
+    /// removal existed), so such a run's run.json keeps its layout.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deaths: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outflows: Option<u64>,
 }
 
 impl<P> RunJson<P> {

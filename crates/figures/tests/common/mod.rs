@@ -109,6 +109,8 @@ pub fn write_run(dir: &Path, ar: f64) {
         neighbor_rebuilds: 0,
         pair_evaluations: 0,
         error: None,
+        deaths: None,
+        outflows: None,
     };
     colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
 }
