@@ -8,6 +8,7 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::CHECKPOINT;
 use colony_format::lock::RunLock;
 use colony_sim::assignment::ASSIGN_FIELDS;
+use colony_sim::outflow::OUTFLOW_FIELDS;
 use colony_sim::params::{Params, FIELDS};
 use colony_sim::run;
 use colony_sim::strain::STRAIN_FIELDS;
@@ -34,6 +35,10 @@ fn strain_help() -> String {
     }
     h.push_str("[assign_strains] (strains given to the live cells once, at N0 cells). Keys:\n");
     for (name, help) in ASSIGN_FIELDS {
+        h.push_str(&format!("  {name}: {help}\n"));
+    }
+    h.push_str("[outflow] (an open boundary, config file only: docs/MODEL.md \"Outflow boundaries\"). Keys:\n");
+    for (name, help) in OUTFLOW_FIELDS {
         h.push_str(&format!("  {name}: {help}\n"));
     }
     h
@@ -83,7 +88,7 @@ pub fn command() -> Command {
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
         // arrays, set in the config file only (and documented after the flags)
-        if ["initial_csv", "strains", "mutation", "assign_strains"].contains(&f.name) {
+        if ["initial_csv", "strains", "mutation", "assign_strains", "outflow"].contains(&f.name) {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

@@ -72,6 +72,27 @@ impl Colony {
         apply(&mut self.omega, perm);
     }
 
+    /// Keep the cells with `keep[i]` and drop the others, every array alike; the survivors
+    /// keep their memory order (a stable compaction), so nothing about them changes but their
+    /// index. Cell removal ([`crate::removal`]) uses it.
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = keep.iter();
+            v.retain(|_| *k.next().expect("one flag per cell"));
+        }
+        assert_eq!(keep.len(), self.len(), "one flag per cell");
+        apply(&mut self.x, keep);
+        apply(&mut self.y, keep);
+        apply(&mut self.theta, keep);
+        apply(&mut self.length, keep);
+        apply(&mut self.growth_rate, keep);
+        apply(&mut self.id, keep);
+        apply(&mut self.strain, keep);
+        apply(&mut self.vx, keep);
+        apply(&mut self.vy, keep);
+        apply(&mut self.omega, keep);
+    }
+
     /// Σ l_i, the quantity division conserves.
     pub fn total_length(&self) -> f64 {
         self.length.iter().sum()
@@ -92,6 +113,16 @@ pub struct LineageRecord {
     pub growth_rate: f64,
     /// strain index at birth (a cell's strain never changes during its life)
     pub strain: u32,
+    /// when and why the cell left the colony without dividing (`None`: it divided or lives)
+    pub removal: Option<Removal>,
+}
+
+/// A cell's removal from the colony ([`crate::removal`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Removal {
+    /// the time of the step at whose end it was removed
+    pub time: f64,
+    pub reason: colony_format::RemovalReason,
 }
 
 /// Every cell ever born, indexed by id (ids are 0, 1, 2, … in birth order).
@@ -118,7 +149,22 @@ impl Lineage {
     /// Write the lineage as `lineage.csv` (colony-format's layout); with `strain_column` (a run
     /// with a strain table) each row carries its strain index.
     pub fn write_csv<W: std::io::Write>(&self, w: W, strain_column: bool) -> std::io::Result<()> {
-        colony_format::lineage::write_csv(w, self.records.iter().map(|r| r.row(strain_column)))
+        self.write_csv_with_removal(w, strain_column, false)
+    }
+
+    /// [`Lineage::write_csv`], with the columns `removal_time,removal_reason` when
+    /// `removal_columns` (a run that can remove cells, [`crate::Params::removes_cells`]).
+    pub fn write_csv_with_removal<W: std::io::Write>(
+        &self,
+        w: W,
+        strain_column: bool,
+        removal_columns: bool,
+    ) -> std::io::Result<()> {
+        colony_format::lineage::write_csv_with_removal(
+            w,
+            self.records.iter().map(|r| r.row(strain_column)),
+            removal_columns,
+        )
     }
 }
 
@@ -133,6 +179,8 @@ impl LineageRecord {
             generation: Some(self.generation as u64),
             growth_rate: Some(self.growth_rate),
             strain: strain_column.then_some(self.strain as u64),
+            removal_time: self.removal.map(|r| r.time),
+            removal_reason: self.removal.map(|r| r.reason),
         }
     }
 }

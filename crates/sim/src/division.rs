@@ -58,6 +58,7 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
                 generation,
                 growth_rate: g,
                 strain,
+                removal: None,
             });
             let c = &mut state.colony;
             // each daughter keeps the velocity the parent's material had at its centre:
@@ -102,6 +103,7 @@ mod tests {
                 generation: 0,
                 growth_rate: 1.0,
                 strain: 0,
+                removal: None,
             });
             s.colony.push(i as f64 * 3.0, 0.0, 0.2 * i as f64, 0.5 + 0.2 * i as f64, 1.0, i);
         }

@@ -29,6 +29,11 @@ pub enum InitialError {
          defect_radius, or aspect_ratio where d0 is close to l0)"
     )]
     EmptyPatch { kind: &'static str, radius: f64, d0: f64 },
+    #[error(
+        "invalid value for `outflow`: initial rod {index} (0-based, in the order given; centre ({x}, {y})) lies outside the outflow box \
+         {bounds} and would be removed at the first step (expected a box holding every initial rod's centre)"
+    )]
+    OutsideOutflow { index: usize, x: f64, y: f64, bounds: String },
 }
 
 /// A rod given by an initial condition.
@@ -56,6 +61,20 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
     if rods.is_empty() {
         let kind = if p.initial == InitialKind::PlusHalfDefect { "plus-half-defect" } else { "minus-half-defect" };
         return Err(InitialError::EmptyPatch { kind, radius: p.defect_radius, d0: p.diameter() });
+    }
+    if let Some(o) = &p.outflow {
+        if let Some(index) = rods.iter().position(|r| !o.contains(r.x, r.y)) {
+            let side = |s: Option<f64>| s.map_or("·".to_string(), |v| v.to_string());
+            let bounds = format!(
+                "x ∈ [{}, {}], y ∈ [{}, {}]",
+                side(o.x_min),
+                side(o.x_max),
+                side(o.y_min),
+                side(o.y_max)
+            );
+            let r = rods[index];
+            return Err(InitialError::OutsideOutflow { index, x: r.x, y: r.y, bounds });
+        }
     }
     Ok(state_of_strains(&rods, &strains, &traits, p.seed))
 }
@@ -86,6 +105,7 @@ pub fn state_of_strains(rods: &[InitialRod], strains: &[u32], traits: &Traits, s
             generation: 0,
             growth_rate: g,
             strain,
+            removal: None,
         });
         s.colony.push_of_strain(r.x, r.y, r.theta, r.length, g, id, strain);
     }

@@ -555,6 +555,14 @@ impl NeighborStage {
             false
         }
     }
+
+    /// After cells were removed (`crate::removal`): the list's indices no longer name the
+    /// same cells, so it is marked stale and the next [`NeighborStage::update`] rebuilds it
+    /// (a removal is rare next to the steps; dropping and renumbering pairs would also have
+    /// to renumber the bins a refresh reuses).
+    pub fn removed(&mut self) {
+        self.list.invalidate();
+    }
 }
 
 #[cfg(test)]

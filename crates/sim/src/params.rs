@@ -69,6 +69,8 @@ pub struct Params {
     pub mutation: Vec<Vec<f64>>,
     /// Strain assignment at N0 (`[assign_strains]`, `crate::assignment`); `None`: none.
     pub assign_strains: Option<crate::assignment::Assignment>,
+    /// The outflow box (`[outflow]`, `crate::outflow`); `None`: no open boundary.
+    pub outflow: Option<crate::outflow::Outflow>,
 }
 
 impl Default for Params {
@@ -98,6 +100,7 @@ impl Default for Params {
             strains: Vec::new(),
             mutation: Vec::new(),
             assign_strains: None,
+            outflow: None,
         }
     }
 }
@@ -159,6 +162,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
     FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
     FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
+    FieldDoc { name: "outflow", unit: "l0", help: "config file only: a table [outflow] with x_min, x_max, y_min, y_max (each optional, at least one): a cell whose centre leaves the box is removed at the end of the step (an open boundary; lineage.csv records it). None: no open boundary" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -182,6 +186,7 @@ impl Params {
         let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
         let names: Vec<String> = strains.iter().flatten().map(|s| s.name.clone()).collect();
         let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
+        let outflow = table.remove("outflow").map(|v| crate::outflow::from_toml(&v)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -236,6 +241,7 @@ impl Params {
         p.strains = strains.unwrap_or_default();
         p.mutation = mutation.unwrap_or_default();
         p.assign_strains = assign;
+        p.outflow = outflow;
         p.validate()?;
         Ok(p)
     }
@@ -268,6 +274,12 @@ impl Params {
         } else {
             self.strains.iter().map(|s| s.name.clone()).collect()
         }
+    }
+
+    /// Whether the run can remove cells (a strain with a death rate, or an outflow box): its
+    /// lineage.csv then has the removal columns and run.json the removal counts.
+    pub fn removes_cells(&self) -> bool {
+        self.outflow.is_some() || self.strains.iter().any(|s| s.death_rate > 0.0)
     }
 
     /// Rod diameter d0 = l0 / aspect ratio.
@@ -305,6 +317,9 @@ impl Params {
         crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
         if let Some(a) = &self.assign_strains {
             crate::assignment::validate(a, self.strains.len(), self.max_cells)?;
+        }
+        if let Some(o) = &self.outflow {
+            crate::outflow::validate(o)?;
         }
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
@@ -435,9 +450,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv, contact_blend_angle and assign_strains (None) are not serialised, every
-        // other field is
-        assert_eq!(keys.len() + 3, FIELDS.len());
+        // initial_csv, contact_blend_angle, assign_strains and outflow (None) are not
+        // serialised, every other field is
+        assert_eq!(keys.len() + 4, FIELDS.len());
     }
 
     #[test]
@@ -538,10 +553,31 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("`strains[0].division_length`: 0.15") && e.contains("[0.2, 10]"), "{e}");
-        let e = Params::from_toml_str("[[strains]]\nname = \"A\"\ndeath_rate = 0.5").unwrap_err().to_string();
-        assert!(e.contains("`strains[0].death_rate`") && e.contains("not implemented"), "{e}");
+        let p = Params::from_toml_str("[[strains]]\nname = \"A\"\ndeath_rate = 0.5").unwrap();
+        assert_eq!((p.traits().death_rate, p.removes_cells()), (vec![0.5], true));
+        let e = Params::from_toml_str("[[strains]]\nname = \"A\"\ndeath_rate = -0.5").unwrap_err().to_string();
+        assert!(e.contains("`strains[0].death_rate`: -0.5") && e.contains("≥ 0"), "{e}");
+        assert!(!Params::default().removes_cells());
         let e = Params::from_toml_str("strains = []").unwrap_err().to_string();
         assert!(e.contains("`strains`"), "{e}");
+    }
+
+    /// `[outflow]` parses, validates (errors naming `outflow.key`) and survives JSON and bincode.
+    #[test]
+    fn an_outflow_box_parses_validates_and_round_trips() {
+        let p = Params::from_toml_str("[outflow]\nx_min = -3\nx_max = 3").unwrap();
+        let o = p.outflow.unwrap();
+        assert_eq!((o.x_min, o.x_max, o.y_min), (Some(-3.0), Some(3.0), None));
+        assert!(p.removes_cells());
+        let json = serde_json::to_string(&p).unwrap();
+        assert_eq!(serde_json::from_str::<Params>(&json).unwrap(), p);
+        assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+        let e = Params::from_toml_str("[outflow]\nx_min = 3\nx_max = -3").unwrap_err().to_string();
+        assert!(e.contains("`outflow.x_max`: -3"), "{e}");
+        // a run.json from before outflow existed (no key) still reads
+        let mut old: serde_json::Value = serde_json::to_value(Params::default()).unwrap();
+        old.as_object_mut().unwrap().remove("outflow");
+        assert_eq!(serde_json::from_value::<Params>(old).unwrap(), Params::default());
     }
 
     #[test]

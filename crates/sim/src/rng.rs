@@ -23,6 +23,8 @@ pub enum Purpose {
     Mutation = 4,
     /// Strain assignment at N0 (`crate::assignment`).
     Assignment = 5,
+    /// A cell's death clock, the unit exponential of `crate::removal`.
+    Death = 6,
 }
 
 #[inline]

@@ -9,7 +9,9 @@
 //! 4. growth stage [`crate::growth::grow`] (skipped when the integrator grows the cells
 //!    inside its step, with the same function), time += dt;
 //! 5. division of every cell with l ≥ l0; the neighbour stage adds the daughters' pairs or
-//!    marks the list stale ([`NeighborStage::divided`]).
+//!    marks the list stale ([`NeighborStage::divided`]);
+//! 6. removal of the cells that died or left the outflow box ([`crate::removal`]); the list
+//!    is then marked stale ([`NeighborStage::removed`]).
 
 use crate::colony::State;
 use crate::contact::ContactLaw;
@@ -37,6 +39,8 @@ pub struct Stats {
     /// list updates for a few moved or divided cells instead of a rebuild (implicit integrator)
     pub refreshes: u64,
     pub divisions: u64,
+    /// cells removed (death or outflow) in this session (the run's totals are in the lineage)
+    pub removals: u64,
     /// pair evaluations (list entries evaluated, touching or not)
     pub pair_evaluations: u64,
     pub last_dt: f64,
@@ -214,6 +218,12 @@ impl Simulation {
             }
             self.stats.divisions += mothers.len() as u64;
         }
+        let due = crate::removal::due(&self.state, &self.params);
+        if !due.is_empty() {
+            crate::removal::remove(&mut self.state, &due);
+            self.neighbors.removed();
+            self.stats.removals += due.len() as u64;
+        }
         assign_strains(&mut self.state, &self.params);
         self.stats.steps += 1;
         self.stats.last_dt = dt;
@@ -232,9 +242,10 @@ impl Simulation {
         Ok(dt)
     }
 
-    /// Step until `time == t_end` exactly (the last step is shortened) or the colony reaches `max_cells`.
+    /// Step until `time == t_end` exactly (the last step is shortened), the colony reaches
+    /// `max_cells`, or it has no cells left.
     pub fn advance_to(&mut self, t_end: f64, max_cells: usize) -> Result<(), SimError> {
-        while self.state.time < t_end && self.num_cells() < max_cells {
+        while self.state.time < t_end && self.num_cells() < max_cells && self.num_cells() > 0 {
             self.step_toward(t_end)?;
         }
         Ok(())

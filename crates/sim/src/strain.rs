@@ -29,8 +29,8 @@ pub struct Strain {
     /// The length at which the strain's cells divide (l0); its newborns are half as long.
     #[serde(default = "one")]
     pub division_length: f64,
-    /// Death hazard per unit time (g/l0). Parsed and validated; death is not implemented
-    /// yet, so only 0 is accepted.
+    /// Death hazard δ per unit time (g/l0): each cell dies at an exponentially distributed age
+    /// of mean 1/δ and is removed (`crate::removal`). 0: never.
     #[serde(default)]
     pub death_rate: f64,
 }
@@ -73,7 +73,7 @@ pub const STRAIN_FIELDS: &[StrainFieldDoc] = &[
     StrainFieldDoc {
         name: "death_rate",
         unit: "g/l0",
-        help: "death hazard per unit time. Range ≥ 0; death is not implemented yet, so only 0 is accepted. Default 0",
+        help: "δ: death hazard per unit time; a cell dies at an exponential age of mean 1/δ and is removed (lineage.csv records it). Range ≥ 0 (finite). Default 0",
     },
 ];
 
@@ -187,14 +187,6 @@ pub fn validate(strains: &[Strain], d0: f64) -> Result<(), StrainError> {
         if !(s.death_rate.is_finite() && s.death_rate >= 0.0) {
             return Err(invalid(field("death_rate"), s.death_rate, "a finite number ≥ 0"));
         }
-        if s.death_rate != 0.0 {
-            return Err(invalid(
-                field("death_rate"),
-                s.death_rate,
-                "0: death and removal of cells are not implemented yet (issue 19), and a nonzero rate is never \
-                 ignored",
-            ));
-        }
     }
     Ok(())
 }
@@ -204,6 +196,7 @@ pub fn validate(strains: &[Strain], d0: f64) -> Result<(), StrainError> {
 pub struct Traits {
     pub growth_factor: Vec<f64>,
     pub division_length: Vec<f64>,
+    pub death_rate: Vec<f64>,
 }
 
 impl Traits {
@@ -214,6 +207,7 @@ impl Traits {
         Traits {
             growth_factor: table.iter().map(|s| s.growth_factor).collect(),
             division_length: table.iter().map(|s| s.division_length).collect(),
+            death_rate: table.iter().map(|s| s.death_rate).collect(),
         }
     }
 
@@ -246,7 +240,10 @@ mod tests {
         assert_eq!((s[1].growth_factor, s[1].division_length, s[1].death_rate), (1.5, 2.0, 0.0));
         let t = Traits::of(&s);
         assert_eq!((t.growth_factor, t.division_length), (vec![1.0, 1.5], vec![1.0, 2.0]));
-        assert_eq!(Traits::of(&[]), Traits { growth_factor: vec![1.0], division_length: vec![1.0] });
+        assert_eq!(
+            Traits::of(&[]),
+            Traits { growth_factor: vec![1.0], division_length: vec![1.0], death_rate: vec![0.0] }
+        );
     }
 
     /// Every bad table is an error naming the entry and the key.
@@ -272,7 +269,7 @@ mod tests {
             ("[[strains]]\nname = \"A\"\ndivision_length = 11", "`strains[0].division_length`", "[d0, 10]"),
             ("[[strains]]\nname = \"A\"\ndivision_length = nan", "`strains[0].division_length`", "[d0, 10]"),
             ("[[strains]]\nname = \"A\"\ndeath_rate = -0.1", "`strains[0].death_rate`", "≥ 0"),
-            ("[[strains]]\nname = \"A\"\ndeath_rate = 0.1", "`strains[0].death_rate`", "not implemented"),
+            ("[[strains]]\nname = \"A\"\ndeath_rate = inf", "`strains[0].death_rate`", "finite"),
         ] {
             let e = parse(text).unwrap_err().to_string();
             assert!(e.contains(field) && e.contains(needle), "{text}: {e}");

@@ -53,6 +53,8 @@ pub fn lineage(lin: &colony_sim::Lineage) -> Result<Lineage> {
             generation: Some(r.generation as u64),
             growth_rate: Some(r.growth_rate),
             strain: None,
+            removal_time: r.removal.map(|x| x.time),
+            removal_reason: r.removal.map(|x| x.reason),
         })
         .collect();
     Ok(Lineage::from_records(records, MissingParents::Error, "simulation lineage", None)?)

@@ -41,6 +41,7 @@ impl Checkpoint {
             rebuilds: self.rebuilds,
             refreshes: 0,
             divisions: self.divisions,
+            removals: 0,
             pair_evaluations: self.pair_evaluations,
             last_dt: 0.0,
         }

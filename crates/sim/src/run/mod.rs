@@ -229,7 +229,10 @@ fn inspect(out: &Path) -> Result<(Checkpoint, Option<RunSummary>), RunError> {
 impl Driver<'_> {
     fn done(&self) -> Option<String> {
         let p = &self.sim.params;
-        if self.sim.num_cells() as u64 >= p.max_cells {
+        if self.sim.num_cells() == 0 {
+            // every cell died or flowed out (only a run that removes cells gets here)
+            Some("no live cells left".into())
+        } else if self.sim.num_cells() as u64 >= p.max_cells {
             Some(format!("reached max_cells = {}", p.max_cells))
         } else if self.sim.state.time >= p.max_time {
             Some(format!("reached max_time = {}", p.max_time))
@@ -291,7 +294,7 @@ impl Driver<'_> {
             let t_frame = (self.frame_index + 1) as f64 * p.frame_interval;
             let t_next = t_frame.min(p.max_time);
             let max_cells = p.max_cells as usize;
-            while self.sim.state.time < t_next && self.sim.num_cells() < max_cells {
+            while self.sim.state.time < t_next && self.sim.num_cells() < max_cells && self.sim.num_cells() > 0 {
                 if let Err(e) = self.sim.step_toward(t_next) {
                     return Err(self.fail(e));
                 }
@@ -329,7 +332,9 @@ impl Driver<'_> {
     fn checkpoint(&mut self, complete: bool) -> Result<(), RunError> {
         let lin = self.out.join(LINEAGE);
         let strain_column = output::has_strain_table(&self.sim.params);
-        write_atomic(&lin, |w| self.sim.state.lineage.write_csv(w, strain_column)).map_err(io_err(&lin))?;
+        let removal_columns = self.sim.params.removes_cells();
+        write_atomic(&lin, |w| self.sim.state.lineage.write_csv_with_removal(w, strain_column, removal_columns))
+            .map_err(io_err(&lin))?;
         let st = &self.sim.stats;
         let ck = Checkpoint {
             params: self.sim.params.clone(),
@@ -372,6 +377,8 @@ impl Driver<'_> {
 
     fn summary(&self, status: RunStatus, stop_reason: String, error: Option<String>) -> RunSummary {
         let st = &self.sim.stats;
+        let (deaths, outflows) = crate::removal::counts(&self.sim.state);
+        let removes = self.sim.params.removes_cells();
         RunSummary {
             format_version: RUN_JSON_FORMAT,
             colony_version: env!("CARGO_PKG_VERSION").into(),
@@ -398,6 +405,8 @@ impl Driver<'_> {
             neighbor_rebuilds: st.rebuilds,
             pair_evaluations: st.pair_evaluations,
             error,
+            deaths: removes.then_some(deaths),
+            outflows: removes.then_some(outflows),
         }
     }
 }
