@@ -4,7 +4,8 @@
 //! - the simulation's lineage CSV, header
 //!   `cell_id,parent_id,birth_time,division_time,generation,growth_rate`
 //!   (`parent_id` empty for a founder, `division_time` empty for a cell still
-//!   alive; columns in any order, extra columns ignored);
+//!   alive or removed — death or outflow, in the optional `removal_time`,
+//!   `removal_reason` columns; columns in any order, extra columns ignored);
 //! - the `id`/`parent` columns of rod tables ([`Lineage::from_snapshots`]).
 //!
 //! Validation: ids unique, every parent present (or, for rod tables, optionally
