@@ -212,8 +212,9 @@ fn removal_is_a_stable_compaction_that_leaves_the_survivors_untouched() {
 }
 
 /// With mechanics: a colony with deaths keeps growing under either integrator; the implicit
-/// solve converges at every step; the steps that remove cells move the survivors no more than
-/// the steps that do not (no jumps); and every death is on time.
+/// solve converges at every step; a step that removes cells moves the survivors no faster than
+/// the step before it did (no jumps: the fastest survivor's speed, step over step); and every
+/// death is on time.
 #[test]
 fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
     for integrator in [IntegratorKind::Implicit, IntegratorKind::Explicit] {
@@ -227,7 +228,8 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
             ..Params::default()
         };
         let mut sim = Simulation::new(p.clone(), colony_sim::initial::initial_state(&p).unwrap());
-        let (mut max_step, mut jump_with, mut jump_without) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut max_step, mut worst, mut prev) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut removal_steps, mut removed_last) = (0, false);
         while sim.num_cells() < cells as usize && sim.num_cells() > 0 && sim.state.time < 30.0 {
             let pos: std::collections::HashMap<u64, (f64, f64)> = (0..sim.num_cells())
                 .map(|i| (sim.state.colony.id[i], (sim.state.colony.x[i], sim.state.colony.y[i])))
@@ -235,28 +237,31 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
             let removed = sim.stats.removals;
             let dt = sim.step(1e9).unwrap();
             max_step = max_step.max(dt);
-            // the largest displacement of a cell present before and after the step, per unit time
+            // the fastest cell present before and after the step (a survivor, not a newborn)
             let c = &sim.state.colony;
-            let moved = (0..c.len())
+            let speed = (0..c.len())
                 .filter_map(|i| pos.get(&c.id[i]).map(|&(x, y)| ((c.x[i] - x).hypot(c.y[i] - y)) / dt))
                 .fold(0.0f64, f64::max);
-            if sim.stats.removals > removed {
-                jump_with = jump_with.max(moved);
-            } else {
-                jump_without = jump_without.max(moved);
+            // a removal ends a step: the next step is the first to move the survivors without the
+            // removed cell; compare it with the step that removed it
+            if removed_last && prev > 0.0 && sim.num_cells() >= 20 {
+                removal_steps += 1;
+                worst = worst.max(speed / prev);
             }
+            removed_last = sim.stats.removals > removed;
+            prev = speed;
         }
         let deaths = check_removals_against_death_times(&sim.state, &p, max_step);
         assert_eq!(removal::counts(&sim.state).0 as usize, deaths);
         assert!(deaths >= 10, "{integrator:?}: only {deaths} deaths");
         assert!(sim.num_cells() >= cells as usize, "{integrator:?}: the colony did not grow ({})", sim.num_cells());
-        assert!(jump_with <= 2.0 * jump_without, "{integrator:?}: {jump_with} with removals, {jump_without} without");
         if integrator == IntegratorKind::Implicit {
             let diag = sim.integrator().diagnostics();
             let unconverged = diag.iter().find(|d| d.0 == "unconverged").unwrap().1;
             assert_eq!(unconverged, 0, "the implicit solve failed to converge");
         }
-        eprintln!("{integrator:?}: {deaths} deaths, speed {jump_with:.3} with removals, {jump_without:.3} without");
+        eprintln!("{integrator:?}: {deaths} deaths, {removal_steps} removal steps, worst speed ratio {worst:.3}");
+        assert!(worst <= 2.0, "{integrator:?}: a removal step moved the survivors {worst}× faster than the step before");
     }
 }
 
