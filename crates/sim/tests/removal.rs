@@ -229,7 +229,7 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
         };
         let mut sim = Simulation::new(p.clone(), colony_sim::initial::initial_state(&p).unwrap());
         let (mut max_step, mut worst, mut prev) = (0.0f64, 0.0f64, 0.0f64);
-        let (mut removal_steps, mut removed_last) = (0, false);
+        let (mut removal_steps, mut removed_last, mut baseline) = (0, false, 0.0f64);
         while sim.num_cells() < cells as usize && sim.num_cells() > 0 && sim.state.time < 30.0 {
             let pos: std::collections::HashMap<u64, (f64, f64)> = (0..sim.num_cells())
                 .map(|i| (sim.state.colony.id[i], (sim.state.colony.x[i], sim.state.colony.y[i])))
@@ -247,6 +247,8 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
             if removed_last && prev > 0.0 && sim.num_cells() >= 20 {
                 removal_steps += 1;
                 worst = worst.max(speed / prev);
+            } else if prev > 0.0 && sim.num_cells() >= 20 {
+                baseline = baseline.max(speed / prev);
             }
             removed_last = sim.stats.removals > removed;
             prev = speed;
@@ -260,7 +262,10 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
             let unconverged = diag.iter().find(|d| d.0 == "unconverged").unwrap().1;
             assert_eq!(unconverged, 0, "the implicit solve failed to converge");
         }
-        eprintln!("{integrator:?}: {deaths} deaths, {removal_steps} removal steps, worst speed ratio {worst:.3}");
+        eprintln!(
+            "{integrator:?}: {deaths} deaths, {removal_steps} removal steps, worst speed ratio {worst:.3} \
+             (after a step without removal: {baseline:.3})"
+        );
         assert!(worst <= 2.0, "{integrator:?}: a removal step moved the survivors {worst}× faster than the step before");
     }
 }
