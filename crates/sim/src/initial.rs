@@ -65,13 +65,8 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
     if let Some(o) = &p.outflow {
         if let Some(index) = rods.iter().position(|r| !o.contains(r.x, r.y)) {
             let side = |s: Option<f64>| s.map_or("·".to_string(), |v| v.to_string());
-            let bounds = format!(
-                "x ∈ [{}, {}], y ∈ [{}, {}]",
-                side(o.x_min),
-                side(o.x_max),
-                side(o.y_min),
-                side(o.y_max)
-            );
+            let bounds =
+                format!("x ∈ [{}, {}], y ∈ [{}, {}]", side(o.x_min), side(o.x_max), side(o.y_min), side(o.y_max));
             let r = rods[index];
             return Err(InitialError::OutsideOutflow { index, x: r.x, y: r.y, bounds });
         }

@@ -28,7 +28,15 @@ fn euler_lotka_rate() -> f64 {
         let n = 2000;
         let h = 1.0 / n as f64;
         let term = |k: usize| (-lam / (2.0 * (0.5 + k as f64 * h))).exp();
-        let weight = |k: usize| if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        let weight = |k: usize| {
+            if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            }
+        };
         (0..=n).map(|k| term(k) * weight(k)).sum::<f64>() * h / 3.0 - 0.5
     };
     let (mut a, mut b) = (1e-3, 100.0);
@@ -197,7 +205,18 @@ fn removal_is_a_stable_compaction_that_leaves_the_survivors_untouched() {
     assert_eq!(a.len(), keep.len());
     for (k, &i) in keep.iter().enumerate() {
         let row = |c: &colony_sim::Colony, i: usize| {
-            (c.x[i], c.y[i], c.theta[i], c.length[i], c.growth_rate[i], c.id[i], c.strain[i], c.vx[i], c.vy[i], c.omega[i])
+            (
+                c.x[i],
+                c.y[i],
+                c.theta[i],
+                c.length[i],
+                c.growth_rate[i],
+                c.id[i],
+                c.strain[i],
+                c.vx[i],
+                c.vy[i],
+                c.omega[i],
+            )
         };
         assert!(row(a, k) == row(b, i), "survivor {i} changed");
     }
@@ -266,7 +285,10 @@ fn deaths_in_a_packed_colony_leave_a_state_the_integrators_continue_from() {
             "{integrator:?}: {deaths} deaths, {removal_steps} removal steps, worst speed ratio {worst:.3} \
              (after a step without removal: {baseline:.3})"
         );
-        assert!(worst <= 2.0, "{integrator:?}: a removal step moved the survivors {worst}× faster than the step before");
+        assert!(
+            worst <= 2.0,
+            "{integrator:?}: a removal step moved the survivors {worst}× faster than the step before"
+        );
     }
 }
 
