@@ -48,12 +48,11 @@ pub fn death_time(seed: u64, id: u64, birth: f64, assigned_at: Option<f64>, delt
 /// The cells due for removal at the state's time: indices in memory order, each with its
 /// reason. Empty, and nothing drawn, for a run without death rates or outflow box.
 pub fn due(state: &State, params: &Params) -> Vec<(usize, RemovalReason)> {
-    let delta: Vec<f64> = params.traits().death_rate;
-    let dies = delta.iter().any(|&d| d > 0.0);
-    let outflow = params.outflow.as_ref();
-    if !dies && outflow.is_none() {
+    if !params.removes_cells() {
         return Vec::new();
     }
+    let delta: Vec<f64> = params.traits().death_rate;
+    let outflow = params.outflow.as_ref();
     let (c, t) = (&state.colony, state.time);
     (0..c.len())
         .filter_map(|i| {
