@@ -141,6 +141,11 @@ mod tests {
         old[8..12].copy_from_slice(&3u32.to_le_bytes());
         std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
-        assert!(e.contains("format 3 (this colony reads format 4)") && e.contains("before strains"), "{e}");
+        assert!(e.contains("format 3 (this colony reads format 5)") && e.contains("before strains"), "{e}");
+        // format 4: lineage records without removal
+        old[8..12].copy_from_slice(&4u32.to_le_bytes());
+        std::fs::write(&p, &old).unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("format 4 (this colony reads format 5)") && e.contains("before cell removal"), "{e}");
     }
 }
