@@ -34,7 +34,7 @@ fn a_bad_strain_table_is_exit_code_2_naming_the_field_and_writes_nothing() {
             "[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"\ndivision_length = 0.01",
             "`strains[1].division_length`",
         ),
-        ("[[strains]]\nname = \"A\"\ndeath_rate = 0.2", "`strains[0].death_rate`"),
+        ("[[strains]]\nname = \"A\"\ndeath_rate = -0.2", "`strains[0].death_rate`"),
         ("[[strains]]\nname = \"A\"\nspeed = 2", "`strains[0].speed`"),
         ("[[strains]]\ngrowth_factor = 2", "`strains[0].name`"),
         ("[[strains]]\nname = \"A\"\n[[strains]]\nname = \"A\"", "`strains[1].name`"),
