@@ -34,6 +34,11 @@ pub enum InitialError {
          (expected walls clear of every initial rod: d0/2 from its backbone)"
     )]
     Wall { wall: u32, rod: usize, x: f64, y: f64, overlap: f64 },
+    #[error(
+        "invalid value for `outflow`: initial rod {index} (0-based, in the order given; centre ({x}, {y})) lies outside the outflow box \
+         {bounds} and would be removed at the first step (expected a box holding every initial rod's centre)"
+    )]
+    OutsideOutflow { index: usize, x: f64, y: f64, bounds: String },
 }
 
 /// A rod given by an initial condition.
@@ -63,6 +68,15 @@ pub fn initial_state(p: &Params) -> Result<State, InitialError> {
         return Err(InitialError::EmptyPatch { kind, radius: p.defect_radius, d0: p.diameter() });
     }
     clear_of_walls(&rods, p)?;
+    if let Some(o) = &p.outflow {
+        if let Some(index) = rods.iter().position(|r| !o.contains(r.x, r.y)) {
+            let side = |s: Option<f64>| s.map_or("·".to_string(), |v| v.to_string());
+            let bounds =
+                format!("x ∈ [{}, {}], y ∈ [{}, {}]", side(o.x_min), side(o.x_max), side(o.y_min), side(o.y_max));
+            let r = rods[index];
+            return Err(InitialError::OutsideOutflow { index, x: r.x, y: r.y, bounds });
+        }
+    }
     Ok(state_of_strains(&rods, &strains, &traits, p.seed))
 }
 
@@ -118,6 +132,7 @@ pub fn state_of_strains(rods: &[InitialRod], strains: &[u32], traits: &Traits, s
             generation: 0,
             growth_rate: g,
             strain,
+            removal: None,
         });
         s.colony.push_of_strain(r.x, r.y, r.theta, r.length, g, id, strain);
     }

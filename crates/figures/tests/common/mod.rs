@@ -110,6 +110,8 @@ pub fn write_run(dir: &Path, ar: f64) {
         pair_evaluations: 0,
         error: None,
         geometry: None,
+        deaths: None,
+        outflows: None,
     };
     colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
 }
