@@ -8,6 +8,7 @@ use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::CHECKPOINT;
 use colony_format::lock::RunLock;
 use colony_sim::assignment::ASSIGN_FIELDS;
+use colony_sim::nutrient::config::NUTRIENT_FIELDS;
 use colony_sim::params::{Params, FIELDS};
 use colony_sim::run;
 use colony_sim::strain::STRAIN_FIELDS;
@@ -35,6 +36,11 @@ fn strain_help() -> String {
     h.push_str("[assign_strains] (strains given to the live cells once, at N0 cells). Keys:\n");
     for (name, help) in ASSIGN_FIELDS {
         h.push_str(&format!("  {name}: {help}\n"));
+    }
+    h.push_str("[nutrient] (nutrient-limited growth; docs/MODEL.md \"Nutrient-limited growth\"). Keys:\n");
+    for (name, unit, help) in NUTRIENT_FIELDS {
+        let unit = if unit.is_empty() { String::new() } else { format!(" [{unit}]") };
+        h.push_str(&format!("  {name}{unit}: {help}\n"));
     }
     h
 }
@@ -83,7 +89,7 @@ pub fn command() -> Command {
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
         // arrays, set in the config file only (and documented after the flags)
-        if ["initial_csv", "strains", "mutation", "assign_strains"].contains(&f.name) {
+        if ["initial_csv", "strains", "mutation", "assign_strains", "nutrient"].contains(&f.name) {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! "COLONYCK"        8 bytes, magic
-//! version           u32 LE  (4; 3 held a body without strains, 2 and earlier had no parameter
+//! version           u32 LE  (5; 4 held a body without the nutrient field and the cells' growth
+//!                           factors, 3 one without strains, 2 and earlier had no parameter
 //!                           hash and no checksum)
 //! params_hash       u64 LE  FNV-1a of the parameters' JSON (run_json::params_hash)
 //! body length       u64 LE
@@ -19,9 +20,9 @@ use std::path::{Path, PathBuf};
 const MAGIC: &[u8; 8] = b"COLONYCK";
 /// The envelope version this build writes and reads. The body is the engine's bincode, which is
 /// not self-describing, so a change of the engine's state (4: every cell's strain and the strain
-/// table, 2026-12-23) bumps it: an older checkpoint is then refused with its version named
-/// rather than misread.
-pub const CHECKPOINT_FORMAT: u32 = 4;
+/// table, 2026-12-23; 5: the nutrient field and every cell's growth factor, 2026-12-23) bumps it:
+/// an older checkpoint is then refused with its version named rather than misread.
+pub const CHECKPOINT_FORMAT: u32 = 5;
 const HEAD: usize = 8 + 4 + 8 + 8;
 
 /// A checkpoint's verified contents.
@@ -52,6 +53,7 @@ fn written_by(found: u32) -> &'static str {
     match found {
         0..=2 => "an older colony (before the run-format crate, 2026-12-20)",
         3 => "an older colony (before strains, 2026-12-23)",
+        4 => "an older colony (before the nutrient field, 2026-12-23)",
         f if f < CHECKPOINT_FORMAT => "an older colony",
         _ => "a newer colony",
     }
@@ -140,6 +142,11 @@ mod tests {
         old[8..12].copy_from_slice(&3u32.to_le_bytes());
         std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
-        assert!(e.contains("format 3 (this colony reads format 4)") && e.contains("before strains"), "{e}");
+        assert!(e.contains("format 3 (this colony reads format 5)") && e.contains("before strains"), "{e}");
+        // format 4: the body before the nutrient field
+        old[8..12].copy_from_slice(&4u32.to_le_bytes());
+        std::fs::write(&p, &old).unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("format 4 (this colony reads format 5)") && e.contains("before the nutrient field"), "{e}");
     }
 }

@@ -13,8 +13,11 @@ pub struct Colony {
     pub theta: Vec<f64>,
     /// total tip-to-tip length (caps included)
     pub length: Vec<f64>,
-    /// growth rate dl/dt of this cell
+    /// growth rate dl/dt of this cell at full nutrient
     pub growth_rate: Vec<f64>,
+    /// the factor on `growth_rate` in effect this step: the nutrient's Monod factor (set by the
+    /// nutrient stage before each step); 1 without a nutrient field, so g·1 = g bit for bit
+    pub growth_factor: Vec<f64>,
     /// cell id (index into the lineage)
     pub id: Vec<u64>,
     /// strain: index into the run's strain table (`Params::strains`), inherited at division
@@ -48,6 +51,7 @@ impl Colony {
         self.theta.push(theta);
         self.length.push(length);
         self.growth_rate.push(growth_rate);
+        self.growth_factor.push(1.0);
         self.id.push(id);
         self.vx.push(0.0);
         self.vy.push(0.0);
@@ -65,6 +69,7 @@ impl Colony {
         apply(&mut self.theta, perm);
         apply(&mut self.length, perm);
         apply(&mut self.growth_rate, perm);
+        apply(&mut self.growth_factor, perm);
         apply(&mut self.id, perm);
         apply(&mut self.strain, perm);
         apply(&mut self.vx, perm);
@@ -151,6 +156,8 @@ pub struct State {
     /// when the strains were assigned at N0 (`crate::assignment`); `None` before, or without
     /// an assignment
     pub strains_assigned_at: Option<f64>,
+    /// the nutrient field (`crate::nutrient`); `None` without one
+    pub nutrient: Option<crate::nutrient::field::FieldState>,
 }
 
 impl Default for State {
@@ -162,6 +169,7 @@ impl Default for State {
             step: 0,
             step_scale: 1.0,
             strains_assigned_at: None,
+            nutrient: None,
         }
     }
 }

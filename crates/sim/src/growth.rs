@@ -19,10 +19,11 @@ pub fn strain_growth_rate(seed: u64, id: u64, growth_factor: f64) -> f64 {
     growth_factor * newborn_growth_rate(seed, id)
 }
 
-/// Advance every length by g_i·dt.
+/// Advance every length by g_i·f_i·dt, f_i the growth factor in effect (1 without a nutrient
+/// field: g·1 = g exactly, so the lengths are those of l += g·dt bit for bit).
 pub fn grow(c: &mut Colony, dt: f64) {
-    for (l, g) in c.length.iter_mut().zip(&c.growth_rate) {
-        *l += g * dt;
+    for ((l, g), f) in c.length.iter_mut().zip(&c.growth_rate).zip(&c.growth_factor) {
+        *l += g * f * dt;
     }
 }
 

@@ -19,6 +19,7 @@ pub mod initial;
 pub mod integrator;
 pub mod mutation;
 pub mod neighbor;
+pub mod nutrient;
 pub mod parallel;
 pub mod params;
 pub mod rng;

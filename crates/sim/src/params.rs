@@ -69,6 +69,9 @@ pub struct Params {
     pub mutation: Vec<Vec<f64>>,
     /// Strain assignment at N0 (`[assign_strains]`, `crate::assignment`); `None`: none.
     pub assign_strains: Option<crate::assignment::Assignment>,
+    /// The nutrient field (`[nutrient]`, `crate::nutrient`, docs/MODEL.md "Nutrient-limited
+    /// growth"); `None`: none, every cell grows at its full rate (today's model, bit for bit).
+    pub nutrient: Option<crate::nutrient::config::Nutrient>,
 }
 
 impl Default for Params {
@@ -98,6 +101,7 @@ impl Default for Params {
             strains: Vec::new(),
             mutation: Vec::new(),
             assign_strains: None,
+            nutrient: None,
         }
     }
 }
@@ -159,6 +163,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "strains", unit: "", help: "the strain table, config file only: [[strains]] entries with the keys listed below (--help); daughters inherit their parent's strain. None: one strain, wild-type (today's model, bit for bit)" },
     FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
     FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
+    FieldDoc { name: "nutrient", unit: "", help: "config file only: a table [nutrient] that turns on the nutrient field and nutrient-limited growth (keys listed below, --help; docs/MODEL.md \"Nutrient-limited growth\"). None: every cell grows at its full rate" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -182,6 +187,7 @@ impl Params {
         let mutation = table.remove("mutation").map(|v| crate::mutation::from_toml(&v)).transpose()?;
         let names: Vec<String> = strains.iter().flatten().map(|s| s.name.clone()).collect();
         let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
+        let nutrient = table.remove("nutrient").map(|v| crate::nutrient::config::from_toml(&v)).transpose()?.flatten();
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -236,6 +242,7 @@ impl Params {
         p.strains = strains.unwrap_or_default();
         p.mutation = mutation.unwrap_or_default();
         p.assign_strains = assign;
+        p.nutrient = nutrient;
         p.validate()?;
         Ok(p)
     }
@@ -305,6 +312,9 @@ impl Params {
         crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
         if let Some(a) = &self.assign_strains {
             crate::assignment::validate(a, self.strains.len(), self.max_cells)?;
+        }
+        if let Some(n) = &self.nutrient {
+            crate::nutrient::config::validate(n, self.diameter())?;
         }
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
@@ -435,9 +445,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv, contact_blend_angle and assign_strains (None) are not serialised, every
-        // other field is
-        assert_eq!(keys.len() + 3, FIELDS.len());
+        // initial_csv, contact_blend_angle, assign_strains and nutrient (None) are not
+        // serialised, every other field is
+        assert_eq!(keys.len() + 4, FIELDS.len());
     }
 
     #[test]

@@ -5,6 +5,8 @@
 //!    cell moved > skin/2 (refreshed for a few cells where the integrator allows it, else
 //!    rebuilt with the spatial sort);
 //! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
+//!    with a nutrient field, the nutrient stage ([`crate::nutrient::stage::solve_field`]): the
+//!    field solved for the cells where they are, each cell's growth factor set;
 //! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
 //! 4. growth stage [`crate::growth::grow`] (skipped when the integrator grows the cells
 //!    inside its step, with the same function), time += dt;
@@ -18,6 +20,7 @@ use crate::forces::Forces;
 use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
+use crate::nutrient::stage::{account, solve_field, FieldFailure};
 use crate::params::Params;
 
 /// A numerical failure, with where and when it happened.
@@ -27,6 +30,8 @@ pub enum SimError {
     Overlap { time: f64, step: u64, a: u64, b: u64, overlap: f64, limit: f64 },
     #[error("non-finite force or position on cell {id} at time {time} (step {step})")]
     NonFinite { time: f64, step: u64, id: u64 },
+    #[error("{failure} at time {time} (step {step})")]
+    Nutrient { time: f64, step: u64, failure: FieldFailure },
 }
 
 /// Counters for diagnostics and benchmarks.
@@ -67,6 +72,11 @@ impl Simulation {
         // resumed state that has them keeps them)
         assign_strains(&mut state, &params);
         let law = ContactLaw::of(&params);
+        // a fresh run's field exists from its first frame on (a resumed state carries its own)
+        if let (Some(n), None) = (&params.nutrient, &state.nutrient) {
+            // the first solve starts from c∞ everywhere; a failure there shows again at the first step
+            let _ = solve_field(&mut state, n, law.d0, None);
+        }
         let integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
         Simulation {
@@ -175,6 +185,17 @@ impl Simulation {
         }
     }
 
+    /// The nutrient stage (`crate::nutrient::stage`): with a field, solve it for the cells as they
+    /// are now (in the memory order the integrator will see) and set their growth factors.
+    fn nutrient_stage(&mut self) -> Result<(), SimError> {
+        let Some(n) = &self.params.nutrient else { return Ok(()) };
+        solve_field(&mut self.state, n, self.law.d0, None).map_err(|failure| SimError::Nutrient {
+            time: self.state.time,
+            step: self.state.step,
+            failure,
+        })
+    }
+
     /// One step of at most `dt_limit`; returns the step taken.
     ///
     /// The failure check runs on the state before the step, with the forces evaluated
@@ -188,6 +209,7 @@ impl Simulation {
             // the list as `refresh` leaves it, so the trajectory is the same either way
             self.update_list();
         }
+        self.nutrient_stage()?;
         let ctx = StepContext {
             colony: &mut self.state.colony,
             neighbors: &mut self.neighbors,
@@ -201,6 +223,7 @@ impl Simulation {
         if !self.integrator.applies_growth() {
             grow(&mut self.state.colony, dt);
         }
+        account(&mut self.state, dt);
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;
         if let Some(check) = self.integrator.final_contacts() {
