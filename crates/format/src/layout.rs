@@ -6,6 +6,8 @@
 //! RUN/run.json                parameters, status, counters
 //! RUN/checkpoint.bin          the state to resume from
 //! RUN/failure.gsd             the failing state, after a numerical failure
+//! RUN/nutrient/000040.npy     the nutrient field at frame 40 (runs with [nutrient]; see `nutrient`)
+//! RUN/nutrient/000040.json    its grid
 //! RUN/.colony.lock            the writer's lock (held while a `colony run` writes; see `lock`)
 //! RUN/analysis/summary.json   `colony analyze` (default --out)
 //! RUN/figures/                `colony figures` (default --out)
@@ -26,6 +28,9 @@ pub const FAILURE_GSD: &str = "failure.gsd";
 pub const RUN_LOCK: &str = ".colony.lock";
 /// Every file `colony run` writes; `--force` removes these and nothing else.
 pub const RUN_FILES: [&str; 5] = [TRAJECTORY, LINEAGE, RUN_JSON, CHECKPOINT, FAILURE_GSD];
+/// The nutrient field's frames inside a run (a run with `[nutrient]`); `--force` removes it.
+pub const NUTRIENT_DIR: &str = "nutrient";
+
 /// Files a finished run must hold.
 pub const RUN_OUTPUTS: [&str; 3] = [RUN_JSON, TRAJECTORY, LINEAGE];
 
@@ -81,6 +86,16 @@ impl RunDir {
     }
     pub fn figures(&self) -> PathBuf {
         self.0.join(FIGURES_DIR)
+    }
+    pub fn nutrient_dir(&self) -> PathBuf {
+        self.0.join(NUTRIENT_DIR)
+    }
+    /// The nutrient field of trajectory frame `frame` (`.npy`) and its grid (`.json`).
+    pub fn nutrient_npy(&self, frame: u64) -> PathBuf {
+        self.nutrient_dir().join(format!("{frame:06}.npy"))
+    }
+    pub fn nutrient_json(&self, frame: u64) -> PathBuf {
+        self.nutrient_dir().join(format!("{frame:06}.json"))
     }
     /// Whether the directory holds a trajectory (the mark of a run directory).
     pub fn is_run(&self) -> bool {

@@ -14,6 +14,7 @@
 //! | `checkpoint.bin` envelope (version, parameter hash, checksum) | [`checkpoint`] |
 //! | atomic file replacement; removing what a failed command wrote (`NewOutputs`) | [`fsutil`] |
 //! | one writer per run directory (`.colony.lock`) | [`lock`] |
+//! | the nutrient field per frame (`nutrient/NNNNNN.npy` + grid JSON) | [`nutrient`] |
 //!
 //! Adding a per-cell quantity means one field in [`frame::CellFrame`] with its line in
 //! [`codec::encode`] and [`codec::decode`] (ARCHITECTURE.md, "How to add a per-cell quantity").
@@ -27,6 +28,7 @@ pub mod fsutil;
 pub mod layout;
 pub mod lineage;
 pub mod lock;
+pub mod nutrient;
 pub mod run_json;
 pub mod trajectory;
 

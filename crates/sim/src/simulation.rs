@@ -45,6 +45,8 @@ pub struct Stats {
     /// pair evaluations (list entries evaluated, touching or not)
     pub pair_evaluations: u64,
     pub last_dt: f64,
+    /// wall seconds in the nutrient stage in this session (benchmarks)
+    pub nutrient_seconds: f64,
 }
 
 /// A colony and everything needed to advance it.
@@ -189,11 +191,10 @@ impl Simulation {
     /// are now (in the memory order the integrator will see) and set their growth factors.
     fn nutrient_stage(&mut self) -> Result<(), SimError> {
         let Some(n) = &self.params.nutrient else { return Ok(()) };
-        solve_field(&mut self.state, n, self.law.d0, None).map_err(|failure| SimError::Nutrient {
-            time: self.state.time,
-            step: self.state.step,
-            failure,
-        })
+        let t0 = std::time::Instant::now();
+        let r = solve_field(&mut self.state, n, self.law.d0, None);
+        self.stats.nutrient_seconds += t0.elapsed().as_secs_f64();
+        r.map_err(|failure| SimError::Nutrient { time: self.state.time, step: self.state.step, failure })
     }
 
     /// One step of at most `dt_limit`; returns the step taken.

@@ -16,6 +16,7 @@ pub struct Nutrient {
     /// K, the Monod half-saturation concentration
     pub half_saturation: f64,
     /// Y: length grown per unit nutrient taken up (a cell growing at dl/dt takes up (dl/dt)/Y)
+    #[serde(rename = "yield")]
     pub growth_yield: f64,
     /// grid spacing h (l0)
     pub spacing: f64,

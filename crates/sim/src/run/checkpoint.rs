@@ -43,6 +43,7 @@ impl Checkpoint {
             divisions: self.divisions,
             pair_evaluations: self.pair_evaluations,
             last_dt: 0.0,
+            nutrient_seconds: 0.0,
         }
     }
 }

@@ -1,6 +1,6 @@
 //! A directory made ready for a fresh run: what `colony run` and the Python package's `colony.run` both do
 //! before [`super::start`].
-use colony_format::layout::{RUN_FILES, RUN_LOCK};
+use colony_format::layout::{NUTRIENT_DIR, RUN_FILES, RUN_LOCK};
 use colony_format::lock::{LockError, RunLock};
 use std::path::{Path, PathBuf};
 
@@ -57,6 +57,11 @@ pub fn prepare_fresh(out: &Path, force: bool) -> Result<RunLock, FreshDirError> 
         if p.exists() {
             std::fs::remove_file(&p).map_err(io(&p))?;
         }
+    }
+    // the nutrient field's frames (a run with [nutrient]) are the run's too
+    let p = out.join(NUTRIENT_DIR);
+    if p.is_dir() {
+        std::fs::remove_dir_all(&p).map_err(io(&p))?;
     }
     Ok(lock)
 }

@@ -283,6 +283,7 @@ impl Driver<'_> {
     fn run_frames(&mut self, fresh: bool) -> Result<RunSummary, RunError> {
         if fresh {
             self.frame()?;
+            self.nutrient_frame(false)?;
             self.checkpoint(false)?;
         }
         let mut last_report = Instant::now();
@@ -305,6 +306,7 @@ impl Driver<'_> {
             }
             self.frame()?;
             let finished = self.done().is_some();
+            self.nutrient_frame(finished)?;
             if finished || self.frames_written.is_multiple_of(self.sim.params.checkpoint_every) {
                 self.checkpoint(finished)?;
             }
@@ -324,6 +326,19 @@ impl Driver<'_> {
         trajectory::write_frame(&mut self.gsd, &f, self.frames_written == 0)?;
         self.frames_written += 1;
         Ok(())
+    }
+
+    /// With a nutrient field, write it for the frame just committed: every `output_every`-th
+    /// frame and the last (docs/OUTPUT.md, "nutrient/").
+    fn nutrient_frame(&self, last: bool) -> Result<(), RunError> {
+        let (Some(n), Some(f)) = (&self.sim.params.nutrient, &self.sim.state.nutrient) else { return Ok(()) };
+        let frame = self.frames_written - 1;
+        if n.output_every == 0 || !(frame.is_multiple_of(n.output_every) || last) {
+            return Ok(());
+        }
+        let grid = output::nutrient_grid(f, n, frame, self.sim.state.time);
+        let run = colony_format::RunDir::new(self.out.clone());
+        colony_format::nutrient::write_frame(&run, &grid, &f.c).map_err(io_err(&run.nutrient_dir()))
     }
 
     fn checkpoint(&mut self, complete: bool) -> Result<(), RunError> {

@@ -34,3 +34,26 @@ pub fn cell_frame(state: &State, params: &Params) -> CellFrame {
 pub fn has_strain_table(params: &Params) -> bool {
     !params.strains.is_empty()
 }
+
+/// The sidecar of the nutrient field at trajectory frame `frame` (colony-format's `nutrient`).
+pub fn nutrient_grid(
+    f: &crate::nutrient::field::FieldState,
+    n: &crate::nutrient::config::Nutrient,
+    frame: u64,
+    time: f64,
+) -> colony_format::nutrient::NutrientGrid {
+    colony_format::nutrient::NutrientGrid {
+        frame,
+        time,
+        nx: f.nx,
+        ny: f.ny,
+        spacing: n.spacing,
+        origin: f.origin(n.spacing),
+        centre: f.centre,
+        radius: f.radius,
+        c_inf: n.c_inf,
+        half_saturation: n.half_saturation,
+        consumed: f.consumed,
+        supplied: f.supplied,
+    }
+}

@@ -1,0 +1,107 @@
+//! Nutrient-limited growth (issue 20), each checked against an answer known independently:
+//! a saturating nutrient (c∞/K → ∞) gives the colony without one; over a whole run the length
+//! grown is the yield times the nutrient taken up, which is what left the reservoir; the field is
+//! created, carried and re-laid as the colony grows.
+
+use colony_sim::initial::{state_from_rods, InitialRod};
+use colony_sim::nutrient::config::Nutrient;
+use colony_sim::params::{IntegratorKind, Params};
+use colony_sim::{Simulation, State};
+
+fn founder(seed: u64) -> State {
+    state_from_rods(&[InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }], seed)
+}
+
+fn grow_to(params: Params, cells: usize, t_max: f64) -> Simulation {
+    let seed = params.seed;
+    let mut sim = Simulation::new(params, founder(seed));
+    sim.advance_to(t_max, cells).unwrap();
+    sim
+}
+
+/// c∞/K = 10¹²: every Monod factor is 1 − O(10⁻¹²), so the colony is the one without a nutrient
+/// to within that. Explicit integrator: its step is a continuous function of the state, where the
+/// implicit one's follows its Newton iteration counts, which a 10⁻¹² change can flip; and a founder
+/// of length 0.5037, because from 0.5 the explicit and implicit steps can land the first division
+/// exactly on l = 1, where any change decides the step it happens in.
+#[test]
+fn a_saturating_nutrient_gives_the_colony_without_one() {
+    let base = Params { integrator: IntegratorKind::Explicit, aspect_ratio: 5.0, seed: 4, ..Params::default() };
+    let saturated = Nutrient { c_inf: 1e12, half_saturation: 1.0, spacing: 0.5, margin: 1.0, ..Nutrient::default() };
+    let run = |p: Params| {
+        let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5037 }];
+        let mut sim = Simulation::new(p, state_from_rods(&rods, 4));
+        sim.advance_to(2.0, usize::MAX).unwrap();
+        sim
+    };
+    let off = run(base.clone());
+    let on = run(Params { nutrient: Some(saturated), ..base });
+    let (a, b) = (&off.state.colony, &on.state.colony);
+    assert_eq!((off.state.time, off.stats.steps), (on.state.time, on.stats.steps));
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() >= 6, "{}", a.len());
+    let mut ids: Vec<usize> = (0..a.len()).collect();
+    ids.sort_by_key(|&i| a.id[i]);
+    let mut jds: Vec<usize> = (0..b.len()).collect();
+    jds.sort_by_key(|&i| b.id[i]);
+    let mut worst: f64 = 0.0;
+    for (&i, &j) in ids.iter().zip(&jds) {
+        assert_eq!(a.id[i], b.id[j]);
+        for (u, v) in [(a.x[i], b.x[j]), (a.y[i], b.y[j]), (a.theta[i], b.theta[j]), (a.length[i], b.length[j])] {
+            worst = worst.max((u - v).abs());
+        }
+    }
+    assert!(worst < 1e-8, "largest difference {worst:e}");
+    // and the factors were applied (not 1 exactly: the test would pass without a coupling otherwise)
+    assert!(b.growth_factor.iter().all(|&f| f < 1.0 && f > 1.0 - 1e-9), "{:?}", &b.growth_factor[..4]);
+}
+
+/// Over a whole run with a limiting nutrient: Σ l(t) − Σ l(0) = Y × nutrient taken up (the
+/// colony's own lengths against the stage's ledger, to rounding), and the nutrient taken up equals
+/// what diffused out of the reservoir (the field solution's boundary flux, to solver tolerance).
+#[test]
+fn grown_length_is_yield_times_nutrient_taken_up_which_left_the_reservoir() {
+    let n = Nutrient { diffusion: 2.0, c_inf: 1.0, half_saturation: 0.5, growth_yield: 0.7, margin: 1.0, spacing: 0.2, ..Nutrient::default() };
+    let p = Params { aspect_ratio: 5.0, seed: 2, nutrient: Some(n.clone()), ..Params::default() };
+    let l0 = founder(2).colony.total_length();
+    let sim = grow_to(p, 150, 20.0);
+    let f = sim.state.nutrient.as_ref().unwrap();
+    let grown = sim.state.colony.total_length() - l0;
+    assert!(grown > 50.0, "{grown}");
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(rel(grown, n.growth_yield * f.consumed) < 1e-12, "{grown} vs {}", n.growth_yield * f.consumed);
+    assert!(rel(f.supplied, f.consumed) < 1e-6, "supplied {} consumed {}", f.supplied, f.consumed);
+    // the nutrient did limit growth: the inner cells grow slower than the outer ones, all below 1
+    let c = &sim.state.colony;
+    let mean = c.growth_factor.iter().sum::<f64>() / c.len() as f64;
+    let min = c.growth_factor.iter().cloned().fold(1.0, f64::min);
+    assert!(mean < 0.8 && min < 0.5 * mean, "mean {mean}, min {min}");
+    // the grid grew with the colony, keeping the solution
+    assert!(f.regrids >= 1 && f.solves as u64 == sim.stats.steps + 1, "{} regrids, {} solves", f.regrids, f.solves);
+}
+
+/// Bad `[nutrient]` keys and values are errors naming `nutrient.key`.
+#[test]
+fn bad_nutrient_tables_name_the_key() {
+    for (text, needle) in [
+        ("[nutrient]\ndifusion = 1.0", "nutrient.difusion"),
+        ("[nutrient]\ndiffusion = 0.0", "nutrient.diffusion"),
+        ("[nutrient]\ndiffusion = \"fast\"", "nutrient.diffusion"),
+        ("[nutrient]\nc_inf = -1", "nutrient.c_inf"),
+        ("[nutrient]\nyield = nan", "nutrient.yield"),
+        ("[nutrient]\nspacing = 0.001", "nutrient.spacing"),
+        ("[nutrient]\nmargin = 0.1", "nutrient.margin"),
+        ("[nutrient]\nenabled = 1", "nutrient.enabled"),
+        ("[nutrient]\noutput_every = -1", "nutrient.output_every"),
+        ("nutrient = 3", "nutrient"),
+    ] {
+        let e = Params::from_toml_str(text).unwrap_err().to_string();
+        assert!(e.contains(&format!("`{needle}`")), "{text}: {e}");
+    }
+    assert_eq!(Params::from_toml_str("[nutrient]\nenabled = false").unwrap(), Params::default());
+    let p = Params::from_toml_str("[nutrient]\nyield = 2\nspacing = 0.5").unwrap();
+    assert_eq!(p.nutrient, Some(Nutrient { growth_yield: 2.0, spacing: 0.5, ..Nutrient::default() }));
+    // it survives run.json and the checkpoint's bincode
+    assert_eq!(serde_json::from_str::<Params>(&serde_json::to_string(&p).unwrap()).unwrap(), p);
+    assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+}
