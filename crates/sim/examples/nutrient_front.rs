@@ -24,69 +24,19 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let cells: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(5000);
-    let mut p = Params { max_cells: cells as u64, max_time: 1e4, ..Params::default() };
-    let mut n = Nutrient::default();
-    let mut at: Vec<usize> = vec![5000, 25000];
-    for kv in &args[1..] {
-        let (k, v) = kv.split_once('=').expect("key=value");
-        let x = || v.parse::<f64>().expect("a number");
-        match k {
-            "aspect_ratio" => p.aspect_ratio = x(),
-            "seed" => p.seed = x() as u64,
-            "diffusion" => n.diffusion = x(),
-            "c_inf" => n.c_inf = x(),
-            "half_saturation" => n.half_saturation = x(),
-            "yield" => n.growth_yield = x(),
-            "spacing" => n.spacing = x(),
-            "margin" => n.margin = x(),
-            "at" => at = v.split(',').map(|s| s.parse().unwrap()).collect(),
-            _ => panic!("unknown key {k}"),
-        }
-    }
-    p.nutrient = Some(n.clone());
-    p.validate().unwrap();
-    let d0 = p.diameter();
-    let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }];
-    let mut sim = Simulation::new(p.clone(), state_from_rods(&rods, p.seed));
+/// Colony radius from the centres' second moment (R² = 2⟨r²⟩ for a uniform disk) about the centroid.
+fn radius(sim: &Simulation) -> (f64, [f64; 2]) {
+    let c = &sim.state.colony;
+    let m = c.len() as f64;
+    let (cx, cy) = (c.x.iter().sum::<f64>() / m, c.y.iter().sum::<f64>() / m);
+    let r2 = (0..c.len()).map(|i| (c.x[i] - cx).powi(2) + (c.y[i] - cy).powi(2)).sum::<f64>() / m;
+    ((2.0 * r2).sqrt(), [cx, cy])
+}
+
+fn report(sim: &Simulation, n: &Nutrient, series: &[(f64, f64)], wall: f64) {
+    let d0 = sim.params.diameter();
     let area = |l: f64| d0 * (l - d0) + std::f64::consts::PI * d0 * d0 / 4.0;
-    // colony radius from the centres' second moment (R² = 2⟨r²⟩ for a uniform disk) about the centroid
-    let radius = |sim: &Simulation| {
-        let c = &sim.state.colony;
-        let m = c.len() as f64;
-        let (cx, cy) = (c.x.iter().sum::<f64>() / m, c.y.iter().sum::<f64>() / m);
-        let r2 = (0..c.len()).map(|i| (c.x[i] - cx).powi(2) + (c.y[i] - cy).powi(2)).sum::<f64>() / m;
-        ((2.0 * r2).sqrt(), [cx, cy])
-    };
-    println!("# t N R_rms");
-    let mut series = Vec::new();
-    let mut next = 0.0;
-    let mut windows: Vec<(usize, Vec<f64>, Vec<f64>)> = at.iter().map(|&a| (a, Vec::new(), Vec::new())).collect();
-    let wall = Instant::now();
-    while sim.num_cells() < cells {
-        let t = sim.state.time;
-        if t >= next {
-            let (r, _) = radius(&sim);
-            println!("{t:.3} {} {r:.4}", sim.num_cells());
-            series.push((t, r));
-            next += 0.25;
-        }
-        let n0 = sim.num_cells();
-        let s0 = sim.stats.nutrient_seconds;
-        let t0 = Instant::now();
-        sim.step_toward(next).unwrap();
-        let total = t0.elapsed().as_secs_f64();
-        let nut = sim.stats.nutrient_seconds - s0;
-        for (a, nv, rv) in windows.iter_mut() {
-            if n0 >= *a && nv.len() < 40 {
-                nv.push(nut);
-                rv.push(total - nut);
-            }
-        }
-    }
-    let (r, centre) = radius(&sim);
+    let (r, centre) = radius(sim);
     let c = &sim.state.colony;
     let f = sim.state.nutrient.as_ref().unwrap();
     let total_area: f64 = c.length.iter().map(|&l| area(l)).sum();
@@ -123,11 +73,70 @@ fn main() {
     // and its outer balance: J = D (c∞ − c_e) / (R ln(R_res/R)) against the uptake per perimeter
     let j_out = n.diffusion * (n.c_inf - ce) / (r * (f.radius / r).ln());
     let j_in = f.uptake_rate / (2.0 * std::f64::consts::PI * r);
-    println!("# N {} t {:.3} R {r:.3} phi {phi:.3} rho {rho:.3} <A> {mean_area:.4} g {g_mean:.4} wall {:.0} s", c.len(), sim.state.time, wall.elapsed().as_secs_f64());
+    println!("# N {} t {:.3} R {r:.3} phi {phi:.3} rho {rho:.3} <A> {mean_area:.4} g {g_mean:.4} wall {:.0} s", c.len(), sim.state.time, wall);
     println!("# c_e {ce:.4} (m_e {:.3}) ell_scale sqrt(DK/(k rho)) {ell_scale:.3} ell_pred sqrt(2 D F(c_e)/(k rho)) {ell_pred:.3} ell_measured {ell_measured:.3}", ce / (kk + ce));
     println!("# front speed: measured dR/dt {slope:.3} (last third, t {:.2}..{:.2}), predicted g ell_pred d0/<A> {v_pred:.3}, from ell_measured {:.3}", tail[0].0, tail[tail.len() - 1].0, g_mean * ell_measured * d0 / mean_area);
     println!("# flux per perimeter: uptake {j_in:.3}, outer Laplace D(c_inf-c_e)/(R ln(R_res/R)) {j_out:.3}; reservoir radius {:.3}; grid {}x{}; solves {} newton {} cg {} regrids {}", f.radius, f.nx, f.ny, f.solves, f.newton_iterations, f.cg_iterations, f.regrids);
     println!("# conservation: grown length {:.6} yield*consumed {:.6} supplied {:.6}", c.length.iter().sum::<f64>() - 0.5, n.growth_yield * f.consumed, f.supplied);
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cells: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(5000);
+    let mut p = Params { max_cells: cells as u64, max_time: 1e4, ..Params::default() };
+    let mut n = Nutrient::default();
+    let mut at: Vec<usize> = vec![5000, 25000];
+    for kv in &args[1..] {
+        let (k, v) = kv.split_once('=').expect("key=value");
+        let x = || v.parse::<f64>().expect("a number");
+        match k {
+            "aspect_ratio" => p.aspect_ratio = x(),
+            "seed" => p.seed = x() as u64,
+            "diffusion" => n.diffusion = x(),
+            "c_inf" => n.c_inf = x(),
+            "half_saturation" => n.half_saturation = x(),
+            "yield" => n.growth_yield = x(),
+            "spacing" => n.spacing = x(),
+            "margin" => n.margin = x(),
+            "at" => at = v.split(',').map(|s| s.parse().unwrap()).collect(),
+            _ => panic!("unknown key {k}"),
+        }
+    }
+    p.nutrient = Some(n.clone());
+    p.validate().unwrap();
+    let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }];
+    let mut sim = Simulation::new(p.clone(), state_from_rods(&rods, p.seed));
+    println!("# t N R_rms");
+    let mut series = Vec::new();
+    let mut next = 0.0;
+    let mut windows: Vec<(usize, Vec<f64>, Vec<f64>)> = at.iter().map(|&a| (a, Vec::new(), Vec::new())).collect();
+    let wall = Instant::now();
+    while sim.num_cells() < cells {
+        let t = sim.state.time;
+        if t >= next {
+            let (r, _) = radius(&sim);
+            println!("{t:.3} {} {r:.4}", sim.num_cells());
+            series.push((t, r));
+            next += 0.25;
+        }
+        let n0 = sim.num_cells();
+        let s0 = sim.stats.nutrient_seconds;
+        let t0 = Instant::now();
+        sim.step_toward(next).unwrap();
+        let total = t0.elapsed().as_secs_f64();
+        let nut = sim.stats.nutrient_seconds - s0;
+        for (a, nv, rv) in windows.iter_mut() {
+            if n0 >= *a && nv.len() < 40 {
+                nv.push(nut);
+                rv.push(total - nut);
+                if nv.len() == 40 {
+                    report(&sim, &n, &series, wall.elapsed().as_secs_f64());
+                    println!("# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s", median(&mut nv.clone()), median(&mut rv.clone()));
+                }
+            }
+        }
+    }
+    report(&sim, &n, &series, wall.elapsed().as_secs_f64());
     for (a, nv, rv) in windows.iter_mut() {
         println!("# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s ({} steps)", median(nv), median(rv), nv.len());
     }

@@ -51,6 +51,7 @@ fn a_saturating_nutrient_gives_the_colony_without_one() {
             worst = worst.max((u - v).abs());
         }
     }
+    println!("{} cells, largest difference {worst:e}", a.len());
     assert!(worst < 1e-8, "largest difference {worst:e}");
     // and the factors were applied (not 1 exactly: the test would pass without a coupling otherwise)
     assert!(b.growth_factor.iter().all(|&f| f < 1.0 && f > 1.0 - 1e-9), "{:?}", &b.growth_factor[..4]);
@@ -69,6 +70,7 @@ fn grown_length_is_yield_times_nutrient_taken_up_which_left_the_reservoir() {
     let grown = sim.state.colony.total_length() - l0;
     assert!(grown > 50.0, "{grown}");
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    println!("grown {grown} Y·consumed {} supplied {} consumed {}", n.growth_yield * f.consumed, f.supplied, f.consumed);
     assert!(rel(grown, n.growth_yield * f.consumed) < 1e-12, "{grown} vs {}", n.growth_yield * f.consumed);
     assert!(rel(f.supplied, f.consumed) < 1e-6, "supplied {} consumed {}", f.supplied, f.consumed);
     // the nutrient did limit growth: the inner cells grow slower than the outer ones, all below 1
