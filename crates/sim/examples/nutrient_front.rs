@@ -99,13 +99,23 @@ fn main() {
             "spacing" => n.spacing = x(),
             "margin" => n.margin = x(),
             "at" => at = v.split(',').map(|s| s.parse().unwrap()).collect(),
+            // start from a ±1/2-defect patch of this radius (a dense disk of rods) instead of one rod
+            "patch" => {
+                p.initial = colony_sim::params::InitialKind::PlusHalfDefect;
+                p.defect_radius = x();
+            }
             _ => panic!("unknown key {k}"),
         }
     }
     p.nutrient = Some(n.clone());
     p.validate().unwrap();
     let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }];
-    let mut sim = Simulation::new(p.clone(), state_from_rods(&rods, p.seed));
+    let start = match p.initial {
+        colony_sim::params::InitialKind::Single => state_from_rods(&rods, p.seed),
+        _ => colony_sim::initial::initial_state(&p).unwrap(),
+    };
+    println!("# start: {} rods", start.colony.len());
+    let mut sim = Simulation::new(p.clone(), start);
     println!("# t N R_rms");
     let mut series = Vec::new();
     let mut next = 0.0;

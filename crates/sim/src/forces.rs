@@ -31,6 +31,26 @@ pub struct Forces {
 }
 
 impl Forces {
+    /// Each cell's contact pressure p_i = Σ_j |F_ij| / l_i over its touching contacts (the force
+    /// of a frictionless contact is normal), summed in the list's pair order; needs the forces
+    /// of `list` on `c` ([`Forces::compute`]).
+    pub fn pressure(&self, c: &Colony, list: &VerletList) -> Vec<f64> {
+        (0..c.len())
+            .into_par_iter()
+            .with_min_len(MIN_CHUNK)
+            .map(|i| {
+                let mut s = 0.0;
+                for &e in &list.adj[list.adj_start[i] as usize..list.adj_start[i + 1] as usize] {
+                    let pc = &self.pairs[(e >> 1) as usize];
+                    if pc.overlap > 0.0 {
+                        s += pc.force[0].hypot(pc.force[1]);
+                    }
+                }
+                s / c.length[i]
+            })
+            .collect()
+    }
+
     /// Evaluate all contacts of `list` on `c`. Buffers are reused between calls;
     /// parallel loops split only into chunks of at least [`MIN_CHUNK`] items, so a
     /// small colony runs inline on the calling thread.

@@ -72,6 +72,9 @@ pub struct Params {
     /// The nutrient field (`[nutrient]`, `crate::nutrient`, docs/MODEL.md "Nutrient-limited
     /// growth"); `None`: none, every cell grows at its full rate (today's model, bit for bit).
     pub nutrient: Option<crate::nutrient::config::Nutrient>,
+    /// Pressure-limited growth: p_c, each cell's growth rate × max(0, 1 − p/p_c) with p its
+    /// contact pressure (docs/MODEL.md, "Pressure-limited growth"); `None`: off.
+    pub growth_pressure: Option<f64>,
 }
 
 impl Default for Params {
@@ -102,6 +105,7 @@ impl Default for Params {
             mutation: Vec::new(),
             assign_strains: None,
             nutrient: None,
+            growth_pressure: None,
         }
     }
 }
@@ -129,7 +133,7 @@ pub const MIN_GROWTH_PER_STEP: f64 = 1e-3;
 pub const MIN_IMPLICIT_TOLERANCE: f64 = 1e-6;
 
 /// Optional float fields (absent from the serialised defaults).
-const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle"];
+const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle", "growth_pressure"];
 
 /// Documentation of one parameter.
 pub struct FieldDoc {
@@ -164,6 +168,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "mutation", unit: "per division", help: "the mutation matrix, config file only: mutation[i][j] (j ≠ i) is the probability that a daughter of a strain-i mother is born of strain j; one row and column per strain, diagonal 0, rows summing to ≤ 1. None: no mutation" },
     FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
     FieldDoc { name: "nutrient", unit: "", help: "config file only: a table [nutrient] that turns on the nutrient field and nutrient-limited growth (keys listed below, --help; docs/MODEL.md \"Nutrient-limited growth\"). None: every cell grows at its full rate" },
+    FieldDoc { name: "growth_pressure", unit: "F0/l0", help: "pressure-limited growth: each cell grows at g × max(0, 1 − p/p_c), p its contact pressure (Σ |contact force| / its length; docs/MODEL.md \"Pressure-limited growth\"); this value is p_c. Range > 0. None: off (cells grow whatever the pressure)" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -381,6 +386,9 @@ impl Params {
             self.implicit_max_iterations,
             "an integer ≥ 1",
         )?;
+        if let Some(pc) = self.growth_pressure {
+            check(pc.is_finite() && pc > 0.0, "growth_pressure", pc, "a finite number > 0")?;
+        }
         let blend = self.blend_angle();
         check(blend.is_finite() && (0.0..=0.5).contains(&blend), "contact_blend_angle", blend, "a number in [0, 0.5]")?;
         check(
@@ -445,9 +453,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv, contact_blend_angle, assign_strains and nutrient (None) are not
-        // serialised, every other field is
-        assert_eq!(keys.len() + 4, FIELDS.len());
+        // initial_csv, contact_blend_angle, assign_strains, nutrient and growth_pressure (None)
+        // are not serialised, every other field is
+        assert_eq!(keys.len() + 5, FIELDS.len());
     }
 
     #[test]

@@ -190,11 +190,29 @@ impl Simulation {
     /// The nutrient stage (`crate::nutrient::stage`): with a field, solve it for the cells as they
     /// are now (in the memory order the integrator will see) and set their growth factors.
     fn nutrient_stage(&mut self) -> Result<(), SimError> {
-        let Some(n) = &self.params.nutrient else { return Ok(()) };
+        let pressure = self.pressure_factors();
+        let Some(n) = &self.params.nutrient else {
+            if let Some(p) = pressure {
+                self.state.colony.growth_factor = p;
+            }
+            return Ok(());
+        };
         let t0 = std::time::Instant::now();
-        let r = solve_field(&mut self.state, n, self.law.d0, None);
+        let r = solve_field(&mut self.state, n, self.law.d0, pressure.as_deref());
         self.stats.nutrient_seconds += t0.elapsed().as_secs_f64();
         r.map_err(|failure| SimError::Nutrient { time: self.state.time, step: self.state.step, failure })
+    }
+
+    /// With `growth_pressure` = p_c: every cell's max(0, 1 − p_i/p_c), p_i its contact pressure on
+    /// the state before the step (the forces are evaluated here if the integrator did not need them).
+    fn pressure_factors(&mut self) -> Option<Vec<f64>> {
+        let pc = self.params.growth_pressure?;
+        if !self.forces_fresh {
+            self.forces.compute(&self.state.colony, self.neighbors.list(), self.law);
+            self.forces_fresh = true;
+        }
+        let p = self.forces.pressure(&self.state.colony, self.neighbors.list());
+        Some(p.into_iter().map(|p| (1.0 - p / pc).max(0.0)).collect())
     }
 
     /// One step of at most `dt_limit`; returns the step taken.

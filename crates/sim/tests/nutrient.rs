@@ -107,3 +107,36 @@ fn bad_nutrient_tables_name_the_key() {
     assert_eq!(serde_json::from_str::<Params>(&serde_json::to_string(&p).unwrap()).unwrap(), p);
     assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
 }
+
+/// Pressure-limited growth: a cell grows at g·max(0, 1 − p/p_c) with p = Σ|F|/l, here two rods
+/// side by side at 0.8·d0 (one Hertz contact of overlap h = 0.2·d0, |F| = F0·√d0·h^{3/2}) and one
+/// far away: with p_c = 2p the pair grows at half its rate and the free rod at its full rate; with
+/// p_c = p/2 the pair does not grow.
+#[test]
+fn pressure_limits_growth_by_the_contact_force() {
+    let d0 = 0.1;
+    let rods = [
+        InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.7 },
+        InitialRod { x: 0.05, y: 0.8 * d0, theta: 0.0, length: 0.7 },
+        InitialRod { x: 50.0, y: 0.0, theta: 0.3, length: 0.6 },
+    ];
+    let base = Params { integrator: IntegratorKind::Explicit, aspect_ratio: 1.0 / d0, ..Params::default() };
+    let h: f64 = 0.2 * d0;
+    let p = base.f0() * d0.sqrt() * h.powf(1.5) / 0.7;
+    for (pc, pair_factor) in [(2.0 * p, 0.5), (0.5 * p, 0.0)] {
+        let mut sim = Simulation::new(Params { growth_pressure: Some(pc), ..base.clone() }, state_from_rods(&rods, 1));
+        let before = sim.state.colony.clone();
+        let dt = sim.step(1e-6).unwrap();
+        let c = &sim.state.colony;
+        for i in 0..3 {
+            let k = (0..3).find(|&k| before.id[k] == c.id[i]).unwrap();
+            let want = if c.id[i] == 2 { 1.0 } else { pair_factor };
+            let grown = c.length[i] - before.length[k];
+            assert!((c.growth_factor[i] - want).abs() < 1e-12, "cell {}: factor {} want {want}", c.id[i], c.growth_factor[i]);
+            assert!((grown - want * before.growth_rate[k] * dt).abs() < 1e-15, "cell {}: grew {grown}", c.id[i]);
+        }
+    }
+    // and p_c must be positive
+    let e = Params::from_toml_str("growth_pressure = 0").unwrap_err().to_string();
+    assert!(e.contains("`growth_pressure`"), "{e}");
+}
