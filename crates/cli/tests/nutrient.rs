@@ -24,8 +24,7 @@ fn outputs(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
         (PathBuf::from("trajectory.gsd"), read(&dir.join("trajectory.gsd"))),
         (PathBuf::from("lineage.csv"), read(&dir.join("lineage.csv"))),
     ];
-    let mut names: Vec<PathBuf> =
-        std::fs::read_dir(dir.join("nutrient")).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut names: Vec<PathBuf> = std::fs::read_dir(dir.join("nutrient")).unwrap().map(|e| e.unwrap().path()).collect();
     names.sort();
     for p in names {
         out.push((p.strip_prefix(dir).unwrap().to_path_buf(), read(&p)));
@@ -137,7 +136,10 @@ fn bad_nutrient_tables_are_exit_code_2_naming_the_key_and_write_nothing() {
     ] {
         let cfg = config(tmp.path(), text);
         let out = tmp.path().join("out");
-        let r = colony().args(["run", "-q", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
+        let r = colony()
+            .args(["run", "-q", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&r.stderr);
         assert_eq!(r.status.code(), Some(2), "{text}: {err}");
         assert!(err.contains(needle) && !err.contains("panicked"), "{text}: {err}");

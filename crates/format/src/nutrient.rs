@@ -59,7 +59,12 @@ pub fn parse_npy(bytes: &[u8]) -> Result<((usize, usize), Vec<f32>), String> {
         return Err(format!("expected a C-order '<f4' array, header {header:?}"));
     }
     let shape = header.split("'shape': (").nth(1).and_then(|s| s.split(')').next()).ok_or("no shape")?;
-    let dims: Vec<usize> = shape.split(',').filter(|s| !s.trim().is_empty()).map(|s| s.trim().parse()).collect::<Result<_, _>>().map_err(|e| format!("shape {shape:?}: {e}"))?;
+    let dims: Vec<usize> = shape
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| s.trim().parse())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("shape {shape:?}: {e}"))?;
     let [ny, nx] = dims[..] else { return Err(format!("shape {shape:?}: expected two dimensions")) };
     let data = &bytes[10 + hl..];
     if data.len() != 4 * nx * ny {

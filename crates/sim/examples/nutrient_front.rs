@@ -2,12 +2,13 @@
 //! growth"): a colony grown from one rod with `[nutrient]`, its radius against time, and at the end
 //! the growth layer's width and the front speed against the reaction–diffusion estimates of
 //! docs/MODEL.md; with the time per step of the nutrient stage and of the rest, as medians over the
-//! 40 steps after the colony first holds each of the `--at` sizes.
+//! `steps` (default 40) steps after the colony first holds each of the `at` sizes.
 //!
 //!   cargo run --release -p colony-sim --example nutrient_front -- CELLS [key=value ...]
 //!
 //! keys: aspect_ratio, seed, and the [nutrient] keys diffusion, c_inf, half_saturation, yield,
-//! spacing, margin; at=5000,25000 (cost windows).
+//! spacing, margin; at=5000,25000 (cost windows), steps=40; patch=R (start from a dense
+//! ±1/2-defect patch of radius R instead of one rod).
 
 use colony_sim::initial::{state_from_rods, InitialRod};
 use colony_sim::nutrient::config::Nutrient;
@@ -69,15 +70,26 @@ fn report(sim: &Simulation, n: &Nutrient, series: &[(f64, f64)], wall: f64) {
     let tail = &series[series.len() * 2 / 3..];
     let m = tail.len() as f64;
     let (st, sr) = (tail.iter().map(|p| p.0).sum::<f64>() / m, tail.iter().map(|p| p.1).sum::<f64>() / m);
-    let slope = tail.iter().map(|p| (p.0 - st) * (p.1 - sr)).sum::<f64>() / tail.iter().map(|p| (p.0 - st).powi(2)).sum::<f64>();
+    let slope = tail.iter().map(|p| (p.0 - st) * (p.1 - sr)).sum::<f64>()
+        / tail.iter().map(|p| (p.0 - st).powi(2)).sum::<f64>();
     // and its outer balance: J = D (c∞ − c_e) / (R ln(R_res/R)) against the uptake per perimeter
     let j_out = n.diffusion * (n.c_inf - ce) / (r * (f.radius / r).ln());
     let j_in = f.uptake_rate / (2.0 * std::f64::consts::PI * r);
-    println!("# N {} t {:.3} R {r:.3} phi {phi:.3} rho {rho:.3} <A> {mean_area:.4} g {g_mean:.4} wall {:.0} s", c.len(), sim.state.time, wall);
+    println!(
+        "# N {} t {:.3} R {r:.3} phi {phi:.3} rho {rho:.3} <A> {mean_area:.4} g {g_mean:.4} wall {:.0} s",
+        c.len(),
+        sim.state.time,
+        wall
+    );
     println!("# c_e {ce:.4} (m_e {:.3}) ell_scale sqrt(DK/(k rho)) {ell_scale:.3} ell_pred sqrt(2 D F(c_e)/(k rho)) {ell_pred:.3} ell_measured {ell_measured:.3}", ce / (kk + ce));
     println!("# front speed: measured dR/dt {slope:.3} (last third, t {:.2}..{:.2}), predicted g ell_pred d0/<A> {v_pred:.3}, from ell_measured {:.3}", tail[0].0, tail[tail.len() - 1].0, g_mean * ell_measured * d0 / mean_area);
     println!("# flux per perimeter: uptake {j_in:.3}, outer Laplace D(c_inf-c_e)/(R ln(R_res/R)) {j_out:.3}; reservoir radius {:.3}; grid {}x{}; solves {} newton {} cg {} regrids {}", f.radius, f.nx, f.ny, f.solves, f.newton_iterations, f.cg_iterations, f.regrids);
-    println!("# conservation: grown length {:.6} yield*consumed {:.6} supplied {:.6}", c.length.iter().sum::<f64>() - 0.5, n.growth_yield * f.consumed, f.supplied);
+    println!(
+        "# conservation: grown length {:.6} yield*consumed {:.6} supplied {:.6}",
+        c.length.iter().sum::<f64>() - 0.5,
+        n.growth_yield * f.consumed,
+        f.supplied
+    );
 }
 
 fn main() {
@@ -86,6 +98,7 @@ fn main() {
     let mut p = Params { max_cells: cells as u64, max_time: 1e4, ..Params::default() };
     let mut n = Nutrient::default();
     let mut at: Vec<usize> = vec![5000, 25000];
+    let mut window = 40;
     for kv in &args[1..] {
         let (k, v) = kv.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -99,6 +112,7 @@ fn main() {
             "spacing" => n.spacing = x(),
             "margin" => n.margin = x(),
             "at" => at = v.split(',').map(|s| s.parse().unwrap()).collect(),
+            "steps" => window = x() as usize,
             // start from a ±1/2-defect patch of this radius (a dense disk of rods) instead of one rod
             "patch" => {
                 p.initial = colony_sim::params::InitialKind::PlusHalfDefect;
@@ -136,18 +150,27 @@ fn main() {
         let total = t0.elapsed().as_secs_f64();
         let nut = sim.stats.nutrient_seconds - s0;
         for (a, nv, rv) in windows.iter_mut() {
-            if n0 >= *a && nv.len() < 40 {
+            if n0 >= *a && nv.len() < window {
                 nv.push(nut);
                 rv.push(total - nut);
-                if nv.len() == 40 {
+                if nv.len() == window {
                     report(&sim, &n, &series, wall.elapsed().as_secs_f64());
-                    println!("# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s", median(&mut nv.clone()), median(&mut rv.clone()));
+                    println!(
+                        "# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s",
+                        median(&mut nv.clone()),
+                        median(&mut rv.clone())
+                    );
                 }
             }
         }
     }
     report(&sim, &n, &series, wall.elapsed().as_secs_f64());
     for (a, nv, rv) in windows.iter_mut() {
-        println!("# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s ({} steps)", median(nv), median(rv), nv.len());
+        println!(
+            "# cost at {a} cells: median per step nutrient {:.4} s, rest {:.4} s ({} steps)",
+            median(nv),
+            median(rv),
+            nv.len()
+        );
     }
 }

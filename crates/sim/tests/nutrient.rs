@@ -62,7 +62,15 @@ fn a_saturating_nutrient_gives_the_colony_without_one() {
 /// what diffused out of the reservoir (the field solution's boundary flux, to solver tolerance).
 #[test]
 fn grown_length_is_yield_times_nutrient_taken_up_which_left_the_reservoir() {
-    let n = Nutrient { diffusion: 2.0, c_inf: 1.0, half_saturation: 0.5, growth_yield: 0.7, margin: 1.0, spacing: 0.2, ..Nutrient::default() };
+    let n = Nutrient {
+        diffusion: 2.0,
+        c_inf: 1.0,
+        half_saturation: 0.5,
+        growth_yield: 0.7,
+        margin: 1.0,
+        spacing: 0.2,
+        ..Nutrient::default()
+    };
     let p = Params { aspect_ratio: 5.0, seed: 2, nutrient: Some(n.clone()), ..Params::default() };
     let l0 = founder(2).colony.total_length();
     let sim = grow_to(p, 150, 20.0);
@@ -70,7 +78,12 @@ fn grown_length_is_yield_times_nutrient_taken_up_which_left_the_reservoir() {
     let grown = sim.state.colony.total_length() - l0;
     assert!(grown > 50.0, "{grown}");
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
-    println!("grown {grown} Y·consumed {} supplied {} consumed {}", n.growth_yield * f.consumed, f.supplied, f.consumed);
+    println!(
+        "grown {grown} Y·consumed {} supplied {} consumed {}",
+        n.growth_yield * f.consumed,
+        f.supplied,
+        f.consumed
+    );
     assert!(rel(grown, n.growth_yield * f.consumed) < 1e-12, "{grown} vs {}", n.growth_yield * f.consumed);
     assert!(rel(f.supplied, f.consumed) < 1e-6, "supplied {} consumed {}", f.supplied, f.consumed);
     // the nutrient did limit growth: the inner cells grow slower than the outer ones, all below 1
@@ -132,7 +145,12 @@ fn pressure_limits_growth_by_the_contact_force() {
             let k = (0..3).find(|&k| before.id[k] == c.id[i]).unwrap();
             let want = if c.id[i] == 2 { 1.0 } else { pair_factor };
             let grown = c.length[i] - before.length[k];
-            assert!((c.growth_factor[i] - want).abs() < 1e-12, "cell {}: factor {} want {want}", c.id[i], c.growth_factor[i]);
+            assert!(
+                (c.growth_factor[i] - want).abs() < 1e-12,
+                "cell {}: factor {} want {want}",
+                c.id[i],
+                c.growth_factor[i]
+            );
             assert!((grown - want * before.growth_rate[k] * dt).abs() < 1e-15, "cell {}: grew {grown}", c.id[i]);
         }
     }

@@ -63,7 +63,11 @@ fn invalid(field: &str, value: impl std::fmt::Display, expected: impl Into<Strin
 /// Parse `[nutrient]`; `None` when `enabled = false`. Errors name `nutrient.key`.
 pub fn from_toml(value: &toml::Value) -> Result<Option<Nutrient>, StrainError> {
     let toml::Value::Table(t) = value else {
-        return Err(StrainError::Invalid { field: "nutrient".into(), value: value.to_string(), expected: "a table".into() });
+        return Err(StrainError::Invalid {
+            field: "nutrient".into(),
+            value: value.to_string(),
+            expected: "a table".into(),
+        });
     };
     if let Some(k) = t.keys().find(|k| !NUTRIENT_FIELDS.iter().any(|f| f.0 == k.as_str())) {
         let keys: Vec<&str> = NUTRIENT_FIELDS.iter().map(|f| f.0).collect();

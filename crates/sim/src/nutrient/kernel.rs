@@ -67,7 +67,9 @@ mod tests {
     #[test]
     fn a_cell_deposits_exactly_its_uptake() {
         let lat = lattice();
-        for (x, y, th, l) in [(0.0, 0.0, 0.0, 1.0), (0.37, -1.19, 0.7, 0.55), (2.1, 1.3, 2.9, 0.1), (-3.3, 2.2, -1.2, 2.7)] {
+        for (x, y, th, l) in
+            [(0.0, 0.0, 0.0, 1.0), (0.37, -1.19, 0.7, 0.55), (2.1, 1.3, 2.9, 0.1), (-3.3, 2.2, -1.2, 2.7)]
+        {
             let mut field = vec![0.0; lat.nx * lat.ny];
             deposit(&lat, &mut field, 3.5, x, y, th, l);
             let total: f64 = field.iter().sum();
@@ -92,7 +94,9 @@ mod tests {
         let v: Vec<f64> = (0..lat.nx * lat.ny)
             .map(|k| f(lat.origin[0] + (k % lat.nx) as f64 * lat.h, lat.origin[1] + (k / lat.nx) as f64 * lat.h))
             .collect();
-        for (x, y, th, l) in [(0.0, 0.0, 0.0, 1.0), (0.37, -1.19, 0.7, 0.55), (2.1, 1.3, 2.9, 0.1), (-3.3, 2.2, -1.2, 2.7)] {
+        for (x, y, th, l) in
+            [(0.0, 0.0, 0.0, 1.0), (0.37, -1.19, 0.7, 0.55), (2.1, 1.3, 2.9, 0.1), (-3.3, 2.2, -1.2, 2.7)]
+        {
             let s = sample(&lat, &v, x, y, th, l);
             assert!((s - f(x, y)).abs() < 1e-12, "{s} vs {}", f(x, y));
         }

@@ -23,7 +23,9 @@ use colony_field::{Grid, Problem, SolveOptions, Uptake};
 
 /// The field solve did not converge (a numerical failure of the run).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("the nutrient field did not converge (residual {residual:.3e} after {newton} Newton iterations on {nx}×{ny} nodes)")]
+#[error(
+    "the nutrient field did not converge (residual {residual:.3e} after {newton} Newton iterations on {nx}×{ny} nodes)"
+)]
 pub struct FieldFailure {
     pub residual: f64,
     pub newton: usize,
