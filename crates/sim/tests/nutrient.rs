@@ -92,7 +92,7 @@ fn grown_length_is_yield_times_nutrient_taken_up_which_left_the_reservoir() {
     let min = c.growth_factor.iter().cloned().fold(1.0, f64::min);
     assert!(mean < 0.8 && min < 0.5 * mean, "mean {mean}, min {min}");
     // the grid grew with the colony, keeping the solution
-    assert!(f.regrids >= 1 && f.solves as u64 == sim.stats.steps + 1, "{} regrids, {} solves", f.regrids, f.solves);
+    assert!(f.regrids >= 1 && f.solves == sim.stats.steps + 1, "{} regrids, {} solves", f.regrids, f.solves);
 }
 
 /// Bad `[nutrient]` keys and values are errors naming `nutrient.key`.
