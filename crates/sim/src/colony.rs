@@ -13,8 +13,11 @@ pub struct Colony {
     pub theta: Vec<f64>,
     /// total tip-to-tip length (caps included)
     pub length: Vec<f64>,
-    /// growth rate dl/dt of this cell
+    /// growth rate dl/dt of this cell at full nutrient
     pub growth_rate: Vec<f64>,
+    /// the factor on `growth_rate` in effect this step: the nutrient's Monod factor (set by the
+    /// nutrient stage before each step); 1 without a nutrient field, so g·1 = g bit for bit
+    pub growth_factor: Vec<f64>,
     /// cell id (index into the lineage)
     pub id: Vec<u64>,
     /// strain: index into the run's strain table (`Params::strains`), inherited at division
@@ -48,6 +51,7 @@ impl Colony {
         self.theta.push(theta);
         self.length.push(length);
         self.growth_rate.push(growth_rate);
+        self.growth_factor.push(1.0);
         self.id.push(id);
         self.vx.push(0.0);
         self.vy.push(0.0);
@@ -65,6 +69,7 @@ impl Colony {
         apply(&mut self.theta, perm);
         apply(&mut self.length, perm);
         apply(&mut self.growth_rate, perm);
+        apply(&mut self.growth_factor, perm);
         apply(&mut self.id, perm);
         apply(&mut self.strain, perm);
         apply(&mut self.vx, perm);
@@ -86,6 +91,7 @@ impl Colony {
         apply(&mut self.theta, keep);
         apply(&mut self.length, keep);
         apply(&mut self.growth_rate, keep);
+        apply(&mut self.growth_factor, keep);
         apply(&mut self.id, keep);
         apply(&mut self.strain, keep);
         apply(&mut self.vx, keep);
@@ -199,6 +205,8 @@ pub struct State {
     /// when the strains were assigned at N0 (`crate::assignment`); `None` before, or without
     /// an assignment
     pub strains_assigned_at: Option<f64>,
+    /// the nutrient field (`crate::nutrient`); `None` without one
+    pub nutrient: Option<crate::nutrient::field::FieldState>,
 }
 
 impl Default for State {
@@ -210,6 +218,58 @@ impl Default for State {
             step: 0,
             step_scale: 1.0,
             strains_assigned_at: None,
+            nutrient: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `retain` keeps every per-cell array in step: each array of the survivors equals the
+    /// original's entries at the kept indices (a regression test: an array added to `Colony`
+    /// and not to `retain` leaves the arrays of unequal length or misaligned).
+    #[test]
+    fn retain_keeps_every_per_cell_array_in_step() {
+        let mut c = Colony::default();
+        for k in 0..6u64 {
+            c.push(k as f64, 10.0 + k as f64, 0.1 * k as f64, 0.5 + 0.01 * k as f64, 1.0 + 0.1 * k as f64, k);
+        }
+        for i in 0..6 {
+            c.strain[i] = i as u32;
+            c.growth_factor[i] = 0.5 + i as f64;
+            (c.vx[i], c.vy[i], c.omega[i]) = (i as f64, -(i as f64), 2.0 * i as f64);
+        }
+        let keep = [true, false, true, true, false, true];
+        let before = c.clone();
+        c.retain(&keep);
+        let kept: Vec<usize> = (0..6).filter(|&i| keep[i]).collect();
+        assert_eq!(c.len(), kept.len());
+        for (s, &i) in kept.iter().enumerate() {
+            assert_eq!(c.id[s], before.id[i]);
+            assert_eq!(
+                (c.x[s], c.y[s], c.theta[s], c.length[s]),
+                (before.x[i], before.y[i], before.theta[i], before.length[i])
+            );
+            assert_eq!(
+                (c.growth_rate[s], c.growth_factor[s], c.strain[s]),
+                (before.growth_rate[i], before.growth_factor[i], before.strain[i])
+            );
+            assert_eq!((c.vx[s], c.vy[s], c.omega[s]), (before.vx[i], before.vy[i], before.omega[i]));
+        }
+        assert!([
+            c.y.len(),
+            c.theta.len(),
+            c.length.len(),
+            c.growth_rate.len(),
+            c.growth_factor.len(),
+            c.strain.len(),
+            c.vx.len(),
+            c.vy.len(),
+            c.omega.len()
+        ]
+        .iter()
+        .all(|&n| n == kept.len()));
     }
 }

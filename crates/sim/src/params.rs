@@ -74,6 +74,12 @@ pub struct Params {
     pub walls: Vec<crate::walls::Wall>,
     /// The outflow box (`[outflow]`, `crate::outflow`); `None`: no open boundary.
     pub outflow: Option<crate::outflow::Outflow>,
+    /// The nutrient field (`[nutrient]`, `crate::nutrient`, docs/MODEL.md "Nutrient-limited
+    /// growth"); `None`: none, every cell grows at its full rate (today's model, bit for bit).
+    pub nutrient: Option<crate::nutrient::config::Nutrient>,
+    /// Pressure-limited growth: p_c, each cell's growth rate × max(0, 1 − p/p_c) with p its
+    /// contact pressure (docs/MODEL.md, "Pressure-limited growth"); `None`: off.
+    pub growth_pressure: Option<f64>,
 }
 
 impl Default for Params {
@@ -105,6 +111,8 @@ impl Default for Params {
             assign_strains: None,
             walls: Vec::new(),
             outflow: None,
+            nutrient: None,
+            growth_pressure: None,
         }
     }
 }
@@ -132,7 +140,7 @@ pub const MIN_GROWTH_PER_STEP: f64 = 1e-3;
 pub const MIN_IMPLICIT_TOLERANCE: f64 = 1e-6;
 
 /// Optional float fields (absent from the serialised defaults).
-const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle"];
+const OPTIONAL_FLOATS: &[&str] = &["contact_blend_angle", "growth_pressure"];
 
 /// Documentation of one parameter.
 pub struct FieldDoc {
@@ -168,6 +176,8 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "assign_strains", unit: "", help: "config file only: a table [assign_strains] that gives the live cells strains once the colony first holds at_cells cells (keys listed below, --help). None: founders keep their strains" },
     FieldDoc { name: "walls", unit: "l0", help: "walls and obstacles, config file only: [[walls]] entries, each kind = \"segment\" (a = [x, y], b = [x, y]; touched from both sides and at its ends) | \"line\" (point = [x, y], direction = [dx, dy]; infinite) | \"circle\" (center = [x, y], radius = r; inside = false: an obstacle the cells stay out of, true: a confinement they stay in) | \"polygon\" (points = [[x, y], ...], at least 3, closed; cells outside). Zero thickness; a rod overlaps a wall by d0/2 − (backbone distance) and feels the cell–cell Hertz force of that overlap (docs/MODEL.md). Two parallel walls closer than d0, or a wall overlapping an initial rod, are errors. None: no walls (today's model)" },
     FieldDoc { name: "outflow", unit: "l0", help: "config file only: a table [outflow] with x_min, x_max, y_min, y_max (each optional, at least one): a cell whose centre leaves the box is removed at the end of the step (an open boundary; lineage.csv records it). None: no open boundary" },
+    FieldDoc { name: "nutrient", unit: "", help: "config file only: a table [nutrient] that turns on the nutrient field and nutrient-limited growth (keys listed below, --help; docs/MODEL.md \"Nutrient-limited growth\"). None: every cell grows at its full rate" },
+    FieldDoc { name: "growth_pressure", unit: "F0/l0", help: "pressure-limited growth: each cell grows at g × max(0, 1 − p/p_c), p its contact pressure (Σ |contact force| / its length; docs/MODEL.md \"Pressure-limited growth\"); this value is p_c. Range > 0. None: off (cells grow whatever the pressure)" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -195,6 +205,7 @@ impl Params {
         let assign = table.remove("assign_strains").map(|v| crate::assignment::from_toml(&v, &names)).transpose()?;
         let walls = table.remove("walls").map(|v| crate::walls::from_toml(&v)).transpose()?;
         let outflow = table.remove("outflow").map(|v| crate::outflow::from_toml(&v)).transpose()?;
+        let nutrient = table.remove("nutrient").map(|v| crate::nutrient::config::from_toml(&v)).transpose()?.flatten();
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -251,6 +262,7 @@ impl Params {
         p.assign_strains = assign;
         p.walls = walls.unwrap_or_default();
         p.outflow = outflow;
+        p.nutrient = nutrient;
         p.validate()?;
         Ok(p)
     }
@@ -331,6 +343,9 @@ impl Params {
         if let Some(o) = &self.outflow {
             crate::outflow::validate(o)?;
         }
+        if let Some(n) = &self.nutrient {
+            crate::nutrient::config::validate(n, self.diameter())?;
+        }
         check(pos(self.stiffness_ratio), "stiffness_ratio", self.stiffness_ratio, "a finite number > 0")?;
         check(self.max_cells >= 1, "max_cells", self.max_cells, "an integer ≥ 1")?;
         check(self.max_cells <= u32::MAX as u64 / 2, "max_cells", self.max_cells, "an integer ≤ 2147483647")?;
@@ -396,6 +411,9 @@ impl Params {
             self.implicit_max_iterations,
             "an integer ≥ 1",
         )?;
+        if let Some(pc) = self.growth_pressure {
+            check(pc.is_finite() && pc > 0.0, "growth_pressure", pc, "a finite number > 0")?;
+        }
         let blend = self.blend_angle();
         check(blend.is_finite() && (0.0..=0.5).contains(&blend), "contact_blend_angle", blend, "a number in [0, 0.5]")?;
         check(
@@ -460,9 +478,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv, contact_blend_angle, assign_strains and outflow (None) are not
-        // serialised, every other field is
-        assert_eq!(keys.len() + 4, FIELDS.len());
+        // initial_csv, contact_blend_angle, assign_strains, outflow, nutrient and growth_pressure
+        // (None) are not serialised, every other field is
+        assert_eq!(keys.len() + 6, FIELDS.len());
     }
 
     #[test]

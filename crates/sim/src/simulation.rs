@@ -5,6 +5,8 @@
 //!    cell moved > skin/2 (refreshed for a few cells where the integrator allows it, else
 //!    rebuilt with the spatial sort);
 //! 2. forces on the current state; failure check (NaN, overlap > max_overlap·d0);
+//!    with a nutrient field, the nutrient stage ([`crate::nutrient::stage::solve_field`]): the
+//!    field solved for the cells where they are, each cell's growth factor set;
 //! 3. integrator: positions and orientations advance by dt ≤ dt_limit, velocities stored;
 //! 4. growth stage [`crate::growth::grow`] (skipped when the integrator grows the cells
 //!    inside its step, with the same function), time += dt;
@@ -20,6 +22,7 @@ use crate::forces::Forces;
 use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
+use crate::nutrient::stage::{account, solve_field, FieldFailure};
 use crate::params::Params;
 use crate::walls::{WallSet, Walls};
 use std::sync::Arc;
@@ -33,6 +36,8 @@ pub enum SimError {
     NonFinite { time: f64, step: u64, id: u64 },
     #[error("overlap {overlap:.4e} between cell {id} and wall {wall} (walls[{wall}]) exceeds max_overlap·d0 = {limit:.4e} at time {time} (step {step})")]
     WallOverlap { time: f64, step: u64, id: u64, wall: u32, overlap: f64, limit: f64 },
+    #[error("{failure} at time {time} (step {step})")]
+    Nutrient { time: f64, step: u64, failure: FieldFailure },
 }
 
 /// Counters for diagnostics and benchmarks.
@@ -48,6 +53,8 @@ pub struct Stats {
     /// pair evaluations (list entries evaluated, touching or not)
     pub pair_evaluations: u64,
     pub last_dt: f64,
+    /// wall seconds in the nutrient stage in this session (benchmarks)
+    pub nutrient_seconds: f64,
 }
 
 /// A colony and everything needed to advance it.
@@ -75,6 +82,11 @@ impl Simulation {
         // resumed state that has them keeps them)
         assign_strains(&mut state, &params);
         let law = ContactLaw::of(&params);
+        // a fresh run's field exists from its first frame on (a resumed state carries its own)
+        if let (Some(n), None) = (&params.nutrient, &state.nutrient) {
+            // the first solve starts from c∞ everywhere; a failure there shows again at the first step
+            let _ = solve_field(&mut state, n, law.d0, None);
+        }
         let mut integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
         let mut forces = Forces::default();
@@ -190,6 +202,34 @@ impl Simulation {
         }
     }
 
+    /// The nutrient stage (`crate::nutrient::stage`): with a field, solve it for the cells as they
+    /// are now (in the memory order the integrator will see) and set their growth factors.
+    fn nutrient_stage(&mut self) -> Result<(), SimError> {
+        let pressure = self.pressure_factors();
+        let Some(n) = &self.params.nutrient else {
+            if let Some(p) = pressure {
+                self.state.colony.growth_factor = p;
+            }
+            return Ok(());
+        };
+        let t0 = std::time::Instant::now();
+        let r = solve_field(&mut self.state, n, self.law.d0, pressure.as_deref());
+        self.stats.nutrient_seconds += t0.elapsed().as_secs_f64();
+        r.map_err(|failure| SimError::Nutrient { time: self.state.time, step: self.state.step, failure })
+    }
+
+    /// With `growth_pressure` = p_c: every cell's max(0, 1 − p_i/p_c), p_i its contact pressure on
+    /// the state before the step (the forces are evaluated here if the integrator did not need them).
+    fn pressure_factors(&mut self) -> Option<Vec<f64>> {
+        let pc = self.params.growth_pressure?;
+        if !self.forces_fresh {
+            self.forces.compute(&self.state.colony, self.neighbors.list(), self.law);
+            self.forces_fresh = true;
+        }
+        let p = self.forces.pressure(&self.state.colony, self.neighbors.list());
+        Some(p.into_iter().map(|p| (1.0 - p / pc).max(0.0)).collect())
+    }
+
     /// One step of at most `dt_limit`; returns the step taken.
     ///
     /// The failure check runs on the state before the step, with the forces evaluated
@@ -203,6 +243,7 @@ impl Simulation {
             // the list as `refresh` leaves it, so the trajectory is the same either way
             self.update_list();
         }
+        self.nutrient_stage()?;
         let ctx = StepContext {
             colony: &mut self.state.colony,
             neighbors: &mut self.neighbors,
@@ -216,6 +257,7 @@ impl Simulation {
         if !self.integrator.applies_growth() {
             grow(&mut self.state.colony, dt);
         }
+        account(&mut self.state, dt);
         self.state.time = if dt >= dt_limit { self.state.time + dt_limit } else { self.state.time + dt };
         self.state.step += 1;
         if let Some(check) = self.integrator.final_contacts() {

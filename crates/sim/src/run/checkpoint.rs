@@ -44,6 +44,7 @@ impl Checkpoint {
             removals: 0,
             pair_evaluations: self.pair_evaluations,
             last_dt: 0.0,
+            nutrient_seconds: 0.0,
         }
     }
 }
