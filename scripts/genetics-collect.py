@@ -1,21 +1,42 @@
 """Collect issue 19's study (preset `genetics`) into the repository and summarise it.
 
-  python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep
+  python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep [COLONY_BINARY]
 
 For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to
 redraw the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/
 summary.json, frames.csv, order.csv, strains.csv) to DEST/tasks/NNNN/, writes DEST/colonies.csv (one row per
 colony: aspect ratio, growth factor f, seed, cells, mutant cells and fraction, time, steps, wall time), and prints
 the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its standard error against the
-well-mixed law (1/N0)(N/N0)^(f-1). Standard library only."""
+well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at the last frame
+(`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial extent,
+compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. Standard library only."""
 import csv
 import json
 import math
 import os
 import shutil
+import subprocess
 import sys
+import tempfile
 
 src, dest = sys.argv[1], sys.argv[2]
+colony = sys.argv[3] if len(sys.argv) > 3 else None
+
+
+def clone_shape(run_dir, out, name):
+    """The mutant clone's row of strain_clones.csv at the last frame, cached in out/clone.json."""
+    cache = os.path.join(out, "clone.json")
+    if os.path.isfile(cache):
+        return json.load(open(cache))
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([colony, "analyze", "strains", run_dir, "--spatial", "--out", tmp, "--quiet"], check=True)
+        with open(os.path.join(tmp, "strain_clones.csv")) as f:
+            rows = [r for r in csv.DictReader(f) if r["strain"] == name]
+    last = max(rows, key=lambda r: int(r["frame"]))
+    shape = {k: float(last[k]) for k in ["area", "perimeter", "r_min", "r_max", "compactness"]}
+    json.dump(shape, open(cache, "w"))
+    return shape
+
 SMALL = ["summary.json", "frames.csv", "order.csv", "strains.csv"]
 rows = []
 for name in sorted(os.listdir(os.path.join(src, "tasks"))):
@@ -35,6 +56,7 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
     k = p["assign_strains"]["mutant"]
     strain = p["strains"][k]
     fate = summary["strains"]["fates"][strain["name"]]
+    shape = clone_shape(os.path.join(task, "run"), out, strain["name"]) if colony else {}
     rows.append({
         "task": name,
         "aspect_ratio": p["aspect_ratio"],
@@ -47,6 +69,7 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         "time": run["time"],
         "steps": run["steps"],
         "wall_time_s": round(run["wall_time_s"], 1),
+        **{f"clone_{k}": v for k, v in shape.items()},
     })
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["task"])
@@ -65,3 +88,19 @@ for a, g in groups:
     n0 = v[0]["n0"]
     law = (1 / n0) * (n / n0) ** (g - 1)
     print(f"| {a:g} | {g:g} | {len(v)} | {m:.4f} ± {se:.4f} | {law:.4f} | {m / law:.2f} |")
+
+if colony:
+    print()
+    print("| a | f | colonies | mutant clone's compactness 4πA/P², mean ± s.e. | its radial extent r_max − r_min (l0), mean ± s.e. |")
+    print("|---|---|---|---|---|")
+    for a, g in groups:
+        v = [r for r in rows if r["aspect_ratio"] == a and r["growth_factor"] == g]
+
+        def ms(x):
+            m = sum(x) / len(x)
+            se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+            return f"{m:.3f} ± {se:.3f}"
+
+        comp = ms([r["clone_compactness"] for r in v])
+        ext = ms([r["clone_r_max"] - r["clone_r_min"] for r in v])
+        print(f"| {a:g} | {g:g} | {len(v)} | {comp} | {ext} |")

@@ -17,5 +17,6 @@ rows.sort()
 print("| a = l0/d0 | seed | task | τ̄ (final frame) | H0 (ensemble mean, 1/l0) | correlation length, mean over frames (l0) | cells | steps | run wall time (s) |")
 print("|---|---|---|---|---|---|---|---|---|")
 for a, sd, task, tau, h0, xi, n, st, w in rows:
-    print(f"| {a:g} | {sd} | {task} | {tau:.2f} | {h0:.3f} | {xi:.2f} | {n} | {st} | {w:.0f} |")
+    xi = "—" if xi is None else f"{xi:.2f}"  # undefined where the correlation never falls to its threshold
+    print(f"| {a:g} | {sd} | {task} | {tau:.2f} | {h0:.3f} | {xi} | {n} | {st} | {w:.0f} |")
 print(f"\n{len(rows)} tasks.")
