@@ -113,6 +113,10 @@ fn killed_runs_resume_bit_identically_with_the_field() {
         }
         child.kill().unwrap();
         child.wait().unwrap();
+        // what a kill can leave behind (a regression: CI found a stray temporary): an interrupted
+        // atomic write's temporary and a frame from after the checkpoint; resume removes both
+        std::fs::write(killed.join("nutrient/.000999.npy.tmp-1"), b"partial").unwrap();
+        std::fs::write(killed.join("nutrient/009999.npy"), b"stale").unwrap();
         child = colony().args(["run", "-q", "--resume", killed.to_str().unwrap()]).spawn().unwrap();
         resumes += 1;
     }

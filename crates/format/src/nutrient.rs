@@ -82,9 +82,52 @@ pub fn write_frame(run: &RunDir, grid: &NutrientGrid, c: &[f64]) -> std::io::Res
     write_atomic(&run.nutrient_json(grid.frame), |w| w.write_all(&json))
 }
 
+/// On resume: remove from `nutrient/` what the uninterrupted run would not hold after its
+/// first `frames` trajectory frames — the frames from `frames` on (written after the checkpoint,
+/// rewritten by the resumed run, or not if it now stops sooner) and the temporary files of an
+/// atomic write that a kill interrupted (`.NAME.tmp-PID`, whose PID the resumed run does not
+/// share). A run without the directory has nothing to clean.
+pub fn clean_after(run: &RunDir, frames: u64) -> std::io::Result<()> {
+    let dir = run.nutrient_dir();
+    let entries = match std::fs::read_dir(&dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e),
+    };
+    for entry in entries {
+        let path = entry?.path();
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let stem = name.split('.').next().unwrap_or("");
+        let stale_frame = stem.len() == 6 && stem.parse::<u64>().is_ok_and(|k| k >= frames);
+        if name.starts_with('.') && name.contains(".tmp-") || stale_frame {
+            std::fs::remove_file(&path)?;
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Resume's clean-up keeps the frames before the checkpoint and removes later frames and
+    /// the temporaries of an interrupted atomic write.
+    #[test]
+    fn clean_after_removes_later_frames_and_stray_temporaries() {
+        let tmp = tempfile::tempdir().unwrap();
+        let run = RunDir::new(tmp.path());
+        let dir = run.nutrient_dir();
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in ["000001.npy", "000001.json", "000002.npy", "000003.json", ".000003.npy.tmp-4242", "notes.txt"] {
+            std::fs::write(dir.join(name), b"x").unwrap();
+        }
+        clean_after(&run, 2).unwrap();
+        let mut left: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        left.sort();
+        assert_eq!(left, ["000001.json", "000001.npy", "notes.txt"]);
+        clean_after(&RunDir::new(tmp.path().join("none")), 0).unwrap();
+    }
 
     #[test]
     fn npy_round_trips_with_an_aligned_header() {

@@ -160,6 +160,9 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
     drop(reader);
     // the file as the uninterrupted writer had it after the checkpoint's frame, and that writer
     let gsd = GsdWriter::open_truncated(&gsd_path, ck.frames_written)?;
+    // the nutrient frames likewise: none from after the checkpoint, no interrupted temporaries
+    let run_dir = colony_format::RunDir::new(out.to_path_buf());
+    colony_format::nutrient::clean_after(&run_dir, ck.frames_written).map_err(io_err(&run_dir.nutrient_dir()))?;
     let mut sim = Simulation::new(ck.params.clone(), ck.state.clone());
     // the list and forces as the checkpointed frame left them (`Driver::frame`), and the
     // counters as they were then: the rebuild and force evaluation of this restart are not
