@@ -1,5 +1,7 @@
 //! End-to-end tests of the `colony` binary, each in its own temporary directory.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -212,14 +214,6 @@ fn analyze_is_the_same_with_one_and_two_threads() {
     }
 }
 
-fn frames_in(run_json: &Path) -> u64 {
-    std::fs::read(run_json)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .and_then(|v| v["frames"].as_u64())
-        .unwrap_or(0)
-}
-
 #[test]
 fn killed_runs_resume_bit_identically() {
     let tmp = tempfile::tempdir().unwrap();
@@ -228,31 +222,15 @@ fn killed_runs_resume_bit_identically() {
     let args = ["run", "-q", "--aspect-ratio", "5", "--max-cells", "150", "--frame-interval", "0.05", "--seed", "8"];
     run_ok(&[&args[..], &["--out", reference.to_str().unwrap()]].concat());
     let killed = tmp.path().join("killed");
-    let mut child = colony().args(args).args(["--out", killed.to_str().unwrap()]).spawn().unwrap();
+    let child = colony().args(args).args(["--out", killed.to_str().unwrap()]).spawn().unwrap();
     // kill (SIGKILL) at a few points, each time damaging the files the way a kill mid-write would
-    let mut resumes = 0;
-    for target in [12u64, 30, 55] {
-        let t0 = std::time::Instant::now();
-        while frames_in(&killed.join("run.json")) < target && t0.elapsed().as_secs() < 120 {
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        if child.try_wait().unwrap().is_some() {
-            break; // finished before this kill point: nothing more to interrupt
-        }
-        child.kill().unwrap();
-        child.wait().unwrap();
+    let resumes = common::kill_and_resume(child, &killed, &[12u64, 30, 55], 120, |dir| {
         // a frame's data appended but never indexed, and a half-written checkpoint temp file
         use std::io::Write;
-        let mut f = std::fs::OpenOptions::new().append(true).open(killed.join("trajectory.gsd")).unwrap();
+        let mut f = std::fs::OpenOptions::new().append(true).open(dir.join("trajectory.gsd")).unwrap();
         f.write_all(&[0xAB; 3000]).unwrap();
-        std::fs::write(killed.join(".checkpoint.bin.tmp"), [1u8; 100]).unwrap();
-        child = colony().args(["run", "-q", "--resume", killed.to_str().unwrap()]).spawn().unwrap();
-        resumes += 1;
-    }
-    assert!(child.wait().unwrap().success());
+        std::fs::write(dir.join(".checkpoint.bin.tmp"), [1u8; 100]).unwrap();
+    });
     assert!(resumes >= 1, "the run finished before the first kill");
     // byte for byte (`cmp`), not only in content
     assert!(

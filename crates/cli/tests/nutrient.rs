@@ -2,6 +2,8 @@
 //! threads (past the implicit solver's parallel block of 1024 cells), kill-and-resume bit for bit
 //! with the field carried in the checkpoint, the field's frames, and bad `[nutrient]` tables.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -79,14 +81,6 @@ fn same_colony_with_one_and_two_threads() {
     assert!(grid["consumed"].as_f64().unwrap() > 0.0);
 }
 
-fn frames_in(run_json: &Path) -> u64 {
-    std::fs::read(run_json)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .and_then(|v| v["frames"].as_u64())
-        .unwrap_or(0)
-}
-
 #[test]
 fn killed_runs_resume_bit_identically_with_the_field() {
     let tmp = tempfile::tempdir().unwrap();
@@ -98,29 +92,13 @@ fn killed_runs_resume_bit_identically_with_the_field() {
     let reference = tmp.path().join("ref");
     run_ok(&["run", "-q", "--config", cfg, "--out", reference.to_str().unwrap()]);
     let killed = tmp.path().join("killed");
-    let mut child = colony().args(["run", "-q", "--config", cfg, "--out", killed.to_str().unwrap()]).spawn().unwrap();
-    let mut resumes = 0;
-    for target in [10u64, 30, 50] {
-        let t0 = std::time::Instant::now();
-        while frames_in(&killed.join("run.json")) < target && t0.elapsed().as_secs() < 300 {
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        if child.try_wait().unwrap().is_some() {
-            break;
-        }
-        child.kill().unwrap();
-        child.wait().unwrap();
+    let child = colony().args(["run", "-q", "--config", cfg, "--out", killed.to_str().unwrap()]).spawn().unwrap();
+    let resumes = common::kill_and_resume(child, &killed, &[10u64, 30, 50], 300, |dir| {
         // what a kill can leave behind (a regression: CI found a stray temporary): an interrupted
         // atomic write's temporary and a frame from after the checkpoint; resume removes both
-        std::fs::write(killed.join("nutrient/.000999.npy.tmp-1"), b"partial").unwrap();
-        std::fs::write(killed.join("nutrient/009999.npy"), b"stale").unwrap();
-        child = colony().args(["run", "-q", "--resume", killed.to_str().unwrap()]).spawn().unwrap();
-        resumes += 1;
-    }
-    assert!(child.wait().unwrap().success());
+        std::fs::write(dir.join("nutrient/.000999.npy.tmp-1"), b"partial").unwrap();
+        std::fs::write(dir.join("nutrient/009999.npy"), b"stale").unwrap();
+    });
     assert!(resumes >= 1, "the run finished before the first kill");
     let (a, b) = (outputs(&reference), outputs(&killed));
     assert_eq!(a.len(), b.len());

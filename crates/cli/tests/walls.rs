@@ -2,6 +2,8 @@
 //! written), run.json carries the geometry, and a run with walls killed and resumed is the
 //! uninterrupted run bit for bit (the walls are parameters: the checkpoint's table holds them).
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -70,14 +72,6 @@ fn bad_walls_are_exit_code_2_with_the_field_named_and_nothing_written() {
     expect_usage_error("walls = 3\n", d, "`walls`");
 }
 
-fn frames_in(run_json: &Path) -> u64 {
-    std::fs::read(run_json)
-        .ok()
-        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-        .and_then(|v| v["frames"].as_u64())
-        .unwrap_or(0)
-}
-
 #[test]
 fn a_run_with_walls_resumes_bit_identically_and_records_its_geometry() {
     let tmp = tempfile::tempdir().unwrap();
@@ -105,25 +99,8 @@ fn a_run_with_walls_resumes_bit_identically_and_records_its_geometry() {
     let ok = colony().args(args).args(["--out", reference.to_str().unwrap()]).output().unwrap();
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
     let killed = tmp.path().join("killed");
-    let mut child = colony().args(args).args(["--out", killed.to_str().unwrap()]).spawn().unwrap();
-    let mut resumes = 0;
-    for target in [10u64, 25] {
-        let t0 = std::time::Instant::now();
-        while frames_in(&killed.join("run.json")) < target && t0.elapsed().as_secs() < 120 {
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(5));
-        }
-        if child.try_wait().unwrap().is_some() {
-            break;
-        }
-        child.kill().unwrap();
-        child.wait().unwrap();
-        child = colony().args(["run", "-q", "--resume", killed.to_str().unwrap()]).spawn().unwrap();
-        resumes += 1;
-    }
-    assert!(child.wait().unwrap().success());
+    let child = colony().args(args).args(["--out", killed.to_str().unwrap()]).spawn().unwrap();
+    let resumes = common::kill_and_resume(child, &killed, &[10u64, 25], 120, |_| {});
     assert!(resumes >= 1, "the run finished before the first kill");
     for f in ["trajectory.gsd", "lineage.csv"] {
         assert!(
