@@ -70,6 +70,17 @@ fn bad_walls_are_exit_code_2_with_the_field_named_and_nothing_written() {
     );
     expect_usage_error("[[walls]]\nkind = \"line\"\npoint = [0, 1]\ndirection = [0, 0]\n", d, "`walls[0].direction`");
     expect_usage_error("walls = 3\n", d, "`walls`");
+    // founders on both sides of a line (a line keeps the rods on one side)
+    let csv = d.join("two-sides.csv");
+    std::fs::write(&csv, "x,y,theta,length\n0,1,0,0.5\n0,-1,0,0.5\n").unwrap();
+    expect_usage_error(
+        &format!(
+            "initial = \"csv\"\ninitial_csv = {:?}\n[[walls]]\nkind = \"line\"\npoint = [0, 0]\ndirection = [1, 0]\n",
+            csv.to_str().unwrap()
+        ),
+        d,
+        "`walls[0]`: the initial rods lie on both sides of this line (1 on one, 1 on the other",
+    );
 }
 
 #[test]

@@ -60,11 +60,13 @@ mod distance_point_segment;
 mod distance_segment_circle;
 mod distance_segment_line;
 mod distance_segment_segment;
+mod intersection_segment_segment;
 
 pub use distance_point_segment::{closest_point_on_segment, distance_point_segment, PointSegmentClosest};
 pub use distance_segment_circle::{closest_points_segment_circle, farthest_points_segment_circle, SegmentCircle};
 pub use distance_segment_line::{distance_segment_line, line_patch};
 pub use distance_segment_segment::{closest_points_segment_segment, distance_segment_segment, SegmentClosest};
+pub use intersection_segment_segment::segments_cross;
 
 /// A 2D vector as a plain pair; the hot loops stay free of abstractions.
 pub type Vec2 = [f64; 2];

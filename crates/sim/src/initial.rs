@@ -35,6 +35,12 @@ pub enum InitialError {
     )]
     Wall { wall: u32, rod: usize, x: f64, y: f64, overlap: f64 },
     #[error(
+        "invalid value for `walls[{wall}]`: the initial rods lie on both sides of this line ({ahead} on one, {behind} on the \
+         other or on it; expected every founder's centre on one side: a line keeps the rods on one side — use a segment \
+         for a barrier touched from both)"
+    )]
+    SplitByLine { wall: u32, ahead: usize, behind: usize },
+    #[error(
         "invalid value for `outflow`: initial rod {index} (0-based, in the order given; centre ({x}, {y})) lies outside the outflow box \
          {bounds} and would be removed at the first step (expected a box holding every initial rod's centre)"
     )]
@@ -86,7 +92,11 @@ fn clear_of_walls(rods: &[InitialRod], p: &Params) -> Result<(), InitialError> {
     if p.walls.is_empty() {
         return Ok(());
     }
-    let walls = crate::walls::WallSet::new(&p.walls);
+    let centres: Vec<[f64; 2]> = rods.iter().map(|r| [r.x, r.y]).collect();
+    let walls = crate::walls::WallSet::facing(&p.walls, &centres);
+    if let Some((wall, ahead, behind)) = walls.split_by_a_line(&centres) {
+        return Err(InitialError::SplitByLine { wall, ahead, behind });
+    }
     let law = crate::contact::ContactLaw::of(p);
     for (k, r) in rods.iter().enumerate() {
         let g = crate::contact::RodGeom::new(r.x, r.y, r.theta, r.length, law.d0);

@@ -91,7 +91,9 @@ impl Simulation {
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
         let mut forces = Forces::default();
         if !params.walls.is_empty() {
-            let walls: Walls = Arc::new(WallSet::new(&params.walls));
+            let c = &state.colony;
+            let centres: Vec<[f64; 2]> = c.x.iter().zip(&c.y).map(|(&x, &y)| [x, y]).collect();
+            let walls: Walls = Arc::new(WallSet::facing(&params.walls, &centres));
             forces.set_walls(walls.clone());
             integrator.set_walls(walls);
         }

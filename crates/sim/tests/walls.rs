@@ -181,3 +181,36 @@ fn walls_are_bit_identical_across_thread_counts() {
         assert_eq!(run(1), run(2), "{integ:?}");
     }
 }
+
+/// Regression (2026-12-23): in the open channel of docs/examples/open-channel.toml widened to
+/// 3.05 l0, seed 1, a rod pressed through the lower line wall at t = 13.7 when the wall distance
+/// was unsigned, and the colony leaked out of the channel. With the signed distance of a line no
+/// centre leaves the channel, at any step, to past that time.
+#[test]
+fn a_jammed_wide_channel_does_not_leak() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/examples/open-channel.toml"))
+        .unwrap()
+        .replace("[0.0, 0.5]", "[0.0, 1.525]")
+        .replace("[0.0, -0.5]", "[0.0, -1.525]");
+    let p = Params { seed: 1, ..Params::from_toml_str(&text).unwrap() };
+    p.validate().unwrap();
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    let mut most = 0usize;
+    // the steps `colony run` takes: each ends at or before the next frame time, and at each
+    // frame the neighbour list is rebuilt and the forces refreshed (as for a frame's output)
+    for frame in 1..=145 {
+        let t_frame = frame as f64 * p.frame_interval;
+        sim.rebuild_neighbors();
+        sim.refresh().unwrap();
+        while sim.state.time < t_frame {
+            sim.step_toward(t_frame).unwrap();
+            let c = &sim.state.colony;
+            most = most.max(c.len());
+            if let Some(i) = (0..c.len()).find(|&i| c.y[i].abs() >= 1.525) {
+                panic!("cell {} outside the channel at t = {}: y = {}", c.id[i], sim.state.time, c.y[i]);
+            }
+        }
+    }
+    // the channel was full and jammed (about 700 rods in steady state)
+    assert!(most > 650, "{most} rods at most");
+}

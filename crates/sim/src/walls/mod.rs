@@ -23,13 +23,14 @@
 //! primitives, a box test each; docs/MODEL.md).
 
 mod config;
+mod crossed;
 pub use config::{from_toml, geometry_json, validate, WallError};
 
 use crate::contact::{ContactLaw, RodGeom};
 use crate::contact_smoothed::{smoothed_contact, PairContact};
 use colony_geometry::{
     closest_points_segment_circle, closest_points_segment_segment, cross, dot, farthest_points_segment_circle,
-    line_patch, Vec2,
+    line_patch, sub, Vec2,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -54,8 +55,8 @@ pub enum Wall {
 enum Shape {
     /// A segment in centre form, touched anywhere (its ends included).
     Segment { c: Vec2, u: Vec2, h: f64 },
-    /// An infinite line through p along unit d.
-    Line { p: Vec2, d: Vec2 },
+    /// An infinite line through p along unit d; the rods' side is along the unit normal n.
+    Line { p: Vec2, d: Vec2, n: Vec2 },
     /// A disk the rods stay out of.
     Disk { o: Vec2, r: f64 },
     /// A disk the rods stay in.
@@ -77,10 +78,21 @@ struct Piece {
     bbox: [f64; 4],
 }
 
+/// A polygon as a whole, for the rods that have reached into it (`crossed::polygon`).
+#[derive(Clone, Debug, PartialEq)]
+struct Poly {
+    wall: u32,
+    points: Vec<Vec2>,
+    /// edges in centre form (c, u, h)
+    edges: Vec<(Vec2, Vec2, f64)>,
+    bbox: [f64; 4],
+}
+
 /// The walls of a run, as the pieces every cell is checked against.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WallSet {
     pieces: Vec<Piece>,
+    polygons: Vec<Poly>,
 }
 
 /// A shared, immutable wall set (the force evaluations hold one each).
@@ -179,9 +191,19 @@ fn centre_form(a: Vec2, b: Vec2) -> (Vec2, Vec2, f64) {
 }
 
 impl WallSet {
-    /// The pieces of validated walls ([`validate`]).
+    /// The pieces of validated walls ([`validate`]), each line's side to its left (the side
+    /// `direction` turned by +90°).
     pub fn new(walls: &[Wall]) -> WallSet {
+        WallSet::facing(walls, &[])
+    }
+
+    /// The pieces of validated walls, each line's side the one where most of `centres` (the
+    /// cells' centres) lie, its left on a tie. A run's cells start on one side of each line
+    /// (`side_of_line` is checked on the founders) and cannot cross it, so the side found from
+    /// the cells at a resume is the founders' side.
+    pub fn facing(walls: &[Wall], centres: &[Vec2]) -> WallSet {
         let mut pieces = Vec::new();
+        let mut polygons = Vec::new();
         for (k, w) in walls.iter().enumerate() {
             let wall = k as u32;
             match w {
@@ -192,7 +214,10 @@ impl WallSet {
                 Wall::Line { point, direction } => {
                     let len = (direction[0] * direction[0] + direction[1] * direction[1]).sqrt();
                     let d = [direction[0] / len, direction[1] / len];
-                    pieces.push(Piece { shape: Shape::Line { p: *point, d }, wall, bbox: EVERYWHERE });
+                    let left = centres.iter().filter(|&&x| cross(d, sub(x, *point)) > 0.0).count();
+                    let right = centres.iter().filter(|&&x| cross(d, sub(x, *point)) < 0.0).count();
+                    let n = if left >= right { [-d[1], d[0]] } else { [d[1], -d[0]] };
+                    pieces.push(Piece { shape: Shape::Line { p: *point, d, n }, wall, bbox: EVERYWHERE });
                 }
                 Wall::Circle { center, radius, inside: false } => pieces.push(Piece {
                     shape: Shape::Disk { o: *center, r: *radius },
@@ -205,9 +230,11 @@ impl WallSet {
                 Wall::Polygon { points } => {
                     let n = points.len();
                     let area2: f64 = (0..n).map(|i| cross(points[i], points[(i + 1) % n])).sum();
+                    let mut poly = Poly { wall, points: points.clone(), edges: vec![], bbox: bbox_of(points, 0.0) };
                     for i in 0..n {
                         let (a, b) = (points[i], points[(i + 1) % n]);
                         let (c, u, h) = centre_form(a, b);
+                        poly.edges.push((c, u, h));
                         pieces.push(Piece { shape: Shape::Edge { c, u, h }, wall, bbox: bbox_of(&[a, b], 0.0) });
                     }
                     for i in 0..n {
@@ -223,10 +250,11 @@ impl WallSet {
                             });
                         }
                     }
+                    polygons.push(poly);
                 }
             }
         }
-        WallSet { pieces }
+        WallSet { pieces, polygons }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -239,14 +267,39 @@ impl WallSet {
         let half = 0.5 * law.d0;
         let reach = g.half_backbone + half;
         let rb = [g.center[0] - reach, g.center[1] - reach, g.center[0] + reach, g.center[1] + reach];
+        let apart = |b: &[f64; 4]| b[0] > rb[2] || b[2] < rb[0] || b[1] > rb[3] || b[3] < rb[1];
+        let backbone = crossed::Backbone { c: g.center, u: g.axis, h: g.half_backbone };
+        // polygons the backbone reaches into (rare: a failure state; no allocation otherwise)
+        let mut entered: Vec<u32> = Vec::new();
+        for poly in &self.polygons {
+            if !apart(&poly.bbox) && crossed::polygon(backbone, poly, half, law.f0_sqrt_d0, &mut out) {
+                entered.push(poly.wall);
+            }
+        }
         for p in &self.pieces {
-            let b = &p.bbox;
-            if b[0] > rb[2] || b[2] < rb[0] || b[1] > rb[3] || b[3] < rb[1] {
+            if apart(&p.bbox) || (!entered.is_empty() && entered.contains(&p.wall)) {
                 continue;
+            }
+            if let Shape::Line { p: o, n, .. } = p.shape {
+                if crossed::line(backbone, o, n, half, law.f0_sqrt_d0, p.wall, &mut out) {
+                    continue;
+                }
             }
             piece_contact(g, &p.shape, p.wall, law, &mut out);
         }
         out
+    }
+
+    /// The first line wall that `centres` lie on both sides of (or on), with the numbers on each
+    /// side: a line keeps the rods on one side, so a run's founders must start on one.
+    pub fn split_by_a_line(&self, centres: &[Vec2]) -> Option<(u32, usize, usize)> {
+        self.pieces.iter().find_map(|piece| match piece.shape {
+            Shape::Line { p, n, .. } => {
+                let behind = centres.iter().filter(|&&x| dot(n, sub(x, p)) <= 0.0).count();
+                (behind > 0).then_some((piece.wall, centres.len() - behind, behind))
+            }
+            _ => None,
+        })
     }
 }
 
@@ -262,7 +315,7 @@ fn piece_contact(g: &RodGeom, shape: &Shape, wall: u32, law: ContactLaw, out: &m
     let half = 0.5 * law.d0;
     match *shape {
         Shape::Segment { c, u, h } => out.add_pair(&straight(g, c, u, h, law), wall),
-        Shape::Line { p, d } => {
+        Shape::Line { p, d, .. } => {
             let (m, w) = line_patch(g.center, g.axis, g.half_backbone, p, d, law.d0);
             out.add_pair(&straight(g, m, d, w, law), wall);
         }

@@ -324,3 +324,86 @@ fn a_wall_table_parses_validates_and_round_trips() {
     Params::from_toml_str("[[walls]]\nkind = \"segment\"\na = [0, 0]\nb = [1, 0]\n[[walls]]\nkind = \"segment\"\na = [2, 0.05]\nb = [3, 0.05]").unwrap();
     Params::from_toml_str("[[walls]]\nkind = \"line\"\npoint = [0, 0]\ndirection = [1, 0]\n[[walls]]\nkind = \"line\"\npoint = [0, 0.1]\ndirection = [1, 0]").unwrap();
 }
+
+/// The signed line: a rod moved straight through a line wall sees its overlap rise as
+/// d0/2 − s (s the signed distance of its deepest backbone point) all the way, the energy
+/// rising with it, and the force always towards its own side — the barrier has no top to
+/// tunnel over (the unsigned distance peaked at d0/2 and pushed the rod on beyond it).
+#[test]
+fn a_rod_pushed_through_a_line_meets_a_rising_barrier() {
+    // the rods' side is +y (they lie above the line)
+    let walls = WallSet::facing(&[Wall::Line { point: [0.0, 0.0], direction: [1.0, 0.0] }], &[[0.0, 1.0]]);
+    for theta in [std::f64::consts::FRAC_PI_2, 0.7, 0.0] {
+        let (l, half) = (0.5, 0.5 * (0.5 - D0));
+        let mut last = 0.0;
+        for k in 0..60 {
+            // the lowest backbone point from 0.04 above the line to 0.2 below it
+            let s = 0.04 - 0.004 * k as f64;
+            let rod = RodGeom::new(0.3, s + half * theta.sin().abs(), theta, l, D0);
+            let t = walls.cell_term(&rod, law(0.02));
+            let want = 0.5 * D0 - s;
+            assert!(close(t.overlap, want, 1e-9), "theta {theta}, s {s}: {} vs {want}", t.overlap);
+            assert!(t.energy > last, "theta {theta}, s {s}: energy {} after {last}", t.energy);
+            assert!(t.f[1] > 0.0, "theta {theta}, s {s}: force {:?}", t.f);
+            assert!(close(t.f[1], hertz(want), 1e-6) || theta == 0.0, "{} vs {}", t.f[1], hertz(want));
+            last = t.energy;
+        }
+    }
+    // seen from the other side the same line is the mirror image
+    let below =
+        WallSet::facing(&[Wall::Line { point: [0.0, 0.0], direction: [1.0, 0.0] }], &[[0.0, -1.0], [2.0, -3.0]]);
+    let rod = RodGeom::new(0.3, 0.02, 0.0, 0.5, D0);
+    let t = below.cell_term(&rod, law(0.02));
+    assert!(close(t.overlap, 0.07, 1e-9) && t.f[1] < 0.0, "{t:?}");
+}
+
+/// The side of a line is where most cells lie; founders on both sides are named.
+#[test]
+fn a_line_faces_the_majority_and_founders_on_both_sides_are_found() {
+    let line = [Wall::Line { point: [0.0, 1.0], direction: [0.0, 2.0] }];
+    // direction +y: the left is −x
+    let w = WallSet::facing(&line, &[[2.0, 0.0], [3.0, 5.0], [-1.0, 0.0]]);
+    assert_eq!(w.split_by_a_line(&[[2.0, 0.0], [3.0, 5.0]]), None);
+    assert_eq!(w.split_by_a_line(&[[2.0, 0.0], [3.0, 5.0], [-1.0, 0.0]]), Some((0, 2, 1)));
+    // a centre on the line counts as the wrong side
+    assert_eq!(w.split_by_a_line(&[[0.0, 7.0]]), Some((0, 0, 1)));
+    let rod = RodGeom::new(0.04, 0.0, 0.0, 0.3, D0);
+    // on the +x side, 0.04 − 0.1 from the line's surface... its left end is at x = −0.06
+    let t = w.cell_term(&rod, law(0.0));
+    assert!(close(t.overlap, 0.5 * D0 + 0.06, 1e-9) && t.f[0] > 0.0, "{t:?}");
+    // the default side is the left
+    assert!(WallSet::new(&line).cell_term(&rod, law(0.0)).f[0] < 0.0);
+}
+
+/// The signed polygon: a rod end inside a square overlaps by d0/2 + its distance to the
+/// boundary and is pushed towards the nearest edge; a rod cutting a corner with both ends
+/// outside touches the corner it has passed at d0/2 + the corner's distance to the backbone,
+/// pushed towards it; and the energy rises all the way in.
+#[test]
+fn a_rod_reaching_into_a_polygon_meets_a_rising_barrier() {
+    let square = WallSet::new(&[Wall::Polygon { points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] }]);
+    // vertical rod, its lower end 0.03 inside the top edge at x = 0.5
+    let half = 0.2;
+    let rod = RodGeom::new(0.5, 0.97 + half, std::f64::consts::FRAC_PI_2, 2.0 * half + D0, D0);
+    let t = square.cell_term(&rod, law(0.02));
+    assert_eq!(t.contacts, 1);
+    assert!(close(t.overlap, 0.5 * D0 + 0.03, 1e-9), "{t:?}");
+    assert!(close(t.f[1], hertz(0.08), 1e-9) && t.f[0].abs() < 1e-9 * t.f[1], "{t:?}");
+    // the energy rises as the end goes in, from outside (ordinary edge contact) to 0.3 deep
+    let mut last = 0.0;
+    for k in 0..40 {
+        let y = 1.04 - 0.0085 * k as f64;
+        let t = square.cell_term(&RodGeom::new(0.5, y + half, 1.4, 2.0 * half + D0, D0), law(0.02));
+        assert!(t.energy > last && t.f[1] > 0.0, "k {k}: {t:?}");
+        last = t.energy;
+    }
+    // a horizontal rod cutting the corner (1, 1) at 0.02 below it, both ends outside: tilted by
+    // 45° so the backbone passes 0.02 inside the corner
+    let a = std::f64::consts::FRAC_PI_4;
+    let (cx, cy) = (1.0 - 0.02 * a.cos(), 1.0 - 0.02 * a.sin());
+    let rod = RodGeom::new(cx, cy, -a, 2.0 * 0.3 + D0, D0);
+    let t = square.cell_term(&rod, law(0.0));
+    assert_eq!(t.contacts, 1, "{t:?}");
+    assert!(close(t.overlap, 0.5 * D0 + 0.02, 1e-9), "{t:?}");
+    assert!(t.f[0] > 0.0 && close(t.f[0], t.f[1], 1e-9), "{t:?}");
+}
