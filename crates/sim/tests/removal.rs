@@ -5,8 +5,6 @@
 //! steady count its length allows; a resume across deaths is bit-identical.
 
 use colony_format::RemovalReason;
-use colony_sim::division::divide_ready;
-use colony_sim::growth::grow;
 use colony_sim::initial::{state_of_strains, InitialRod};
 use colony_sim::outflow::Outflow;
 use colony_sim::params::{IntegratorKind, Params};
@@ -15,50 +13,11 @@ use colony_sim::rng::{uniform, Purpose};
 use colony_sim::strain::Strain;
 use colony_sim::{Simulation, State};
 
+mod common;
+use common::{euler_lotka_rate, grow_without_mechanics, kill_and_resume, slope, KilledAndResumed};
+
 fn strain(name: &str, death_rate: f64) -> Strain {
     Strain { name: name.into(), growth_factor: 1.0, division_length: 1.0, death_rate }
-}
-
-/// The Euler–Lotka rate of the default lineage (lifetimes T = (l0/2)/g, g ~ U[1/2, 3/2]): the
-/// root λ of 2·E[exp(−λT)] = 1 (Simpson's rule, bisection). With an independent exponential
-/// death age of rate δ a cell divides with probability exp(−δT), so the rate solves
-/// 2·E[exp(−(λ' + δ)T)] = 1: λ' = λ − δ.
-fn euler_lotka_rate() -> f64 {
-    let excess = |lam: f64| {
-        let n = 2000;
-        let h = 1.0 / n as f64;
-        let term = |k: usize| (-lam / (2.0 * (0.5 + k as f64 * h))).exp();
-        let weight = |k: usize| {
-            if k == 0 || k == n {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            }
-        };
-        (0..=n).map(|k| term(k) * weight(k)).sum::<f64>() * h / 3.0 - 0.5
-    };
-    let (mut a, mut b) = (1e-3, 100.0);
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if excess(m) > 0.0 {
-            a = m
-        } else {
-            b = m
-        }
-    }
-    0.5 * (a + b)
-}
-
-/// Least-squares slope of y against t.
-fn slope(samples: &[(f64, f64)]) -> f64 {
-    let m = samples.len() as f64;
-    let tb = samples.iter().map(|s| s.0).sum::<f64>() / m;
-    let yb = samples.iter().map(|s| s.1).sum::<f64>() / m;
-    let sxy: f64 = samples.iter().map(|s| (s.0 - tb) * (s.1 - yb)).sum();
-    let sxx: f64 = samples.iter().map(|s| (s.0 - tb).powi(2)).sum();
-    sxy / sxx
 }
 
 /// The unit exponential of the death clock: mean 1 and tails e^{−1}, e^{−2} (binomial tests at
@@ -83,19 +42,6 @@ fn death_ages_are_unit_exponential_scaled_by_the_hazard() {
     assert_ne!(unit_exponential(5, 7, 0), unit_exponential(5, 7, 1));
 }
 
-/// Grow, divide, remove (the simulation's order, no mechanics: it does not enter N(t)) with
-/// step `dt` until `t_end` or the colony holds `max_cells`; `each` sees the state after every step.
-fn grow_and_die(state: &mut State, p: &Params, dt: f64, t_end: f64, max_cells: usize, mut each: impl FnMut(&State)) {
-    while state.time < t_end && state.colony.len() < max_cells && !state.colony.is_empty() {
-        grow(&mut state.colony, dt);
-        state.time += dt;
-        divide_ready(state, p);
-        let due = removal::due(state, p);
-        removal::remove(state, &due);
-        each(state);
-    }
-}
-
 /// `m` founders of strain 0 with lengths spread over [l0/2, l0) (so that their divisions are
 /// not synchronised), positions irrelevant (no mechanics).
 fn founders(m: usize, p: &Params) -> State {
@@ -118,7 +64,7 @@ fn ensemble_rate(delta: f64, seeds: u64, m: usize, t0: f64, t1: f64) -> (f64, f6
             let p = Params { seed, strains: vec![strain("A", delta)], ..Params::default() };
             let mut s = founders(m, &p);
             let mut samples = Vec::new();
-            grow_and_die(&mut s, &p, 1e-3, t1, usize::MAX, |s| {
+            grow_without_mechanics(&mut s, &p, 1e-3, t1, usize::MAX, |s| {
                 if s.time >= t0 {
                     samples.push((s.time, (s.colony.len() as f64).ln()));
                 }
@@ -139,7 +85,7 @@ fn ensemble_rate(delta: f64, seeds: u64, m: usize, t0: f64, t1: f64) -> (f64, f6
 /// ensemble's own, and is checked to be small enough to tell δ from 0.9δ.
 #[test]
 fn isolated_lineages_grow_at_lambda_minus_delta() {
-    let (lam, delta) = (euler_lotka_rate(), 0.3);
+    let (lam, delta) = (euler_lotka_rate(1.0, 1.0), 0.3);
     assert!((lam - 1.308).abs() < 1e-3, "{lam}");
     let (mean, se, fits) = ensemble_rate(delta, 8, 100, 2.0, 5.0);
     eprintln!("δ = {delta}: λ − δ = {:.4}, measured {mean:.4} ± {se:.4} (fits {fits:.4?})", lam - delta);
@@ -152,7 +98,7 @@ fn isolated_lineages_grow_at_lambda_minus_delta() {
 #[test]
 #[ignore]
 fn isolated_lineages_grow_at_lambda_minus_delta_long() {
-    let lam = euler_lotka_rate();
+    let lam = euler_lotka_rate(1.0, 1.0);
     for delta in [0.3, 0.8] {
         let (mean, se, _) = ensemble_rate(delta, 32, 400, 2.0, 6.0);
         eprintln!("δ = {delta}: λ − δ = {:.5}, measured {mean:.5} ± {se:.5} (32 seeds × 400 founders)", lam - delta);
@@ -350,23 +296,12 @@ fn a_file_of_rods_in_an_open_channel_reaches_the_steady_count_2l_over_the_mean_l
     assert_eq!(removal::counts(&sim.state).0, 0);
 }
 
-/// The founders' strains for the resume test: two rods side by side.
-fn two_founders(params: &Params) -> State {
-    let rods = [
-        InitialRod { x: 0.0, y: -0.15, theta: 0.0, length: 0.5 },
-        InitialRod { x: 0.05, y: 0.15, theta: 0.1, length: 0.375 },
-    ];
-    state_of_strains(&rods, &[0, 1], &params.traits(), params.seed)
-}
-
 /// A run with deaths and outflow killed mid-way (a panic in its progress callback, after a
 /// frame no checkpoint follows) and resumed ends with the trajectory, lineage and removal counts
 /// of the uninterrupted run, byte for byte, with deaths and outflows both before and after the
 /// checkpoint it resumed from.
 #[test]
 fn a_resume_across_deaths_and_outflows_is_bit_identical() {
-    use colony_format::lock::RunLock;
-    use colony_sim::run;
     let params = Params {
         aspect_ratio: 5.0,
         max_cells: 150,
@@ -378,30 +313,9 @@ fn a_resume_across_deaths_and_outflows_is_bit_identical() {
         outflow: Some(Outflow { x_min: None, x_max: Some(1.5), y_min: Some(-2.0), y_max: None }),
         ..Params::default()
     };
-    params.validate().unwrap();
-    let tmp = tempfile::tempdir().unwrap();
-    let (reference, killed) = (tmp.path().join("ref"), tmp.path().join("killed"));
-    for d in [&reference, &killed] {
-        std::fs::create_dir(d).unwrap();
-    }
-    let lock = RunLock::acquire(&reference).unwrap();
-    let done = run::start(params.clone(), two_founders(&params), &lock, &mut |_: &run::Progress| {}).unwrap();
-    drop(lock);
-    let lock = RunLock::acquire(&killed).unwrap();
-    let died = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut kill = |p: &run::Progress| assert!(p.frames < 25, "killed");
-        run::start(params.clone(), two_founders(&params), &lock, &mut kill)
-    }));
-    assert!(died.is_err(), "the run ended before it was killed");
-    drop(lock);
-    let ck = run::checkpoint::load(&killed.join("checkpoint.bin")).unwrap();
+    let KilledAndResumed { reference, done, checkpoint: ck, resumed, dir: _dir } = kill_and_resume(&params, 25);
     assert_eq!(ck.frames_written, 24);
     let (d_ck, o_ck) = removal::counts(&ck.state);
-    let resumed = run::resume(&killed, &mut |_: &run::Progress| {}).unwrap();
-    for f in ["trajectory.gsd", "lineage.csv"] {
-        let (a, b) = (std::fs::read(reference.join(f)).unwrap(), std::fs::read(killed.join(f)).unwrap());
-        assert!(a == b, "{f} differs after the resume");
-    }
     let (deaths, outflows) = (done.deaths.unwrap(), done.outflows.unwrap());
     assert_eq!((resumed.deaths, resumed.outflows, resumed.steps), (done.deaths, done.outflows, done.steps));
     assert!(d_ck >= 1 && deaths > d_ck, "deaths: {d_ck} at the checkpoint, {deaths} at the end");

@@ -10,6 +10,9 @@ use colony_sim::params::{IntegratorKind, Params};
 use colony_sim::strain::{Strain, Traits};
 use colony_sim::{Simulation, State};
 
+mod common;
+use common::{euler_lotka_rate, grow_without_mechanics, kill_and_resume, slope, KilledAndResumed};
+
 fn strain(name: &str, growth_factor: f64, division_length: f64) -> Strain {
     Strain { name: name.into(), growth_factor, division_length, death_rate: 0.0 }
 }
@@ -27,58 +30,6 @@ fn isolated_founders(strains: &[u32], traits: &Traits, seed: u64) -> State {
         })
         .collect();
     state_of_strains(&rods, strains, traits, seed)
-}
-
-/// The Euler–Lotka rate of a lineage whose cells live T = (L/2)/(f·g), g ~ U[1/2, 3/2]: the
-/// root λ of 2·E[exp(−λT)] = 1, i.e. ∫_{1/2}^{3/2} exp(−λL/(2fg)) dg = 1/2 (Simpson's rule,
-/// bisection). Solved for each strain on its own, not by scaling the wild type's root.
-fn euler_lotka_rate(growth_factor: f64, division_length: f64) -> f64 {
-    let excess = |lam: f64| {
-        let n = 2000;
-        let h = 1.0 / n as f64;
-        let term = |k: usize| (-lam * division_length / (2.0 * growth_factor * (0.5 + k as f64 * h))).exp();
-        let weight = |k: usize| {
-            if k == 0 || k == n {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            }
-        };
-        (0..=n).map(|k| term(k) * weight(k)).sum::<f64>() * h / 3.0 - 0.5
-    };
-    let (mut a, mut b) = (1e-3, 100.0);
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if excess(m) > 0.0 {
-            a = m
-        } else {
-            b = m
-        }
-    }
-    0.5 * (a + b)
-}
-
-/// Least-squares slope of y against t.
-fn slope(samples: &[(f64, f64)]) -> f64 {
-    let m = samples.len() as f64;
-    let tb = samples.iter().map(|s| s.0).sum::<f64>() / m;
-    let yb = samples.iter().map(|s| s.1).sum::<f64>() / m;
-    let sxy: f64 = samples.iter().map(|s| (s.0 - tb) * (s.1 - yb)).sum();
-    let sxx: f64 = samples.iter().map(|s| (s.0 - tb).powi(2)).sum();
-    sxy / sxx
-}
-
-/// Grow and divide (no mechanics: it does not enter N(t) in this model) with step `dt` until
-/// the colony holds `max_cells`; `each` sees the state after every step.
-fn grow_without_mechanics(state: &mut State, params: &Params, dt: f64, max_cells: usize, mut each: impl FnMut(&State)) {
-    while state.colony.len() < max_cells {
-        grow(&mut state.colony, dt);
-        state.time += dt;
-        divide_ready(state, params);
-        each(state);
-    }
 }
 
 /// Strain counts (A = 0, B = 1) of the live cells.
@@ -103,7 +54,7 @@ fn selection_without_mechanics_follows_euler_lotka() {
         let mut state = isolated_founders(&founders, &traits, seed);
         let mut samples = Vec::new();
         let dt = 1e-3;
-        grow_without_mechanics(&mut state, &params, dt, 400_000, |s| {
+        grow_without_mechanics(&mut state, &params, dt, f64::INFINITY, 400_000, |s| {
             let [na, nb] = counts(s);
             if na >= 2000 && nb >= 2000 {
                 samples.push((s.time, (nb as f64 / na as f64).ln()));
@@ -220,15 +171,6 @@ fn two_strains_with_identical_traits_are_the_one_strain_run_bit_for_bit() {
     }
 }
 
-/// Two founders side by side (soon in contact), one of each strain.
-fn two_founders(params: &Params) -> State {
-    let rods = [
-        InitialRod { x: 0.0, y: -0.15, theta: 0.0, length: 0.5 },
-        InitialRod { x: 0.05, y: 0.15, theta: 0.1, length: 0.375 },
-    ];
-    state_of_strains(&rods, &[0, 1], &params.traits(), params.seed)
-}
-
 /// A run with strains killed mid-way (a panic in its progress callback, after a frame that no
 /// checkpoint follows) and resumed ends with the trajectory and lineage of the uninterrupted
 /// run byte for byte; the checkpoint carries each cell's strain. Also across an assignment of
@@ -259,42 +201,19 @@ fn a_resumed_run_with_strains_is_bit_identical_and_the_checkpoint_carries_them()
 }
 
 fn resume_is_bit_identical(params: &Params) {
-    use colony_format::lock::RunLock;
-    use colony_sim::run;
-    params.validate().unwrap();
-    let tmp = tempfile::tempdir().unwrap();
-    let (reference, killed) = (tmp.path().join("ref"), tmp.path().join("killed"));
-    for d in [&reference, &killed] {
-        std::fs::create_dir(d).unwrap();
-    }
-    let lock = RunLock::acquire(&reference).unwrap();
-    run::start(params.clone(), two_founders(params), &lock, &mut |_: &run::Progress| {}).unwrap();
-    drop(lock);
     // killed with 11 frames written, the last checkpoint taken after the 10th
-    let lock = RunLock::acquire(&killed).unwrap();
-    let died = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut kill = |p: &run::Progress| assert!(p.frames < 11, "killed");
-        run::start(params.clone(), two_founders(params), &lock, &mut kill)
-    }));
-    assert!(died.is_err(), "the run ended before it was killed");
-    drop(lock);
-    let ck = run::checkpoint::load(&killed.join("checkpoint.bin")).unwrap();
+    let KilledAndResumed { reference, checkpoint: ck, dir: _dir, .. } = kill_and_resume(params, 11);
     assert_eq!(ck.frames_written, 10);
     let c = &ck.state.colony;
     assert!(c.strain.contains(&0) && c.strain.contains(&1), "{:?}", c.strain);
     for (i, &id) in c.id.iter().enumerate() {
         assert_eq!(c.strain[i], ck.state.lineage.get(id).strain);
     }
-    // an assignment at N0 is still ahead of the killed run, and behind the finished one
-    let done = run::checkpoint::load(&reference.join("checkpoint.bin")).unwrap();
+    // an assignment at N0 was still ahead of the killed run, and is behind the finished one
+    let done = colony_sim::run::checkpoint::load(&reference.join("checkpoint.bin")).unwrap();
     if params.assign_strains.is_some() {
         assert_eq!(ck.state.strains_assigned_at, None);
         assert!(done.state.strains_assigned_at.is_some());
-    }
-    run::resume(&killed, &mut |_: &run::Progress| {}).unwrap();
-    for f in ["trajectory.gsd", "lineage.csv"] {
-        let (a, b) = (std::fs::read(reference.join(f)).unwrap(), std::fs::read(killed.join(f)).unwrap());
-        assert!(a == b, "{f} differs after the resume");
     }
     // what was written carries the strains: the lineage's column and the GSD's types
     let lineage = std::fs::read_to_string(reference.join("lineage.csv")).unwrap();
@@ -321,7 +240,7 @@ fn mutant_daughters_follow_the_mutation_matrix() {
     params.validate().unwrap();
     let traits = params.traits();
     let mut state = isolated_founders(&[0, 0, 1, 2], &traits, 11);
-    grow_without_mechanics(&mut state, &params, 1e-3, 60_000, |_| {});
+    grow_without_mechanics(&mut state, &params, 1e-3, f64::INFINITY, 60_000, |_| {});
     let mut born = [[0u64; 3]; 3];
     for r in &state.lineage.records {
         if let Some(p) = r.parent {
