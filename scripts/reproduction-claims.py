@@ -104,8 +104,16 @@ for a0, a1 in zip(aspects, aspects[1:]):
     if len(x0) > 1 and len(x1) > 1:
         t = stats.ttest_ind(x1, x0, equal_var=False)
         print(f"  {a0:g} → {a1:g}: Δτ̄ = {np.mean(x1) - np.mean(x0):+.2f}, t = {t.statistic:.1f}, p = {t.pvalue:.2g}")
-# broken-stick fit τ̄(a) = c + s·min(a, a*) over all colonies: the plateau onset a*
-A = np.array([r["a"] for r in runs]); T = np.array([r["summary"]["tau_bar"] for r in runs])
+# a = 1 against a = 2: the round-cell end, where τ̄ does not continue the rise (so it is left out of the fit)
+if 1.0 in by_a and 2.0 in by_a:
+    for key, name in (("tau_bar", "τ̄"), ("H0_mean", "H0·l0")):
+        x1 = [r["summary"][key] for r in by_a[1.0]]
+        x2 = [r["summary"][key] for r in by_a[2.0]]
+        print(f"a = 1 ({len(x1)} colonies) against a = 2 ({len(x2)}): {name} {np.mean(x1):.3f} vs {np.mean(x2):.3f}, "
+              f"difference {np.mean(x1) - np.mean(x2):+.3f} = {(np.mean(x1) - np.mean(x2)) / np.std(x2, ddof=1):+.1f} s.d. of a = 2's colonies")
+# broken-stick fit τ̄(a) = c + s·min(a, a*) over the colonies with a ≥ 2: the plateau onset a*
+fit = [r for r in runs if r["a"] >= 2.0]
+A = np.array([r["a"] for r in fit]); T = np.array([r["summary"]["tau_bar"] for r in fit])
 best = None
 for astar in np.arange(3.0, 15.01, 0.05):
     X = np.column_stack([np.ones_like(A), np.minimum(A, astar)])
@@ -122,7 +130,7 @@ for a2 in np.arange(3.0, 15.01, 0.05):
     coef2, *_ = np.linalg.lstsq(X, T, rcond=None)
     if (((X @ coef2 - T) ** 2).sum() - sse) / s2 <= 3.84:
         ok.append(a2)
-print(f"broken-stick fit of τ̄(a) over {len(T)} colonies: plateau from a* = {astar:.2f} (95 % profile interval {min(ok):.2f}–{max(ok):.2f}), "
+print(f"broken-stick fit of τ̄(a) over the {len(T)} colonies with a ≥ 2: plateau from a* = {astar:.2f} (95 % profile interval {min(ok):.2f}–{max(ok):.2f}), "
       f"slope below {coef[1]:.3f} per unit a, plateau τ̄ = {coef[0] + coef[1] * astar:.2f}")
 out["tau_breakpoint"] = {"a_star": astar, "lo": min(ok), "hi": max(ok), "slope": coef[1], "plateau": coef[0] + coef[1] * astar}
 

@@ -50,7 +50,7 @@ pub const PANELS: &[PanelInfo] = &[
     p("fig3c_snapshot", "Colony at the chosen (default: last) frame, coloured by orientation.", false, fig3c),
     p("fig3d_director_defects", "Director over S with +1/2 defects (magenta arrows along their heading) and −1/2 defects (red dots); black box: region of panel e.", false, fig3d),
     p("fig3e_director_zoom", "Zoom of the black box of panel d.", false, fig3e),
-    p("fig3f_orientational_order", "Orientational correlation g_N(r) = ⟨P₂(e_i·e_j)⟩, one curve per aspect ratio (1/4 = uncorrelated in 2D).", false, fig3f),
+    p("fig3f_orientational_order", "Orientational correlation g_N(r) = ⟨P₂(e_i·e_j)⟩, one curve per aspect ratio (1/4 = uncorrelated in 2D); none for l₀/d₀ ≤ 1, where every cell is a disk.", false, fig3f),
     p("fig3g_trajectories_plus", "Trajectories of +1/2 defects over the final colony (grey), coloured by start time.", false, fig3g),
     p("fig3h_trajectories_minus", "Trajectories of −1/2 defects over the final colony (grey), coloured by start time.", false, fig3h),
     p("fig4a_defect_speed", "Distribution of defect speed |v| (from trajectories), +1/2 and −1/2, means as dashed lines.", false, fig4a),
@@ -198,7 +198,9 @@ fn fig3e(set: &RunSet, opt: &PanelOptions) -> Result<Drawing, FiguresError> {
 
 fn fig3f(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let mut sets = Vec::new();
-    for c in set.one_per_aspect_ratio() {
+    // at l0/d0 ≤ 1 every cell is a disk (tip-to-tip length ≤ l0 ≤ d0): its orientation is a label that
+    // no torque turns, so its g_N ≡ 1 would say nothing about order
+    for c in set.one_per_aspect_ratio().into_iter().filter(|c| c.aspect_ratio() > 1.0) {
         let g = c.g_n()?;
         let ys: Vec<f64> = g.value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
         sets.push((ar_label(c), g.r.clone(), ys));

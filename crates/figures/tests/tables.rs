@@ -179,3 +179,23 @@ fn a_malformed_or_inconsistent_table_is_bad_input_naming_it() {
     let e = make_figures(&one).unwrap_err();
     assert!(e.is_bad_input() && e.to_string().contains("--frame 0"), "{e}");
 }
+
+/// g_N has no curve at aspect ratio 1: every cell there is a disk, its orientation a label no
+/// torque turns (g_N ≡ 1 in the study's a = 1 colony), while the other panels keep the run.
+#[test]
+fn the_orientational_order_leaves_out_colonies_of_disks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    write_tables(&root.join("tasks/0000/run"), 1.0, 1, 15.0, 1.0, None);
+    write_tables(&root.join("tasks/0001/run"), 4.0, 1, 10.0, 2.0, None);
+    let out = tmp.path().join("out");
+    let panels = Some("fig3f,fig5e".into());
+    let o = FiguresOptions { dirs: vec![root], out: Some(out.clone()), svg: true, panels, ..Default::default() };
+    let r = make_figures(&o).unwrap();
+    assert_eq!(r.failed(), 0, "{:#?}", r.panels);
+    let g = std::fs::read_to_string(out.join("fig3f_orientational_order.svg")).unwrap();
+    assert!(g.contains("l₀/d₀ = 4<") && !g.contains("l₀/d₀ = 1<"), "legend of fig3f");
+    // τ̄ versus aspect ratio still has both points (its x axis reaches down to 1)
+    let t = std::fs::read_to_string(out.join("fig5e_tau_vs_aspect_ratio.svg")).unwrap();
+    assert!(t.contains("15") && t.contains("10"), "fig5e");
+}
