@@ -214,3 +214,51 @@ fn a_jammed_wide_channel_does_not_leak() {
     // the channel was full and jammed (about 700 rods in steady state)
     assert!(most > 650, "{most} rods at most");
 }
+
+/// A colony growing into a square obstacle (a polygon, cells outside): at no step does a
+/// backbone end lie inside the square or a backbone cross one of its edges, and the obstacle
+/// carried load (rods pressed on it).
+#[test]
+fn a_colony_grows_around_a_polygon_obstacle_without_entering_it() {
+    use colony_sim::walls::inside_polygon;
+    let sq = vec![[0.45, -0.3], [1.05, -0.3], [1.05, 0.3], [0.45, 0.3]];
+    let p = params(IntegratorKind::Implicit, vec![Wall::Polygon { points: sq.clone() }], 5);
+    let d0 = p.diameter();
+    let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
+    let mut touching = 0usize;
+    while sim.num_cells() < 150 {
+        sim.step(1.0).unwrap();
+        let c = &sim.state.colony;
+        for i in 0..c.len() {
+            let half = 0.5 * (c.length[i] - d0).max(0.0);
+            let (s, co) = c.theta[i].sin_cos();
+            let ends = [[c.x[i] - half * co, c.y[i] - half * s], [c.x[i] + half * co, c.y[i] + half * s]];
+            for e in ends {
+                assert!(
+                    !inside_polygon(e, &sq),
+                    "t = {}: cell {} end {e:?} inside the obstacle",
+                    sim.state.time,
+                    c.id[i]
+                );
+            }
+            let (u, m) = ([co, s], [c.x[i], c.y[i]]);
+            for k in 0..4 {
+                let (a, b) = (sq[k], sq[(k + 1) % 4]);
+                let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+                let (ec, eu) = ([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])], [(b[0] - a[0]) / len, (b[1] - a[1]) / len]);
+                assert!(
+                    !colony_geometry::segments_cross(m, u, half, ec, eu, 0.5 * len),
+                    "t = {}: cell {} crosses edge {k}",
+                    sim.state.time,
+                    c.id[i]
+                );
+            }
+            // within d0/2 of the square's boundary: touching it
+            let (dx, dy) = ((c.x[i] - 0.75).abs() - 0.3, c.y[i].abs() - 0.3);
+            if dx.max(dy) < 0.5 * d0 + half {
+                touching += 1;
+            }
+        }
+    }
+    assert!(touching > 0, "no rod reached the obstacle");
+}
