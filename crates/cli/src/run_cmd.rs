@@ -7,6 +7,7 @@ use anyhow::Result;
 use clap::{Arg, ArgAction, ArgMatches, Command};
 use colony_format::layout::CHECKPOINT;
 use colony_format::lock::RunLock;
+use colony_sim::active_set::ACTIVE_SET_FIELDS;
 use colony_sim::assignment::ASSIGN_FIELDS;
 use colony_sim::nutrient::config::NUTRIENT_FIELDS;
 use colony_sim::outflow::OUTFLOW_FIELDS;
@@ -52,6 +53,12 @@ fn strain_help() -> String {
     for (name, unit, help) in NUTRIENT_FIELDS {
         let unit = if unit.is_empty() { String::new() } else { format!(" [{unit}]") };
         h.push_str(&format!("  {name}{unit}: {help}\n"));
+    }
+    h.push_str(
+        "[active_set] (implicit only: cells at rest sleep; docs/MODEL.md \"Active set (sleeping cells)\"). Keys:\n",
+    );
+    for (name, unit, help) in ACTIVE_SET_FIELDS {
+        h.push_str(&format!("  {name} [{unit}]: {help}\n"));
     }
     h
 }
@@ -100,7 +107,9 @@ pub fn command() -> Command {
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
         // arrays, set in the config file only (and documented after the flags)
-        if ["initial_csv", "strains", "mutation", "assign_strains", "walls", "outflow", "nutrient"].contains(&f.name) {
+        if ["initial_csv", "strains", "mutation", "assign_strains", "walls", "outflow", "nutrient", "active_set"]
+            .contains(&f.name)
+        {
             continue;
         }
         let unit = if f.unit.is_empty() { String::new() } else { format!(" [{}]", f.unit) };

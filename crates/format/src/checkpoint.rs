@@ -4,7 +4,8 @@
 //!
 //! ```text
 //! "COLONYCK"        8 bytes, magic
-//! version           u32 LE  (6; 5 held a body without the nutrient field and the cells' growth factors,
+//! version           u32 LE  (7; 6 held a body without the cells' sleep states and the active-set
+//!                           parameters, 5 held a body without the nutrient field and the cells' growth factors,
 //!                           4 a parameter table without walls and lineage records without removal,
 //!                           3 a body without strains, 2 and earlier had no parameter hash and no checksum)
 //! params_hash       u64 LE  FNV-1a of the parameters' JSON (run_json::params_hash)
@@ -21,9 +22,10 @@ const MAGIC: &[u8; 8] = b"COLONYCK";
 /// The envelope version this build writes and reads. The body is the engine's bincode, which is
 /// not self-describing, so a change of the engine's state (4: every cell's strain and the strain
 /// table, 2026-12-23; 5: the wall table in the parameters, each lineage record's removal and the
-/// outflow box, 2026-12-23; 6: the nutrient field and every cell's growth factor, 2026-12-23) bumps
+/// outflow box, 2026-12-23; 6: the nutrient field and every cell's growth factor, 2026-12-23; 7: every cell's sleep state
+/// and the `[active_set]` parameters, 2026-12-24) bumps
 /// it: an older checkpoint is then refused with its version named rather than misread.
-pub const CHECKPOINT_FORMAT: u32 = 6;
+pub const CHECKPOINT_FORMAT: u32 = 7;
 const HEAD: usize = 8 + 4 + 8 + 8;
 
 /// A checkpoint's verified contents.
@@ -56,6 +58,7 @@ fn written_by(found: u32) -> &'static str {
         3 => "an older colony (before strains, 2026-12-23)",
         5 => "an older colony (before the nutrient field, 2026-12-23)",
         4 => "an older colony (before walls and cell removal, 2026-12-23)",
+        6 => "an older colony (before the active set, 2026-12-24)",
         f if f < CHECKPOINT_FORMAT => "an older colony",
         _ => "a newer colony",
     }
@@ -144,16 +147,21 @@ mod tests {
         old[8..12].copy_from_slice(&3u32.to_le_bytes());
         std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
-        assert!(e.contains("format 3 (this colony reads format 6)") && e.contains("before strains"), "{e}");
+        assert!(e.contains("format 3 (this colony reads format 7)") && e.contains("before strains"), "{e}");
         // format 5: the body before the nutrient field
         old[8..12].copy_from_slice(&5u32.to_le_bytes());
         std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
-        assert!(e.contains("format 5 (this colony reads format 6)") && e.contains("before the nutrient field"), "{e}");
+        assert!(e.contains("format 5 (this colony reads format 7)") && e.contains("before the nutrient field"), "{e}");
         // format 4: the parameter table before walls, lineage records without removal
         old[8..12].copy_from_slice(&4u32.to_le_bytes());
         std::fs::write(&p, &old).unwrap();
         let e = load(&p).unwrap_err().to_string();
-        assert!(e.contains("format 4 (this colony reads format 6)") && e.contains("before walls"), "{e}");
+        assert!(e.contains("format 4 (this colony reads format 7)") && e.contains("before walls"), "{e}");
+        // format 6: the body before the cells' sleep states
+        old[8..12].copy_from_slice(&6u32.to_le_bytes());
+        std::fs::write(&p, &old).unwrap();
+        let e = load(&p).unwrap_err().to_string();
+        assert!(e.contains("format 6 (this colony reads format 7)") && e.contains("before the active set"), "{e}");
     }
 }

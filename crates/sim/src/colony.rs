@@ -26,6 +26,8 @@ pub struct Colony {
     pub vx: Vec<f64>,
     pub vy: Vec<f64>,
     pub omega: Vec<f64>,
+    /// each cell's sleep state (`crate::active_set`; all awake without `[active_set]`)
+    pub sleep: Vec<crate::active_set::Sleep>,
 }
 
 impl Colony {
@@ -56,6 +58,7 @@ impl Colony {
         self.vx.push(0.0);
         self.vy.push(0.0);
         self.omega.push(0.0);
+        self.sleep.push(Default::default());
     }
 
     /// Reorder every array by `perm` (new position k holds old cell perm[k]).
@@ -75,6 +78,7 @@ impl Colony {
         apply(&mut self.vx, perm);
         apply(&mut self.vy, perm);
         apply(&mut self.omega, perm);
+        apply(&mut self.sleep, perm);
     }
 
     /// Keep the cells with `keep[i]` and drop the others, every array alike; the survivors
@@ -97,6 +101,29 @@ impl Colony {
         apply(&mut self.vx, keep);
         apply(&mut self.vy, keep);
         apply(&mut self.omega, keep);
+        apply(&mut self.sleep, keep);
+    }
+
+    /// The cells at `idx` (in that order), every array alike: the implicit solver's active
+    /// set is solved on such a copy (`crate::integrator::implicit::active`).
+    pub fn subset(&self, idx: &[usize]) -> Colony {
+        fn pick<T: Copy>(v: &[T], idx: &[usize]) -> Vec<T> {
+            idx.iter().map(|&i| v[i]).collect()
+        }
+        Colony {
+            x: pick(&self.x, idx),
+            y: pick(&self.y, idx),
+            theta: pick(&self.theta, idx),
+            length: pick(&self.length, idx),
+            growth_rate: pick(&self.growth_rate, idx),
+            growth_factor: pick(&self.growth_factor, idx),
+            id: pick(&self.id, idx),
+            strain: pick(&self.strain, idx),
+            vx: pick(&self.vx, idx),
+            vy: pick(&self.vy, idx),
+            omega: pick(&self.omega, idx),
+            sleep: pick(&self.sleep, idx),
+        }
     }
 
     /// Σ l_i, the quantity division conserves.
@@ -240,7 +267,10 @@ mod tests {
             c.strain[i] = i as u32;
             c.growth_factor[i] = 0.5 + i as f64;
             (c.vx[i], c.vy[i], c.omega[i]) = (i as f64, -(i as f64), 2.0 * i as f64);
+            c.sleep[i] = crate::active_set::Sleep { rest: i as u32, length: 0.1 * i as f64 };
         }
+        // `subset` of the kept indices is the same compaction
+        let sub = c.subset(&[0, 2, 3, 5]);
         let keep = [true, false, true, true, false, true];
         let before = c.clone();
         c.retain(&keep);
@@ -257,7 +287,9 @@ mod tests {
                 (before.growth_rate[i], before.growth_factor[i], before.strain[i])
             );
             assert_eq!((c.vx[s], c.vy[s], c.omega[s]), (before.vx[i], before.vy[i], before.omega[i]));
+            assert_eq!(c.sleep[s], before.sleep[i]);
         }
+        assert_eq!(sub, c);
         assert!([
             c.y.len(),
             c.theta.len(),
@@ -267,7 +299,8 @@ mod tests {
             c.strain.len(),
             c.vx.len(),
             c.vy.len(),
-            c.omega.len()
+            c.omega.len(),
+            c.sleep.len()
         ]
         .iter()
         .all(|&n| n == kept.len()));

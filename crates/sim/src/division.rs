@@ -75,6 +75,8 @@ pub fn divide_ready(state: &mut State, params: &Params) -> Vec<usize> {
                 c.growth_rate[i] = g;
                 c.id[i] = id;
                 c.strain[i] = strain;
+                // born awake (`crate::active_set`)
+                c.sleep[i] = Default::default();
             } else {
                 c.push_of_strain(x + dx, y + dy, theta, 0.5 * l, g, id, strain);
                 let j = c.len() - 1;

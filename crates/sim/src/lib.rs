@@ -8,6 +8,7 @@
 //! [`integrator`]; randomness in [`rng`] (counter-based, keyed by seed, cell id and purpose).
 //! See docs/MODEL.md for the equations and every modelling choice.
 
+pub mod active_set;
 pub mod assignment;
 pub mod colony;
 pub mod contact;

@@ -80,6 +80,9 @@ pub struct Params {
     /// Pressure-limited growth: p_c, each cell's growth rate × max(0, 1 − p/p_c) with p its
     /// contact pressure (docs/MODEL.md, "Pressure-limited growth"); `None`: off.
     pub growth_pressure: Option<f64>,
+    /// The implicit integrator's active set (`[active_set]`, `crate::active_set`, docs/MODEL.md
+    /// "Active set (sleeping cells)"); `None`: off, every cell is solved every step.
+    pub active_set: Option<crate::active_set::ActiveSet>,
 }
 
 impl Default for Params {
@@ -113,6 +116,7 @@ impl Default for Params {
             outflow: None,
             nutrient: None,
             growth_pressure: None,
+            active_set: None,
         }
     }
 }
@@ -178,6 +182,7 @@ pub const FIELDS: &[FieldDoc] = &[
     FieldDoc { name: "outflow", unit: "l0", help: "config file only: a table [outflow] with x_min, x_max, y_min, y_max (each optional, at least one): a cell whose centre leaves the box is removed at the end of the step (an open boundary; lineage.csv records it). None: no open boundary" },
     FieldDoc { name: "nutrient", unit: "", help: "config file only: a table [nutrient] that turns on the nutrient field and nutrient-limited growth (keys listed below, --help; docs/MODEL.md \"Nutrient-limited growth\"). None: every cell grows at its full rate" },
     FieldDoc { name: "growth_pressure", unit: "F0/l0", help: "pressure-limited growth: each cell grows at g × max(0, 1 − p/p_c), p its contact pressure (Σ |contact force| / its length; docs/MODEL.md \"Pressure-limited growth\"); this value is p_c. Range > 0. None: off (cells grow whatever the pressure)" },
+    FieldDoc { name: "active_set", unit: "", help: "config file only: a table [active_set] that lets the implicit integrator freeze cells at rest (sleeping cells, fixed bodies for their neighbours; keys listed below, --help; docs/MODEL.md \"Active set (sleeping cells)\"). None: off, every cell is solved every step" },
     FieldDoc { name: "contact_blend_angle", unit: "rad", help: "below this relative angle of two touching rods their closest-point contact is blended with a line contact, so the torque is continuous at parallel alignment (docs/MODEL.md); 0 = the seed's closest-point law exactly (explicit only). Range [0, 0.5]. Default 0 with integrator = explicit (the seed's law), 0.02 with implicit" },
 ];
 
@@ -206,6 +211,7 @@ impl Params {
         let walls = table.remove("walls").map(|v| crate::walls::from_toml(&v)).transpose()?;
         let outflow = table.remove("outflow").map(|v| crate::outflow::from_toml(&v)).transpose()?;
         let nutrient = table.remove("nutrient").map(|v| crate::nutrient::config::from_toml(&v)).transpose()?.flatten();
+        let active_set = table.remove("active_set").map(|v| crate::active_set::from_toml(&v)).transpose()?;
         // check names and types first so that the error names the field
         let defaults = toml::Value::try_from(Params::default()).expect("defaults serialise");
         for (key, value) in table.iter_mut() {
@@ -263,6 +269,7 @@ impl Params {
         p.walls = walls.unwrap_or_default();
         p.outflow = outflow;
         p.nutrient = nutrient;
+        p.active_set = active_set;
         p.validate()?;
         Ok(p)
     }
@@ -411,6 +418,15 @@ impl Params {
             self.implicit_max_iterations,
             "an integer ≥ 1",
         )?;
+        if let Some(a) = &self.active_set {
+            crate::active_set::validate(a)?;
+            check(
+                self.integrator == IntegratorKind::Implicit,
+                "active_set",
+                "(a table)",
+                "integrator = implicit (the explicit reference moves every cell every step)",
+            )?;
+        }
         if let Some(pc) = self.growth_pressure {
             check(pc.is_finite() && pc > 0.0, "growth_pressure", pc, "a finite number > 0")?;
         }
@@ -478,9 +494,9 @@ mod tests {
         for k in &keys {
             assert!(FIELDS.iter().any(|f| f.name == k), "{k} undocumented");
         }
-        // initial_csv, contact_blend_angle, assign_strains, outflow, nutrient and growth_pressure
-        // (None) are not serialised, every other field is
-        assert_eq!(keys.len() + 6, FIELDS.len());
+        // initial_csv, contact_blend_angle, assign_strains, outflow, nutrient, growth_pressure and
+        // active_set (None) are not serialised, every other field is
+        assert_eq!(keys.len() + 7, FIELDS.len());
     }
 
     #[test]

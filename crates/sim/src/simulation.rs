@@ -276,6 +276,10 @@ impl Simulation {
             crate::removal::remove(&mut self.state, &due);
             self.neighbors.removed();
             self.stats.removals += due.len() as u64;
+            if self.params.active_set.is_some() {
+                // wake rule (e): a removal changes its neighbours' forces (`crate::active_set`)
+                crate::active_set::wake_all(&mut self.state.colony);
+            }
         }
         assign_strains(&mut self.state, &self.params);
         self.stats.steps += 1;

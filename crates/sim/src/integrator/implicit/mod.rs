@@ -43,6 +43,7 @@
 //! `implicit_max_iterations`. s lives in the state (`State::step_scale`, checkpointed),
 //! so the step depends only on the state and a resumed run continues bit for bit.
 
+pub mod active;
 pub mod linalg;
 pub mod operator;
 pub mod relax;
@@ -156,6 +157,10 @@ pub struct SolverStats {
     pub held_cells: u64,
     /// convergence checks that finished with a local relaxation instead of another Newton iteration
     pub local_finishes: u64,
+    /// with `[active_set]`: the awake cells and the cells solved (awake plus the sleeping ones
+    /// next to them), summed over the steps (0 without an active set)
+    pub awake_cells: u64,
+    pub solved_cells: u64,
 }
 
 /// Backward Euler with a Newton–CG solve; see the module documentation.
@@ -178,6 +183,11 @@ pub struct BackwardEuler {
     last_check: ContactCheck,
     matrix: BlockMatrix,
     work: [Vec<V3>; 4],
+    /// the active set's fixed (sleeping) cells of the colony being solved, and each one's index
+    /// in the whole colony ([`active`]); both empty when every cell is free
+    fixed: Vec<bool>,
+    origin: Vec<u32>,
+    n_fixed: usize,
 }
 
 fn read_q(c: &Colony, q: &mut Vec<V3>) {
@@ -226,6 +236,13 @@ impl BackwardEuler {
         permute(&mut self.q, perm);
         permute(&mut self.p, perm);
         permute(&mut self.m_inv_dt, perm);
+        permute(&mut self.fixed, perm);
+        permute(&mut self.origin, perm);
+    }
+
+    /// The number of cells the solve moves.
+    fn n_free(&self) -> usize {
+        self.r.len() - self.n_fixed
     }
 
     /// r = F(q) − M⁻¹(q − q_n)/Δt = −∇Φ(q).
@@ -237,12 +254,22 @@ impl BackwardEuler {
                 r[k] = f[i][k] - m[i][k] * (q[i][k] - qn[i][k]);
             }
         });
+        if self.n_fixed > 0 {
+            // a fixed cell is not a variable of Φ: no residual, so no move
+            let fixed = &self.fixed;
+            self.r.par_iter_mut().with_min_len(CHUNK).enumerate().filter(|(i, _)| fixed[*i]).for_each(|(_, r)| {
+                *r = [0.0; 3];
+            });
+        }
     }
 
     /// Preconditioned CG for A·p = r (A assembled here from the current evaluation's
     /// blocks, see [`operator`]); returns the iterations used.
     fn solve_direction(&mut self, list: &VerletList) -> usize {
         self.matrix.assemble(list, &self.cur.blocks, &self.cur.wall_terms, &self.m_inv_dt);
+        if self.n_fixed > 0 {
+            self.matrix.decouple(&self.fixed);
+        }
         self.matrix.solve(&self.r, &mut self.p, CG_RELATIVE, CG_MAX, &mut self.work)
     }
 
@@ -253,7 +280,7 @@ impl BackwardEuler {
 
     /// Root-mean-square of the same per-cell residual.
     fn residual_rms(&self, c: &Colony) -> f64 {
-        let n = self.r.len().max(1) as f64;
+        let n = self.n_free().max(1) as f64;
         (linalg::det_sum(self.r.len(), |i| self.cell_residual(c, i).powi(2)) / n).sqrt()
     }
 
@@ -370,9 +397,10 @@ impl BackwardEuler {
     /// is unchanged, so the solution meets the same tolerance. Returns whether it ran.
     fn finish_locally(&mut self, ctx: &mut SolveContext<'_>, target: f64) -> bool {
         let limit = FINISH_FACTOR * target;
-        let n = self.r.len();
+        // the fixed cells hold no residual and are not counted (r.len() without any)
+        let n = self.n_free();
         let c = &*ctx.colony;
-        let [bulk, n_hot] = linalg::det_sums(n, |i| {
+        let [bulk, n_hot] = linalg::det_sums(self.r.len(), |i| {
             let m = self.cell_residual(c, i);
             if m > limit {
                 [0.0, 1.0]
@@ -401,8 +429,13 @@ impl BackwardEuler {
             return;
         }
         let (list, law) = (ctx.neighbors.list(), ctx.law);
-        let mut lp =
-            relax::LocalProblem { q: &mut self.q, qn: &self.qn, m_inv_dt: &self.m_inv_dt, length: &ctx.colony.length };
+        let mut lp = relax::LocalProblem {
+            q: &mut self.q,
+            qn: &self.qn,
+            m_inv_dt: &self.m_inv_dt,
+            length: &ctx.colony.length,
+            fixed: &self.fixed,
+        };
         self.stats.local_moves +=
             relax::relax_cells(&mut self.cur, list, law, &mut lp, hot, to, spread, MAX_MOVE * law.d0) as u64;
         self.stats.hot_cells += hot.len() as u64;
@@ -711,19 +744,38 @@ impl Integrator for BackwardEuler {
             ("local_moves", s.local_moves),
             ("held_cells", s.held_cells),
             ("local_finishes", s.local_finishes),
+            ("awake_cells", s.awake_cells),
+            ("solved_cells", s.solved_cells),
         ]
     }
 
     fn step(&mut self, ctx: StepContext<'_>, dt_limit: f64) -> f64 {
-        let p = ctx.params;
-        let step_scale = ctx.step_scale;
-        let mut ctx = SolveContext { colony: ctx.colony, neighbors: ctx.neighbors, law: ctx.law };
+        let Some(a) = ctx.params.active_set else {
+            let mut solve = SolveContext { colony: ctx.colony, neighbors: ctx.neighbors, law: ctx.law };
+            let g_max = det_max(solve.colony.len(), |i| solve.colony.growth_rate[i]);
+            return self.step_on(&mut solve, ctx.params, ctx.step_scale, dt_limit, g_max);
+        };
+        self.step_with_active_set(ctx, dt_limit, &a)
+    }
+}
+
+impl BackwardEuler {
+    /// One step of every cell of `ctx.colony` but the `fixed` ones (all, when `fixed` is empty),
+    /// with the accuracy bound from the largest growth rate `g_max`; returns the step taken.
+    fn step_on(
+        &mut self,
+        ctx: &mut SolveContext<'_>,
+        p: &crate::params::Params,
+        step_scale: &mut f64,
+        dt_limit: f64,
+        g_max: f64,
+    ) -> f64 {
         let c = &*ctx.colony;
         let n = c.len();
-        let g_max = det_max(n, |i| c.growth_rate[i]);
-        let bound = if g_max > 0.0 { p.implicit_growth_per_step * ctx.law.d0 / g_max } else { f64::INFINITY };
+        let bound = step_bound(p, ctx.law, g_max);
         let scale = *step_scale;
         let mut dt = dt_limit.min(scale * bound);
+        self.n_fixed = self.fixed.iter().filter(|&&f| f).count();
         read_q(c, &mut self.qn);
         self.ln.clone_from(&c.length);
         self.v0.resize(n, [0.0; 3]);
@@ -742,13 +794,20 @@ impl Integrator for BackwardEuler {
                 let l = length[i];
                 *m = [l / dt, l / dt, l * l * l / (12.0 * dt)];
             });
+            let fixed = &self.fixed;
             let pred: Vec<V3> = (0..n)
                 .into_par_iter()
                 .with_min_len(CHUNK)
-                .map(|i| [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]])
+                .map(|i| {
+                    if fixed.get(i).copied().unwrap_or(false) {
+                        qn[i]
+                    } else {
+                        [qn[i][0] + dt * v0[i][0], qn[i][1] + dt * v0[i][1], qn[i][2] + dt * v0[i][2]]
+                    }
+                })
                 .collect();
             write_q(ctx.colony, &pred);
-            let (ok, its) = self.solve(&mut ctx, p.implicit_tolerance, p.implicit_max_iterations);
+            let (ok, its) = self.solve(ctx, p.implicit_tolerance, p.implicit_max_iterations);
             newton = its;
             if ok || attempt == MAX_RETRIES {
                 if !ok {
@@ -762,7 +821,7 @@ impl Integrator for BackwardEuler {
             dt *= 0.5;
         }
         *step_scale = next_step_scale(scale, retried, newton);
-        self.last_check = self.contact_check(&ctx);
+        self.last_check = self.contact_check(ctx);
         // velocities of this step: (q_{n+1} − q_n)/Δt = M·F(q_{n+1}) at convergence
         let (q, qn) = (&self.q, &self.qn);
         let c = &mut *ctx.colony;
@@ -777,6 +836,15 @@ impl Integrator for BackwardEuler {
                 *om = (q[i][2] - qn[i][2]) / dt;
             });
         dt
+    }
+}
+
+/// The accuracy bound on the step: the fastest-growing cell grows `implicit_growth_per_step`·d0.
+fn step_bound(p: &crate::params::Params, law: ContactLaw, g_max: f64) -> f64 {
+    if g_max > 0.0 {
+        p.implicit_growth_per_step * law.d0 / g_max
+    } else {
+        f64::INFINITY
     }
 }
 

@@ -148,6 +148,31 @@ impl BlockMatrix {
         });
     }
 
+    /// Make the cells `fixed` (the active set's sleeping cells) fixed bodies: zero every
+    /// off-diagonal block in a fixed cell's row or column, so A is block diagonal between the
+    /// free and the fixed cells, its free part exactly A_ff (each free cell's diagonal block
+    /// keeps the stiffness of its contacts with fixed cells, as a wall's). With b zero on the
+    /// fixed cells, CG then keeps x, the residual and every direction exactly zero there.
+    pub fn decouple(&mut self, fixed: &[bool]) {
+        let (row_start, col) = (&self.row_start, &self.col);
+        let mut rows: Vec<(usize, &mut [[f32; 9]])> = Vec::with_capacity(fixed.len());
+        let mut rest: &mut [[f32; 9]] = &mut self.blocks;
+        for i in 0..fixed.len() {
+            let len = (row_start[i + 1] - row_start[i]) as usize;
+            let (row, tail) = std::mem::take(&mut rest).split_at_mut(len);
+            rest = tail;
+            rows.push((i, row));
+        }
+        rows.into_par_iter().with_min_len(BLOCK).for_each(|(i, row)| {
+            let first = row_start[i] as usize;
+            for (k, b) in row.iter_mut().enumerate() {
+                if fixed[i] || fixed[col[first + k] as usize] {
+                    *b = [0.0; 9];
+                }
+            }
+        });
+    }
+
     /// (A·v)_i for one row.
     #[inline]
     fn row_product(&self, i: usize, v: &[V3]) -> V3 {

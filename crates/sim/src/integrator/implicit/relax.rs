@@ -72,6 +72,9 @@ pub struct LocalProblem<'a> {
     pub qn: &'a [V3],
     pub m_inv_dt: &'a [V3],
     pub length: &'a [f64],
+    /// the cells that must not move (sleeping cells of the active set; empty: none): never
+    /// relaxed, never queued
+    pub fixed: &'a [bool],
 }
 
 /// The per-cell residual measure of the solver: |r_F| + 2|r_τ|/l.
@@ -319,7 +322,11 @@ pub fn relax_cells(
     let n_bands = band.iter().copied().max().unwrap_or(0) as usize + 1;
     let mut bands: Vec<Band> = (0..n_bands).map(|_| Band::default()).collect();
     let mut queued = vec![false; n];
-    for &i in hot {
+    // a fixed cell counts as queued for the whole relaxation, so no push ever queues it
+    for (i, _) in p.fixed.iter().enumerate().filter(|f| *f.1) {
+        queued[i] = true;
+    }
+    for &i in hot.iter().filter(|&&i| !p.fixed.get(i).copied().unwrap_or(false)) {
         let st = &mut bands[band[i] as usize];
         st.queue.push_back(i);
         queued[i] = true;
@@ -445,7 +452,7 @@ mod tests {
         let qn = q.clone();
         let m = 2.0e3; // friction ζl/Δt per unit length: soft against the contacts
         let m_inv_dt = vec![[m, m, m / 12.0]; 3];
-        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length, fixed: &[] };
         let phi0 = local_phi(&ev, &list, &p, i);
         let k = law().f0_sqrt_d0;
         let target = 1e-9 * k * (0.01f64).powf(1.5);
@@ -496,7 +503,7 @@ mod tests {
             let mut q: Vec<V3> = (0..3).map(|k| [c.x[k], c.y[k], c.theta[k]]).collect();
             let (qn, start) = (q.clone(), q.clone());
             let m_inv_dt = vec![[2.0e3, 2.0e3, 2.0e3 / 12.0]; 3];
-            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length, fixed: &[] };
             let phi0 = phi(&ev, &p);
             let moves = relax_cells(&mut ev, &list, law(), &mut p, &[i], target, spread, 0.25 * D0);
             assert!(moves > 0 && phi(&ev, &p) < phi0);
@@ -537,7 +544,7 @@ mod tests {
             let mut q: Vec<V3> = (0..c.len()).map(|k| [c.x[k], c.y[k], c.theta[k]]).collect();
             let qn = q.clone();
             let m_inv_dt = vec![[2.0e3, 2.0e3, 2.0e3 / 12.0]; c.len()];
-            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+            let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length, fixed: &[] };
             let phi = |ev: &Evaluation, p: &LocalProblem<'_>| {
                 ev.pairs.iter().map(|t| t.energy).sum::<f64>() + (0..c.len()).map(|i| inertia(p, i)).sum::<f64>()
             };
@@ -575,7 +582,7 @@ mod tests {
         let mut qn = q.clone();
         qn[0][0] += 0.01;
         let m_inv_dt = vec![[1e3, 1e3, 1e2]; 2];
-        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length, fixed: &[] };
         assert!(relax_cells(&mut ev, &list, law(), &mut p, &[0], 1e-6, 1e-6, 0.25 * D0) > 0);
         assert!((p.q[0][0] - 0.01).abs() < 1e-12, "{:?}", p.q[0]);
     }
@@ -589,7 +596,7 @@ mod tests {
         let qn = q.clone();
         let m_inv_dt = vec![[1e3, 1e3, 1e2]; 3];
         let before = q[i];
-        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length };
+        let mut p = LocalProblem { q: &mut q, qn: &qn, m_inv_dt: &m_inv_dt, length: &c.length, fixed: &[] };
         // symmetric overlaps (0.0075 each side): the residual is zero up to rounding
         let moves = relax_cells(&mut ev, &list, law(), &mut p, &[i], 1e-6, 1e-6, 0.25 * D0);
         assert_eq!(moves, 0);

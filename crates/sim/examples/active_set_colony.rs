@@ -1,0 +1,130 @@
+//! A nutrient-limited colony grown from one rod with or without the active set (docs/MODEL.md,
+//! "Active set (sleeping cells)"; docs/BENCHMARKS.md, "Active set"): at every sample time the
+//! rods, the radius, the local nematic order, the deepest overlap (of the whole colony), the
+//! fraction of cells awake, and the cost so far (wall time of the whole step and of the nutrient
+//! stage, Newton and CG iterations).
+//!
+//!   cargo run --release -p colony-sim --example active_set_colony -- CELLS [key=value ...]
+//!
+//! keys: seed (1), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
+//! (0.01), every (0.25: sample interval in l0/g), nutrient (1; 0 = the seed's model, no field),
+//! diffusion (the `[nutrient]` D; default 100), patch=R (start from a +1/2-defect patch of radius R),
+//! max_time (stop there too).
+
+use colony_sim::active_set::ActiveSet;
+use colony_sim::initial::{state_from_rods, InitialRod};
+use colony_sim::nutrient::config::Nutrient;
+use colony_sim::params::Params;
+use colony_sim::Simulation;
+use std::time::Instant;
+
+fn main() {
+    // on a worker of the pool, as `colony run` runs
+    rayon::scope(|_| run())
+}
+
+fn diag(sim: &Simulation, name: &str) -> u64 {
+    sim.integrator().diagnostics().iter().find(|d| d.0 == name).map(|d| d.1).unwrap_or(0)
+}
+
+fn run() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cells: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(2000);
+    let mut p = Params { max_cells: cells as u64, max_time: 1e4, ..Params::default() };
+    let mut a = ActiveSet::default();
+    let (mut speed, mut every, mut nutrient) = (0.0, 0.25, true);
+    let mut field = Nutrient::default();
+    for kv in &args[1..] {
+        let (k, v) = kv.split_once('=').expect("key=value");
+        let x = || v.parse::<f64>().expect("a number");
+        match k {
+            "seed" => p.seed = x() as u64,
+            "speed" => speed = x(),
+            "steps" => a.steps = x() as u64,
+            "growth" => a.growth = x(),
+            "every" => every = x(),
+            "nutrient" => nutrient = x() != 0.0,
+            "diffusion" => field.diffusion = x(),
+            // start from a +1/2-defect patch of this radius (a dense disk of rods) instead of one rod
+            "patch" => {
+                p.initial = colony_sim::params::InitialKind::PlusHalfDefect;
+                p.defect_radius = x();
+            }
+            "max_time" => p.max_time = x(),
+            _ => panic!("unknown key {k}"),
+        }
+    }
+    if speed > 0.0 {
+        a.speed = speed;
+        p.active_set = Some(a);
+    }
+    if nutrient {
+        p.nutrient = Some(field);
+    }
+    p.validate().unwrap();
+    let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }];
+    let start = match p.initial {
+        colony_sim::params::InitialKind::Single => state_from_rods(&rods, p.seed),
+        _ => colony_sim::initial::initial_state(&p).unwrap(),
+    };
+    let mut sim = Simulation::new(p.clone(), start);
+    println!("# {:?}", p.active_set);
+    println!("# t N R S max_h/d0 awake_frac steps wall_s nutrient_s newton cg awake_cell_steps solved_cell_steps");
+    let d0 = p.diameter();
+    let wall = Instant::now();
+    let mut next = 0.0;
+    loop {
+        let done = sim.num_cells() >= cells || sim.state.time >= p.max_time;
+        if sim.state.time >= next || done {
+            let c = &sim.state.colony;
+            let m = c.len() as f64;
+            let (cx, cy) = (c.x.iter().sum::<f64>() / m, c.y.iter().sum::<f64>() / m);
+            let r2 = (0..c.len()).map(|i| (c.x[i] - cx).powi(2) + (c.y[i] - cy).powi(2)).sum::<f64>() / m;
+            let s = local_order(c, 2.0);
+            let awake = match &p.active_set {
+                Some(a) => c.sleep.iter().filter(|s| !s.asleep(a)).count() as f64 / m,
+                None => 1.0,
+            };
+            let (t, n) = (sim.state.time, c.len());
+            let h = sim.refresh().unwrap().max_overlap / d0;
+            println!(
+                "{t:.3} {n} {:.4} {s:.4} {h:.4} {awake:.4} {} {:.2} {:.2} {} {} {} {}",
+                (2.0 * r2).sqrt(),
+                sim.stats.steps,
+                wall.elapsed().as_secs_f64(),
+                sim.stats.nutrient_seconds,
+                diag(&sim, "newton_iterations"),
+                diag(&sim, "cg_iterations"),
+                diag(&sim, "awake_cells"),
+                diag(&sim, "solved_cells"),
+            );
+            next += every;
+        }
+        if done {
+            println!("# {:?}", sim.integrator().diagnostics());
+            break;
+        }
+        sim.step_toward(next).unwrap();
+    }
+}
+
+/// The mean over boxes of side `side` (l0) holding at least 5 centres of |⟨e^{2iθ}⟩| there.
+fn local_order(c: &colony_sim::Colony, side: f64) -> f64 {
+    let mut boxes: std::collections::BTreeMap<(i64, i64), (f64, f64, u32)> = Default::default();
+    for i in 0..c.len() {
+        let e = boxes.entry(((c.x[i] / side).floor() as i64, (c.y[i] / side).floor() as i64)).or_default();
+        e.0 += (2.0 * c.theta[i]).cos();
+        e.1 += (2.0 * c.theta[i]).sin();
+        e.2 += 1;
+    }
+    let (mut s, mut k) = (0.0, 0);
+    for (cs, sn, n) in boxes.values().filter(|b| b.2 >= 5) {
+        s += (cs * cs + sn * sn).sqrt() / f64::from(*n);
+        k += 1;
+    }
+    if k > 0 {
+        s / k as f64
+    } else {
+        0.0
+    }
+}
