@@ -77,6 +77,7 @@ impl BackwardEuler {
         self.origin = idx.iter().map(|&i| i as u32).collect();
         permute(&mut self.fixed, &perm);
         permute(&mut self.origin, &perm);
+        self.n_outside = n - idx.len();
         let mut solve = SolveContext { colony: &mut sub, neighbors: &mut stage, law };
         let dt = self.step_on(&mut solve, p, ctx.step_scale, dt_limit, g_max);
         // every cell grows (the same l_n + g·f·Δt the copy grew with); the free cells move
@@ -94,6 +95,7 @@ impl BackwardEuler {
         self.fixed.clear();
         self.origin.clear();
         self.n_fixed = 0;
+        self.n_outside = 0;
         active_set::update(full, a, law.d0, &woken);
         dt
     }

@@ -188,6 +188,8 @@ pub struct BackwardEuler {
     fixed: Vec<bool>,
     origin: Vec<u32>,
     n_fixed: usize,
+    /// the sleeping cells of the whole colony left out of the copy being solved (0 without one)
+    n_outside: usize,
 }
 
 fn read_q(c: &Colony, q: &mut Vec<V3>) {
@@ -240,9 +242,11 @@ impl BackwardEuler {
         permute(&mut self.origin, perm);
     }
 
-    /// The number of cells the solve moves.
-    fn n_free(&self) -> usize {
-        self.r.len() - self.n_fixed
+    /// The number of cells the convergence test averages over: the whole colony, each sleeping
+    /// cell (fixed in the copy, or left out of it) counted at residual 0 — the measure of the
+    /// solve without an active set, with the cells at rest at rest.
+    fn n_counted(&self) -> usize {
+        self.r.len() + self.n_outside
     }
 
     /// r = F(q) − M⁻¹(q − q_n)/Δt = −∇Φ(q).
@@ -280,7 +284,7 @@ impl BackwardEuler {
 
     /// Root-mean-square of the same per-cell residual.
     fn residual_rms(&self, c: &Colony) -> f64 {
-        let n = self.n_free().max(1) as f64;
+        let n = self.n_counted().max(1) as f64;
         (linalg::det_sum(self.r.len(), |i| self.cell_residual(c, i).powi(2)) / n).sqrt()
     }
 
@@ -397,8 +401,8 @@ impl BackwardEuler {
     /// is unchanged, so the solution meets the same tolerance. Returns whether it ran.
     fn finish_locally(&mut self, ctx: &mut SolveContext<'_>, target: f64) -> bool {
         let limit = FINISH_FACTOR * target;
-        // the fixed cells hold no residual and are not counted (r.len() without any)
-        let n = self.n_free();
+        // with an active set, every sleeping cell counts at residual 0 (`n_counted`)
+        let n = self.n_counted();
         let c = &*ctx.colony;
         let [bulk, n_hot] = linalg::det_sums(self.r.len(), |i| {
             let m = self.cell_residual(c, i);
