@@ -173,3 +173,87 @@ fn a_sleeping_rod_pushed_by_an_awake_one_holds_then_wakes() {
     assert!(c.y[b] > d0 * 0.98 && c.vy[b] > ON.speed, "the awake rod was not pushed off: vy {}", c.vy[b]);
     assert_eq!(c.sleep[a], Sleep::default(), "the pushed rod did not wake");
 }
+
+/// Colony-scale measures of one nutrient-limited colony at `t_end`: rods, radius (R² = 2⟨r²⟩
+/// about the centroid), local nematic order (|⟨e^{2iθ}⟩| in boxes of 1 l0 holding ≥ 5 centres,
+/// averaged over the boxes), the deepest overlap (of the whole colony, in d0) and the fraction of
+/// cells asleep.
+fn measures(p: &Params, t_end: f64) -> [f64; 5] {
+    let mut sim = Simulation::new(p.clone(), initial_state(p).unwrap());
+    sim.advance_to(t_end, usize::MAX).unwrap();
+    let d0 = p.diameter();
+    let h = sim.refresh().unwrap().max_overlap / d0;
+    let c = &sim.state.colony;
+    let m = c.len() as f64;
+    let (cx, cy) = (c.x.iter().sum::<f64>() / m, c.y.iter().sum::<f64>() / m);
+    let r2 = (0..c.len()).map(|i| (c.x[i] - cx).powi(2) + (c.y[i] - cy).powi(2)).sum::<f64>() / m;
+    let mut boxes: std::collections::BTreeMap<(i64, i64), (f64, f64, u32)> = Default::default();
+    for i in 0..c.len() {
+        let e = boxes.entry((c.x[i].floor() as i64, c.y[i].floor() as i64)).or_default();
+        e.0 += (2.0 * c.theta[i]).cos();
+        e.1 += (2.0 * c.theta[i]).sin();
+        e.2 += 1;
+    }
+    let full: Vec<f64> =
+        boxes.values().filter(|b| b.2 >= 5).map(|b| (b.0 * b.0 + b.1 * b.1).sqrt() / f64::from(b.2)).collect();
+    let s = full.iter().sum::<f64>() / full.len() as f64;
+    let asleep = p.active_set.map_or(0, |a| c.sleep.iter().filter(|s| s.asleep(&a)).count());
+    [m, (2.0 * r2).sqrt(), s, h, asleep as f64 / m]
+}
+
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
+}
+
+/// Seeds `seeds` of a nutrient-limited colony (a +1/2-defect patch of radius `radius` whose
+/// interior the field starves) with and without the active set: for rods, radius and local
+/// nematic order the difference of the means is within 2 standard errors of the seed-to-seed
+/// spread (each set's sample deviation over √seeds, combined); the deepest overlap of each colony
+/// is within growth·d0/2 (rule (b)'s bound) of its twin without the active set. Cells must have
+/// slept (a fifth of the colony at the end) for the comparison to mean anything.
+fn compare_with_and_without(radius: f64, t_end: f64, seeds: std::ops::Range<u64>) {
+    use colony_sim::nutrient::config::Nutrient;
+    let base = Params {
+        aspect_ratio: 5.0,
+        initial: InitialKind::PlusHalfDefect,
+        defect_radius: radius,
+        nutrient: Some(Nutrient { diffusion: 4.0, margin: 1.5, ..Nutrient::default() }),
+        ..Params::default()
+    };
+    let (mut off, mut on) = (Vec::new(), Vec::new());
+    for seed in seeds.clone() {
+        off.push(measures(&Params { seed, ..base.clone() }, t_end));
+        on.push(measures(&Params { seed, active_set: Some(ON), ..base.clone() }, t_end));
+        // the active set did something
+        let asleep = on.last().unwrap()[4];
+        assert!(asleep > 0.2, "seed {seed}: a fraction {asleep} asleep");
+    }
+    let k = off.len() as f64;
+    for (q, name) in ["rods", "radius", "nematic order"].iter().enumerate() {
+        let (a, b): (Vec<f64>, Vec<f64>) = (off.iter().map(|m| m[q]).collect(), on.iter().map(|m| m[q]).collect());
+        let ((ma, sa), (mb, sb)) = (mean_sd(&a), mean_sd(&b));
+        let se = ((sa * sa + sb * sb) / k).sqrt();
+        eprintln!("{name}: without {ma:.5} ± {sa:.5}, with {mb:.5} ± {sb:.5} (sd over seeds)");
+        assert!((ma - mb).abs() <= 2.0 * se, "{name}: {ma} vs {mb}, 2 SE = {}", 2.0 * se);
+    }
+    for (a, b) in off.iter().zip(&on) {
+        eprintln!("deepest overlap: without {:.5} d0, with {:.5} d0", a[3], b[3]);
+        assert!(b[3] <= a[3] + 0.5 * ON.growth + 1e-4, "deepest overlap {} vs {}", b[3], a[3]);
+    }
+}
+
+/// The short version (about 480 rods, four seeds; docs/MODEL.md "Active set (sleeping cells)").
+#[test]
+fn colony_measures_agree_with_and_without_the_active_set() {
+    compare_with_and_without(5.0, 0.6, 1..5);
+}
+
+/// The long version: about 2,000 rods to t = 2, eight seeds (`cargo test --release -p colony-sim
+/// --test active_set -- --ignored`).
+#[test]
+#[ignore]
+fn colony_measures_agree_with_and_without_the_active_set_long() {
+    compare_with_and_without(10.0, 2.0, 1..9);
+}
