@@ -9,7 +9,8 @@
 //! keys: seed (1), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
 //! (0.01), every (0.25: sample interval in l0/g), nutrient (1; 0 = the seed's model, no field),
 //! diffusion (the `[nutrient]` D; default 100), patch=R (start from a +1/2-defect patch of radius R),
-//! max_time (stop there too).
+//! max_time (stop there too), pregrow=N (first grow N rods in the seed's model, then switch the
+//! nutrient on; max_time counts from there).
 
 use colony_sim::active_set::ActiveSet;
 use colony_sim::initial::{state_from_rods, InitialRod};
@@ -34,6 +35,7 @@ fn run() {
     let mut a = ActiveSet::default();
     let (mut speed, mut every, mut nutrient) = (0.0, 0.25, true);
     let mut field = Nutrient::default();
+    let mut pregrow = 0;
     for kv in &args[1..] {
         let (k, v) = kv.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -51,6 +53,7 @@ fn run() {
                 p.defect_radius = x();
             }
             "max_time" => p.max_time = x(),
+            "pregrow" => pregrow = x() as usize,
             _ => panic!("unknown key {k}"),
         }
     }
@@ -67,12 +70,23 @@ fn run() {
         colony_sim::params::InitialKind::Single => state_from_rods(&rods, p.seed),
         _ => colony_sim::initial::initial_state(&p).unwrap(),
     };
+    let mut start = start;
+    if pregrow > 0 {
+        // a jammed colony: grown in the seed's model (no nutrient, no active set) to `pregrow` rods,
+        // then the nutrient switched on (the run's max_time counts from there)
+        let seed_model = Params { nutrient: None, active_set: None, max_cells: pregrow as u64, ..p.clone() };
+        let mut pre = Simulation::new(seed_model, start);
+        pre.advance_to(1e9, pregrow).unwrap();
+        println!("# pregrown to {} rods at t {:.4} ({} steps)", pre.num_cells(), pre.state.time, pre.stats.steps);
+        p.max_time += pre.state.time;
+        start = pre.state;
+    }
     let mut sim = Simulation::new(p.clone(), start);
     println!("# {:?}", p.active_set);
     println!("# t N R S max_h/d0 awake_frac steps wall_s nutrient_s newton cg awake_cell_steps solved_cell_steps");
     let d0 = p.diameter();
     let wall = Instant::now();
-    let mut next = 0.0;
+    let mut next = sim.state.time;
     loop {
         let done = sim.num_cells() >= cells || sim.state.time >= p.max_time;
         if sim.state.time >= next || done {
