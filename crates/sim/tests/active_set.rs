@@ -50,13 +50,23 @@ fn in_the_seeds_model_nothing_sleeps_and_the_colony_is_the_same() {
     assert!(diag(&on, "awake_cells") > 300 * 10);
 }
 
-/// A dense ±1/2-defect patch (about 450 rods), its cells with x < 0 put to sleep by hand. After one
+/// A dense ±1/2-defect patch (about 390 rods), its cells with x < `x_sleep` put to sleep by hand. After one
 /// step: every sleeping cell is exactly where it was, at velocity 0; and the awake cells sit at the
 /// minimum of Φ over their coordinates with the sleeping ones fixed: the residual
 /// r_i = F_i − M_i⁻¹(q_i − q_n,i)/Δt of the whole colony, evaluated from scratch on a fresh list
-/// (not the solver's copy), is within the tolerance on them, while at q_n it was not.
+/// (not the solver's copy), is within the tolerance on them, while at q_n it was not. Half asleep
+/// (x < 0): the whole colony is solved in place with the sleeping cells fixed; most asleep
+/// (x < 2.5): on a copy of the awake cells and their shells — each path checked to be the one taken.
 #[test]
 fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
+    let solved_share = check_a_step_with_cells_asleep(0.0);
+    assert!(solved_share > 0.5, "{solved_share}: the whole colony was to be solved");
+    let solved_share = check_a_step_with_cells_asleep(2.5);
+    assert!(solved_share < 0.5, "{solved_share}: a copy was to be solved");
+}
+
+/// One step with the cells at x < `x_sleep` asleep (see above); returns the share of the colony solved.
+fn check_a_step_with_cells_asleep(x_sleep: f64) -> f64 {
     let p = Params {
         aspect_ratio: 5.0,
         initial: InitialKind::PlusHalfDefect,
@@ -72,7 +82,7 @@ fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
         state.colony.length[i] = state.colony.length[i].min(0.95);
         state.colony.x[i] *= 0.92;
         state.colony.y[i] *= 0.92;
-        if state.colony.x[i] < 0.0 {
+        if state.colony.x[i] < x_sleep {
             state.colony.sleep[i] = Sleep { rest: ON.steps as u32, length: state.colony.length[i] };
         }
     }
@@ -86,7 +96,7 @@ fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
     };
     let asleep: HashMap<u64, bool> = {
         let c = &sim.state.colony;
-        (0..n).map(|i| (c.id[i], c.x[i] < 0.0)).collect()
+        (0..n).map(|i| (c.id[i], c.sleep[i].asleep(&ON))).collect()
     };
     let dt = sim.step(1.0).unwrap();
     assert_eq!(sim.num_cells(), n, "no division in one step");
@@ -101,7 +111,7 @@ fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
             moved += 1;
         }
     }
-    assert!(moved > 40, "{moved} awake cells moved");
+    assert!(moved > 20, "{moved} awake cells moved");
     // the whole colony from scratch
     let law = sim.law();
     let mut list = VerletList::default();
@@ -133,7 +143,7 @@ fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
         ((s / k as f64).sqrt(), e.mean_force, boundary)
     };
     let (after, f_ref, boundary) = residual_rms(&c);
-    assert!(boundary > 10, "{boundary} contacts across the sleeping border");
+    assert!(boundary > 5, "{boundary} contacts across the sleeping border");
     let mut at_qn = c.clone();
     for i in 0..n {
         [at_qn.x[i], at_qn.y[i], at_qn.theta[i]] = before[&c.id[i]];
@@ -147,6 +157,8 @@ fn sleeping_cells_hold_still_and_the_awake_ones_balance_against_them() {
         p.implicit_tolerance * f_ref
     );
     assert!(start > 100.0 * after, "the step did not have to balance anything: {start:e} vs {after:e}");
+    let diag = |k: &str| sim.integrator().diagnostics().iter().find(|d| d.0 == k).unwrap().1;
+    diag("solved_cells") as f64 / n as f64
 }
 
 /// Two rods without growth, the first asleep, the second awake and overlapping it by 0.02 d0:
@@ -211,7 +223,8 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 /// interior the field starves) with and without the active set: for rods, radius and local
 /// nematic order the difference of the means is within 2 standard errors of the seed-to-seed
 /// spread (each set's sample deviation over √seeds, combined); the deepest overlap of each colony
-/// is within growth·d0/2 (rule (b)'s bound) of its twin without the active set. Cells must have
+/// is within growth·d0 (rule (b)'s bound: two sleeping cells growing tip to tip, growth·d0/2 each)
+/// of its twin without the active set. Cells must have
 /// slept (a fifth of the colony at the end) for the comparison to mean anything.
 fn compare_with_and_without(radius: f64, t_end: f64, seeds: std::ops::Range<u64>) {
     use colony_sim::nutrient::config::Nutrient;
@@ -240,7 +253,7 @@ fn compare_with_and_without(radius: f64, t_end: f64, seeds: std::ops::Range<u64>
     }
     for (a, b) in off.iter().zip(&on) {
         eprintln!("deepest overlap: without {:.5} d0, with {:.5} d0", a[3], b[3]);
-        assert!(b[3] <= a[3] + 0.5 * ON.growth + 1e-4, "deepest overlap {} vs {}", b[3], a[3]);
+        assert!(b[3] <= a[3] + ON.growth + 1e-4, "deepest overlap {} vs {}", b[3], a[3]);
     }
 }
 

@@ -9,7 +9,9 @@
 //! from the Newton matrix, so Φ is minimised over the awake cells with the sleeping ones as
 //! immovable contacts (the Hessian and forces of those contacts stay on the awake cells, as
 //! a wall's). Every sleeping cell, in the copy or not, grows as usual. The cost of a step is
-//! that of a solve on the copy, plus O(N) copies of flags and lengths.
+//! that of a solve on the copy, plus O(N) copies of flags and lengths. When the copy would hold
+//! more than half the colony, the whole colony is solved in place instead, with the same fixed
+//! cells (the copy and its list rebuild would cost more than they save).
 
 use super::linalg::det_max;
 use super::operator::inverse_sym3;
@@ -70,6 +72,19 @@ impl BackwardEuler {
             active_set::update(full, a, law.d0, &[]);
             return dt;
         }
+        if 2 * idx.len() > n {
+            // most of the colony is solved anyway: solve the whole colony in place, on its own
+            // list, the sleeping cells fixed (the same minimisation without the copy and the
+            // rebuild of its list); the wake rules (c) and (d) for the sleeping cells in the shells
+            self.fixed = asleep;
+            self.shell = in_set;
+            let mut solve = SolveContext { colony: full, neighbors: ctx.neighbors, law };
+            let dt = self.step_on(&mut solve, p, ctx.step_scale, dt_limit, g_max);
+            let woken = self.boundary_wakes(&solve, a, dt, n);
+            self.clear_fixed();
+            active_set::update(solve.colony, a, law.d0, &woken);
+            return dt;
+        }
         let mut sub = full.subset(&idx);
         let mut stage = NeighborStage::new(law.d0, p.skin * law.d0, true);
         let perm = stage.rebuild(&mut sub);
@@ -92,23 +107,29 @@ impl BackwardEuler {
             (full.x[i], full.y[i], full.theta[i]) = (sub.x[k], sub.y[k], sub.theta[k]);
             (full.vx[i], full.vy[i], full.omega[i]) = (sub.vx[k], sub.vy[k], sub.omega[k]);
         }
-        self.fixed.clear();
-        self.origin.clear();
-        self.n_fixed = 0;
-        self.n_outside = 0;
+        self.clear_fixed();
         active_set::update(full, a, law.d0, &woken);
         dt
     }
 
-    /// Wake rules (c) and (d) on the fixed cells of the copy just solved, by index in the
-    /// whole colony of `n` cells: (c) the force on it, released alone for one step
+    fn clear_fixed(&mut self) {
+        self.fixed.clear();
+        self.origin.clear();
+        self.shell.clear();
+        self.n_fixed = 0;
+        self.n_outside = 0;
+    }
+
+    /// Wake rules (c) and (d) on the fixed cells just solved that lie in the shells (every one of
+    /// a copy; those marked in `shell` when the whole colony was solved), by index in the whole
+    /// colony of `n` cells (through `origin` for a copy): (c) the force on it, released alone for one step
     /// (δq = A_ii⁻¹·F_i with A_ii = M_i⁻¹/Δt + its contacts' and walls' Gauss–Newton blocks),
     /// moves it faster than `speed`; (d) it touches a free cell whose motion speed is at least `speed`.
     fn boundary_wakes(&self, ctx: &SolveContext<'_>, a: &ActiveSet, dt: f64, n: usize) -> Vec<bool> {
         let (c, list) = (&*ctx.colony, ctx.list());
         let mut woken = vec![false; n];
         for k in 0..c.len() {
-            if !self.fixed[k] {
+            if !self.fixed[k] || !self.shell.get(k).copied().unwrap_or(true) {
                 continue;
             }
             let m = &self.m_inv_dt[k];
@@ -143,7 +164,7 @@ impl BackwardEuler {
             ];
             let released = motion_speed(dq[0] / dt, dq[1] / dt, dq[2] / dt, c.length[k]) + growth_speed(c, k);
             if pushed || released >= a.speed {
-                woken[self.origin[k] as usize] = true;
+                woken[self.origin.get(k).map_or(k, |&i| i as usize)] = true;
             }
         }
         woken

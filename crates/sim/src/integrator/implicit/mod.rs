@@ -187,6 +187,9 @@ pub struct BackwardEuler {
     /// in the whole colony ([`active`]); both empty when every cell is free
     fixed: Vec<bool>,
     origin: Vec<u32>,
+    /// when the whole colony is solved with fixed cells: the cells within the shells of the awake
+    /// ones (the sleeping cells the wake rules (c) and (d) look at); empty otherwise
+    shell: Vec<bool>,
     n_fixed: usize,
     /// the sleeping cells of the whole colony left out of the copy being solved (0 without one)
     n_outside: usize,
@@ -240,6 +243,7 @@ impl BackwardEuler {
         permute(&mut self.m_inv_dt, perm);
         permute(&mut self.fixed, perm);
         permute(&mut self.origin, perm);
+        permute(&mut self.shell, perm);
     }
 
     /// The number of cells the convergence test averages over: the whole colony, each sleeping
