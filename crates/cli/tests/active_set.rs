@@ -1,6 +1,6 @@
 //! `colony run` with `[active_set]` (issue 20, item 4), end to end: cells do fall asleep (a dense
 //! patch under a nutrient field, most of it starved), the same colony with one and two threads
-//! (past the implicit solver's parallel block of 1024 cells), kill-and-resume bit for bit with the
+//! (the solved copy past the implicit solver's parallel block of 1024 cells), kill-and-resume bit for bit with the
 //! sleep states carried in the checkpoint, and bad `[active_set]` tables.
 
 mod common;
@@ -28,8 +28,10 @@ fn config(dir: &Path, text: &str) -> PathBuf {
     p
 }
 
-/// A +1/2-defect patch of about 1,200 rods in a nutrient field that starves its interior.
-const PATCH: &str = "aspect_ratio = 5\ninitial = \"plus-half-defect\"\ndefect_radius = 8\nseed = 5\n\
+/// A +1/2-defect patch of 3,253 rods in a nutrient field that starves its interior: about a quarter
+/// of the cells stay awake, so each step is solved on a copy of about 1,340 cells (the awake ones and
+/// their shells, measured with `examples/active_set_colony`), past the solver's parallel block.
+const PATCH: &str = "aspect_ratio = 10\ninitial = \"plus-half-defect\"\ndefect_radius = 8\nseed = 5\n\
                      [nutrient]\ndiffusion = 4\nmargin = 1.5\nspacing = 0.25\noutput_every = 0\n\
                      [active_set]\nspeed = 0.01\nsteps = 5\n";
 
@@ -54,7 +56,7 @@ fn same_colony_with_one_and_two_threads_with_cells_asleep() {
         assert!(read(&a.join(f)) == read(&b.join(f)), "{f} differs between 1 and 2 threads");
     }
     let (resting, n) = resting_in_last_frame(&a);
-    assert!(n > 1024 && resting > n / 3, "{resting} of {n} cells asleep");
+    assert!(n > 3000 && resting > n / 2, "{resting} of {n} cells asleep");
 }
 
 #[test]
@@ -65,7 +67,7 @@ fn killed_runs_resume_bit_identically_with_cells_asleep() {
     let reference = tmp.path().join("ref");
     run_ok(&["run", "-q", "--config", cfg, "--out", reference.to_str().unwrap()]);
     let (resting, n) = resting_in_last_frame(&reference);
-    assert!(resting > n / 3, "{resting} of {n} cells asleep");
+    assert!(resting > n / 2, "{resting} of {n} cells asleep");
     let killed = tmp.path().join("killed");
     let child = colony().args(["run", "-q", "--config", cfg, "--out", killed.to_str().unwrap()]).spawn().unwrap();
     let resumes = common::kill_and_resume(child, &killed, &[12u64, 30, 45], 300, |_| {});

@@ -6,7 +6,7 @@
 //!
 //!   cargo run --release -p colony-sim --example active_set_colony -- CELLS [key=value ...]
 //!
-//! keys: seed (1), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
+//! keys: seed (1), aspect_ratio (10), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
 //! (0.01), every (0.25: sample interval in l0/g), nutrient (1; 0 = the seed's model, no field),
 //! diffusion (the `[nutrient]` D; default 100), patch=R (start from a +1/2-defect patch of radius R),
 //! max_time (stop there too), pregrow=N (first grow N rods in the seed's model, then switch the
@@ -41,6 +41,7 @@ fn run() {
         let x = || v.parse::<f64>().expect("a number");
         match k {
             "seed" => p.seed = x() as u64,
+            "aspect_ratio" => p.aspect_ratio = x(),
             "speed" => speed = x(),
             "steps" => a.steps = x() as u64,
             "growth" => a.growth = x(),
