@@ -42,6 +42,10 @@ pub struct Solution {
     /// the largest flux imbalance of a free node at the end, in units of D × (largest reservoir value)
     pub residual: f64,
     pub converged: bool,
+    /// wall seconds of this solve spent building the operator and the multigrid hierarchy, and in
+    /// the preconditioner (V-cycles or Jacobi) — diagnostics for benchmarks, not part of the answer
+    pub setup_seconds: f64,
+    pub precondition_seconds: f64,
 }
 
 struct System<'a> {
@@ -133,6 +137,7 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
     }
     let c_max = p.fixed.iter().flatten().fold(None, |m: Option<f64>, &v| Some(m.map_or(v, |m| m.max(v))));
     let c_max = c_max.ok_or(FieldError::NoReservoir)?;
+    let setup = std::time::Instant::now();
     let sys = System {
         p,
         links: p.grid.links().into_iter().map(|(a, b, w)| (a, b, p.diffusion * w)).collect(),
@@ -153,6 +158,8 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
     let (mut x, mut r, mut z, mut d, mut q) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let fixed_mask: Vec<bool> = p.fixed.iter().map(|v| v.is_some()).collect();
     let mut mg = if opts.multigrid { Multigrid::new(p.grid.nx, p.grid.ny, p.diffusion, &fixed_mask) } else { None };
+    let setup_seconds = setup.elapsed().as_secs_f64();
+    let mut precondition_seconds = 0.0;
     let (mut newton, mut cg) = (0, 0);
     loop {
         sys.residual(&c, &mut f, &mut diag);
@@ -164,6 +171,8 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
                 cg_iterations: cg,
                 residual: res,
                 converged: res <= opts.tolerance,
+                setup_seconds,
+                precondition_seconds,
             });
         }
         newton += 1;
@@ -174,14 +183,18 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
         if let Some(mg) = mg.as_mut() {
             mg.set_uptake(&uptake_diag);
         }
-        let precondition = |r: &[f64], z: &mut [f64], mg: &mut Option<Multigrid>| match mg {
-            Some(mg) => mg.precondition(r, z),
-            None => (0..n).for_each(|k| z[k] = r[k] / diag[k]),
+        let precondition = |r: &[f64], z: &mut [f64], mg: &mut Option<Multigrid>, secs: &mut f64| {
+            let t = std::time::Instant::now();
+            match mg {
+                Some(mg) => mg.precondition(r, z),
+                None => (0..n).for_each(|k| z[k] = r[k] / diag[k]),
+            }
+            *secs += t.elapsed().as_secs_f64();
         };
         // CG for J·x = f, from x = 0
         x.iter_mut().for_each(|v| *v = 0.0);
         r.copy_from_slice(&f);
-        precondition(&r, &mut z, &mut mg);
+        precondition(&r, &mut z, &mut mg, &mut precondition_seconds);
         d.copy_from_slice(&z);
         let mut rz = dot(&r, &z);
         let stop = 1e-6 * dot(&r, &r).sqrt();
@@ -196,7 +209,7 @@ pub fn solve(p: &Problem<'_>, start: Option<&[f64]>, opts: &SolveOptions) -> Res
                 x[k] += alpha * d[k];
                 r[k] -= alpha * q[k];
             }
-            precondition(&r, &mut z, &mut mg);
+            precondition(&r, &mut z, &mut mg, &mut precondition_seconds);
             let rz_new = dot(&r, &z);
             let beta = rz_new / rz;
             rz = rz_new;

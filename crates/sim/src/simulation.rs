@@ -22,7 +22,7 @@ use crate::forces::Forces;
 use crate::growth::grow;
 use crate::integrator::{make_integrator, ContactCheck, Integrator, StepContext};
 use crate::neighbor::{ListUpdate, NeighborStage, VerletList};
-use crate::nutrient::stage::{account, solve_field, FieldFailure};
+use crate::nutrient::stage::{account, solve_field, FieldFailure, StageTimes};
 use crate::params::Params;
 use crate::walls::{WallSet, Walls};
 use std::sync::Arc;
@@ -55,6 +55,8 @@ pub struct Stats {
     pub last_dt: f64,
     /// wall seconds in the nutrient stage in this session (benchmarks)
     pub nutrient_seconds: f64,
+    /// where that time went (layout, deposit, solve, sampling) and the solver's iterations
+    pub nutrient_parts: StageTimes,
 }
 
 /// A colony and everything needed to advance it.
@@ -85,7 +87,7 @@ impl Simulation {
         // a fresh run's field exists from its first frame on (a resumed state carries its own)
         if let (Some(n), None) = (&params.nutrient, &state.nutrient) {
             // the first solve starts from c∞ everywhere; a failure there shows again at the first step
-            let _ = solve_field(&mut state, n, law.d0, None);
+            let _ = solve_field(&mut state, n, law.d0, None, &mut StageTimes::default());
         }
         let mut integrator = make_integrator(params.integrator);
         let neighbors = NeighborStage::new(law.d0, params.skin * law.d0, integrator.refreshes_list());
@@ -213,7 +215,7 @@ impl Simulation {
             return Ok(());
         };
         let t0 = std::time::Instant::now();
-        let r = solve_field(&mut self.state, n, self.law.d0, pressure.as_deref());
+        let r = solve_field(&mut self.state, n, self.law.d0, pressure.as_deref(), &mut self.stats.nutrient_parts);
         self.stats.nutrient_seconds += t0.elapsed().as_secs_f64();
         r.map_err(|failure| SimError::Nutrient { time: self.state.time, step: self.state.step, failure })
     }

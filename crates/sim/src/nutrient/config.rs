@@ -26,6 +26,19 @@ pub struct Nutrient {
     pub output_every: u64,
     /// the field solve's tolerance: largest node flux imbalance relative to D·c∞
     pub tolerance: f64,
+    /// solve the field at every this many steps (1: every step); between solves the cells sample
+    /// the last solution where they are (docs/MODEL.md, "Solving less often"). Absent from run.json
+    /// and the parameter hash at its default 1, so runs without it keep their bytes
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub solve_every: u64,
+}
+
+fn one() -> u64 {
+    1
+}
+
+fn is_one(k: &u64) -> bool {
+    *k == 1
 }
 
 impl Default for Nutrient {
@@ -39,6 +52,7 @@ impl Default for Nutrient {
             margin: 3.0,
             output_every: 10,
             tolerance: 1e-9,
+            solve_every: 1,
         }
     }
 }
@@ -54,6 +68,7 @@ pub const NUTRIENT_FIELDS: &[(&str, &str, &str)] = &[
     ("margin", "l0", "the reservoir circle lies this far beyond the colony's farthest rod tip. Range ≥ 2·spacing. Default 3"),
     ("output_every", "frames", "write nutrient/NNNNNN.npy (+ .json) every this many frames (0: never). Default 10"),
     ("tolerance", "", "field solve: largest node flux imbalance relative to D·c∞. Range [1e-14, 1e-3]. Default 1e-9"),
+    ("solve_every", "steps", "solve the field at every this many steps; between solves each cell samples the last solution where it is (quasi-static lag, docs/MODEL.md \"Solving less often\"). Range 1..=1000. Default 1 (every step)"),
 ];
 
 fn invalid(field: &str, value: impl std::fmt::Display, expected: impl Into<String>) -> StrainError {
@@ -105,6 +120,11 @@ pub fn from_toml(value: &toml::Value) -> Result<Option<Nutrient>, StrainError> {
         Some(toml::Value::Integer(i)) if *i >= 0 => n.output_every = *i as u64,
         Some(v) => return Err(invalid("output_every", v, "a non-negative integer")),
     }
+    match t.get("solve_every") {
+        None => {}
+        Some(toml::Value::Integer(i)) if (1..=1000).contains(i) => n.solve_every = *i as u64,
+        Some(v) => return Err(invalid("solve_every", v, "an integer in 1..=1000")),
+    }
     Ok(enabled.then_some(n))
 }
 
@@ -134,5 +154,8 @@ pub fn validate(n: &Nutrient, d0: f64) -> Result<(), StrainError> {
         n.tolerance,
         "a number in [1e-14, 1e-3]",
     )?;
+    if !(1..=1000).contains(&n.solve_every) {
+        return Err(invalid("solve_every", n.solve_every, "an integer in 1..=1000"));
+    }
     Ok(())
 }

@@ -126,13 +126,48 @@ fn regrid(old: Option<&FieldState>, n: &Nutrient, centre: [f64; 2], radius: f64)
     f
 }
 
+/// Where the stage's time goes (wall seconds, summed over the calls; diagnostics for benchmarks):
+/// laying out the grid and the reservoir, depositing the uptake, the field solve (of which the
+/// operator and multigrid set-up and the preconditioner), sampling the Monod factors.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    pub layout: f64,
+    pub deposit: f64,
+    pub solve: f64,
+    pub solve_setup: f64,
+    pub solve_precondition: f64,
+    pub sample: f64,
+    /// calls that solved, and calls that only re-sampled the last solution (`solve_every` > 1)
+    pub solves: u64,
+    pub resamples: u64,
+    pub newton_iterations: u64,
+    pub cg_iterations: u64,
+}
+
 /// Solve the field for the colony as it is and set every cell's growth factor to
 /// `pressure[i]` (1 without) × its Monod factor. The field's state is created at the first call.
-pub fn solve_field(state: &mut State, n: &Nutrient, d0: f64, pressure: Option<&[f64]>) -> Result<(), FieldFailure> {
+/// With `solve_every` = k > 1 the field is solved only at steps that are multiples of k (and
+/// whenever the colony has left the grid); at the others each cell samples the last solution
+/// where it is now ([`resample`]).
+pub fn solve_field(
+    state: &mut State,
+    n: &Nutrient,
+    d0: f64,
+    pressure: Option<&[f64]>,
+    times: &mut StageTimes,
+) -> Result<(), FieldFailure> {
+    let t0 = std::time::Instant::now();
     let h = n.spacing;
     let c = &mut state.colony;
     let (centre, radius) = reservoir(c, d0, n.margin);
+    let due = n.solve_every <= 1 || state.step % n.solve_every == 0;
     let mut f = match state.nutrient.take() {
+        Some(f) if !due && covers(&f, h, centre, radius) => {
+            times.layout += t0.elapsed().as_secs_f64();
+            state.nutrient = Some(f);
+            resample(state, n, pressure, times);
+            return Ok(());
+        }
         Some(f) if covers(&f, h, centre, radius) => FieldState { centre, radius, ..f },
         old => regrid(old.as_ref(), n, centre, radius),
     };
@@ -145,6 +180,8 @@ pub fn solve_field(state: &mut State, n: &Nutrient, d0: f64, pressure: Option<&[
             ((p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) >= r2).then_some(n.c_inf)
         })
         .collect();
+    let t1 = std::time::Instant::now();
+    times.layout += (t1 - t0).as_secs_f64();
     let saturated = |i: usize| c.growth_rate[i] * pressure.map_or(1.0, |p| p[i]) / n.growth_yield;
     let mut capacity = vec![0.0; grid.len()];
     for i in 0..c.len() {
@@ -153,6 +190,8 @@ pub fn solve_field(state: &mut State, n: &Nutrient, d0: f64, pressure: Option<&[
     for (k, q) in capacity.iter_mut().enumerate() {
         *q /= grid.volume(k);
     }
+    let t2 = std::time::Instant::now();
+    times.deposit += (t2 - t1).as_secs_f64();
     let uptake = Uptake::Monod { half_saturation: n.half_saturation };
     let problem = Problem { grid: &grid, diffusion: n.diffusion, fixed: &fixed, capacity: &capacity, uptake };
     let opts = SolveOptions { tolerance: n.tolerance, ..SolveOptions::default() };
@@ -161,6 +200,13 @@ pub fn solve_field(state: &mut State, n: &Nutrient, d0: f64, pressure: Option<&[
         return Err(FieldFailure { residual: sol.residual, newton: sol.newton_iterations, nx: f.nx, ny: f.ny });
     }
     f.reservoir_flux = sol.reservoir_flux(&problem);
+    let t3 = std::time::Instant::now();
+    times.solve += (t3 - t2).as_secs_f64();
+    times.solve_setup += sol.setup_seconds;
+    times.solve_precondition += sol.precondition_seconds;
+    times.solves += 1;
+    times.newton_iterations += sol.newton_iterations as u64;
+    times.cg_iterations += sol.cg_iterations as u64;
     let monod: Vec<f64> = sol.c.iter().map(|&v| uptake.rate(v).0).collect();
     let mut total = 0.0;
     for i in 0..c.len() {
@@ -174,7 +220,33 @@ pub fn solve_field(state: &mut State, n: &Nutrient, d0: f64, pressure: Option<&[
     f.newton_iterations += sol.newton_iterations as u64;
     f.cg_iterations += sol.cg_iterations as u64;
     state.nutrient = Some(f);
+    times.sample += t3.elapsed().as_secs_f64();
     Ok(())
+}
+
+/// Between solves (`solve_every` > 1): every cell's growth factor from the last solution,
+/// sampled with the kernel where the cell is now (so a daughter, or a cell that moved, gets its
+/// own), and the cells' uptake rate from the same factors, so that grown length = Y × consumed
+/// still holds exactly. The reservoir flux stays the last solve's: consumed − supplied then
+/// measures the lag (docs/MODEL.md, "Solving less often").
+fn resample(state: &mut State, n: &Nutrient, pressure: Option<&[f64]>, times: &mut StageTimes) {
+    let t0 = std::time::Instant::now();
+    let h = n.spacing;
+    let c = &mut state.colony;
+    let f = state.nutrient.as_mut().expect("resample follows a solve");
+    let lat = Lattice { nx: f.nx, ny: f.ny, h, origin: f.origin(h) };
+    let uptake = Uptake::Monod { half_saturation: n.half_saturation };
+    let monod: Vec<f64> = f.c.iter().map(|&v| uptake.rate(v).0).collect();
+    let mut total = 0.0;
+    for i in 0..c.len() {
+        let m = kernel::sample(&lat, &monod, c.x[i], c.y[i], c.theta[i], c.length[i]);
+        let p = pressure.map_or(1.0, |p| p[i]);
+        total += c.growth_rate[i] * p / n.growth_yield * m;
+        c.growth_factor[i] = p * m;
+    }
+    f.uptake_rate = total;
+    times.resamples += 1;
+    times.sample += t0.elapsed().as_secs_f64();
 }
 
 /// Book a step of `dt` at the last solve's rates: the cells took up uptake_rate·dt, the reservoir

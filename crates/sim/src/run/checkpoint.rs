@@ -45,6 +45,7 @@ impl Checkpoint {
             pair_evaluations: self.pair_evaluations,
             last_dt: 0.0,
             nutrient_seconds: 0.0,
+            nutrient_parts: Default::default(),
         }
     }
 }
