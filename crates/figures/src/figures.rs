@@ -53,6 +53,15 @@ pub fn open_runs(dirs: &[PathBuf], frame: Option<usize>) -> Result<RunSet, Figur
     Ok(RunSet::new(runs))
 }
 
+/// Write the data tables of panel `p` (if it has any) beside its image.
+fn save_tables(out: &mut Output, p: &panels::PanelInfo, set: &RunSet, opt: &PanelOptions) -> Result<(), FiguresError> {
+    let Some(tables) = p.tables else { return Ok(()) };
+    for (suffix, text) in tables(set, opt)? {
+        out.save_table(&format!("{}{suffix}", p.id), &text)?;
+    }
+    Ok(())
+}
+
 /// Draw the requested panels of `set` into `out_dir`. A panel that fails (e.g. no
 /// lineage for τ) is reported and the others are still drawn; one whose runs lack what it
 /// needs (a map of a run known only by its tables) is skipped with the reason.
@@ -65,7 +74,7 @@ pub fn draw_panels(set: &RunSet, req: &FigureRequest, out_dir: &Path) -> Result<
         let t0 = Instant::now();
         let before = out.written.len();
         let (skipped, failed) = match p.draw_from(set, &req.options) {
-            Ok(Some(d)) => match out.save(&d, p.id) {
+            Ok(Some(d)) => match out.save(&d, p.id).and_then(|()| save_tables(&mut out, p, set, &req.options)) {
                 Ok(()) => (None, false),
                 Err(e) => (Some(e.to_string()), true),
             },

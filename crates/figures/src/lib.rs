@@ -23,6 +23,8 @@ mod error;
 pub mod figures;
 pub mod maps;
 pub mod movie;
+pub mod nutrient_data;
+pub mod nutrient_panels;
 pub mod panels;
 pub mod plots;
 pub mod report;

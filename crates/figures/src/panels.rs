@@ -6,6 +6,7 @@
 use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::maps::{self, Coloring, DefectMarks, Region};
+use crate::nutrient_panels;
 use crate::plots;
 pub use crate::run_set::RunSet;
 use crate::source::RunSource;
@@ -18,12 +19,18 @@ use colony_render::{Color, ColorMap, Drawing, Norm, ScalarMap};
 /// How a panel is drawn from a run set.
 pub type DrawFn = fn(&RunSet, &PanelOptions) -> Result<Drawing, FiguresError>;
 
+/// The data tables a panel is drawn from, as (file-name suffix, CSV text): written beside its
+/// image as `<panel><suffix>.csv`, so the figure can be redrawn from them.
+pub type TablesFn = fn(&RunSet, &PanelOptions) -> Result<Vec<(&'static str, String)>, FiguresError>;
+
 /// One panel: file stem, what it shows, whether it needs several runs, and how it is drawn.
 pub struct PanelInfo {
     pub id: &'static str,
     pub caption: &'static str,
     pub multi_run: bool,
     pub draw: DrawFn,
+    /// Its data tables, for the panels that write them.
+    pub tables: Option<TablesFn>,
 }
 
 impl PanelInfo {
@@ -37,7 +44,12 @@ impl PanelInfo {
 }
 
 const fn p(id: &'static str, caption: &'static str, multi_run: bool, draw: DrawFn) -> PanelInfo {
-    PanelInfo { id, caption, multi_run, draw }
+    PanelInfo { id, caption, multi_run, draw, tables: None }
+}
+
+/// A panel that also writes the tables it is drawn from.
+const fn pt(id: &'static str, caption: &'static str, draw: DrawFn, tables: TablesFn) -> PanelInfo {
+    PanelInfo { id, caption, multi_run: false, draw, tables: Some(tables) }
 }
 
 /// Every panel, in figure order.
@@ -66,6 +78,8 @@ pub const PANELS: &[PanelInfo] = &[
     p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true, fig6b),
     p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true, fig6c),
     p("gen1_mutant_fraction_vs_aspect_ratio", "Final fraction of a single mutant (growth factor f, given to one cell when the colony first holds N0 cells: [assign_strains] mode = \"mutant\") versus aspect ratio, one curve per f: mean ± standard error over the runs; dashed, each f's well-mixed law (1/N0)·(N/N0)^(f−1) at the runs' mean final N.", true, gen1),
+    pt("nut1_concentration_map", "Nutrient concentration c/c∞ (viridis) at the latest field frame at or before the chosen frame, rods in faint white, the colony edge (farthest rod point per angular bin) in black, the reservoir circle dotted. Tables: the edge per angle, the named numbers.", nutrient_panels::concentration_map, nutrient_panels::concentration_tables),
+    pt("nut2_growth_vs_edge_depth", "Growth factor m = ⟨c/(K+c)⟩ of each cell (its growth rate over its own g_i) binned by depth below the colony edge (0.5 l₀ bins, mean ± s.d.), c/c∞ at the cells (blue); red: the layer widths ℓ = √(DYK/(gρ)) (dashed) and ℓ_eff = ℓ√(2F(c_e)/K) (dotted) of docs/MODEL.md, grey: the measured ∫m d(depth). Tables: the bins, one row per cell, the named numbers.", nutrient_panels::growth_profile, nutrient_panels::growth_tables),
 ];
 
 /// Panels selected by a comma-separated list of names or prefixes ("fig4", "fig3d"); all

@@ -63,6 +63,14 @@ impl Output {
         }
         Ok(())
     }
+    /// Write a panel's data table `<dir>/<name>.csv` (atomically: no half-written table).
+    pub fn save_table(&mut self, name: &str, text: &str) -> Result<(), FiguresError> {
+        let path = self.dir.join(format!("{name}.csv"));
+        colony_format::fsutil::write_atomic(&path, |w| std::io::Write::write_all(w, text.as_bytes()))
+            .map_err(FiguresError::io(&path))?;
+        self.written.push(path);
+        Ok(())
+    }
 }
 
 /// Rods of a snapshot as render shapes.

@@ -7,7 +7,7 @@
 //!   cargo run --release -p colony-sim --example nutrient_front -- CELLS [key=value ...]
 //!
 //! keys: aspect_ratio, seed, and the [nutrient] keys diffusion, c_inf, half_saturation, yield,
-//! spacing, margin; at=5000,25000 (cost windows), steps=40; patch=R (start from a dense
+//! spacing, margin, solve_every; at=5000,25000 (cost windows), steps=40; patch=R (start from a dense
 //! ±1/2-defect patch of radius R instead of one rod).
 
 use colony_sim::initial::{state_from_rods, InitialRod};
@@ -111,6 +111,7 @@ fn main() {
             "yield" => n.growth_yield = x(),
             "spacing" => n.spacing = x(),
             "margin" => n.margin = x(),
+            "solve_every" => n.solve_every = x() as u64,
             "at" => at = v.split(',').map(|s| s.parse().unwrap()).collect(),
             "steps" => window = x() as usize,
             // start from a ±1/2-defect patch of this radius (a dense disk of rods) instead of one rod
