@@ -108,6 +108,30 @@ fn killed_runs_resume_bit_identically_with_the_field() {
     }
 }
 
+/// With `solve_every = 3` which steps solve is a function of the checkpointed state (the step
+/// index, the field): a killed and resumed run is the uninterrupted one bit for bit.
+#[test]
+fn killed_runs_resume_bit_identically_solving_every_third_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = config(
+        tmp.path(),
+        &format!("aspect_ratio = 5\nmax_cells = 250\nframe_interval = 0.05\nseed = 8\n{NUTRIENT}output_every = 1\nsolve_every = 3\n"),
+    );
+    let cfg = cfg.to_str().unwrap();
+    let reference = tmp.path().join("ref");
+    run_ok(&["run", "-q", "--config", cfg, "--out", reference.to_str().unwrap()]);
+    let killed = tmp.path().join("killed");
+    let child = colony().args(["run", "-q", "--config", cfg, "--out", killed.to_str().unwrap()]).spawn().unwrap();
+    let resumes = common::kill_and_resume(child, &killed, &[10u64, 30, 50], 300, |_| {});
+    assert!(resumes >= 1, "the run finished before the first kill");
+    let (a, b) = (outputs(&reference), outputs(&killed));
+    assert_eq!(a.len(), b.len());
+    for ((pa, x), (pb, y)) in a.iter().zip(&b) {
+        assert_eq!(pa, pb);
+        assert!(x == y, "{} differs after {resumes} resumes", pa.display());
+    }
+}
+
 #[test]
 fn bad_nutrient_tables_are_exit_code_2_naming_the_key_and_write_nothing() {
     let tmp = tempfile::tempdir().unwrap();

@@ -158,3 +158,59 @@ fn pressure_limits_growth_by_the_contact_force() {
     let e = Params::from_toml_str("growth_pressure = 0").unwrap_err().to_string();
     assert!(e.contains("`growth_pressure`"), "{e}");
 }
+
+/// `solve_every = k`: the field is solved at every k-th step only (and whenever the colony leaves
+/// the grid), the cells sample the last solution in between. Against every-step solving on the
+/// same colony: the ledger's first law still holds to rounding (each cell takes up what it grows
+/// over Y, whatever field it samples), the reservoir's flux now lags the uptake (consumed −
+/// supplied is the quasi-static lag, small but no longer at solver tolerance), the solves drop
+/// about k-fold, and the colony reaches its size at about the same time.
+#[test]
+fn solving_every_kth_step_keeps_the_ledger_and_lags_the_reservoir_a_little() {
+    let n = Nutrient {
+        diffusion: 2.0,
+        c_inf: 1.0,
+        half_saturation: 0.5,
+        growth_yield: 0.7,
+        margin: 1.0,
+        spacing: 0.2,
+        ..Nutrient::default()
+    };
+    let every = |k: u64| {
+        let p = Params { aspect_ratio: 5.0, seed: 2, nutrient: Some(Nutrient { solve_every: k, ..n.clone() }), ..Params::default() };
+        grow_to(p, 150, 20.0)
+    };
+    let (one, five) = (every(1), every(5));
+    let l0 = founder(2).colony.total_length();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let f = five.state.nutrient.as_ref().unwrap();
+    let grown = five.state.colony.total_length() - l0;
+    assert!(rel(grown, n.growth_yield * f.consumed) < 1e-12, "{grown} vs {}", n.growth_yield * f.consumed);
+    let lag = rel(f.supplied, f.consumed);
+    println!("k = 5: lag (consumed − supplied)/consumed {lag:e}; times {} {}", one.state.time, five.state.time);
+    assert!(lag > 1e-6 && lag < 0.05, "lag {lag}");
+    let parts = &five.stats.nutrient_parts;
+    assert!(parts.resamples > 0 && parts.solves + parts.resamples == five.stats.steps, "{parts:?}");
+    assert!(f.solves * 3 < five.stats.steps, "{} solves in {} steps", f.solves, five.stats.steps);
+    // every-step solving never re-samples
+    assert_eq!(one.stats.nutrient_parts.resamples, 0);
+    assert!(rel(five.state.time, one.state.time) < 0.05, "{} vs {}", five.state.time, one.state.time);
+}
+
+/// `solve_every` is checked and named in errors; it survives run.json and the checkpoint's
+/// bincode, and a run.json written before it existed (no key) reads as 1.
+#[test]
+fn solve_every_is_checked_and_defaults_to_one() {
+    for text in ["[nutrient]\nsolve_every = 0", "[nutrient]\nsolve_every = 1001", "[nutrient]\nsolve_every = 2.5"] {
+        let e = Params::from_toml_str(text).unwrap_err().to_string();
+        assert!(e.contains("`nutrient.solve_every`"), "{text}: {e}");
+    }
+    let p = Params::from_toml_str("[nutrient]\nsolve_every = 10").unwrap();
+    assert_eq!(p.nutrient.as_ref().unwrap().solve_every, 10);
+    assert_eq!(serde_json::from_str::<Params>(&serde_json::to_string(&p).unwrap()).unwrap(), p);
+    assert_eq!(bincode::deserialize::<Params>(&bincode::serialize(&p).unwrap()).unwrap(), p);
+    let d = Params::from_toml_str("[nutrient]\nyield = 2").unwrap();
+    let json = serde_json::to_string(&d).unwrap().replace(",\"solve_every\":1", "");
+    assert!(!json.contains("solve_every"), "{json}");
+    assert_eq!(serde_json::from_str::<Params>(&json).unwrap(), d);
+}
