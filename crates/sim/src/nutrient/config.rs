@@ -27,18 +27,14 @@ pub struct Nutrient {
     /// the field solve's tolerance: largest node flux imbalance relative to D·c∞
     pub tolerance: f64,
     /// solve the field at every this many steps (1: every step); between solves the cells sample
-    /// the last solution where they are (docs/MODEL.md, "Solving less often"). Absent from run.json
-    /// and the parameter hash at its default 1, so runs without it keep their bytes
-    #[serde(default = "one", skip_serializing_if = "is_one")]
+    /// the last solution where they are (docs/MODEL.md, "Solving less often"). A run.json written
+    /// before the key existed reads as 1
+    #[serde(default = "one")]
     pub solve_every: u64,
 }
 
 fn one() -> u64 {
     1
-}
-
-fn is_one(k: &u64) -> bool {
-    *k == 1
 }
 
 impl Default for Nutrient {
