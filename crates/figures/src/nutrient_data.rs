@@ -23,7 +23,11 @@ pub fn field_frames(run: &Path) -> Vec<u64> {
         .filter_map(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
             let stem = name.strip_suffix(".npy")?;
-            (stem.len() == 6).then(|| stem.parse::<u64>().ok()).flatten()
+            if stem.len() == 6 {
+                stem.parse::<u64>().ok()
+            } else {
+                None
+            }
         })
         .filter(|&k| dir.nutrient_json(k).is_file())
         .collect();
@@ -171,7 +175,7 @@ impl Edge {
             for (x, y) in rods.points(i) {
                 let b = edge.bin(x, y);
                 let r = (x - centre.0).hypot(y - centre.1) + 0.5 * rods.diameter;
-                if !(edge.radius[b] >= r) {
+                if edge.radius[b].is_nan() || edge.radius[b] < r {
                     edge.radius[b] = r;
                 }
             }
@@ -442,9 +446,7 @@ mod tests {
     use super::*;
 
     fn field(nx: usize, ny: usize, h: f64, origin: [f64; 2], k: f64, value: impl Fn(f64, f64) -> f64) -> NutrientField {
-        let c = (0..nx * ny)
-            .map(|n| value(origin[0] + (n % nx) as f64 * h, origin[1] + (n / nx) as f64 * h))
-            .collect();
+        let c = (0..nx * ny).map(|n| value(origin[0] + (n % nx) as f64 * h, origin[1] + (n / nx) as f64 * h)).collect();
         let grid = NutrientGrid {
             frame: 3,
             time: 1.0,

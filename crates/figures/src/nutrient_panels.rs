@@ -28,7 +28,8 @@ fn inputs(set: &RunSet) -> Result<Inputs<'_>, FiguresError> {
     let k = field_frame_for(dir, run.frame)?;
     let field = NutrientField::read(dir, k)?;
     let path = RunDir::new(dir).trajectory();
-    let bad = |e: colony_format::FrameError| FiguresError::Input { path: path.display().to_string(), message: e.to_string() };
+    let bad =
+        |e: colony_format::FrameError| FiguresError::Input { path: path.display().to_string(), message: e.to_string() };
     let reader = TrajectoryReader::open(&path).map_err(bad)?;
     if k as usize >= reader.frame_count() {
         return Err(FiguresError::Input {
@@ -71,7 +72,8 @@ pub fn concentration_map(set: &RunSet, _: &PanelOptions) -> Result<Drawing, Figu
     let (ex, ey) = i.profile.edge.polyline();
     ax.line(&ex, &ey, LineSpec::new(Color::BLACK).width(1.4).label("colony edge"))?;
     let circle = |k: usize| std::f64::consts::TAU * k as f64 / 180.0;
-    let (rx, ry): (Vec<f64>, Vec<f64>) = (0..=180).map(|k| (cx + r * circle(k).cos(), cy + r * circle(k).sin())).unzip();
+    let (rx, ry): (Vec<f64>, Vec<f64>) =
+        (0..=180).map(|k| (cx + r * circle(k).cos(), cy + r * circle(k).sin())).unzip();
     ax.line(&rx, &ry, LineSpec::new(Color::WHITE).dotted().width(1.2).label("reservoir c = c∞"))?;
     let geometry = i.run.run.run_json.as_ref().and_then(|j| j.geometry.as_ref());
     for (xs, ys) in crate::walls::polylines(geometry, lim) {

@@ -40,9 +40,8 @@ fn main() {
     }
     let reader = colony_format::trajectory::TrajectoryReader::open(std::path::Path::new(path)).unwrap();
     let f = reader.read(reader.frame_count() - 1).unwrap();
-    let rods: Vec<InitialRod> = (0..f.x.len())
-        .map(|i| InitialRod { x: f.x[i], y: f.y[i], theta: f.theta[i], length: f.length[i] })
-        .collect();
+    let rods: Vec<InitialRod> =
+        (0..f.x.len()).map(|i| InitialRod { x: f.x[i], y: f.y[i], theta: f.theta[i], length: f.length[i] }).collect();
     p.nutrient = Some(n.clone());
     p.max_cells = 10 * rods.len() as u64;
     p.validate().unwrap();
@@ -71,7 +70,12 @@ fn main() {
         fld.nx,
         fld.ny
     );
-    println!("# per step: total {:.4} s, nutrient stage {:.4} s, rest {:.4} s", total / steps as f64, nut / steps as f64, (total - nut) / steps as f64);
+    println!(
+        "# per step: total {:.4} s, nutrient stage {:.4} s, rest {:.4} s",
+        total / steps as f64,
+        nut / steps as f64,
+        (total - nut) / steps as f64
+    );
     println!(
         "# nutrient per step: layout {:.4} deposit {:.4} solve {:.4} (setup {:.4}, preconditioner {:.4}) sample {:.4}",
         d(q.layout, q0.layout),

@@ -177,7 +177,12 @@ fn solving_every_kth_step_keeps_the_ledger_and_lags_the_reservoir_a_little() {
         ..Nutrient::default()
     };
     let every = |k: u64| {
-        let p = Params { aspect_ratio: 5.0, seed: 2, nutrient: Some(Nutrient { solve_every: k, ..n.clone() }), ..Params::default() };
+        let p = Params {
+            aspect_ratio: 5.0,
+            seed: 2,
+            nutrient: Some(Nutrient { solve_every: k, ..n.clone() }),
+            ..Params::default()
+        };
         grow_to(p, 150, 20.0)
     };
     let (one, five) = (every(1), every(5));
