@@ -56,8 +56,10 @@ fn figures_of_one_run_and_of_several() {
     assert_eq!(figures_code(&FiguresOptions { out: Some(out.clone()), ..figures(&[&a]) }).unwrap(), 0);
     for p in PANELS {
         let png = out.join(format!("{}.png", p.id));
-        assert_eq!(png.exists(), !p.multi_run, "{}", p.id);
-        if p.multi_run {
+        // the nutrient panels need a run with a nutrient field (tests/nutrient.rs): skipped here
+        let drawn = !p.multi_run && !p.id.starts_with("nut");
+        assert_eq!(png.exists(), drawn, "{}", p.id);
+        if !drawn {
             continue;
         }
         // colony/field maps are 5.4 × 4.6 in, plots 5.0 × 3.8 in, at 200 dpi
