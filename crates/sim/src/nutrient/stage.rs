@@ -160,7 +160,7 @@ pub fn solve_field(
     let h = n.spacing;
     let c = &mut state.colony;
     let (centre, radius) = reservoir(c, d0, n.margin);
-    let due = n.solve_every <= 1 || state.step % n.solve_every == 0;
+    let due = n.solve_every <= 1 || state.step.is_multiple_of(n.solve_every);
     let mut f = match state.nutrient.take() {
         Some(f) if !due && covers(&f, h, centre, radius) => {
             times.layout += t0.elapsed().as_secs_f64();
