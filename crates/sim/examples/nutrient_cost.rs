@@ -12,6 +12,7 @@
 
 use colony_sim::initial::{state_from_rods, InitialRod};
 use colony_sim::nutrient::config::Nutrient;
+use colony_sim::nutrient::stage::{solve_field, StageTimes};
 use colony_sim::params::{IntegratorKind, Params};
 use colony_sim::Simulation;
 use std::time::Instant;
@@ -62,6 +63,12 @@ fn main() {
     let d = |a: f64, b: f64| (a - b) / steps as f64;
     let (q, q0) = (&sim.stats.nutrient_parts, &parts0);
     let nut = sim.stats.nutrient_seconds - nut0;
+    // the same solve cold (from c∞ everywhere, as at a run's first step), for the warm start's worth
+    let mut cold = sim.state.clone();
+    cold.nutrient = None;
+    let mut ct = StageTimes::default();
+    solve_field(&mut cold, &n, sim.params.diameter(), None, &mut ct).unwrap();
+    println!("# cold solve: {:.4} s, Newton {} CG {}", ct.solve, ct.newton_iterations, ct.cg_iterations);
     let fld = sim.state.nutrient.as_ref().unwrap();
     println!(
         "# {steps} steps, dt mean {:.2e}, N {} -> grid {}x{}",
