@@ -35,6 +35,9 @@ pub enum PresetArg {
     Quick,
     /// Issue 19's study: one mutant (f = 0.9, 1, 1.1) at N0 = 100, aspect ratios 2, 5, 10, 20 seeds, 10,000 rods.
     Genetics,
+    /// Issue 20's study: nutrient-limited colonies, one mutant (f = 1.1) at the rim at N0 = 1,000, aspect ratios
+    /// 2, 5, 10, 30 seeds, 10,000 rods.
+    Range,
 }
 
 impl From<PresetArg> for Preset {
@@ -43,6 +46,7 @@ impl From<PresetArg> for Preset {
             PresetArg::Paper => Preset::Paper,
             PresetArg::Quick => Preset::Quick,
             PresetArg::Genetics => Preset::Genetics,
+            PresetArg::Range => Preset::Range,
         }
     }
 }

@@ -25,6 +25,7 @@ pub mod maps;
 pub mod movie;
 pub mod nutrient_data;
 pub mod nutrient_panels;
+pub mod panel_options;
 pub mod panels;
 pub mod plots;
 pub mod report;

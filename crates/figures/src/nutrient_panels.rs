@@ -7,8 +7,9 @@
 use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::nutrient_data::{field_frame_for, profile, NutrientField, Profile};
-use crate::panels::{PanelOptions, RunSet};
+use crate::panel_options::PanelOptions;
 use crate::plots;
+use crate::run_set::RunSet;
 use crate::style::{self, BarFont, FONT, MAP_IN};
 use colony_format::trajectory::TrajectoryReader;
 use colony_format::RunDir;

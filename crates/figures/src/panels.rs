@@ -7,6 +7,7 @@ use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::maps::{self, Coloring, DefectMarks, Region};
 use crate::nutrient_panels;
+pub use crate::panel_options::PanelOptions;
 use crate::plots;
 pub use crate::run_set::RunSet;
 use crate::source::RunSource;
@@ -103,13 +104,6 @@ pub fn select(list: Option<&str>) -> Result<Vec<&'static PanelInfo>, FiguresErro
         }
     }
     Ok(out)
-}
-
-/// Options of the single-run panels.
-#[derive(Clone, Debug, Default)]
-pub struct PanelOptions {
-    /// Zoom box of Fig. 3d/e (x0, x1, y0, y1); default: around the defect nearest the centre.
-    pub zoom: Option<Region>,
 }
 
 fn ar_label(c: &RunSource) -> String {

@@ -24,6 +24,7 @@
 //! order, so it is deterministic and the same for any thread count.
 
 use crate::colony::Colony;
+pub use crate::sleep::Sleep;
 use crate::strain::StrainError;
 use serde::{Deserialize, Serialize};
 
@@ -94,22 +95,6 @@ pub fn validate(a: &ActiveSet) -> Result<(), StrainError> {
     Ok(())
 }
 
-/// One cell's sleep state ([`Colony::sleep`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Sleep {
-    /// consecutive steps at rest (asleep once it reaches `steps`)
-    pub rest: u32,
-    /// the cell's length when it fell asleep (0 while awake)
-    pub length: f64,
-}
-
-impl Sleep {
-    #[inline]
-    pub fn asleep(&self, a: &ActiveSet) -> bool {
-        u64::from(self.rest) >= a.steps
-    }
-}
-
 /// The largest speed of a backbone point of a rod of length l moving at (vx, vy, ω).
 #[inline]
 pub fn motion_speed(vx: f64, vy: f64, omega: f64, length: f64) -> f64 {
@@ -124,7 +109,7 @@ pub fn growth_speed(c: &Colony, i: usize) -> f64 {
 
 /// Whether any live cell is asleep.
 pub fn any_asleep(c: &Colony, a: &ActiveSet) -> bool {
-    c.sleep.iter().any(|s| s.asleep(a))
+    c.sleep.iter().any(|s| s.asleep(a.steps))
 }
 
 /// Wake every cell (rule (e): after a removal).
@@ -141,7 +126,7 @@ pub fn update(c: &mut Colony, a: &ActiveSet, d0: f64, woken: &[bool]) {
     for i in 0..c.len() {
         let growth = growth_speed(c, i);
         let s = c.sleep[i];
-        if s.asleep(a) {
+        if s.asleep(a.steps) {
             let grown = c.length[i] - s.length > a.growth * d0;
             if woken.get(i).copied().unwrap_or(false) || growth >= a.speed || grown {
                 c.sleep[i] = Sleep::default();
@@ -239,9 +224,9 @@ mod tests {
             update(&mut c, &a, d0, &[]);
             assert_eq!(c.sleep[0].rest, step);
             assert_eq!(c.sleep[1].rest, 0);
-            assert_eq!(c.sleep[0].asleep(&a), step == 3);
+            assert_eq!(c.sleep[0].asleep(a.steps), step == 3);
         }
-        assert!(c.sleep[2].asleep(&a) && c.vx[2] == 0.0 && c.sleep[2].length == 0.6);
+        assert!(c.sleep[2].asleep(a.steps) && c.vx[2] == 0.0 && c.sleep[2].length == 0.6);
         // a step in motion restarts the count of an awake cell
         c.sleep[3].rest = 2;
         c.vy[3] = 0.5;
@@ -249,22 +234,22 @@ mod tests {
         assert_eq!(c.sleep[3].rest, 0);
         // asleep cells stay asleep without a reason to wake (even with a velocity left in the arrays)
         update(&mut c, &a, d0, &[]);
-        assert!(c.sleep[0].asleep(&a) && c.sleep[2].asleep(&a));
+        assert!(c.sleep[0].asleep(a.steps) && c.sleep[2].asleep(a.steps));
         // (a) growth speed reaches `speed`: g·f/2 = 0.01
         c.growth_factor[0] = 0.02;
         // (b) grown by more than growth·d0 = 0.005 since asleep
         c.length[2] = 0.6 + 0.0051;
         update(&mut c, &a, d0, &[]);
-        assert!(!c.sleep[0].asleep(&a) && !c.sleep[2].asleep(&a));
+        assert!(!c.sleep[0].asleep(a.steps) && !c.sleep[2].asleep(a.steps));
         // (c)/(d): woken by the solver's flags
         let mut c = colony(2);
         for _ in 0..3 {
             update(&mut c, &a, d0, &[]);
         }
-        assert!(c.sleep[1].asleep(&a));
+        assert!(c.sleep[1].asleep(a.steps));
         c.length[1] = 0.6 + 0.0049; // below (b)
         update(&mut c, &a, d0, &[false, true]);
-        assert!(c.sleep[0].asleep(&a) && !c.sleep[1].asleep(&a));
+        assert!(c.sleep[0].asleep(a.steps) && !c.sleep[1].asleep(a.steps));
         wake_all(&mut c);
         assert!(!any_asleep(&c, &a));
     }

@@ -26,8 +26,8 @@ pub struct Colony {
     pub vx: Vec<f64>,
     pub vy: Vec<f64>,
     pub omega: Vec<f64>,
-    /// each cell's sleep state (`crate::active_set`; all awake without `[active_set]`)
-    pub sleep: Vec<crate::active_set::Sleep>,
+    /// each cell's sleep state (`crate::sleep`, the rules in `crate::active_set`; all awake without `[active_set]`)
+    pub sleep: Vec<crate::sleep::Sleep>,
 }
 
 impl Colony {
@@ -267,7 +267,7 @@ mod tests {
             c.strain[i] = i as u32;
             c.growth_factor[i] = 0.5 + i as f64;
             (c.vx[i], c.vy[i], c.omega[i]) = (i as f64, -(i as f64), 2.0 * i as f64);
-            c.sleep[i] = crate::active_set::Sleep { rest: i as u32, length: 0.1 * i as f64 };
+            c.sleep[i] = crate::sleep::Sleep { rest: i as u32, length: 0.1 * i as f64 };
         }
         // `subset` of the kept indices is the same compaction
         let sub = c.subset(&[0, 2, 3, 5]);

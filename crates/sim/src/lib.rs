@@ -28,6 +28,7 @@ pub mod removal;
 pub mod rng;
 pub mod run;
 pub mod simulation;
+pub mod sleep;
 pub mod strain;
 pub mod walls;
 

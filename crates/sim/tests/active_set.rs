@@ -96,7 +96,7 @@ fn check_a_step_with_cells_asleep(x_sleep: f64) -> f64 {
     };
     let asleep: HashMap<u64, bool> = {
         let c = &sim.state.colony;
-        (0..n).map(|i| (c.id[i], c.sleep[i].asleep(&ON))).collect()
+        (0..n).map(|i| (c.id[i], c.sleep[i].asleep(ON.steps))).collect()
     };
     let dt = sim.step(1.0).unwrap();
     assert_eq!(sim.num_cells(), n, "no division in one step");
@@ -209,7 +209,7 @@ fn measures(p: &Params, t_end: f64) -> [f64; 5] {
     let full: Vec<f64> =
         boxes.values().filter(|b| b.2 >= 5).map(|b| (b.0 * b.0 + b.1 * b.1).sqrt() / f64::from(b.2)).collect();
     let s = full.iter().sum::<f64>() / full.len() as f64;
-    let asleep = p.active_set.map_or(0, |a| c.sleep.iter().filter(|s| s.asleep(&a)).count());
+    let asleep = p.active_set.map_or(0, |a| c.sleep.iter().filter(|s| s.asleep(a.steps)).count());
     [m, (2.0 * r2).sqrt(), s, h, asleep as f64 / m]
 }
 

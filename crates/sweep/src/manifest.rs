@@ -103,6 +103,9 @@ pub enum Preset {
     Quick,
     /// Issue 19's study: one mutant (f = 0.9, 1, 1.1) at N0 = 100, aspect ratios 2, 5, 10, 20 seeds, 10,000 rods.
     Genetics,
+    /// Issue 20's study: nutrient-limited colonies, one mutant (f = 1.1) at the rim at N0 = 1,000, aspect ratios
+    /// 2, 5, 10, 30 seeds, 10,000 rods.
+    Range,
 }
 
 impl Preset {
@@ -112,6 +115,7 @@ impl Preset {
             Preset::Paper => include_str!("presets/paper.toml"),
             Preset::Quick => include_str!("presets/quick.toml"),
             Preset::Genetics => include_str!("presets/genetics.toml"),
+            Preset::Range => include_str!("presets/range.toml"),
         }
     }
 
@@ -121,6 +125,7 @@ impl Preset {
             Preset::Paper => "paper",
             Preset::Quick => "quick",
             Preset::Genetics => "genetics",
+            Preset::Range => "range",
         }
     }
 }
@@ -447,7 +452,7 @@ mod tests {
 
     #[test]
     fn presets_parse() {
-        for p in [Preset::Paper, Preset::Quick, Preset::Genetics] {
+        for p in [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range] {
             let m = Manifest::preset(p, Some(Path::new("/tmp/x"))).unwrap();
             let groups = if p == Preset::Genetics {
                 &["aspect_ratio", "strains[1].growth_factor"][..]

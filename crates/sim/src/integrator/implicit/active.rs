@@ -43,7 +43,7 @@ impl BackwardEuler {
         }
         // the awake cells and SHELLS layers of sleeping list neighbours around them
         let list = ctx.neighbors.list();
-        let asleep: Vec<bool> = full.sleep.iter().map(|s| s.asleep(a)).collect();
+        let asleep: Vec<bool> = full.sleep.iter().map(|s| s.asleep(a.steps)).collect();
         let mut in_set: Vec<bool> = asleep.iter().map(|&s| !s).collect();
         let mut frontier: Vec<usize> = (0..n).filter(|&i| in_set[i]).collect();
         for _ in 0..SHELLS {
