@@ -16,6 +16,9 @@
 //! rod at isolated points (one for an obstacle, one at each end for a confinement), each a
 //! point Hertz contact.
 //!
+//! Lines and polygons have a side: a backbone on or past a line, or reaching into a polygon, is
+//! given the signed overlap d0/2 + its depth (`crossed`), so the barrier has no top to tunnel over.
+//!
 //! Every contact is a one-body term: its force and torque go on the cell, its Gauss–Newton
 //! block on the cell's diagonal block of the implicit solver's Newton matrix. Walls are few,
 //! so they are not in the neighbour list: each cell checks every wall primitive, skipping
@@ -199,7 +202,7 @@ impl WallSet {
 
     /// The pieces of validated walls, each line's side the one where most of `centres` (the
     /// cells' centres) lie, its left on a tie. A run's cells start on one side of each line
-    /// (`side_of_line` is checked on the founders) and cannot cross it, so the side found from
+    /// ([`WallSet::split_by_a_line`] is checked on the founders) and cannot cross it, so the side found from
     /// the cells at a resume is the founders' side.
     pub fn facing(walls: &[Wall], centres: &[Vec2]) -> WallSet {
         let mut pieces = Vec::new();
