@@ -1,6 +1,6 @@
 """Collect issue 19's study (preset `genetics`) into the repository and summarise it.
 
-  python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep [COLONY_BINARY]
+  python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep [COLONY_BINARY] [--front]
 
 For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to
 redraw the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/
@@ -9,7 +9,10 @@ colony: aspect ratio, growth factor f, seed, cells, mutant cells and fraction, t
 the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its standard error against the
 well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at the last frame
 (`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial extent,
-compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. Standard library only."""
+compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. With --front (the range
+preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant's cells in the outermost radial bin
+(r/R ≥ 0.9, `strain_radial.csv`) at the last frame, and per aspect ratio the share of colonies whose mutant is still
+there (it surfed) with its Wilson 95 % interval. Standard library only."""
 import csv
 import json
 import math
@@ -19,21 +22,32 @@ import subprocess
 import sys
 import tempfile
 
-src, dest = sys.argv[1], sys.argv[2]
-colony = sys.argv[3] if len(sys.argv) > 3 else None
+front = "--front" in sys.argv
+argv = [a for a in sys.argv if a != "--front"]
+src, dest = argv[1], argv[2]
+colony = argv[3] if len(argv) > 3 else None
 
 
 def clone_shape(run_dir, out, name):
     """The mutant clone's row of strain_clones.csv at the last frame, cached in out/clone.json."""
     cache = os.path.join(out, "clone.json")
     if os.path.isfile(cache):
-        return json.load(open(cache))
+        shape = json.load(open(cache))
+        if not front or "front_cells" in shape:
+            return shape
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([colony, "analyze", "strains", run_dir, "--spatial", "--out", tmp, "--quiet"], check=True)
         with open(os.path.join(tmp, "strain_clones.csv")) as f:
             rows = [r for r in csv.DictReader(f) if r["strain"] == name]
+        with open(os.path.join(tmp, "strain_radial.csv")) as f:
+            radial = list(csv.DictReader(f))
     last = max(rows, key=lambda r: int(r["frame"]))
     shape = {k: float(last[k]) for k in ["area", "perimeter", "r_min", "r_max", "compactness"]}
+    if front:
+        frame = max(int(r["frame"]) for r in radial)
+        outer = [r for r in radial if int(r["frame"]) == frame][-1]
+        shape["front_cells"] = int(outer[f"count_{name}"])
+        shape["front_total"] = int(outer["cells"])
     json.dump(shape, open(cache, "w"))
     return shape
 
@@ -104,3 +118,21 @@ if colony:
         comp = ms([r["clone_compactness"] for r in v])
         ext = ms([r["clone_r_max"] - r["clone_r_min"] for r in v])
         print(f"| {a:g} | {g:g} | {len(v)} | {comp} | {ext} |")
+
+if front:
+
+    def wilson(k, n, z=1.96):
+        c = (k + z * z / 2) / (n + z * z)
+        h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+        return c - h, c + h
+
+    print()
+    print("| a | colonies | mutant at the front at the end (surfed) | share, Wilson 95 % | its cells at the front, mean (surfers) |")
+    print("|---|---|---|---|---|")
+    for a in sorted({r["aspect_ratio"] for r in rows}):
+        v = [r for r in rows if r["aspect_ratio"] == a]
+        k = sum(1 for r in v if r["clone_front_cells"] > 0)
+        lo, hi = wilson(k, len(v))
+        cells = [r["clone_front_cells"] for r in v if r["clone_front_cells"] > 0]
+        mean = f"{sum(cells) / len(cells):.1f}" if cells else "–"
+        print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {mean} |")
