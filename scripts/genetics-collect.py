@@ -10,9 +10,11 @@ the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its 
 well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at the last frame
 (`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial extent,
 compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. With --front (the range
-preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant's cells in the outermost radial bin
-(r/R ≥ 0.9, `strain_radial.csv`) at the last frame, and per aspect ratio the share of colonies whose mutant is still
-there (it surfed) with its Wilson 95 % interval. Standard library only."""
+preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant at the last frame in the outermost
+radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 1 l0 of the colony's edge and its
+share of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
+DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still
+there (it surfed) by both criteria with Wilson 95 % intervals. Standard library only."""
 import csv
 import json
 import math
@@ -33,7 +35,7 @@ def clone_shape(run_dir, out, name):
     cache = os.path.join(out, "clone.json")
     if os.path.isfile(cache):
         shape = json.load(open(cache))
-        if not front or "front_cells" in shape:
+        if not front or "edge_cells" in shape:
             return shape
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([colony, "analyze", "strains", run_dir, "--spatial", "--out", tmp, "--quiet"], check=True)
@@ -41,6 +43,10 @@ def clone_shape(run_dir, out, name):
             rows = [r for r in csv.DictReader(f) if r["strain"] == name]
         with open(os.path.join(tmp, "strain_radial.csv")) as f:
             radial = list(csv.DictReader(f))
+        with open(os.path.join(tmp, "strain_front.csv")) as f:
+            edge = list(csv.DictReader(f))
+        if front:
+            shutil.copyfile(os.path.join(tmp, "strain_front.csv"), os.path.join(out, "run", "analysis", "strain_front.csv"))
     last = max(rows, key=lambda r: int(r["frame"]))
     shape = {k: float(last[k]) for k in ["area", "perimeter", "r_min", "r_max", "compactness"]}
     if front:
@@ -48,6 +54,10 @@ def clone_shape(run_dir, out, name):
         outer = [r for r in radial if int(r["frame"]) == frame][-1]
         shape["front_cells"] = int(outer[f"count_{name}"])
         shape["front_total"] = int(outer["cells"])
+        last_edge = max(edge, key=lambda r: int(r["frame"]))
+        shape["edge_cells"] = int(last_edge[f"front_{name}"])
+        shape["edge_total"] = int(last_edge["front_cells"])
+        shape["edge_arc"] = float(last_edge[f"arc_{name}"])
     json.dump(shape, open(cache, "w"))
     return shape
 
@@ -127,12 +137,15 @@ if front:
         return c - h, c + h
 
     print()
-    print("| a | colonies | mutant at the front at the end (surfed) | share, Wilson 95 % | its cells at the front, mean (surfers) |")
-    print("|---|---|---|---|---|")
+    print("| a | colonies | in the outer bin r/R ≥ 0.9 | share, Wilson 95 % | within 1 l0 of the edge (surfed) | share, Wilson 95 % | its rods there, mean (surfers) | its share of the edge's angle, mean (surfers) |")
+    print("|---|---|---|---|---|---|---|---|")
     for a in sorted({r["aspect_ratio"] for r in rows}):
         v = [r for r in rows if r["aspect_ratio"] == a]
         k = sum(1 for r in v if r["clone_front_cells"] > 0)
         lo, hi = wilson(k, len(v))
-        cells = [r["clone_front_cells"] for r in v if r["clone_front_cells"] > 0]
-        mean = f"{sum(cells) / len(cells):.1f}" if cells else "–"
-        print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {mean} |")
+        surf = [r for r in v if r["clone_edge_cells"] > 0]
+        ke = len(surf)
+        elo, ehi = wilson(ke, len(v))
+        cells = f"{sum(r['clone_edge_cells'] for r in surf) / ke:.1f}" if surf else "–"
+        arc = f"{sum(r['clone_edge_arc'] for r in surf) / ke:.4f}" if surf else "–"
+        print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {ke} | {ke / len(v):.2f} [{elo:.2f}, {ehi:.2f}] | {cells} | {arc} |")

@@ -8,7 +8,8 @@
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
 //! - `strains`, `strain_ensemble` — strain counts, fixation and extinction, across runs (issue 19).
 //! - `strain_labels`, `strain_h0`, `strain_tau`, `sectors`, `clone_shape`, `segregation`, `nearest_rod`,
-//!   `strain_space` — strains in space: H0 per strain pair, τ by strain, sectors, clone shape, radial segregation.
+//!   `colony_edge`, `strain_front`, `strain_space` — strains in space: H0 per strain pair, τ by strain, sectors,
+//!   clone shape, radial segregation, the strains at the colony's edge.
 //! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command`,
 //!   `strains_command` — the `colony analyze` command.
 
@@ -26,6 +27,7 @@ pub mod tracking;
 
 pub mod alleles;
 pub mod clone_shape;
+pub mod colony_edge;
 pub mod interface;
 pub mod lineage;
 pub mod nearest_rod;
@@ -35,6 +37,7 @@ pub mod phylo;
 pub mod sectors;
 pub mod segregation;
 pub mod strain_ensemble;
+pub mod strain_front;
 pub mod strain_h0;
 pub mod strain_labels;
 pub mod strain_space;

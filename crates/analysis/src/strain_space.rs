@@ -13,6 +13,7 @@ use crate::phylo::{Phylo, TauParams};
 use crate::sectors::{sectors_versus_radius, Ring, SectorParams};
 use crate::segregation::{centre_and_radius, radial_segregation, Segregation, SegregationParams};
 use crate::snapshot::Snapshot;
+use crate::strain_front::{strain_front, FrontParams, StrainFront};
 use crate::strain_h0::{strain_h0, StrainH0, StrainH0Params};
 use crate::strain_labels::StrainSpaceError;
 use crate::strain_tau::{strain_tau, StrainTau};
@@ -27,6 +28,7 @@ pub struct StrainSpaceParams {
     pub sectors: SectorParams,
     pub clone: CloneParams,
     pub segregation: SegregationParams,
+    pub front: FrontParams,
 }
 
 /// Every spatial strain measure of one frame.
@@ -43,6 +45,7 @@ pub struct StrainSpaceFrame {
     pub sectors: Vec<Ring>,
     /// One per strain, in table order.
     pub clones: Vec<CloneShape>,
+    pub front: StrainFront,
 }
 
 /// The measures of frame `frame` (`snap`), with strains `0..strains`; τ only with a lineage.
@@ -67,6 +70,7 @@ pub fn strain_space(
         tau,
         sectors: sectors_versus_radius(snap, strains, centre, &p.sectors)?,
         clones: (0..strains).map(|k| clone_shape(snap, strains, k, centre, &p.clone)).collect::<Result<_, _>>()?,
+        front: strain_front(snap, strains, &p.front)?,
         segregation,
     })
 }
@@ -98,6 +102,41 @@ pub fn write_space_csv(names: &[String], frames: &[StrainSpaceFrame], w: &mut dy
             opt(same),
             opt(diff)
         )?;
+    }
+    Ok(())
+}
+
+/// `strain_front.csv`: one row per frame, `frame,time,n_cells,depth,edge_bins,reached_bins,
+/// edge_radius,front_cells,front_NAME…,arc_NAME…` (rods at the front per strain, then each
+/// strain's share of the front's angle).
+pub fn write_front_csv(
+    names: &[String],
+    frames: &[StrainSpaceFrame],
+    depth: f64,
+    w: &mut dyn Write,
+) -> std::io::Result<()> {
+    write!(w, "frame,time,n_cells,depth,edge_bins,reached_bins,edge_radius,front_cells")?;
+    for n in names {
+        write!(w, ",front_{n}")?;
+    }
+    for n in names {
+        write!(w, ",arc_{n}")?;
+    }
+    writeln!(w)?;
+    for f in frames {
+        let q = &f.front;
+        write!(
+            w,
+            "{},{},{},{depth},{},{},{},{}",
+            f.frame, f.time, f.n_cells, q.bins, q.reached_bins, q.edge_radius, q.front_cells
+        )?;
+        for c in &q.counts {
+            write!(w, ",{c}")?;
+        }
+        for a in &q.arc_share {
+            write!(w, ",{a}")?;
+        }
+        writeln!(w)?;
     }
     Ok(())
 }

@@ -13,8 +13,8 @@ use crate::run_dir::{read_lineage_beside, select_frames, RunReader};
 use crate::snapshot::Snapshot;
 use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strain_space::{
-    strain_space, write_clones_csv, write_pairs_csv, write_radial_csv, write_sectors_csv, write_space_csv,
-    StrainSpaceFrame, StrainSpaceParams,
+    strain_space, write_clones_csv, write_front_csv, write_pairs_csv, write_radial_csv, write_sectors_csv,
+    write_space_csv, StrainSpaceFrame, StrainSpaceParams,
 };
 use crate::strains::{count_strains, fates_json, StrainSeries};
 use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
@@ -36,6 +36,8 @@ pub struct StrainsOptions {
     pub json: bool,
     /// Also the spatial measures (one run only).
     pub spatial: bool,
+    /// The spatial measures' parameters (defaults, but the front's depth from `--front-depth`).
+    pub space: StrainSpaceParams,
     pub quiet: bool,
 }
 
@@ -100,7 +102,7 @@ pub fn read_strain_space(
     Ok((names, out))
 }
 
-/// The five tables and the JSON of [`read_strain_space`]'s result, as (file name, bytes).
+/// The six tables and the JSON of [`read_strain_space`]'s result, as (file name, bytes).
 fn spatial_files(
     names: &[String],
     frames: &[StrainSpaceFrame],
@@ -120,6 +122,9 @@ fn spatial_files(
         write(names, frames, &mut bytes).map_err(AnalyzeError::write(name))?;
         files.push((name, bytes));
     }
+    let mut bytes = Vec::new();
+    write_front_csv(names, frames, p.front.depth, &mut bytes).map_err(AnalyzeError::write("strain_front.csv"))?;
+    files.push(("strain_front.csv", bytes));
     let v = json!({"names": names, "params": p, "frames": frames});
     files.push(("strain_space.json", pretty(&v)));
     Ok((v, files))
@@ -167,9 +172,8 @@ pub fn run_strains(o: &StrainsOptions, stdout: &mut dyn Write) -> Result<(), Ana
         s.write_csv(&mut csv).map_err(AnalyzeError::write("strains.csv"))?;
         let mut files = vec![("strains.csv", csv), ("strains.json", pretty(&v))];
         if o.spatial {
-            let p = StrainSpaceParams::default();
-            let (names, frames) = read_strain_space(first, &o.frames, &p)?;
-            let (sv, sf) = spatial_files(&names, &frames, &p)?;
+            let (names, frames) = read_strain_space(first, &o.frames, &o.space)?;
+            let (sv, sf) = spatial_files(&names, &frames, &o.space)?;
             v["spatial"] = sv;
             files.extend(sf);
         }

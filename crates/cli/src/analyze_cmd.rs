@@ -146,6 +146,10 @@ pub struct StrainsArgs {
     /// sectors versus radius, clone shapes, radial segregation (docs/ANALYSIS.md, "Strains in space").
     #[arg(long)]
     pub spatial: bool,
+    /// With --spatial: a rod is at the front when its outermost point lies at most this far (l0)
+    /// below the colony's edge (docs/ANALYSIS.md, "Strains at the front").
+    #[arg(long, default_value_t = colony_analysis::strain_front::FrontParams::default().depth, value_name = "L0")]
+    pub front_depth: f64,
     /// No progress display on stderr.
     #[arg(long, short)]
     pub quiet: bool,
@@ -225,6 +229,10 @@ impl AnalyzeArgs {
                     frames: s.frames,
                     json: s.json,
                     spatial: s.spatial,
+                    space: colony_analysis::strain_space::StrainSpaceParams {
+                        front: colony_analysis::strain_front::FrontParams { depth: s.front_depth },
+                        ..Default::default()
+                    },
                     quiet: s.quiet,
                 }))
             }
@@ -301,6 +309,7 @@ mod tests {
                     frames: "::2".into(),
                     json: true,
                     spatial: false,
+                    space: Default::default(),
                     quiet: false,
                 };
                 assert_eq!(o, want);

@@ -1,7 +1,8 @@
-//! The genetics panel (`gen1_mutant_fraction_vs_aspect_ratio`, issue 19's study): drawn from
-//! runs that give one cell a mutant strain at N0, byte for byte the same from the trajectories
-//! as from the committed tables (summary.json's `strains.fates`), and skipped with its reason
-//! for runs without a mutant.
+//! The genetics panels (`gen1_mutant_fraction_vs_aspect_ratio`, issue 19's study, and
+//! `gen2_surfing_vs_aspect_ratio`, issue 20's): drawn from runs that give one cell a mutant
+//! strain at N0, byte for byte the same from the trajectories as from the committed tables
+//! (summary.json's `strains.fates`, strain_front.csv), and skipped with its reason for runs
+//! without a mutant.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -39,6 +40,7 @@ fn the_mutant_panel_is_the_same_from_trajectories_and_tables() {
         let cfg = mutant_config(tmp.path(), f);
         ok(&["run", "-q", "--config", &cfg, "--aspect-ratio", a, "--seed", seed, "--out", r]);
         ok(&["analyze", "-q", r]);
+        ok(&["analyze", "strains", "-q", r, "--spatial"]);
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(run.join("analysis/summary.json")).unwrap()).unwrap();
         let fraction = summary["strains"]["fates"]["mutant"]["final_fraction"].as_f64().unwrap();
@@ -55,11 +57,12 @@ fn the_mutant_panel_is_the_same_from_trajectories_and_tables() {
     }
     let (a, b) = (tmp.path().join("fig-a"), tmp.path().join("fig-b"));
     for (src, out) in [(&full, &a), (&tables, &b)] {
-        ok(&["figures", src.to_str().unwrap(), "--panels", "gen1", "--out", out.to_str().unwrap()]);
+        ok(&["figures", src.to_str().unwrap(), "--panels", "gen1,gen2", "--out", out.to_str().unwrap()]);
     }
-    let png = "gen1_mutant_fraction_vs_aspect_ratio.png";
-    let (pa, pb) = (std::fs::read(a.join(png)).unwrap(), std::fs::read(b.join(png)).unwrap());
-    assert!(pa == pb, "the panel differs between trajectories and tables");
+    for png in ["gen1_mutant_fraction_vs_aspect_ratio.png", "gen2_surfing_vs_aspect_ratio.png"] {
+        let (pa, pb) = (std::fs::read(a.join(png)).unwrap(), std::fs::read(b.join(png)).unwrap());
+        assert!(pa == pb, "{png} differs between trajectories and tables");
+    }
 
     // runs without a mutant: skipped, with the reason, exit 0
     let plain = tmp.path().join("plain");

@@ -33,6 +33,7 @@ pub mod run_data;
 pub mod run_set;
 pub mod source;
 pub mod style;
+pub mod surfing_panel;
 pub mod table_parse;
 pub mod tables;
 pub mod walls;

@@ -7,10 +7,12 @@
 use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::run_data::RunData;
+use crate::table_parse;
 use crate::tables::{has_tables, RunTables};
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
+use colony_analysis::strain_front::{strain_front, FrontParams};
 use colony_analysis::tracking::DefectMotion;
 use colony_format::{RunDir, RunJson};
 use std::borrow::Cow;
@@ -134,17 +136,8 @@ impl RunSource {
     /// growth factor f, its fraction of the cells, and the number of cells. None for a run
     /// without a mutant.
     pub fn mutant(&self) -> Result<Option<Mutant>, FiguresError> {
-        let (Some(assign), Some(strains)) = (self.param("assign_strains"), self.param("strains")) else {
-            return Ok(None);
-        };
-        if assign.get("mode").and_then(|m| m.as_str()) != Some("mutant") {
-            return Ok(None);
-        }
-        let bad = |what: &str| {
-            FiguresError::Unavailable(format!("{}: run.json's {what} is not as colony writes it", self.dir().display()))
-        };
-        let k = assign.get("mutant").and_then(|m| m.as_u64()).ok_or_else(|| bad("assign_strains.mutant"))? as usize;
-        let strain = strains.get(k).ok_or_else(|| bad("strains"))?;
+        let Some((k, strain, _)) = self.mutant_strain()? else { return Ok(None) };
+        let bad = |what: &str| self.bad_run_json(what);
         let growth_factor = strain.get("growth_factor").and_then(|g| g.as_f64()).unwrap_or(1.0);
         let (fraction, cells) = match self {
             RunSource::Trajectory(c) => {
@@ -162,6 +155,57 @@ impl RunSource {
             }
         };
         Ok(Some(Mutant { growth_factor, fraction, cells }))
+    }
+
+    fn bad_run_json(&self, what: &str) -> FiguresError {
+        FiguresError::Unavailable(format!("{}: run.json's {what} is not as colony writes it", self.dir().display()))
+    }
+
+    /// The single mutant's strain index, its row of run.json's strain table and the table's
+    /// length; None for a run without `[assign_strains] mode = "mutant"`.
+    fn mutant_strain(&self) -> Result<Option<(usize, &serde_json::Value, usize)>, FiguresError> {
+        let (Some(assign), Some(strains)) = (self.param("assign_strains"), self.param("strains")) else {
+            return Ok(None);
+        };
+        if assign.get("mode").and_then(|m| m.as_str()) != Some("mutant") {
+            return Ok(None);
+        }
+        let k = assign.get("mutant").and_then(|m| m.as_u64()).ok_or_else(|| self.bad_run_json("assign_strains.mutant"))?
+            as usize;
+        let table = strains.as_array().ok_or_else(|| self.bad_run_json("strains"))?;
+        let strain = table.get(k).ok_or_else(|| self.bad_run_json("strains"))?;
+        Ok(Some((k, strain, table.len())))
+    }
+
+    /// The single mutant's rods at the colony's front at the chosen frame and the depth that
+    /// defines the front (docs/ANALYSIS.md, "Strains at the front"): measured on the trajectory
+    /// at the default depth, or read from the last row of the tables' `strain_front.csv` (which
+    /// `colony analyze strains RUN --spatial` writes). None for a run without a mutant.
+    pub fn mutant_at_front(&self) -> Result<Option<(usize, f64)>, FiguresError> {
+        let Some((k, strain, strains)) = self.mutant_strain()? else { return Ok(None) };
+        match self {
+            RunSource::Trajectory(c) => {
+                let p = FrontParams::default();
+                let f = strain_front(c.snap()?, strains, &p)
+                    .map_err(|e| FiguresError::Unavailable(format!("{}: strains at the front: {e}", c.run.dir.display())))?;
+                Ok(Some((f.counts[k], p.depth)))
+            }
+            RunSource::Tables(t) => {
+                let name = strain.get("name").and_then(|n| n.as_str()).ok_or_else(|| self.bad_run_json("strains[].name"))?;
+                let path = RunDir::new(&t.dir).analysis().join("strain_front.csv");
+                if !path.is_file() {
+                    return Err(FiguresError::Unavailable(format!(
+                        "{} has no analysis/strain_front.csv (`colony analyze strains RUN --spatial` writes it)",
+                        t.dir.display()
+                    )));
+                }
+                let rows = table_parse::front_csv(&path, name)?;
+                let last = rows.iter().max_by_key(|r| r.frame).ok_or_else(|| {
+                    FiguresError::Input { path: path.display().to_string(), message: "no rows".into() }
+                })?;
+                Ok(Some((last.count, last.depth)))
+            }
+        }
     }
 
     /// Whether the run can give defect statistics (a trajectory always can; tables when

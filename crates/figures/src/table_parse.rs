@@ -50,6 +50,24 @@ fn pair(a: &Cell, b: &Cell) -> Result<Option<[f64; 2]>, TableError> {
     }
 }
 
+/// One row of `strain_front.csv` (`colony analyze strains RUN --spatial`, docs/ANALYSIS.md
+/// "Strains at the front"), for one strain: the frame, the depth that defines the front, and
+/// the strain's rods at the front.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrontRow {
+    pub frame: usize,
+    pub depth: f64,
+    pub count: usize,
+}
+
+/// `strain_front.csv`'s rows for the strain `name` (its column `front_NAME`).
+pub fn front_csv(path: &Path, name: &str) -> Result<Vec<FrontRow>, TableError> {
+    let column = format!("front_{}", name.to_lowercase());
+    read_table(path, &["frame", "depth", &column], |c| {
+        Ok(FrontRow { frame: count(&c[0])?, depth: c[1].real()?, count: count(&c[2])? })
+    })
+}
+
 /// One row of `frames.csv`: the per-frame measures the across-run panels take at the last
 /// analysed frame.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,5 +1,6 @@
 //! Each command on small synthetic runs: files exist, decode, and have the expected size.
 
+#[allow(dead_code)]
 mod common;
 use colony_figures::movie::MovieColor;
 use colony_figures::panels::PANELS;

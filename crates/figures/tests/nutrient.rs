@@ -72,33 +72,7 @@ fn write_disk_run(dir: &Path, field: bool) {
     drop(w);
     let params = serde_json::json!({ "aspect_ratio": 1.0 / D0, "seed": 1,
         "nutrient": { "diffusion": 100.0, "c_inf": 1.0, "half_saturation": K, "yield": 2.0 } });
-    let run = colony_format::RunJson {
-        format_version: colony_format::RUN_JSON_FORMAT,
-        colony_version: "test".into(),
-        status: colony_format::run_json::RunStatus::Complete,
-        stop_reason: "synthetic".into(),
-        params_hash: Some(colony_format::run_json::params_hash(&params)),
-        params,
-        seed: 1,
-        integrator: "implicit".into(),
-        threads: 1,
-        start_time: String::new(),
-        end_time: String::new(),
-        wall_time_s: 0.0,
-        steps: 0,
-        cells: RIM + INNER,
-        cells_ever: 0,
-        time: 2.5,
-        frames: 1,
-        divisions: 0,
-        neighbor_rebuilds: 0,
-        pair_evaluations: 0,
-        error: None,
-        geometry: None,
-        deaths: None,
-        outflows: None,
-    };
-    colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
+    common::write_run_json(dir, params, "implicit", RIM + INNER, 2.5, 1);
     if field {
         // a uniform field c0 on a grid covering the reservoir circle of radius 6
         let n = 49;

@@ -87,24 +87,30 @@ pub fn write_run(dir: &Path, ar: f64) {
     drop(w);
     std::fs::write(dir.join("lineage.csv"), lineage).unwrap();
     let params = serde_json::json!({ "aspect_ratio": ar, "seed": 1, "initial": "single" });
+    write_run_json(dir, params, "explicit", 0, 0.0, FRAMES as u64);
+}
+
+/// A complete run.json in `dir` with `params` (its seed, when it names one, is the run's), the
+/// integrator, and the final cells, time and frames; every other field empty.
+pub fn write_run_json(dir: &Path, params: serde_json::Value, integrator: &str, cells: usize, time: f64, frames: u64) {
     let run = colony_format::RunJson {
         format_version: colony_format::RUN_JSON_FORMAT,
         colony_version: "test".into(),
         status: colony_format::run_json::RunStatus::Complete,
         stop_reason: "synthetic".into(),
         params_hash: Some(colony_format::run_json::params_hash(&params)),
+        seed: params.get("seed").and_then(|s| s.as_u64()).unwrap_or(1),
         params,
-        seed: 1,
-        integrator: "explicit".into(),
+        integrator: integrator.into(),
         threads: 1,
         start_time: String::new(),
         end_time: String::new(),
         wall_time_s: 0.0,
         steps: 0,
-        cells: 0,
+        cells,
         cells_ever: 0,
-        time: 0.0,
-        frames: FRAMES as u64,
+        time,
+        frames,
         divisions: 0,
         neighbor_rebuilds: 0,
         pair_evaluations: 0,
@@ -114,6 +120,44 @@ pub fn write_run(dir: &Path, ar: f64) {
         outflows: None,
     };
     colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
+}
+
+const TRACKS_HEADER: &str = "track,frame,time,charge,x,y,heading_x,heading_y,radial_x,radial_y,vx_track,vy_track,vx_field,vy_field,heading_angle";
+
+/// A run directory known only by run.json (with `params`) and the analysis tables, in the
+/// columns crates/analysis writes; `tracks`: rows of tracks.csv and
+/// the (msd, pairs) of the single lag of msd_plus.csv, or None for a run without them.
+pub fn write_tables(dir: &Path, params: serde_json::Value, tau: f64, h0: f64, tracks: Option<(&str, f64, usize)>) {
+    let a = dir.join("analysis");
+    std::fs::create_dir_all(&a).unwrap();
+    write_run_json(dir, params, "implicit", 150, 1.0, 2);
+    std::fs::write(a.join(colony_format::layout::SUMMARY), format!("{{\"tau_bar\": {tau}, \"tracks_plus\": 1.0}}\n"))
+        .unwrap();
+    std::fs::write(
+        a.join("frames.csv"),
+        format!(
+            "frame,time,n_cells,S,director,correlation_length,S_field_mean,defects_plus,defects_minus,mask_area,rod_area,tau_mean,tau_sd,H0,H0_sd,H0_pairs,H0_pairs_sd\n\
+             0,0,1,1,0,,,0,0,0,0.05,,,,,,\n\
+             1,1,150,0.5,0.1,0.8,0.9,1,1,10,9,{tau},0.5,{h0},0.25,0.3,0.01\n"
+        ),
+    )
+    .unwrap();
+    std::fs::write(a.join("order.csv"), "r_lo,r_hi,r,pairs,g_N,cos2\n0,0.5,0.25,10,0.9,0.8\n0.5,1,0.75,20,0.5,0.4\n")
+        .unwrap();
+    std::fs::write(
+        a.join("tau_time.csv"),
+        format!("time,n_cells,n_defined,tau_mean,tau_sd,r_cut\n0,1,0,,,0.5\n1,150,150,{tau},0.5,0.5\n"),
+    )
+    .unwrap();
+    let msd = |m: f64, n: usize| format!("lag_frames,lag_time,msd,pairs\n1,1,{m},{n}\n");
+    if let Some((rows, m, n)) = tracks {
+        std::fs::write(a.join("tracks.csv"), format!("{TRACKS_HEADER}\n{rows}")).unwrap();
+        std::fs::write(a.join("msd_plus.csv"), msd(m, n)).unwrap();
+        std::fs::write(a.join("msd_minus.csv"), "lag_frames,lag_time,msd,pairs\n").unwrap();
+    } else {
+        // msd tables alone (as the study commits at most aspect ratios) do not make defect data
+        std::fs::write(a.join("msd_plus.csv"), msd(100.0, 50)).unwrap();
+    }
 }
 
 /// Width, height and pixels per metre (pHYs) of a PNG, decoding every pixel.

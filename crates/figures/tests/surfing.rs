@@ -1,0 +1,97 @@
+//! Panel gen2 (a single mutant at the front versus aspect ratio) on runs known by their tables:
+//! the counts per aspect ratio are those of the hand-written `strain_front.csv` last rows, the
+//! Wilson intervals those of colony-analysis, a run whose tables lack `strain_front.csv` skips
+//! the panel naming the file, and runs without a mutant skip it saying so.
+
+#[allow(dead_code)]
+mod common;
+
+use colony_figures::figures::open_runs;
+use colony_figures::surfing_panel::surfing_counts;
+use colony_figures::{make_figures, FiguresOptions};
+use std::path::Path;
+
+/// A run at aspect ratio `ar` with a single mutant of growth factor `f`, whose strain_front.csv
+/// has `front` mutant rods at its last frame (and one more than that at the first, to check that
+/// the last is read), or no strain_front.csv for None.
+fn mutant_run(dir: &Path, ar: f64, seed: u64, f: f64, front: Option<usize>) {
+    let params = serde_json::json!({
+        "aspect_ratio": ar, "seed": seed,
+        "strains": [{ "name": "wild", "growth_factor": 1.0 }, { "name": "Mutant", "growth_factor": f }],
+        "assign_strains": { "mode": "mutant", "mutant": 1, "at_cells": 100 },
+    });
+    common::write_tables(dir, params, 10.0, 1.0, None);
+    let a = dir.join("analysis");
+    std::fs::write(
+        a.join("summary.json"),
+        r#"{"strains": {"fates": {"Mutant": {"final_fraction": 0.01, "final_count": 1}}}}"#,
+    )
+    .unwrap();
+    if let Some(k) = front {
+        std::fs::write(
+            a.join("strain_front.csv"),
+            format!(
+                "frame,time,n_cells,depth,edge_bins,reached_bins,edge_radius,front_cells,front_wild,front_mutant,arc_wild,arc_mutant\n\
+                 1,1,150,1,20,20,3,40,{},{},0.9,0.1\n\
+                 0,0,1,1,8,1,0.3,1,1,{},1,0\n",
+                40 - k,
+                k,
+                k + 1
+            ),
+        )
+        .unwrap();
+    }
+}
+
+#[test]
+fn the_share_at_the_front_counts_each_run_once_at_its_last_frame() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    // a = 2: 2 of 3 surfed; a = 5: 0 of 2 (the first frame's count, 1, must not be read); f = 0.9: 1 of 1
+    for (k, (ar, f, front)) in
+        [(2.0, 1.1, 3), (2.0, 1.1, 0), (2.0, 1.1, 7), (5.0, 1.1, 0), (5.0, 1.1, 0), (2.0, 0.9, 2)].iter().enumerate()
+    {
+        mutant_run(&root.join(format!("tasks/{k:04}/run")), *ar, k as u64 + 1, *f, Some(*front));
+    }
+    let set = open_runs(&[root.clone()], None).unwrap();
+    let (by_f, depth) = surfing_counts(&set).unwrap();
+    assert_eq!(depth, 1.0);
+    assert_eq!(by_f, vec![(0.9, vec![(2.0, 1, 1)]), (1.1, vec![(2.0, 3, 2), (5.0, 2, 0)])]);
+    let out = tmp.path().join("out");
+    let o = FiguresOptions {
+        dirs: vec![root.clone()],
+        out: Some(out.clone()),
+        panels: Some("gen2".into()),
+        svg: true,
+        ..Default::default()
+    };
+    let r = make_figures(&o).unwrap();
+    assert!(r.panels.iter().all(|p| p.skipped.is_none()), "{:#?}", r.panels);
+    let svg = std::fs::read_to_string(out.join("gen2_surfing_vs_aspect_ratio.svg")).unwrap();
+    assert!(svg.contains("f = 1.1 (5 runs)") && svg.contains("f = 0.9 (1 runs)"), "legend");
+
+    // a run without strain_front.csv: skipped, naming the file and the command that writes it
+    mutant_run(&root.join("tasks/0006/run"), 10.0, 7, 1.1, None);
+    let r = make_figures(&o).unwrap();
+    let why = r.panels[0].skipped.as_deref().expect("skipped");
+    assert!(why.contains("strain_front.csv") && why.contains("--spatial"), "{why}");
+}
+
+#[test]
+fn runs_without_a_mutant_skip_the_panel() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    for seed in [1, 2] {
+        let dir = root.join(format!("tasks/{seed:04}/run"));
+        common::write_tables(&dir, serde_json::json!({ "aspect_ratio": 2.0, "seed": seed }), 1.0, 1.0, None);
+    }
+    let o = FiguresOptions {
+        dirs: vec![root],
+        out: Some(tmp.path().join("out")),
+        panels: Some("gen2".into()),
+        ..Default::default()
+    };
+    let r = make_figures(&o).unwrap();
+    let why = r.panels[0].skipped.as_deref().expect("skipped");
+    assert!(why.contains("no run has a single mutant"), "{why}");
+}
