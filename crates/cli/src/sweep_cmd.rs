@@ -38,6 +38,9 @@ pub enum PresetArg {
     /// Issue 20's study: nutrient-limited colonies, one mutant (f = 1.1) at the rim at N0 = 1,000, aspect ratios
     /// 2, 5, 10, 30 seeds, 10,000 rods.
     Range,
+    /// Issue 20's sectors: nutrient-limited colonies, two neutral strains 50/50 at random at N0 = 1,000, aspect
+    /// ratios 2, 5, 10, 30 seeds, 10,000 rods.
+    RangeMixed,
 }
 
 impl From<PresetArg> for Preset {
@@ -47,6 +50,7 @@ impl From<PresetArg> for Preset {
             PresetArg::Quick => Preset::Quick,
             PresetArg::Genetics => Preset::Genetics,
             PresetArg::Range => Preset::Range,
+            PresetArg::RangeMixed => Preset::RangeMixed,
         }
     }
 }

@@ -106,6 +106,9 @@ pub enum Preset {
     /// Issue 20's study: nutrient-limited colonies, one mutant (f = 1.1) at the rim at N0 = 1,000, aspect ratios
     /// 2, 5, 10, 30 seeds, 10,000 rods.
     Range,
+    /// Issue 20's sectors: nutrient-limited colonies, two neutral strains 50/50 at random at N0 = 1,000, aspect
+    /// ratios 2, 5, 10, 30 seeds, 10,000 rods.
+    RangeMixed,
 }
 
 impl Preset {
@@ -116,6 +119,7 @@ impl Preset {
             Preset::Quick => include_str!("presets/quick.toml"),
             Preset::Genetics => include_str!("presets/genetics.toml"),
             Preset::Range => include_str!("presets/range.toml"),
+            Preset::RangeMixed => include_str!("presets/range-mixed.toml"),
         }
     }
 
@@ -126,6 +130,7 @@ impl Preset {
             Preset::Quick => "quick",
             Preset::Genetics => "genetics",
             Preset::Range => "range",
+            Preset::RangeMixed => "range-mixed",
         }
     }
 }
@@ -452,7 +457,7 @@ mod tests {
 
     #[test]
     fn presets_parse() {
-        for p in [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range] {
+        for p in [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range, Preset::RangeMixed] {
             let m = Manifest::preset(p, Some(Path::new("/tmp/x"))).unwrap();
             let groups = if p == Preset::Genetics {
                 &["aspect_ratio", "strains[1].growth_factor"][..]
