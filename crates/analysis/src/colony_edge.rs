@@ -135,5 +135,4 @@ mod tests {
         assert!((e.depth(1.0, 0.5) - (r - 1.25f64.sqrt())).abs() < 1e-12);
         assert!((e.area() - std::f64::consts::PI * r * r).abs() < 1e-10);
     }
-
 }

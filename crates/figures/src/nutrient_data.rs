@@ -5,8 +5,8 @@
 //! and the reaction–diffusion layer width of docs/MODEL.md for comparison.
 
 use crate::error::FiguresError;
-use colony_format::nutrient::{parse_npy, NutrientGrid};
 use colony_analysis::colony_edge::{edge_bins, Edge, Rods};
+use colony_format::nutrient::{parse_npy, NutrientGrid};
 use colony_format::{CellFrame, RunDir};
 use std::fmt::Write as _;
 use std::path::Path;

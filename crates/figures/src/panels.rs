@@ -7,9 +7,9 @@ use crate::context::RunContext;
 use crate::error::FiguresError;
 use crate::maps::{self, Coloring, DefectMarks, Region};
 use crate::nutrient_panels;
-use crate::surfing_panel;
 pub use crate::panel_options::PanelOptions;
 use crate::plots;
+use crate::range_panels;
 pub use crate::run_set::RunSet;
 use crate::source::RunSource;
 pub use crate::style::fmt_num;
@@ -80,7 +80,8 @@ pub const PANELS: &[PanelInfo] = &[
     p("fig6b_alleles", "Two alleles of the largest aspect ratio.", true, fig6b),
     p("fig6c_h0_vs_aspect_ratio", "Heterozygosity H0 = C_BY/A_B versus aspect ratio; error bars: standard deviation over seeds, or over the allele ensemble for a single seed.", true, fig6c),
     p("gen1_mutant_fraction_vs_aspect_ratio", "Final fraction of a single mutant (growth factor f, given to one cell when the colony first holds N0 cells: [assign_strains] mode = \"mutant\") versus aspect ratio, one curve per f: mean ± standard error over the runs; dashed, each f's well-mixed law (1/N0)·(N/N0)^(f−1) at the runs' mean final N.", true, gen1),
-    p("gen2_surfing_vs_aspect_ratio", "Share of runs whose single mutant still has rods at the colony's front at the end (within the front depth, default 1 l₀, of the edge: docs/ANALYSIS.md \"Strains at the front\"; from a trajectory, or the tables' strain_front.csv) versus aspect ratio, one curve per f; bars: Wilson 95 % intervals.", true, surfing_panel::gen2),
+    p("gen2_surfing_vs_aspect_ratio", "Share of runs whose single mutant still has rods at the colony's front at the end (within the front depth, default 1 l₀, of the edge: docs/ANALYSIS.md \"Strains at the front\"; from a trajectory, or the tables' strain_front.csv) versus aspect ratio, one curve per f; bars: Wilson 95 % intervals.", true, range_panels::gen2),
+    p("gen3_sectors_vs_radius", "Number of monoclonal sectors on rings of radius r (docs/ANALYSIS.md \"Sectors versus radius\") at the chosen frame, in runs whose cells are given two or more strains at random ([assign_strains] mode = \"fractions\"): one curve per aspect ratio, mean ± standard error over the runs whose ring lies inside the colony (≥ half its points in a rod). From a trajectory, or the tables' strain_sectors.csv.", true, range_panels::gen3),
     pt("nut1_concentration_map", "Nutrient concentration c/c∞ (viridis) at the latest field frame at or before the chosen frame, rods in faint white, the colony edge (farthest rod point per angular bin) in black, the reservoir circle dotted. Tables: the edge per angle, the named numbers.", nutrient_panels::concentration_map, nutrient_panels::concentration_tables),
     pt("nut2_growth_vs_edge_depth", "Growth factor m = ⟨c/(K+c)⟩ of each cell (its growth rate over its own g_i) binned by depth below the colony edge (0.5 l₀ bins, mean ± s.d.), c/c∞ at the cells (blue); red: the layer widths ℓ = √(DYK/(gρ)) (dashed) and ℓ_eff = ℓ√(2F(c_e)/K) (dotted) of docs/MODEL.md, grey: the measured ∫m d(depth). Tables: the bins, one row per cell, the named numbers.", nutrient_panels::growth_profile, nutrient_panels::growth_tables),
 ];

@@ -12,6 +12,8 @@ use crate::tables::{has_tables, RunTables};
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
+use colony_analysis::sectors::{sectors_versus_radius, Ring, SectorParams};
+use colony_analysis::segregation::centre_and_radius;
 use colony_analysis::strain_front::{strain_front, FrontParams};
 use colony_analysis::tracking::DefectMotion;
 use colony_format::{RunDir, RunJson};
@@ -170,11 +172,37 @@ impl RunSource {
         if assign.get("mode").and_then(|m| m.as_str()) != Some("mutant") {
             return Ok(None);
         }
-        let k = assign.get("mutant").and_then(|m| m.as_u64()).ok_or_else(|| self.bad_run_json("assign_strains.mutant"))?
-            as usize;
+        let k =
+            assign.get("mutant").and_then(|m| m.as_u64()).ok_or_else(|| self.bad_run_json("assign_strains.mutant"))?
+                as usize;
         let table = strains.as_array().ok_or_else(|| self.bad_run_json("strains"))?;
         let strain = table.get(k).ok_or_else(|| self.bad_run_json("strains"))?;
         Ok(Some((k, strain, table.len())))
+    }
+
+    /// The rings of the sectors versus radius at the chosen frame (docs/ANALYSIS.md "Sectors
+    /// versus radius", its defaults): measured on the trajectory, or the last frame's rows of the
+    /// tables' `strain_sectors.csv` (of `colony analyze strains RUN --spatial`).
+    pub fn sector_rings(&self) -> Result<Vec<Ring>, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => {
+                let strains = self.param("strains").and_then(|s| s.as_array()).map_or(0, |s| s.len());
+                let s = c.snap()?;
+                let (centre, _) = centre_and_radius(s);
+                sectors_versus_radius(s, strains, centre, &SectorParams::default())
+                    .map_err(|e| FiguresError::Unavailable(format!("{}: sectors: {e}", c.run.dir.display())))
+            }
+            RunSource::Tables(t) => {
+                let path = RunDir::new(&t.dir).analysis().join("strain_sectors.csv");
+                if !path.is_file() {
+                    return Err(FiguresError::Unavailable(format!(
+                        "{} has no analysis/strain_sectors.csv (`colony analyze strains RUN --spatial` writes it)",
+                        t.dir.display()
+                    )));
+                }
+                Ok(table_parse::last_sectors_csv(&path)?)
+            }
+        }
     }
 
     /// The single mutant's rods at the colony's front at the chosen frame and the depth that
@@ -186,12 +214,14 @@ impl RunSource {
         match self {
             RunSource::Trajectory(c) => {
                 let p = FrontParams::default();
-                let f = strain_front(c.snap()?, strains, &p)
-                    .map_err(|e| FiguresError::Unavailable(format!("{}: strains at the front: {e}", c.run.dir.display())))?;
+                let f = strain_front(c.snap()?, strains, &p).map_err(|e| {
+                    FiguresError::Unavailable(format!("{}: strains at the front: {e}", c.run.dir.display()))
+                })?;
                 Ok(Some((f.counts[k], p.depth)))
             }
             RunSource::Tables(t) => {
-                let name = strain.get("name").and_then(|n| n.as_str()).ok_or_else(|| self.bad_run_json("strains[].name"))?;
+                let name =
+                    strain.get("name").and_then(|n| n.as_str()).ok_or_else(|| self.bad_run_json("strains[].name"))?;
                 let path = RunDir::new(&t.dir).analysis().join("strain_front.csv");
                 if !path.is_file() {
                     return Err(FiguresError::Unavailable(format!(
@@ -200,8 +230,9 @@ impl RunSource {
                     )));
                 }
                 let rows = table_parse::front_csv(&path, name)?;
-                let last = rows.iter().max_by_key(|r| r.frame).ok_or_else(|| {
-                    FiguresError::Input { path: path.display().to_string(), message: "no rows".into() }
+                let last = rows.iter().max_by_key(|r| r.frame).ok_or_else(|| FiguresError::Input {
+                    path: path.display().to_string(),
+                    message: "no rows".into(),
                 })?;
                 Ok(Some((last.count, last.depth)))
             }

@@ -9,6 +9,7 @@
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
+use colony_analysis::sectors::Ring;
 use colony_analysis::tracking::DefectMotion;
 use colony_format::csv::{self, Cell, TableError};
 use std::path::Path;
@@ -66,6 +67,25 @@ pub fn front_csv(path: &Path, name: &str) -> Result<Vec<FrontRow>, TableError> {
     read_table(path, &["frame", "depth", &column], |c| {
         Ok(FrontRow { frame: count(&c[0])?, depth: c[1].real()?, count: count(&c[2])? })
     })
+}
+
+/// `strain_sectors.csv`'s rings of its last frame, as the analysis's [`Ring`]s.
+pub fn last_sectors_csv(path: &Path) -> Result<Vec<Ring>, TableError> {
+    let rows = read_table(path, &["frame", "r", "points", "covered", "raw_changes", "changes", "sectors"], |c| {
+        Ok((
+            count(&c[0])?,
+            Ring {
+                r: c[1].real()?,
+                points: count(&c[2])?,
+                covered: c[3].real()?,
+                raw_changes: count(&c[4])?,
+                changes: count(&c[5])?,
+                sectors: count(&c[6])?,
+            },
+        ))
+    })?;
+    let last = rows.iter().map(|r| r.0).max();
+    Ok(rows.into_iter().filter(|r| Some(r.0) == last).map(|r| r.1).collect())
 }
 
 /// One row of `frames.csv`: the per-frame measures the across-run panels take at the last

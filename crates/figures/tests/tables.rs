@@ -58,7 +58,11 @@ fn a_sweep_of_tables_draws_the_across_run_panels_and_skips_the_maps() {
         let why = p.skipped.as_deref().unwrap();
         if p.id.starts_with("gen") {
             // these runs have no strains: the genetics panels say so
-            assert!(why.contains("no run has a single mutant"), "{}: {why}", p.id);
+            assert!(
+                why.contains("no run has a single mutant") || why.contains("no run starts well mixed"),
+                "{}: {why}",
+                p.id
+            );
             continue;
         }
         assert!(why.contains("has no trajectory.gsd") && why.contains("per-cell data"), "{}: {why}", p.id);

@@ -1,13 +1,14 @@
-//! Panel gen2 (a single mutant at the front versus aspect ratio) on runs known by their tables:
-//! the counts per aspect ratio are those of the hand-written `strain_front.csv` last rows, the
-//! Wilson intervals those of colony-analysis, a run whose tables lack `strain_front.csv` skips
-//! the panel naming the file, and runs without a mutant skip it saying so.
+//! The range-expansion panels on runs known by their tables. gen2 (a single mutant at the front
+//! versus aspect ratio): the counts per aspect ratio are those of the hand-written
+//! `strain_front.csv` last rows, a run whose tables lack it skips the panel naming the file, and
+//! runs without a mutant skip it saying so. gen3 (sectors versus radius): per aspect ratio the
+//! mean and standard error over runs of the last frame's rings inside the colony.
 
 #[allow(dead_code)]
 mod common;
 
 use colony_figures::figures::open_runs;
-use colony_figures::surfing_panel::surfing_counts;
+use colony_figures::range_panels::{sector_curves, surfing_counts};
 use colony_figures::{make_figures, FiguresOptions};
 use std::path::Path;
 
@@ -78,7 +79,7 @@ fn the_share_at_the_front_counts_each_run_once_at_its_last_frame() {
 }
 
 #[test]
-fn runs_without_a_mutant_skip_the_panel() {
+fn runs_without_strains_skip_both_panels() {
     let tmp = tempfile::tempdir().unwrap();
     let root = tmp.path().join("sweep");
     for seed in [1, 2] {
@@ -94,4 +95,53 @@ fn runs_without_a_mutant_skip_the_panel() {
     let r = make_figures(&o).unwrap();
     let why = r.panels[0].skipped.as_deref().expect("skipped");
     assert!(why.contains("no run has a single mutant"), "{why}");
+    let r = make_figures(&FiguresOptions { panels: Some("gen3".into()), ..o }).unwrap();
+    let why = r.panels[0].skipped.as_deref().expect("skipped");
+    assert!(why.contains("no run starts well mixed"), "{why}");
+}
+
+/// A well-mixed run (two strains at random) at aspect ratio `ar` whose strain_sectors.csv has
+/// `rings` (r, covered, sectors) at its last frame, after a first frame that must not be read.
+fn mixed_run(dir: &Path, ar: f64, seed: u64, rings: &[(f64, f64, usize)]) {
+    let params = serde_json::json!({
+        "aspect_ratio": ar, "seed": seed,
+        "strains": [{ "name": "A" }, { "name": "B" }],
+        "assign_strains": { "mode": "fractions", "fractions": [0.5, 0.5], "at_cells": 100 },
+    });
+    common::write_tables(dir, params, 10.0, 1.0, None);
+    let mut csv =
+        String::from("frame,time,r,r_over_R,points,covered,raw_changes,changes,sectors\n0,0,1,1,10,1,9,9,9\n");
+    for (r, covered, sectors) in rings {
+        csv += &format!("3,1,{r},0.5,100,{covered},{sectors},{sectors},{sectors}\n");
+    }
+    std::fs::write(dir.join("analysis/strain_sectors.csv"), csv).unwrap();
+}
+
+#[test]
+fn sectors_are_averaged_per_ring_over_the_runs_that_cover_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    // a = 2: ring 3 of the first run is mostly outside (covered 0.3) and left out
+    mixed_run(&root.join("tasks/0000/run"), 2.0, 1, &[(1.0, 1.0, 1), (2.0, 1.0, 3), (3.0, 0.3, 5)]);
+    mixed_run(&root.join("tasks/0001/run"), 2.0, 2, &[(1.0, 1.0, 1), (2.0, 0.9, 5), (3.0, 0.9, 4)]);
+    mixed_run(&root.join("tasks/0002/run"), 10.0, 1, &[(1.0, 1.0, 2)]);
+    // a run with a mutant is not well mixed: left out
+    mutant_run(&root.join("tasks/0003/run"), 10.0, 2, 1.1, Some(1));
+    let set = open_runs(&[root.clone()], None).unwrap();
+    let curves = sector_curves(&set).unwrap();
+    assert_eq!(
+        curves,
+        vec![(2.0, 2, vec![(1.0, 1.0, 0.0), (2.0, 4.0, 1.0), (3.0, 4.0, 0.0)]), (10.0, 1, vec![(1.0, 2.0, 0.0)])]
+    );
+    let o = FiguresOptions {
+        dirs: vec![root],
+        out: Some(tmp.path().join("out")),
+        panels: Some("gen3".into()),
+        svg: true,
+        ..Default::default()
+    };
+    let r = make_figures(&o).unwrap();
+    assert!(r.panels.iter().all(|p| p.skipped.is_none()), "{:#?}", r.panels);
+    let svg = std::fs::read_to_string(tmp.path().join("out/gen3_sectors_vs_radius.svg")).unwrap();
+    assert!(svg.contains("l₀/d₀ = 2 (2 runs)") && svg.contains("min_run = 2 l₀"), "legend");
 }

@@ -1,0 +1,161 @@
+//! The range-expansion panels (docs/FIGURES.md, docs/GENETICS.md "Range expansions"): gen2, how
+//! often a single mutant surfs — the share of runs whose mutant still holds rods at the colony's
+//! front at the end, versus aspect ratio; gen3, how a well-mixed start demixes — the number of
+//! sectors versus radius, one curve per aspect ratio.
+
+use crate::error::FiguresError;
+use crate::panel_options::PanelOptions;
+use crate::plots;
+use crate::run_set::RunSet;
+use crate::source::RunSource;
+use crate::style::fmt_num;
+use colony_analysis::sectors::SectorParams;
+use colony_analysis::strain_ensemble::{wilson_interval, Z_95};
+use colony_render::plot::{Corner, LineSpec, Marker, MarkerSpec};
+use colony_render::{Color, Drawing};
+
+/// Per growth factor f, per aspect ratio in increasing order: (aspect ratio, runs, runs whose
+/// mutant is at the front), and the front's depth (l0) of the first run.
+pub type SurfingCounts = (Vec<(f64, Vec<(f64, usize, usize)>)>, f64);
+
+/// The surfing counts of `set`: runs without a mutant are left out.
+pub fn surfing_counts(set: &RunSet) -> Result<SurfingCounts, FiguresError> {
+    let mut rows: Vec<(f64, f64, bool)> = Vec::new();
+    let mut depth = None;
+    for c in &set.runs {
+        let (Some(m), Some((cells, d))) = (c.mutant()?, c.mutant_at_front()?) else { continue };
+        depth.get_or_insert(d);
+        rows.push((m.growth_factor, c.aspect_ratio(), cells > 0));
+    }
+    let mut fs: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    fs.sort_by(f64::total_cmp);
+    fs.dedup();
+    let out = fs
+        .into_iter()
+        .map(|f| {
+            let mut ars: Vec<f64> = rows.iter().filter(|r| r.0 == f).map(|r| r.1).collect();
+            ars.sort_by(f64::total_cmp);
+            ars.dedup();
+            let per_a = ars
+                .into_iter()
+                .map(|a| {
+                    let v: Vec<bool> = rows.iter().filter(|r| r.0 == f && r.1 == a).map(|r| r.2).collect();
+                    (a, v.len(), v.iter().filter(|&&s| s).count())
+                })
+                .collect();
+            (f, per_a)
+        })
+        .collect();
+    Ok((out, depth.unwrap_or(f64::NAN)))
+}
+
+pub fn gen2(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let (by_f, depth) = surfing_counts(set)?;
+    if by_f.is_empty() {
+        return Err(FiguresError::Unavailable(
+            "no run has a single mutant ([assign_strains] mode = \"mutant\")".into(),
+        ));
+    }
+    let mut ax = plots::axes(
+        "aspect ratio l₀/d₀",
+        "share of runs, mutant at the front",
+        &format!("A single mutant within {} l₀ of the edge at the end", fmt_num(depth)),
+    )
+    .ylim(0.0, 1.05)
+    .legend_at(Some(Corner::LowerLeft));
+    for (k, (f, per_a)) in by_f.iter().enumerate() {
+        let color = colony_render::color::palette(k);
+        let (xs, ys): (Vec<f64>, Vec<f64>) = per_a.iter().map(|&(a, n, s)| (a, s as f64 / n as f64)).unzip();
+        ax.line(&xs, &ys, LineSpec::new(color).width(1.0))?;
+        for &(a, n, s) in per_a {
+            let (lo, hi) = wilson_interval(s, n, Z_95).expect("every aspect ratio has a run");
+            ax.line(&[a, a], &[lo, hi], LineSpec::new(color).width(1.5))?;
+        }
+        let runs: usize = per_a.iter().map(|p| p.1).sum();
+        let label = format!("f = {} ({runs} runs), Wilson 95 %", fmt_num(*f));
+        ax.scatter(&xs, &ys, MarkerSpec::new(color).marker(Marker::Circle).size(5.0).label(&label))?;
+    }
+    plots::finish(ax, true, "no mutant")
+}
+
+/// Rings of the chosen frame where at least this fraction of the points lies in a rod: inside
+/// the colony, not the ragged edge.
+pub const MIN_COVERED: f64 = 0.5;
+
+/// Per aspect ratio in increasing order: the runs, and per ring radius r (l0, increasing) the
+/// mean and standard error of the number of sectors over the runs whose ring at r is covered.
+pub type SectorCurves = Vec<(f64, usize, Vec<(f64, f64, f64)>)>;
+
+/// Whether `c` starts well mixed: two or more strains assigned at random (`mode = "fractions"`).
+fn well_mixed(c: &RunSource) -> bool {
+    let mixed = c.param("assign_strains").and_then(|a| a.get("mode")).and_then(|m| m.as_str()) == Some("fractions");
+    mixed && c.param("strains").and_then(|s| s.as_array()).is_some_and(|s| s.len() >= 2)
+}
+
+/// The sector curves of the well-mixed runs of `set`.
+pub fn sector_curves(set: &RunSet) -> Result<SectorCurves, FiguresError> {
+    let mut runs: Vec<(f64, Vec<(f64, usize)>)> = Vec::new();
+    for c in set.runs.iter().filter(|c| well_mixed(c)) {
+        let rings = c.sector_rings()?;
+        runs.push((
+            c.aspect_ratio(),
+            rings.iter().filter(|g| g.covered >= MIN_COVERED).map(|g| (g.r, g.sectors)).collect(),
+        ));
+    }
+    let mut ars: Vec<f64> = runs.iter().map(|r| r.0).collect();
+    ars.sort_by(f64::total_cmp);
+    ars.dedup();
+    Ok(ars
+        .into_iter()
+        .map(|a| {
+            let mine: Vec<&Vec<(f64, usize)>> = runs.iter().filter(|r| r.0 == a).map(|r| &r.1).collect();
+            let mut radii: Vec<f64> = mine.iter().flat_map(|v| v.iter().map(|g| g.0)).collect();
+            radii.sort_by(f64::total_cmp);
+            radii.dedup();
+            let curve = radii
+                .into_iter()
+                .map(|r| {
+                    let v: Vec<f64> =
+                        mine.iter().filter_map(|rings| rings.iter().find(|g| g.0 == r)).map(|g| g.1 as f64).collect();
+                    let n = v.len() as f64;
+                    let m = v.iter().sum::<f64>() / n;
+                    let se = if v.len() > 1 {
+                        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
+                    } else {
+                        0.0
+                    };
+                    (r, m, se)
+                })
+                .collect();
+            (a, mine.len(), curve)
+        })
+        .collect())
+}
+
+pub fn gen3(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let curves = sector_curves(set)?;
+    if curves.is_empty() {
+        return Err(FiguresError::Unavailable(
+            "no run starts well mixed ([assign_strains] mode = \"fractions\" with two or more strains)".into(),
+        ));
+    }
+    let mut ax = plots::axes("radius r / l₀", "sectors on the ring of radius r", "Sectors versus radius at the end")
+        .legend_at(Some(Corner::UpperRight));
+    // a sector is counted from where it is min_run wide, so a ring holds at most 2πr/min_run
+    let min_run = SectorParams::default().min_run;
+    // drawn up to where it passes the highest point by a fifth, so that it does not set the scale
+    let top = curves.iter().flat_map(|c| c.2.iter().map(|p| p.1 + p.2)).fold(1.0, f64::max);
+    let r_max = curves.iter().flat_map(|c| c.2.iter().map(|p| p.0)).fold(0.0, f64::max);
+    let r_cap = r_max.min(1.2 * top * min_run / std::f64::consts::TAU);
+    let ceiling: Vec<f64> = (0..=50).map(|k| r_cap * k as f64 / 50.0).collect();
+    let cap: Vec<f64> = ceiling.iter().map(|r| std::f64::consts::TAU * r / min_run).collect();
+    let label = format!("2πr/min_run, min_run = {} l₀", fmt_num(min_run));
+    ax.line(&ceiling, &cap, LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(&label))?;
+    let mut has = false;
+    for (k, (a, runs, curve)) in curves.iter().enumerate() {
+        let color = colony_render::color::palette(k);
+        let label = format!("l₀/d₀ = {} ({runs} runs)", fmt_num(*a));
+        has |= plots::error_curve_in(&mut ax, curve, &label, color)?;
+    }
+    plots::finish(ax, has, "no ring of a well-mixed run lies inside its colony")
+}
