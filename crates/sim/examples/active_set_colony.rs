@@ -10,7 +10,10 @@
 //! (0.01), every (0.25: sample interval in l0/g), nutrient (1; 0 = the seed's model, no field),
 //! diffusion (the `[nutrient]` D; default 100), patch=R (start from a +1/2-defect patch of radius R),
 //! max_time (stop there too), pregrow=N (first grow N rods in the seed's model, then switch the
-//! nutrient on; max_time counts from there).
+//! nutrient on; max_time counts from there), lattice=R (start from a disk of radius R of aligned
+//! rods in staggered rows, lengths spread evenly over [l0/2, l0): a state of any size in no time,
+//! for the cost per step of a large starving colony), solve_every and spacing (the `[nutrient]`
+//! keys).
 
 use colony_sim::active_set::ActiveSet;
 use colony_sim::initial::{state_from_rods, InitialRod};
@@ -36,6 +39,7 @@ fn run() {
     let (mut speed, mut every, mut nutrient) = (0.0, 0.25, true);
     let mut field = Nutrient::default();
     let mut pregrow = 0;
+    let mut lattice = 0.0;
     for kv in &args[1..] {
         let (k, v) = kv.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -53,6 +57,9 @@ fn run() {
                 p.initial = colony_sim::params::InitialKind::PlusHalfDefect;
                 p.defect_radius = x();
             }
+            "lattice" => lattice = x(),
+            "solve_every" => field.solve_every = x() as u64,
+            "spacing" => field.spacing = x(),
             "max_time" => p.max_time = x(),
             "pregrow" => pregrow = x() as usize,
             _ => panic!("unknown key {k}"),
@@ -68,6 +75,7 @@ fn run() {
     p.validate().unwrap();
     let rods = [InitialRod { x: 0.0, y: 0.0, theta: 0.0, length: 0.5 }];
     let start = match p.initial {
+        _ if lattice > 0.0 => state_from_rods(&lattice_disk(lattice, p.diameter()), p.seed),
         colony_sim::params::InitialKind::Single => state_from_rods(&rods, p.seed),
         _ => colony_sim::initial::initial_state(&p).unwrap(),
     };
@@ -121,6 +129,29 @@ fn run() {
         }
         sim.step_toward(next).unwrap();
     }
+}
+
+/// Rods along x in rows d0·1.02 apart, centres 1.02 l0 apart along a row (every other row shifted
+/// by half of that), whole inside the disk of radius `r`; rod k has length l0·(1/2 + frac(k·φ)/2)
+/// (φ the golden ratio), so that no two neighbours divide together and none overlap.
+fn lattice_disk(r: f64, d0: f64) -> Vec<InitialRod> {
+    let (dx, dy) = (1.02, 1.02 * d0);
+    let golden = 0.5 * (5f64.sqrt() - 1.0);
+    let mut rods = Vec::new();
+    let rows = (r / dy).floor() as i64;
+    for j in -rows..=rows {
+        let y = j as f64 * dy;
+        let shift = if j.rem_euclid(2) == 1 { 0.5 * dx } else { 0.0 };
+        let cols = (r / dx).ceil() as i64 + 1;
+        for i in -cols..=cols {
+            let x = i as f64 * dx + shift;
+            if x.hypot(y) + 0.5 + d0 < r {
+                let k = rods.len() as f64;
+                rods.push(InitialRod { x, y, theta: 0.0, length: 0.5 + 0.5 * (k * golden).fract() });
+            }
+        }
+    }
+    rods
 }
 
 /// The mean over boxes of side `side` (l0) holding at least 5 centres of |⟨e^{2iθ}⟩| there.
