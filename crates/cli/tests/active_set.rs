@@ -5,28 +5,10 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn colony() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_colony"))
-}
+use common::{colony, config, read, run_ok};
 
-fn run_ok(args: &[&str]) {
-    let out = colony().args(args).output().expect("spawn colony");
-    assert!(out.status.success(), "colony {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-fn config(dir: &Path, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join("config.toml");
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 /// A +1/2-defect patch of 3,253 rods in a nutrient field that starves its interior: about a quarter
 /// of the cells stay awake, so each step is solved on a copy of about 1,340 cells (the awake ones and

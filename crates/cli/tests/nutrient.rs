@@ -5,20 +5,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn colony() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_colony"))
-}
-
-fn run_ok(args: &[&str]) {
-    let out = colony().args(args).output().expect("spawn colony");
-    assert!(out.status.success(), "colony {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use common::{assert_same_files, colony, config, read, run_ok};
 
 /// Every file of the run that is not a wall-time record (run.json, checkpoint.bin): path and bytes.
 fn outputs(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
@@ -34,12 +22,6 @@ fn outputs(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     out
 }
 
-fn config(dir: &Path, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join("config.toml");
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 const NUTRIENT: &str = "[nutrient]\ndiffusion = 20\nhalf_saturation = 0.5\nmargin = 1.5\nspacing = 0.25\n";
 
@@ -56,11 +38,7 @@ fn same_colony_with_one_and_two_threads() {
     }
     let (oa, ob) = (outputs(&a), outputs(&b));
     assert!(oa.len() >= 4, "{} files", oa.len());
-    for ((pa, x), (pb, y)) in oa.iter().zip(&ob) {
-        assert_eq!(pa, pb);
-        assert!(x == y, "{} differs between 1 and 2 threads", pa.display());
-    }
-    assert_eq!(oa.len(), ob.len());
+    assert_same_files(&oa, &ob, "between 1 and 2 threads");
     // the field frames: every 4th frame and the last, a grid sidecar beside each .npy
     let frames = colony_gsd::GsdReader::open(a.join("trajectory.gsd")).unwrap().frame_count();
     let want: Vec<u64> = (0..frames).filter(|k| k % 4 == 0 || *k == frames - 1).collect();
@@ -100,12 +78,7 @@ fn killed_runs_resume_bit_identically_with_the_field() {
         std::fs::write(dir.join("nutrient/009999.npy"), b"stale").unwrap();
     });
     assert!(resumes >= 1, "the run finished before the first kill");
-    let (a, b) = (outputs(&reference), outputs(&killed));
-    assert_eq!(a.len(), b.len());
-    for ((pa, x), (pb, y)) in a.iter().zip(&b) {
-        assert_eq!(pa, pb);
-        assert!(x == y, "{} differs after {resumes} resumes", pa.display());
-    }
+    assert_same_files(&outputs(&reference), &outputs(&killed), &format!("after {resumes} resumes"));
 }
 
 /// With `solve_every = 3` which steps solve is a function of the checkpointed state (the step
@@ -124,12 +97,7 @@ fn killed_runs_resume_bit_identically_solving_every_third_step() {
     let child = colony().args(["run", "-q", "--config", cfg, "--out", killed.to_str().unwrap()]).spawn().unwrap();
     let resumes = common::kill_and_resume(child, &killed, &[10u64, 30, 50], 300, |_| {});
     assert!(resumes >= 1, "the run finished before the first kill");
-    let (a, b) = (outputs(&reference), outputs(&killed));
-    assert_eq!(a.len(), b.len());
-    for ((pa, x), (pb, y)) in a.iter().zip(&b) {
-        assert_eq!(pa, pb);
-        assert!(x == y, "{} differs after {resumes} resumes", pa.display());
-    }
+    assert_same_files(&outputs(&reference), &outputs(&killed), &format!("after {resumes} resumes"));
 }
 
 #[test]
