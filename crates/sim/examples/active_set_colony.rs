@@ -125,6 +125,7 @@ fn run() {
         }
         if done {
             println!("# {:?}", sim.integrator().diagnostics());
+            println!("# nutrient stage: {:?}", sim.stats.nutrient_parts);
             break;
         }
         sim.step_toward(next).unwrap();
