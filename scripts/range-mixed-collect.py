@@ -1,0 +1,96 @@
+"""Collect issue 20's sector study (preset `range-mixed`) into the repository and summarise it.
+
+  python3 scripts/range-mixed-collect.py SWEEP_OUT docs/genetics/range-mixed COLONY_BINARY
+
+For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to redraw
+panel gen3 without trajectories (config.toml, done.json, run/run.json, run/analysis/summary.json, frames.csv,
+order.csv, strains.csv) to DEST/tasks/NNNN/, adds the last frame's strain_sectors.csv and strain_front.csv of
+`colony analyze strains RUN --spatial --frames -1` (docs/ANALYSIS.md "Sectors versus radius", "Strains at the
+front"; measured once, kept), writes DEST/colonies.csv (one row per colony: aspect ratio, seed, cells, radius,
+time, steps, wall time, the sectors at each ring), and prints docs/GENETICS.md's table: per aspect ratio the mean ±
+standard error of the number of sectors at rings r = 4, 6, … l0 over the colonies whose ring is inside (≥ half of
+its points in a rod), and the number of strains still at the front. Standard library only."""
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
+SMALL = ["summary.json", "frames.csv", "order.csv", "strains.csv"]
+SPATIAL = ["strain_sectors.csv", "strain_front.csv"]
+MIN_COVERED = 0.5  # as panel gen3 (crates/figures/src/range_panels.rs)
+
+
+def spatial(run_dir, out_analysis):
+    """The last frame's sector and front tables, measured once into out_analysis."""
+    if all(os.path.isfile(os.path.join(out_analysis, f)) for f in SPATIAL):
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        subprocess.run([colony, "analyze", "strains", run_dir, "--spatial", "--frames", "-1", "--out", tmp, "--quiet"],
+                       check=True)
+        for f in SPATIAL:
+            shutil.copyfile(os.path.join(tmp, f), os.path.join(out_analysis, f))
+
+
+rows = []
+for name in sorted(os.listdir(os.path.join(src, "tasks"))):
+    task = os.path.join(src, "tasks", name)
+    if not os.path.isfile(os.path.join(task, "done.json")):
+        continue
+    out = os.path.join(dest, "tasks", name)
+    analysis = os.path.join(out, "run", "analysis")
+    os.makedirs(analysis, exist_ok=True)
+    for f in ["config.toml", "done.json"]:
+        shutil.copyfile(os.path.join(task, f), os.path.join(out, f))
+    shutil.copyfile(os.path.join(task, "run", "run.json"), os.path.join(out, "run", "run.json"))
+    for f in SMALL:
+        shutil.copyfile(os.path.join(task, "run", "analysis", f), os.path.join(analysis, f))
+    spatial(os.path.join(task, "run"), analysis)
+    run = json.load(open(os.path.join(task, "run", "run.json")))
+    p = run["params"]
+    with open(os.path.join(analysis, "strain_sectors.csv")) as f:
+        rings = {float(r["r"]): (float(r["covered"]), int(r["sectors"])) for r in csv.DictReader(f)}
+    with open(os.path.join(analysis, "strain_front.csv")) as f:
+        front = list(csv.DictReader(f))[-1]
+    names = [s["name"] for s in p["strains"]]
+    rows.append({
+        "task": name,
+        "aspect_ratio": p["aspect_ratio"],
+        "seed": p["seed"],
+        "cells": run["cells"],
+        "edge_radius": float(front["edge_radius"]),
+        "strains_at_front": sum(1 for n in names if int(front[f"front_{n}"]) > 0),
+        "time": run["time"],
+        "steps": run["steps"],
+        "wall_time_s": round(run["wall_time_s"], 1),
+        "rings": rings,
+    })
+
+radii = sorted({r for row in rows for r, (cov, _) in row["rings"].items() if cov >= MIN_COVERED})
+with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow([k for k in rows[0] if k != "rings"] + [f"sectors_r{r:g}" for r in radii] if rows else ["task"])
+    for row in rows:
+        ring = [row["rings"][r][1] if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED else "" for r in radii]
+        w.writerow([v for k, v in row.items() if k != "rings"] + ring)
+
+show = [r for r in radii if r >= 4 and r % 2 == 0]
+print("| a | colonies | edge radius, mean (l0) | " + " | ".join(f"r = {r:g}" for r in show) + " |")
+print("|---|---|---|" + "---|" * len(show))
+for a in sorted({r["aspect_ratio"] for r in rows}):
+    v = [r for r in rows if r["aspect_ratio"] == a]
+    cells = []
+    for r in show:
+        x = [row["rings"][r][1] for row in v if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED]
+        if not x:
+            cells.append("–")
+            continue
+        m = sum(x) / len(x)
+        se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+        cells.append(f"{m:.1f} ± {se:.1f} ({len(x)})")
+    edge = sum(r["edge_radius"] for r in v) / len(v)
+    print(f"| {a:g} | {len(v)} | {edge:.1f} | " + " | ".join(cells) + " |")
