@@ -43,9 +43,9 @@ def clone_shape(run_dir, out, name):
             rows = [r for r in csv.DictReader(f) if r["strain"] == name]
         with open(os.path.join(tmp, "strain_radial.csv")) as f:
             radial = list(csv.DictReader(f))
-        with open(os.path.join(tmp, "strain_front.csv")) as f:
-            edge = list(csv.DictReader(f))
         if front:
+            with open(os.path.join(tmp, "strain_front.csv")) as f:
+                edge = list(csv.DictReader(f))
             shutil.copyfile(os.path.join(tmp, "strain_front.csv"), os.path.join(out, "run", "analysis", "strain_front.csv"))
     last = max(rows, key=lambda r: int(r["frame"]))
     shape = {k: float(last[k]) for k in ["area", "perimeter", "r_min", "r_max", "compactness"]}
