@@ -9,7 +9,6 @@ use std::path::Path;
 
 use common::{colony, config, read, run_ok};
 
-
 /// A +1/2-defect patch of 3,253 rods in a nutrient field that starves its interior: about a quarter
 /// of the cells stay awake, so each step is solved on a copy of about 1,340 cells (the awake ones and
 /// their shells, measured with `examples/active_set_colony`), past the solver's parallel block.

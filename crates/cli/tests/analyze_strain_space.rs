@@ -1,8 +1,9 @@
 //! `colony analyze strains RUN --spatial` (issue 19, docs/ANALYSIS.md "Strains in space"): on a
 //! run with two neutral strains assigned at N0 = 100, the strain H0 of every frame is the allele
 //! H0 of the same labelling (the allele analysis's `mixing_with_labels` with labels = strains,
-//! to the bit, through the tables' text), the tables have one block per frame, and --spatial
-//! over several runs is exit 2 writing nothing.
+//! to the bit, through the tables' text), the tables have one block per frame, strain_front.csv
+//! is consistent with itself and takes `--front-depth`, and --spatial over several runs or a bad
+//! front depth is exit 2 writing nothing.
 
 use colony_analysis::alleles::{mixing_with_labels, MixingParams};
 use colony_analysis::run_dir::RunReader;
@@ -73,4 +74,60 @@ fn spatial_over_several_runs_is_exit_2_and_writes_nothing() {
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--spatial"));
     assert!(!out.exists());
+}
+
+/// strain_front.csv: one row per frame whose front counts add up and whose shares of the edge's
+/// angle sum to 1; the front depth is a flag, and a depth that is not a positive number is exit
+/// 2 naming it, writing nothing.
+#[test]
+fn the_front_table_and_a_bad_front_depth() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = grow(tmp.path(), "one");
+    let out = tmp.path().join("front");
+    let o = colony()
+        .args(["analyze", "strains", "-q", "--spatial", "--front-depth", "2", "--out"])
+        .arg(&out)
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = table(&out.join("strain_front.csv"));
+    assert_eq!(
+        rows[0],
+        [
+            "frame",
+            "time",
+            "n_cells",
+            "depth",
+            "edge_bins",
+            "reached_bins",
+            "edge_radius",
+            "front_cells",
+            "front_A",
+            "front_B",
+            "arc_A",
+            "arc_B"
+        ]
+    );
+    let frames = RunReader::open(&run).unwrap().frame_count();
+    assert_eq!(rows.len() - 1, frames);
+    for r in &rows[1..] {
+        let n = |k: usize| r[k].parse::<f64>().unwrap();
+        assert_eq!(n(3), 2.0);
+        assert_eq!(n(7), n(8) + n(9));
+        assert!(n(7) >= 1.0 && n(7) <= n(2));
+        assert!((n(10) + n(11) - 1.0).abs() < 1e-12, "{r:?}");
+    }
+    for bad in ["0", "-1", "nan"] {
+        let dir = tmp.path().join(format!("bad{bad}"));
+        let o = colony()
+            .args(["analyze", "strains", "--spatial", &format!("--front-depth={bad}"), "--out"])
+            .arg(&dir)
+            .arg(&run)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("depth"), "{bad}");
+        assert!(!dir.exists(), "{bad}");
+    }
 }

@@ -22,7 +22,6 @@ fn outputs(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     out
 }
 
-
 const NUTRIENT: &str = "[nutrient]\ndiffusion = 20\nhalf_saturation = 0.5\nmargin = 1.5\nspacing = 0.25\n";
 
 #[test]
