@@ -54,7 +54,7 @@ fn the_share_at_the_front_counts_each_run_once_at_its_last_frame() {
     {
         mutant_run(&root.join(format!("tasks/{k:04}/run")), *ar, k as u64 + 1, *f, Some(*front));
     }
-    let set = open_runs(&[root.clone()], None).unwrap();
+    let set = open_runs(std::slice::from_ref(&root), None).unwrap();
     let (by_f, depth) = surfing_counts(&set).unwrap();
     assert_eq!(depth, 1.0);
     assert_eq!(by_f, vec![(0.9, vec![(2.0, 1, 1)]), (1.1, vec![(2.0, 3, 2), (5.0, 2, 0)])]);
@@ -127,7 +127,7 @@ fn sectors_are_averaged_per_ring_over_the_runs_that_cover_it() {
     mixed_run(&root.join("tasks/0002/run"), 10.0, 1, &[(1.0, 1.0, 2)]);
     // a run with a mutant is not well mixed: left out
     mutant_run(&root.join("tasks/0003/run"), 10.0, 2, 1.1, Some(1));
-    let set = open_runs(&[root.clone()], None).unwrap();
+    let set = open_runs(std::slice::from_ref(&root), None).unwrap();
     let curves = sector_curves(&set).unwrap();
     assert_eq!(
         curves,
