@@ -24,6 +24,8 @@ import subprocess
 import sys
 import tempfile
 
+from sweep_tables import copy_small
+
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
 src, dest = argv[1], argv[2]
@@ -61,19 +63,13 @@ def clone_shape(run_dir, out, name):
     json.dump(shape, open(cache, "w"))
     return shape
 
-SMALL = ["summary.json", "frames.csv", "order.csv", "strains.csv"]
 rows = []
 for name in sorted(os.listdir(os.path.join(src, "tasks"))):
     task = os.path.join(src, "tasks", name)
     if not os.path.isfile(os.path.join(task, "done.json")):
         continue
     out = os.path.join(dest, "tasks", name)
-    os.makedirs(os.path.join(out, "run", "analysis"), exist_ok=True)
-    for f in ["config.toml", "done.json"]:
-        shutil.copyfile(os.path.join(task, f), os.path.join(out, f))
-    shutil.copyfile(os.path.join(task, "run", "run.json"), os.path.join(out, "run", "run.json"))
-    for f in SMALL:
-        shutil.copyfile(os.path.join(task, "run", "analysis", f), os.path.join(out, "run", "analysis", f))
+    copy_small(task, out)
     run = json.load(open(os.path.join(task, "run", "run.json")))
     summary = json.load(open(os.path.join(task, "run", "analysis", "summary.json")))
     p = run["params"]

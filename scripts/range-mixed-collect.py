@@ -19,8 +19,9 @@ import subprocess
 import sys
 import tempfile
 
+from sweep_tables import copy_small
+
 src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
-SMALL = ["summary.json", "frames.csv", "order.csv", "strains.csv"]
 SPATIAL = ["strain_sectors.csv", "strain_front.csv"]
 MIN_COVERED = 0.5  # as panel gen3 (crates/figures/src/range_panels.rs)
 
@@ -43,12 +44,7 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         continue
     out = os.path.join(dest, "tasks", name)
     analysis = os.path.join(out, "run", "analysis")
-    os.makedirs(analysis, exist_ok=True)
-    for f in ["config.toml", "done.json"]:
-        shutil.copyfile(os.path.join(task, f), os.path.join(out, f))
-    shutil.copyfile(os.path.join(task, "run", "run.json"), os.path.join(out, "run", "run.json"))
-    for f in SMALL:
-        shutil.copyfile(os.path.join(task, "run", "analysis", f), os.path.join(analysis, f))
+    copy_small(task, out)
     spatial(os.path.join(task, "run"), analysis)
     run = json.load(open(os.path.join(task, "run", "run.json")))
     p = run["params"]

@@ -10,7 +10,7 @@ use crate::run_set::RunSet;
 use crate::source::RunSource;
 use crate::style::fmt_num;
 use colony_analysis::sectors::SectorParams;
-use colony_analysis::strain_ensemble::{wilson_interval, Z_95};
+use colony_analysis::strain_ensemble::{mean_and_se, wilson_interval, Z_95};
 use colony_render::plot::{Corner, LineSpec, Marker, MarkerSpec};
 use colony_render::{Color, Drawing};
 
@@ -117,14 +117,9 @@ pub fn sector_curves(set: &RunSet) -> Result<SectorCurves, FiguresError> {
                 .map(|r| {
                     let v: Vec<f64> =
                         mine.iter().filter_map(|rings| rings.iter().find(|g| g.0 == r)).map(|g| g.1 as f64).collect();
-                    let n = v.len() as f64;
-                    let m = v.iter().sum::<f64>() / n;
-                    let se = if v.len() > 1 {
-                        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt()
-                    } else {
-                        0.0
-                    };
-                    (r, m, se)
+                    // every radius comes from some run's ring, so v has at least one value
+                    let (m, se) = mean_and_se(&v);
+                    (r, m.expect("one run at least"), se.unwrap_or(0.0))
                 })
                 .collect();
             (a, mine.len(), curve)
