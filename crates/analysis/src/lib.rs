@@ -7,9 +7,9 @@
 //! - `fields`, `defects`, `tracking`, `msd`, `defect_pipeline`, `ftle`, `braid` — continuum fields and defect dynamics.
 //! - `table`, `order`, `lineage`, `phylo`, `alleles`, `interface`, `neighbors` — input tables, order and genetics.
 //! - `strains`, `strain_ensemble` — strain counts, fixation and extinction, across runs (issue 19).
-//! - `strain_labels`, `strain_h0`, `strain_tau`, `sectors`, `clone_shape`, `segregation`, `nearest_rod`,
-//!   `colony_edge`, `strain_front`, `strain_space` — strains in space: H0 per strain pair, τ by strain, sectors,
-//!   clone shape, radial segregation, the strains at the colony's edge.
+//! - `strain_labels`, `strain_h0`, `strain_tau`, `sectors`, `ring_heterozygosity`, `clone_shape`, `segregation`,
+//!   `nearest_rod`, `colony_edge`, `strain_front`, `strain_space` — strains in space: H0 per strain pair, τ by
+//!   strain, sectors and heterozygosity on rings, clone shape, radial segregation, the strains at the colony's edge.
 //! - `analyze_error`, `run_dir`, `input`, `pipeline`, `outputs`, `timings`, `progress`, `command`, `braid_command`,
 //!   `strains_command` — the `colony analyze` command.
 
@@ -34,6 +34,7 @@ pub mod nearest_rod;
 pub mod neighbors;
 pub mod order;
 pub mod phylo;
+pub mod ring_heterozygosity;
 pub mod sectors;
 pub mod segregation;
 pub mod strain_ensemble;

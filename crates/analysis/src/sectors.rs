@@ -66,26 +66,60 @@ pub fn sectors_versus_radius(
     let step = positive("arc_step", p.arc_step)? * snap.diameter;
     positive("min_run", p.min_run)?;
     let labels = strain_labels(snap, strains)?;
-    let r_max = snap.rods.iter().map(|r| (r.x - centre.0).hypot(r.y - centre.1) + 0.5 * r.length).fold(0.0, f64::max);
-    let near = NearestRod::new(snap, 0.5 * snap.diameter);
-    let mut out = Vec::new();
-    let mut k = 1;
-    while k as f64 * spacing <= r_max {
-        let r = k as f64 * spacing;
-        let m = ((std::f64::consts::TAU * r / step).ceil() as usize).max(8);
-        let seq: Vec<u32> = (0..m)
-            .filter_map(|j| {
+    let out = RingSampler::new(snap, &labels, centre, spacing, step)
+        .map(|(r, points)| {
+            let m = points.len();
+            let seq: Vec<u32> = points.into_iter().flatten().collect();
+            let arc = std::f64::consts::TAU * r / m as f64;
+            let (raw, changes) = count_changes(&seq, arc, p.min_run);
+            let sectors = if seq.is_empty() { 0 } else { changes.max(1) };
+            Ring { r, points: m, covered: seq.len() as f64 / m as f64, raw_changes: raw, changes, sectors }
+        })
+        .collect();
+    Ok(out)
+}
+
+/// The rings r = k·spacing, k = 1, 2, … out to the farthest rod tip from the centre, each as
+/// (r, the strain at each of its M = max(⌈2πr/step⌉, 8) points at angles 2πj/M, `None` where
+/// the point is in no rod): the sampling of [`sectors_versus_radius`] and of
+/// [`crate::ring_heterozygosity`].
+pub(crate) struct RingSampler<'a> {
+    near: NearestRod,
+    labels: &'a [u32],
+    centre: (f64, f64),
+    spacing: f64,
+    step: f64,
+    r_max: f64,
+    k: usize,
+}
+
+impl<'a> RingSampler<'a> {
+    pub(crate) fn new(snap: &Snapshot, labels: &'a [u32], centre: (f64, f64), spacing: f64, step: f64) -> Self {
+        let r_max =
+            snap.rods.iter().map(|r| (r.x - centre.0).hypot(r.y - centre.1) + 0.5 * r.length).fold(0.0, f64::max);
+        RingSampler { near: NearestRod::new(snap, 0.5 * snap.diameter), labels, centre, spacing, step, r_max, k: 1 }
+    }
+}
+
+impl Iterator for RingSampler<'_> {
+    type Item = (f64, Vec<Option<u32>>);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let r = self.k as f64 * self.spacing;
+        if r > self.r_max {
+            return None;
+        }
+        self.k += 1;
+        let m = ((std::f64::consts::TAU * r / self.step).ceil() as usize).max(8);
+        let points = (0..m)
+            .map(|j| {
                 let a = std::f64::consts::TAU * j as f64 / m as f64;
-                near.nearest([centre.0 + r * a.cos(), centre.1 + r * a.sin()], |_| true).map(|(_, i)| labels[i])
+                let p = [self.centre.0 + r * a.cos(), self.centre.1 + r * a.sin()];
+                self.near.nearest(p, |_| true).map(|(_, i)| self.labels[i])
             })
             .collect();
-        let arc = std::f64::consts::TAU * r / m as f64;
-        let (raw, changes) = count_changes(&seq, arc, p.min_run);
-        let sectors = if seq.is_empty() { 0 } else { changes.max(1) };
-        out.push(Ring { r, points: m, covered: seq.len() as f64 / m as f64, raw_changes: raw, changes, sectors });
-        k += 1;
+        Some((r, points))
     }
-    Ok(out)
 }
 
 /// (raw runs, runs after the filter) of the cyclic sequence `seq` whose points are `arc` apart;

@@ -1,6 +1,6 @@
 //! The spatial strain measures of one frame together — strain-resolved H0 ([`crate::strain_h0`]),
 //! τ within and across strains ([`crate::strain_tau`]), sectors versus radius
-//! ([`crate::sectors`]), each strain's clone shape ([`crate::clone_shape`]) and radial
+//! ([`crate::sectors`]), heterozygosity on rings ([`crate::ring_heterozygosity`]), each strain's clone shape ([`crate::clone_shape`]) and radial
 //! segregation ([`crate::segregation`]) — and their tables (`colony analyze strains --spatial`,
 //! docs/ANALYSIS.md "Strains in space", docs/OUTPUT.md).
 //!
@@ -10,6 +10,7 @@
 use crate::clone_shape::{clone_shape, CloneParams, CloneShape};
 use crate::lineage::Lineage;
 use crate::phylo::{Phylo, TauParams};
+use crate::ring_heterozygosity::{heterozygosity_versus_radius, HeterozygosityParams, HeterozygosityRing};
 use crate::sectors::{sectors_versus_radius, Ring, SectorParams};
 use crate::segregation::{centre_and_radius, radial_segregation, Segregation, SegregationParams};
 use crate::snapshot::Snapshot;
@@ -26,6 +27,7 @@ pub struct StrainSpaceParams {
     pub h0: StrainH0Params,
     pub tau: TauParams,
     pub sectors: SectorParams,
+    pub heterozygosity: HeterozygosityParams,
     pub clone: CloneParams,
     pub segregation: SegregationParams,
     pub front: FrontParams,
@@ -43,6 +45,7 @@ pub struct StrainSpaceFrame {
     /// `None` without a lineage.
     pub tau: Option<StrainTau>,
     pub sectors: Vec<Ring>,
+    pub heterozygosity: Vec<HeterozygosityRing>,
     /// One per strain, in table order.
     pub clones: Vec<CloneShape>,
     pub front: StrainFront,
@@ -69,6 +72,7 @@ pub fn strain_space(
         h0: strain_h0(snap, strains, &p.h0)?,
         tau,
         sectors: sectors_versus_radius(snap, strains, centre, &p.sectors)?,
+        heterozygosity: heterozygosity_versus_radius(snap, strains, centre, &p.heterozygosity)?,
         clones: (0..strains).map(|k| clone_shape(snap, strains, k, centre, &p.clone)).collect::<Result<_, _>>()?,
         front: strain_front(snap, strains, &p.front)?,
         segregation,
@@ -227,6 +231,37 @@ pub fn write_sectors_csv(frames: &[StrainSpaceFrame], w: &mut dyn Write) -> std:
     Ok(())
 }
 
+/// `strain_heterozygosity.csv`: per frame one row per ring and lag, `frame,time,r,r_over_R,
+/// points,covered,h_mixed,lag,lag_points,arc,pairs,h`.
+pub fn write_heterozygosity_csv(frames: &[StrainSpaceFrame], w: &mut dyn Write) -> std::io::Result<()> {
+    writeln!(w, "frame,time,r,r_over_R,points,covered,h_mixed,lag,lag_points,arc,pairs,h")?;
+    for f in frames {
+        let big_r = f.segregation.radius;
+        for g in &f.heterozygosity {
+            let rel = (big_r > 0.0).then(|| g.r / big_r);
+            for h in &g.lags {
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{},{},{},{},{},{}",
+                    f.frame,
+                    f.time,
+                    g.r,
+                    opt(rel),
+                    g.points,
+                    g.covered,
+                    opt(g.h_mixed),
+                    h.lag,
+                    h.lag_points,
+                    h.arc,
+                    h.pairs,
+                    opt(h.h)
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `strain_clones.csv`: per frame one row per strain, `frame,time,strain,cells,area,perimeter,
 /// r_min,r_max,compactness`.
 pub fn write_clones_csv(names: &[String], frames: &[StrainSpaceFrame], w: &mut dyn Write) -> std::io::Result<()> {
@@ -282,13 +317,15 @@ mod tests {
         assert!(c > 8.0 && c < 10.0, "{c}");
         let names = vec!["A".to_string(), "B".to_string()];
         let frames = [f];
-        let mut outs: Vec<Vec<u8>> = vec![Vec::new(); 5];
+        let mut outs: Vec<Vec<u8>> = vec![Vec::new(); 6];
         write_space_csv(&names, &frames, &mut outs[0]).unwrap();
         write_pairs_csv(&names, &frames, &mut outs[1]).unwrap();
         write_radial_csv(&names, &frames, &mut outs[2]).unwrap();
         write_sectors_csv(&frames, &mut outs[3]).unwrap();
         write_clones_csv(&names, &frames, &mut outs[4]).unwrap();
-        let rows = [1, 3, 10, frames[0].sectors.len(), 2];
+        write_heterozygosity_csv(&frames, &mut outs[5]).unwrap();
+        let lags = StrainSpaceParams::default().heterozygosity.lags.len();
+        let rows = [1, 3, 10, frames[0].sectors.len(), 2, frames[0].heterozygosity.len() * lags];
         for (out, rows) in outs.iter().zip(rows) {
             let text = String::from_utf8(out.clone()).unwrap();
             let lines: Vec<&str> = text.lines().collect();

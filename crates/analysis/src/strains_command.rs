@@ -13,8 +13,8 @@ use crate::run_dir::{read_lineage_beside, select_frames, RunReader};
 use crate::snapshot::Snapshot;
 use crate::strain_ensemble::{ensemble_statistics, write_ensemble_csv, EnsembleStrain};
 use crate::strain_space::{
-    strain_space, write_clones_csv, write_front_csv, write_pairs_csv, write_radial_csv, write_sectors_csv,
-    write_space_csv, StrainSpaceFrame, StrainSpaceParams,
+    strain_space, write_clones_csv, write_front_csv, write_heterozygosity_csv, write_pairs_csv, write_radial_csv,
+    write_sectors_csv, write_space_csv, StrainSpaceFrame, StrainSpaceParams,
 };
 use crate::strains::{count_strains, fates_json, StrainSeries};
 use colony_format::fsutil::{write_atomic_bytes, NewOutputs};
@@ -102,18 +102,19 @@ pub fn read_strain_space(
     Ok((names, out))
 }
 
-/// The six tables and the JSON of [`read_strain_space`]'s result, as (file name, bytes).
+/// The seven tables and the JSON of [`read_strain_space`]'s result, as (file name, bytes).
 fn spatial_files(
     names: &[String],
     frames: &[StrainSpaceFrame],
     p: &StrainSpaceParams,
 ) -> Result<(Value, Files), AnalyzeError> {
     type Writer = fn(&[String], &[StrainSpaceFrame], &mut dyn Write) -> std::io::Result<()>;
-    let tables: [(&'static str, Writer); 5] = [
+    let tables: [(&'static str, Writer); 6] = [
         ("strain_space.csv", write_space_csv),
         ("strain_pairs.csv", write_pairs_csv),
         ("strain_radial.csv", write_radial_csv),
         ("strain_sectors.csv", |_, f, w| write_sectors_csv(f, w)),
+        ("strain_heterozygosity.csv", |_, f, w| write_heterozygosity_csv(f, w)),
         ("strain_clones.csv", write_clones_csv),
     ];
     let mut files = Vec::new();

@@ -41,6 +41,8 @@ pub enum PresetArg {
     /// Issue 20's sectors: nutrient-limited colonies, two neutral strains 50/50 at random at N0 = 1,000, aspect
     /// ratios 2, 5, 10, 30 seeds, 10,000 rods.
     RangeMixed,
+    /// Issue 20's sectors with a growth layer ≈ 3× thinner (nutrient diffusion 10): as range-mixed otherwise.
+    RangeMixedThin,
 }
 
 impl From<PresetArg> for Preset {
@@ -51,6 +53,7 @@ impl From<PresetArg> for Preset {
             PresetArg::Genetics => Preset::Genetics,
             PresetArg::Range => Preset::Range,
             PresetArg::RangeMixed => Preset::RangeMixed,
+            PresetArg::RangeMixedThin => Preset::RangeMixedThin,
         }
     }
 }

@@ -1,7 +1,8 @@
 //! `colony analyze strains RUN --spatial` (issue 19, docs/ANALYSIS.md "Strains in space"): on a
 //! run with two neutral strains assigned at N0 = 100, the strain H0 of every frame is the allele
 //! H0 of the same labelling (the allele analysis's `mixing_with_labels` with labels = strains,
-//! to the bit, through the tables' text), the tables have one block per frame, strain_front.csv
+//! to the bit, through the tables' text), the tables have one block per frame, the heterozygosity
+//! on rings samples the sectors' rings, strain_front.csv
 //! is consistent with itself and takes `--front-depth`, and --spatial over several runs or a bad
 //! front depth is exit 2 writing nothing.
 
@@ -57,6 +58,22 @@ fn two_neutral_strains_give_the_allele_h0_of_the_same_labels() {
         mixed += (m.c_by > 0.0) as usize;
     }
     assert!(mixed >= 2, "frames after the assignment have both strains: {mixed}");
+    // heterozygosity on rings: the sectors' rings (same r, points and coverage, to the bit),
+    // five lags each; H and the well-mixed H of two strains are shares in [0, 1] and [0, 1/2]
+    let het = table(&a.join("strain_heterozygosity.csv"));
+    assert_eq!(
+        het[0],
+        ["frame", "time", "r", "r_over_R", "points", "covered", "h_mixed", "lag", "lag_points", "arc", "pairs", "h"]
+    );
+    let sectors = table(&a.join("strain_sectors.csv"));
+    assert_eq!(het.len() - 1, 5 * (sectors.len() - 1));
+    for (h, g) in het[1..].chunks(5).zip(&sectors[1..]) {
+        assert!(h.iter().all(|h| h[..6] == g[..6]), "{h:?} against {g:?}");
+        for h in h.iter().filter(|h| !h[11].is_empty()) {
+            let (hm, v) = (h[6].parse::<f64>().unwrap(), h[11].parse::<f64>().unwrap());
+            assert!((0.0..=0.5).contains(&hm) && (0.0..=1.0).contains(&v), "{h:?}");
+        }
+    }
     // the JSON has the same numbers under `spatial`
     let o = colony().args(["analyze", "strains", "--json", "--spatial"]).arg(&run).output().unwrap();
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

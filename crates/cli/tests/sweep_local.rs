@@ -283,7 +283,12 @@ fn presets_plan_with_the_documented_sizes() {
     let m = colony_sweep::Manifest::load(&sb.path().join("q.toml"), None).unwrap();
     assert_eq!(m.base["max_cells"].as_integer(), Some(400));
     assert_eq!(m.root, sb.path().canonicalize().unwrap().join("q"));
-    for (preset, tasks) in [("genetics", "180 tasks"), ("range", "90 tasks"), ("range-mixed", "90 tasks")] {
+    for (preset, tasks) in [
+        ("genetics", "180 tasks"),
+        ("range", "90 tasks"),
+        ("range-mixed", "90 tasks"),
+        ("range-mixed-thin", "90 tasks"),
+    ] {
         let o = sb.run(&["plan", "--preset", preset]);
         assert!(o.status.success(), "{}", text(&o));
         assert!(String::from_utf8_lossy(&o.stdout).contains(tasks), "{preset}");
@@ -294,7 +299,7 @@ fn presets_plan_with_the_documented_sizes() {
 #[test]
 fn every_preset_task_is_a_valid_run_config() {
     use colony_sweep::{plan, Manifest, Preset};
-    for p in [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range, Preset::RangeMixed] {
+    for p in Preset::ALL {
         let m = Manifest::preset(p, Some(std::path::Path::new("/tmp/x"))).unwrap();
         for task in plan::expand(&m).unwrap() {
             let text = task.config_text();

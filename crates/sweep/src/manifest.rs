@@ -109,9 +109,15 @@ pub enum Preset {
     /// Issue 20's sectors: nutrient-limited colonies, two neutral strains 50/50 at random at N0 = 1,000, aspect
     /// ratios 2, 5, 10, 30 seeds, 10,000 rods.
     RangeMixed,
+    /// Issue 20's sectors with a growth layer ≈ 3× thinner (nutrient diffusion 10): as `RangeMixed` otherwise.
+    RangeMixedThin,
 }
 
 impl Preset {
+    /// Every preset.
+    pub const ALL: [Preset; 6] =
+        [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range, Preset::RangeMixed, Preset::RangeMixedThin];
+
     /// The preset's manifest text (its `out` is relative to the current directory).
     pub fn manifest_text(self) -> &'static str {
         match self {
@@ -120,6 +126,7 @@ impl Preset {
             Preset::Genetics => include_str!("presets/genetics.toml"),
             Preset::Range => include_str!("presets/range.toml"),
             Preset::RangeMixed => include_str!("presets/range-mixed.toml"),
+            Preset::RangeMixedThin => include_str!("presets/range-mixed-thin.toml"),
         }
     }
 
@@ -131,6 +138,7 @@ impl Preset {
             Preset::Genetics => "genetics",
             Preset::Range => "range",
             Preset::RangeMixed => "range-mixed",
+            Preset::RangeMixedThin => "range-mixed-thin",
         }
     }
 }
@@ -457,7 +465,7 @@ mod tests {
 
     #[test]
     fn presets_parse() {
-        for p in [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range, Preset::RangeMixed] {
+        for p in Preset::ALL {
             let m = Manifest::preset(p, Some(Path::new("/tmp/x"))).unwrap();
             let groups = if p == Preset::Genetics {
                 &["aspect_ratio", "strains[1].growth_factor"][..]
