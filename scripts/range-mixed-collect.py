@@ -4,12 +4,13 @@
 
 For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to redraw
 panel gen3 without trajectories (config.toml, done.json, run/run.json, run/analysis/summary.json, frames.csv,
-order.csv, strains.csv) to DEST/tasks/NNNN/, adds the last frame's strain_sectors.csv and strain_front.csv of
-`colony analyze strains RUN --spatial --frames -1` (docs/ANALYSIS.md "Sectors versus radius", "Strains at the
-front"; measured once, kept), writes DEST/colonies.csv (one row per colony: aspect ratio, seed, cells, radius,
-time, steps, wall time, the sectors at each ring), and prints docs/GENETICS.md's table: per aspect ratio the mean ±
-standard error of the number of sectors at rings r = 4, 6, … l0 over the colonies whose ring is inside (≥ half of
-its points in a rod), and the number of strains still at the front. Standard library only."""
+order.csv, strains.csv) to DEST/tasks/NNNN/, adds the last frame's strain_sectors.csv, strain_heterozygosity.csv
+and strain_front.csv of `colony analyze strains RUN --spatial --frames -1` (docs/ANALYSIS.md "Sectors versus
+radius", "Heterozygosity on rings", "Strains at the front"; measured once, kept), writes DEST/colonies.csv (one row
+per colony: aspect ratio, seed, cells, radius, time, steps, wall time, the sectors at each ring), and prints
+docs/GENETICS.md's tables: per aspect ratio the mean ± standard error, over the colonies whose ring is inside (≥
+half of its points in a rod), of the number of sectors at rings r = 4, 6, … l0, and of H/H_mix at the lags
+HET_LAGS. Standard library only."""
 import csv
 import json
 import math
@@ -22,7 +23,8 @@ import tempfile
 from sweep_tables import copy_small
 
 src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
-SPATIAL = ["strain_sectors.csv", "strain_front.csv"]
+SPATIAL = ["strain_sectors.csv", "strain_heterozygosity.csv", "strain_front.csv"]
+HET_LAGS = [1 / 32, 1 / 8]  # turns: the two lags of the heterozygosity tables
 MIN_COVERED = 0.5  # as panel gen3 (crates/figures/src/range_panels.rs)
 
 
@@ -52,6 +54,11 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         rings = {float(r["r"]): (float(r["covered"]), int(r["sectors"])) for r in csv.DictReader(f)}
     with open(os.path.join(analysis, "strain_front.csv")) as f:
         front = list(csv.DictReader(f))[-1]
+    het = {}
+    with open(os.path.join(analysis, "strain_heterozygosity.csv")) as f:
+        for h in csv.DictReader(f):
+            if h["h"] and h["h_mixed"] and float(h["h_mixed"]) > 0 and float(h["covered"]) >= MIN_COVERED:
+                het[(float(h["r"]), float(h["lag"]))] = float(h["h"]) / float(h["h_mixed"])
     names = [s["name"] for s in p["strains"]]
     rows.append({
         "task": name,
@@ -64,29 +71,44 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         "steps": run["steps"],
         "wall_time_s": round(run["wall_time_s"], 1),
         "rings": rings,
+        "het": het,
     })
 
 radii = sorted({r for row in rows for r, (cov, _) in row["rings"].items() if cov >= MIN_COVERED})
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
     w = csv.writer(f)
-    w.writerow([k for k in rows[0] if k != "rings"] + [f"sectors_r{r:g}" for r in radii] if rows else ["task"])
+    keys = [k for k in rows[0] if k not in ("rings", "het")] if rows else ["task"]
+    w.writerow(keys + [f"sectors_r{r:g}" for r in radii])
     for row in rows:
         ring = [row["rings"][r][1] if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED else "" for r in radii]
-        w.writerow([v for k, v in row.items() if k != "rings"] + ring)
+        w.writerow([row[k] for k in keys] + ring)
+
+
+def mean_se(x):
+    m = sum(x) / len(x)
+    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+    return m, se
 
 show = [r for r in radii if r >= 4 and r % 2 == 0]
+aspects = sorted({r["aspect_ratio"] for r in rows})
 print("| a | colonies | edge radius, mean (l0) | " + " | ".join(f"r = {r:g}" for r in show) + " |")
 print("|---|---|---|" + "---|" * len(show))
-for a in sorted({r["aspect_ratio"] for r in rows}):
+for a in aspects:
     v = [r for r in rows if r["aspect_ratio"] == a]
     cells = []
     for r in show:
         x = [row["rings"][r][1] for row in v if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED]
-        if not x:
-            cells.append("–")
-            continue
-        m = sum(x) / len(x)
-        se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
-        cells.append(f"{m:.1f} ± {se:.1f} ({len(x)})")
+        cells.append("–" if not x else "{:.1f} ± {:.1f} ({})".format(*mean_se(x), len(x)))
     edge = sum(r["edge_radius"] for r in v) / len(v)
     print(f"| {a:g} | {len(v)} | {edge:.1f} | " + " | ".join(cells) + " |")
+for lag in HET_LAGS:
+    print(f"\nH/H_mix at a lag of 1/{1 / lag:g} turn")
+    print("| a | colonies | " + " | ".join(f"r = {r:g}" for r in show) + " |")
+    print("|---|---|" + "---|" * len(show))
+    for a in aspects:
+        v = [r for r in rows if r["aspect_ratio"] == a]
+        cells = []
+        for r in show:
+            x = [row["het"][(r, lag)] for row in v if (r, lag) in row["het"]]
+            cells.append("–" if not x else "{:.2f} ± {:.2f} ({})".format(*mean_se(x), len(x)))
+        print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
