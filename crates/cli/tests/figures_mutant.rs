@@ -2,7 +2,8 @@
 //! `gen2_surfing_vs_aspect_ratio`, issue 20's): drawn from runs that give one cell a mutant
 //! strain at N0, byte for byte the same from the trajectories as from the committed tables
 //! (summary.json's `strains.fates`, strain_front.csv), and skipped with its reason for runs
-//! without a mutant; and `gen3_sectors_vs_radius` from well-mixed runs (strain_sectors.csv).
+//! without a mutant; and `gen3_sectors_vs_radius` and `gen4_heterozygosity_vs_radius` from well-mixed
+//! runs (strain_sectors.csv, strain_heterozygosity.csv).
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -87,7 +88,7 @@ fn the_sector_panel_is_the_same_from_trajectories_and_tables() {
         ok(&["analyze", "strains", "-q", r, "--spatial"]);
         copy_tables(&run, &tables.join("tasks").join(task).join("run"));
     }
-    same_panels(tmp.path(), &full, &tables, &["gen3"]);
+    same_panels(tmp.path(), &full, &tables, &["gen3", "gen4"]);
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! The range-expansion panels (docs/FIGURES.md, docs/GENETICS.md "Range expansions"): gen2, how
 //! often a single mutant surfs — the share of runs whose mutant still holds rods at the colony's
-//! front at the end, versus aspect ratio; gen3, how a well-mixed start demixes — the number of
-//! sectors versus radius, one curve per aspect ratio.
+//! front at the end, versus aspect ratio; gen3 and gen4, how a well-mixed start demixes — the
+//! number of sectors, and the heterozygosity over its well-mixed value, versus radius, one curve
+//! per aspect ratio.
 
 use crate::error::FiguresError;
 use crate::panel_options::PanelOptions;
@@ -9,6 +10,7 @@ use crate::plots;
 use crate::run_set::RunSet;
 use crate::source::RunSource;
 use crate::style::fmt_num;
+use colony_analysis::ring_heterozygosity::HeterozygosityRing;
 use colony_analysis::sectors::SectorParams;
 use colony_analysis::strain_ensemble::{mean_and_se, wilson_interval, Z_95};
 use colony_render::plot::{Corner, LineSpec, Marker, MarkerSpec};
@@ -94,21 +96,48 @@ fn well_mixed(c: &RunSource) -> bool {
 
 /// The sector curves of the well-mixed runs of `set`.
 pub fn sector_curves(set: &RunSet) -> Result<SectorCurves, FiguresError> {
-    let mut runs: Vec<(f64, Vec<(f64, usize)>)> = Vec::new();
+    let mut runs: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
     for c in set.runs.iter().filter(|c| well_mixed(c)) {
         let rings = c.sector_rings()?;
         runs.push((
             c.aspect_ratio(),
-            rings.iter().filter(|g| g.covered >= MIN_COVERED).map(|g| (g.r, g.sectors)).collect(),
+            rings.iter().filter(|g| g.covered >= MIN_COVERED).map(|g| (g.r, g.sectors as f64)).collect(),
         ));
     }
+    Ok(ring_curves(runs))
+}
+
+/// The lag of panel gen4, in turns: 1/32, one of the analysis's default lags, so that the
+/// tables' strain_heterozygosity.csv holds it; ≈ 2 l0 of arc at r = 10 l0.
+pub const GEN4_LAG: f64 = 1.0 / 32.0;
+
+/// H/H_mix at the lag `lag` (turns) per ring of the well-mixed runs of `set`, as
+/// [`sector_curves`] (rings covered ≥ half, with H and a well-mixed H > 0).
+pub fn heterozygosity_curves(set: &RunSet, lag: f64) -> Result<SectorCurves, FiguresError> {
+    let mut runs: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
+    for c in set.runs.iter().filter(|c| well_mixed(c)) {
+        let rings = c.heterozygosity_rings()?;
+        let ratio = |g: &HeterozygosityRing| {
+            let h = g.lags.iter().find(|h| h.lag == lag)?.h?;
+            g.h_mixed.filter(|&m| m > 0.0).map(|m| h / m)
+        };
+        runs.push((
+            c.aspect_ratio(),
+            rings.iter().filter(|g| g.covered >= MIN_COVERED).filter_map(|g| Some((g.r, ratio(g)?))).collect(),
+        ));
+    }
+    Ok(ring_curves(runs))
+}
+
+/// Per aspect ratio in increasing order, per ring radius, mean and standard error over the runs
+/// that have a value at that ring; `runs` is (aspect ratio, (r, value) per ring) per run.
+fn ring_curves(runs: Vec<(f64, Vec<(f64, f64)>)>) -> SectorCurves {
     let mut ars: Vec<f64> = runs.iter().map(|r| r.0).collect();
     ars.sort_by(f64::total_cmp);
     ars.dedup();
-    Ok(ars
-        .into_iter()
+    ars.into_iter()
         .map(|a| {
-            let mine: Vec<&Vec<(f64, usize)>> = runs.iter().filter(|r| r.0 == a).map(|r| &r.1).collect();
+            let mine: Vec<&Vec<(f64, f64)>> = runs.iter().filter(|r| r.0 == a).map(|r| &r.1).collect();
             let mut radii: Vec<f64> = mine.iter().flat_map(|v| v.iter().map(|g| g.0)).collect();
             radii.sort_by(f64::total_cmp);
             radii.dedup();
@@ -116,7 +145,7 @@ pub fn sector_curves(set: &RunSet) -> Result<SectorCurves, FiguresError> {
                 .into_iter()
                 .map(|r| {
                     let v: Vec<f64> =
-                        mine.iter().filter_map(|rings| rings.iter().find(|g| g.0 == r)).map(|g| g.1 as f64).collect();
+                        mine.iter().filter_map(|rings| rings.iter().find(|g| g.0 == r)).map(|g| g.1).collect();
                     // every radius comes from some run's ring, so v has at least one value
                     let (m, se) = mean_and_se(&v);
                     (r, m.expect("one run at least"), se.unwrap_or(0.0))
@@ -124,7 +153,7 @@ pub fn sector_curves(set: &RunSet) -> Result<SectorCurves, FiguresError> {
                 .collect();
             (a, mine.len(), curve)
         })
-        .collect())
+        .collect()
 }
 
 pub fn gen3(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
@@ -146,6 +175,29 @@ pub fn gen3(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let cap: Vec<f64> = ceiling.iter().map(|r| std::f64::consts::TAU * r / min_run).collect();
     let label = format!("2πr/min_run, min_run = {} l₀", fmt_num(min_run));
     ax.line(&ceiling, &cap, LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(&label))?;
+    let mut has = false;
+    for (k, (a, runs, curve)) in curves.iter().enumerate() {
+        let color = colony_render::color::palette(k);
+        let label = format!("l₀/d₀ = {} ({runs} runs)", fmt_num(*a));
+        has |= plots::error_curve_in(&mut ax, curve, &label, color)?;
+    }
+    plots::finish(ax, has, "no ring of a well-mixed run lies inside its colony")
+}
+
+pub fn gen4(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let curves = heterozygosity_curves(set, GEN4_LAG)?;
+    if curves.is_empty() {
+        return Err(FiguresError::Unavailable(
+            "no run starts well mixed ([assign_strains] mode = \"fractions\" with two or more strains)".into(),
+        ));
+    }
+    let title = format!("Heterozygosity at a lag of 1/{} turn", fmt_num(1.0 / GEN4_LAG));
+    let mut ax =
+        plots::axes("radius r / l₀", "H / H_mix on the ring of radius r", &title).legend_at(Some(Corner::LowerRight));
+    // 1: two points a lag apart are no more alike than two cells drawn at random
+    let r_max = curves.iter().flat_map(|c| c.2.iter().map(|p| p.0)).fold(0.0, f64::max);
+    let label = "well mixed, H = H_mix";
+    ax.line(&[0.0, r_max], &[1.0, 1.0], LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(label))?;
     let mut has = false;
     for (k, (a, runs, curve)) in curves.iter().enumerate() {
         let color = colony_render::color::palette(k);

@@ -12,6 +12,7 @@ use crate::tables::{has_tables, RunTables};
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
+use colony_analysis::ring_heterozygosity::{heterozygosity_versus_radius, HeterozygosityParams, HeterozygosityRing};
 use colony_analysis::sectors::{sectors_versus_radius, Ring, SectorParams};
 use colony_analysis::segregation::centre_and_radius;
 use colony_analysis::strain_front::{strain_front, FrontParams};
@@ -201,6 +202,31 @@ impl RunSource {
                     )));
                 }
                 Ok(table_parse::last_sectors_csv(&path)?)
+            }
+        }
+    }
+
+    /// The heterozygosity on rings at the chosen frame (docs/ANALYSIS.md, "Heterozygosity on
+    /// rings"): measured on the trajectory at the default lags, or read from the last frame of
+    /// the tables' `strain_heterozygosity.csv`.
+    pub fn heterozygosity_rings(&self) -> Result<Vec<HeterozygosityRing>, FiguresError> {
+        match self {
+            RunSource::Trajectory(c) => {
+                let strains = self.param("strains").and_then(|s| s.as_array()).map_or(0, |s| s.len());
+                let s = c.snap()?;
+                let (centre, _) = centre_and_radius(s);
+                heterozygosity_versus_radius(s, strains, centre, &HeterozygosityParams::default())
+                    .map_err(|e| FiguresError::Unavailable(format!("{}: heterozygosity: {e}", c.run.dir.display())))
+            }
+            RunSource::Tables(t) => {
+                let path = RunDir::new(&t.dir).analysis().join("strain_heterozygosity.csv");
+                if !path.is_file() {
+                    return Err(FiguresError::Unavailable(format!(
+                        "{} has no analysis/strain_heterozygosity.csv (`colony analyze strains RUN --spatial` writes it)",
+                        t.dir.display()
+                    )));
+                }
+                Ok(table_parse::last_heterozygosity_csv(&path)?)
             }
         }
     }

@@ -9,6 +9,7 @@
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
+use colony_analysis::ring_heterozygosity::{HeterozygosityRing, LagHeterozygosity};
 use colony_analysis::sectors::Ring;
 use colony_analysis::tracking::DefectMotion;
 use colony_format::csv::{self, Cell, TableError};
@@ -86,6 +87,38 @@ pub fn last_sectors_csv(path: &Path) -> Result<Vec<Ring>, TableError> {
     })?;
     let last = rows.iter().map(|r| r.0).max();
     Ok(rows.into_iter().filter(|r| Some(r.0) == last).map(|r| r.1).collect())
+}
+
+/// `strain_heterozygosity.csv`'s rings of its last frame (rows of one ring are consecutive, one
+/// per lag), as the analysis's [`HeterozygosityRing`]s.
+pub fn last_heterozygosity_csv(path: &Path) -> Result<Vec<HeterozygosityRing>, TableError> {
+    let cols = ["frame", "r", "points", "covered", "h_mixed", "lag", "lag_points", "arc", "pairs", "h"];
+    let rows = read_table(path, &cols, |c| {
+        let ring = HeterozygosityRing {
+            r: c[1].real()?,
+            points: count(&c[2])?,
+            covered: c[3].real()?,
+            h_mixed: c[4].real_or_empty()?,
+            lags: Vec::new(),
+        };
+        let lag = LagHeterozygosity {
+            lag: c[5].real()?,
+            lag_points: count(&c[6])?,
+            arc: c[7].real()?,
+            pairs: count(&c[8])?,
+            h: c[9].real_or_empty()?,
+        };
+        Ok((count(&c[0])?, ring, lag))
+    })?;
+    let last = rows.iter().map(|r| r.0).max();
+    let mut rings: Vec<HeterozygosityRing> = Vec::new();
+    for (_, ring, lag) in rows.into_iter().filter(|r| Some(r.0) == last) {
+        match rings.last_mut() {
+            Some(g) if g.r == ring.r => g.lags.push(lag),
+            _ => rings.push(HeterozygosityRing { lags: vec![lag], ..ring }),
+        }
+    }
+    Ok(rings)
 }
 
 /// One row of `frames.csv`: the per-frame measures the across-run panels take at the last

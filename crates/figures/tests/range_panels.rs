@@ -2,13 +2,15 @@
 //! versus aspect ratio): the counts per aspect ratio are those of the hand-written
 //! `strain_front.csv` last rows, a run whose tables lack it skips the panel naming the file, and
 //! runs without a mutant skip it saying so. gen3 (sectors versus radius): per aspect ratio the
-//! mean and standard error over runs of the last frame's rings inside the colony.
+//! mean and standard error over runs of the last frame's rings inside the colony. gen4 (H/H_mix
+//! versus radius): the same average of the last frame's ratio at the panel's lag, over rings
+//! inside with both values, and a run without the table skips it naming the file.
 
 #[allow(dead_code)]
 mod common;
 
 use colony_figures::figures::open_runs;
-use colony_figures::range_panels::{sector_curves, surfing_counts};
+use colony_figures::range_panels::{heterozygosity_curves, sector_curves, surfing_counts, GEN4_LAG};
 use colony_figures::{make_figures, FiguresOptions};
 use std::path::Path;
 
@@ -95,9 +97,11 @@ fn runs_without_strains_skip_both_panels() {
     let r = make_figures(&o).unwrap();
     let why = r.panels[0].skipped.as_deref().expect("skipped");
     assert!(why.contains("no run has a single mutant"), "{why}");
-    let r = make_figures(&FiguresOptions { panels: Some("gen3".into()), ..o }).unwrap();
-    let why = r.panels[0].skipped.as_deref().expect("skipped");
-    assert!(why.contains("no run starts well mixed"), "{why}");
+    for panel in ["gen3", "gen4"] {
+        let r = make_figures(&FiguresOptions { panels: Some(panel.into()), ..o.clone() }).unwrap();
+        let why = r.panels[0].skipped.as_deref().expect("skipped");
+        assert!(why.contains("no run starts well mixed"), "{panel}: {why}");
+    }
 }
 
 /// A well-mixed run (two strains at random) at aspect ratio `ar` whose strain_sectors.csv has
@@ -144,4 +148,55 @@ fn sectors_are_averaged_per_ring_over_the_runs_that_cover_it() {
     assert!(r.panels.iter().all(|p| p.skipped.is_none()), "{:#?}", r.panels);
     let svg = std::fs::read_to_string(tmp.path().join("out/gen3_sectors_vs_radius.svg")).unwrap();
     assert!(svg.contains("l₀/d₀ = 2 (2 runs)") && svg.contains("min_run = 2 l₀"), "legend");
+}
+
+/// Writes strain_heterozygosity.csv beside a well-mixed run's tables: a first frame that must
+/// not be read, then per ring (r, covered, h_mixed, H at 1/32 turn) the rows of two lags (1/32
+/// and 1/8, the second at H = 0.9 that gen4 must not take).
+fn heterozygosity_table(dir: &Path, rings: &[(f64, f64, &str, &str)]) {
+    let mut csv = String::from(
+        "frame,time,r,r_over_R,points,covered,h_mixed,lag,lag_points,arc,pairs,h\n0,0,1,1,10,1,0.5,0.03125,1,1,10,0.9\n",
+    );
+    for (r, covered, h_mixed, h) in rings {
+        csv += &format!("3,1,{r},0.5,64,{covered},{h_mixed},0.03125,2,1,60,{h}\n");
+        csv += &format!("3,1,{r},0.5,64,{covered},{h_mixed},0.125,8,4,60,0.9\n");
+    }
+    std::fs::write(dir.join("analysis/strain_heterozygosity.csv"), csv).unwrap();
+}
+
+#[test]
+fn heterozygosity_is_averaged_per_ring_over_the_runs_that_cover_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    let ring = [(1.0, 1.0, 1)];
+    for (task, ar, seed) in [("0000", 2.0, 1), ("0001", 2.0, 2), ("0002", 10.0, 1)] {
+        mixed_run(&root.join(format!("tasks/{task}/run")), ar, seed, &ring);
+    }
+    // a = 2: H/H_mix 0.5/0.5 and 0.25/0.5 at r = 1; at r = 2 the first run's ring is mostly
+    // outside, the second's has no H, so r = 2 comes from neither; r = 3 only from the first
+    let a2 = root.join("tasks/0000/run");
+    heterozygosity_table(&a2, &[(1.0, 1.0, "0.5", "0.5"), (2.0, 0.3, "0.5", "0.4"), (3.0, 0.9, "0.4", "0.2")]);
+    heterozygosity_table(&root.join("tasks/0001/run"), &[(1.0, 1.0, "0.5", "0.25"), (2.0, 1.0, "0.5", "")]);
+    heterozygosity_table(&root.join("tasks/0002/run"), &[(1.0, 1.0, "0", "0")]);
+    mutant_run(&root.join("tasks/0003/run"), 10.0, 2, 1.1, Some(1));
+    let set = open_runs(std::slice::from_ref(&root), None).unwrap();
+    let curves = heterozygosity_curves(&set, GEN4_LAG).unwrap();
+    // a = 10: its ring has H_mix = 0 (one strain), so no value: an aspect ratio without a curve
+    assert_eq!(curves, vec![(2.0, 2, vec![(1.0, 0.75, 0.25), (3.0, 0.5, 0.0)]), (10.0, 1, vec![])]);
+    let o = FiguresOptions {
+        dirs: vec![root.clone()],
+        out: Some(tmp.path().join("out")),
+        panels: Some("gen4".into()),
+        svg: true,
+        ..Default::default()
+    };
+    let r = make_figures(&o).unwrap();
+    assert!(r.panels.iter().all(|p| p.skipped.is_none()), "{:#?}", r.panels);
+    let svg = std::fs::read_to_string(tmp.path().join("out/gen4_heterozygosity_vs_radius.svg")).unwrap();
+    assert!(svg.contains("l₀/d₀ = 2 (2 runs)") && svg.contains("H = H_mix"), "legend");
+    // a well-mixed run without the table: skipped, naming the file and the command that writes it
+    std::fs::remove_file(a2.join("analysis/strain_heterozygosity.csv")).unwrap();
+    let r = make_figures(&o).unwrap();
+    let why = r.panels[0].skipped.as_deref().expect("skipped");
+    assert!(why.contains("strain_heterozygosity.csv") && why.contains("--spatial"), "{why}");
 }
