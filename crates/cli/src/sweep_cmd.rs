@@ -43,6 +43,8 @@ pub enum PresetArg {
     RangeMixed,
     /// Issue 20's sectors with a growth layer ≈ 3× thinner (nutrient diffusion 10): as range-mixed otherwise.
     RangeMixedThin,
+    /// Issue 20's surfing with a growth layer ≈ 3× thinner (nutrient diffusion 10): as range otherwise.
+    RangeThin,
 }
 
 impl From<PresetArg> for Preset {
@@ -54,6 +56,7 @@ impl From<PresetArg> for Preset {
             PresetArg::Range => Preset::Range,
             PresetArg::RangeMixed => Preset::RangeMixed,
             PresetArg::RangeMixedThin => Preset::RangeMixedThin,
+            PresetArg::RangeThin => Preset::RangeThin,
         }
     }
 }

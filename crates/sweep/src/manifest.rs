@@ -111,12 +111,21 @@ pub enum Preset {
     RangeMixed,
     /// Issue 20's sectors with a growth layer ≈ 3× thinner (nutrient diffusion 10): as `RangeMixed` otherwise.
     RangeMixedThin,
+    /// Issue 20's surfing with a growth layer ≈ 3× thinner (nutrient diffusion 10): as `Range` otherwise.
+    RangeThin,
 }
 
 impl Preset {
     /// Every preset.
-    pub const ALL: [Preset; 6] =
-        [Preset::Paper, Preset::Quick, Preset::Genetics, Preset::Range, Preset::RangeMixed, Preset::RangeMixedThin];
+    pub const ALL: [Preset; 7] = [
+        Preset::Paper,
+        Preset::Quick,
+        Preset::Genetics,
+        Preset::Range,
+        Preset::RangeMixed,
+        Preset::RangeMixedThin,
+        Preset::RangeThin,
+    ];
 
     /// The preset's manifest text (its `out` is relative to the current directory).
     pub fn manifest_text(self) -> &'static str {
@@ -127,6 +136,7 @@ impl Preset {
             Preset::Range => include_str!("presets/range.toml"),
             Preset::RangeMixed => include_str!("presets/range-mixed.toml"),
             Preset::RangeMixedThin => include_str!("presets/range-mixed-thin.toml"),
+            Preset::RangeThin => include_str!("presets/range-thin.toml"),
         }
     }
 
@@ -139,6 +149,7 @@ impl Preset {
             Preset::Range => "range",
             Preset::RangeMixed => "range-mixed",
             Preset::RangeMixedThin => "range-mixed-thin",
+            Preset::RangeThin => "range-thin",
         }
     }
 }
