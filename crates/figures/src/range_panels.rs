@@ -85,7 +85,8 @@ pub fn gen2(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
 pub const MIN_COVERED: f64 = 0.5;
 
 /// Per aspect ratio in increasing order: the runs, and per ring radius r (l0, increasing) the
-/// mean and standard error of the number of sectors over the runs whose ring at r is covered.
+/// mean and standard error of a ring's value (the number of sectors, or H/H_mix) over the runs
+/// whose ring at r is covered.
 pub type SectorCurves = Vec<(f64, usize, Vec<(f64, f64, f64)>)>;
 
 /// Whether `c` starts well mixed: two or more strains assigned at random (`mode = "fractions"`).
