@@ -49,6 +49,9 @@ pub const TASK_LOG: &str = "log.txt";
 pub const TASK_DONE: &str = "done.json";
 pub const TASK_FAILED: &str = "failed.json";
 pub const TASK_LOCK: &str = "lock";
+/// Which config the task's run was started from (its hash), so that an interrupted run of the
+/// same config is resumed rather than started again.
+pub const TASK_STARTED: &str = "started.json";
 /// The task's `colony run --out`, relative to the task directory.
 pub const TASK_RUN: &str = "run";
 

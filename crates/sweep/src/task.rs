@@ -8,6 +8,8 @@
 //! tasks/0007/run/.colony.lock   colony run's own lock: held by the process writing the run (colony-format)
 //! tasks/0007/run/analysis/      colony analyze --out: summary.json (when the manifest asks for analysis)
 //! tasks/0007/lock               present while a process works on the task
+//! tasks/0007/started.json       the config hash the run in run/ was started from (an interrupted run of
+//!                               the same config is resumed from its checkpoint, not started again)
 //! tasks/0007/done.json          completion marker (atomic; only after every stage succeeded)
 //! tasks/0007/failed.json        why the last attempt failed
 //! ```
@@ -35,6 +37,8 @@ pub const LOG_FILE: &str = layout::TASK_LOG;
 pub const DONE_FILE: &str = layout::TASK_DONE;
 /// Failure marker.
 pub const FAILED_FILE: &str = layout::TASK_FAILED;
+/// Start marker: the config hash of the run in progress.
+pub const STARTED_FILE: &str = layout::TASK_STARTED;
 /// `colony run --out` directory, relative to the task directory.
 pub const RUN_DIR: &str = layout::TASK_RUN;
 /// Files `colony run` must have produced for the task to count as complete.
@@ -141,6 +145,22 @@ pub fn config_hash(task: &Task) -> String {
     fnv1a_hex(task.config_text().as_bytes())
 }
 
+/// The start marker's content.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StartedMarker {
+    /// FNV-1a hash of the config text the run in `run/` was started from.
+    pub config_hash: String,
+}
+
+/// Whether the task's run directory holds an interrupted run of the task's current config: a
+/// start marker with its config hash and a checkpoint to resume from.
+pub fn resumable(task: &Task) -> bool {
+    let marker = std::fs::read_to_string(task.dir.join(STARTED_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str::<StartedMarker>(&t).ok());
+    marker.is_some_and(|m| m.config_hash == config_hash(task)) && task_run(&task.dir).checkpoint().is_file()
+}
+
 /// Reads a task's completion marker if it is valid for the task's current config.
 pub fn read_done(task: &Task) -> Option<DoneMarker> {
     let text = std::fs::read_to_string(task.dir.join(DONE_FILE)).ok()?;
@@ -206,7 +226,10 @@ pub fn toml_to_json(v: &toml::Value) -> serde_json::Value {
 /// Behaviour: writes `config.toml`, takes the lock, returns [`TaskOutcome::Busy`] if a `colony run` still
 /// writes the task's run directory ([`run_writer`]: one that outlived its sweep) rather than start a
 /// second one there, runs
-/// `colony run --config <dir>/config.toml --out <dir>/run --force` (and, if the manifest says `analyze = true`,
+/// `colony run --config <dir>/config.toml --out <dir>/run --force` after writing `started.json` (its config
+/// hash) — or, when the run there is an interrupted one of the same config ([`resumable`]),
+/// `colony run --resume <dir>/run`, falling back to a fresh start if the resume fails — (and, if the
+/// manifest says `analyze = true`,
 /// `colony analyze <dir>/run --out <dir>/run/analysis`) with output appended to `log.txt`, checks that the
 /// run's files exist, and only then writes `done.json` atomically. A failing stage writes `failed.json` and
 /// returns [`TaskOutcome::Failed`]. If a stop is requested at any point during the attempt, the children
@@ -254,24 +277,39 @@ pub fn run_task(
     if existing.is_none() {
         // A stale marker (other config) must not survive a partial re-run.
         let _ = std::fs::remove_file(task.dir.join(DONE_FILE));
-        let args: Vec<OsString> = vec![
-            "run".into(),
-            "--config".into(),
-            config_path.clone().into(),
-            "--out".into(),
-            run_dir.clone().into(),
-            "--force".into(),
-        ];
-        match stage(ctx, &log_path, &args)? {
-            ChildEnd::Stopped => return Ok(TaskOutcome::Interrupted),
-            ChildEnd::Exited(s) if !s.success() => {
-                // refused because another `colony run` took the run directory first: it is running, not failed
-                if let Some(info) = run_writer(&task.dir) {
-                    return Ok(TaskOutcome::Busy(info));
+        let mut resumed = resumable(task);
+        loop {
+            let args: Vec<OsString> = if resumed {
+                vec!["run".into(), "--resume".into(), run_dir.clone().into()]
+            } else {
+                let started = StartedMarker { config_hash: config_hash(task) };
+                let text = serde_json::to_string_pretty(&started).expect("serializes");
+                write_atomic(&task.dir.join(STARTED_FILE), text.as_bytes())?;
+                vec![
+                    "run".into(),
+                    "--config".into(),
+                    config_path.clone().into(),
+                    "--out".into(),
+                    run_dir.clone().into(),
+                    "--force".into(),
+                ]
+            };
+            match stage(ctx, &log_path, &args)? {
+                ChildEnd::Stopped => return Ok(TaskOutcome::Interrupted),
+                ChildEnd::Exited(s) if !s.success() => {
+                    // refused because another `colony run` took the run directory first: it is running, not failed
+                    if let Some(info) = run_writer(&task.dir) {
+                        return Ok(TaskOutcome::Busy(info));
+                    }
+                    if resumed {
+                        // a checkpoint that cannot be resumed: start the run again (the log says why)
+                        resumed = false;
+                        continue;
+                    }
+                    return fail("run", describe(&s));
                 }
-                return fail("run", describe(&s));
+                ChildEnd::Exited(_) => break,
             }
-            ChildEnd::Exited(_) => {}
         }
         let missing: Vec<&str> = RUN_OUTPUTS.iter().copied().filter(|f| !run_dir.join(f).is_file()).collect();
         if !missing.is_empty() {
