@@ -60,7 +60,7 @@ fn an_interrupted_task_resumes_its_run_and_finishes_the_same_colony() {
     let o = task(&m);
     assert!(o.status.success(), "{}", text(&o));
     let log = std::fs::read_to_string(dir.join("log.txt")).unwrap();
-    assert!(log.lines().filter(|l| l.starts_with("===")).last().unwrap().contains("run --resume"), "{log}");
+    assert!(log.lines().rfind(|l| l.starts_with("===")).unwrap().contains("run --resume"), "{log}");
     let ref_run = tmp.path().join("ref-out/tasks/0000/run");
     for f in ["trajectory.gsd", "lineage.csv"] {
         assert!(std::fs::read(dir.join("run").join(f)).unwrap() == std::fs::read(ref_run.join(f)).unwrap(), "{f}");
@@ -80,6 +80,6 @@ fn an_interrupted_task_resumes_its_run_and_finishes_the_same_colony() {
     let o = task(&m);
     assert!(o.status.success(), "{}", text(&o));
     let log = std::fs::read_to_string(dir.join("log.txt")).unwrap();
-    let last = log.lines().filter(|l| l.starts_with("===")).last().unwrap();
+    let last = log.lines().rfind(|l| l.starts_with("===")).unwrap();
     assert!(last.contains("--force") && !last.contains("--resume"), "{last}");
 }
