@@ -1,7 +1,7 @@
 //! `colony sweep task` on a task whose run was interrupted: the run is resumed from its
 //! checkpoint (the task's started.json names the config it was started from), and the colony it
 //! finishes is the uninterrupted one, bit for bit; a run started from another config is started
-//! again. A regression test: every attempt used to start the run again with `--force`, so a
+//! again; `colony sweep status` lists such a task as resumable. A regression test: every attempt used to start the run again with `--force`, so a
 //! long task (an a = 1 colony of the paper preset, ≈ 1.7 h) cut by the end of a session or a
 //! SLURM time limit never finished.
 
@@ -56,6 +56,11 @@ fn an_interrupted_task_resumes_its_run_and_finishes_the_same_colony() {
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "interrupted");
     assert!(!dir.join("done.json").exists() && dir.join("started.json").is_file());
+    // status names it resumable, with the progress of its last checkpoint
+    let o = colony().args(["sweep", "status"]).arg(&m).output().unwrap();
+    let report = String::from_utf8_lossy(&o.stdout);
+    assert!(report.contains("1 tasks: 0 done, 0 running, 0 failed, 0 missing, 1 resumable"), "{report}");
+    assert!(report.contains("resumable task 0: stopped at t = "), "{report}");
 
     let o = task(&m);
     assert!(o.status.success(), "{}", text(&o));

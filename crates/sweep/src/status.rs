@@ -5,7 +5,7 @@ use crate::lock::LockInfo;
 use crate::manifest::Manifest;
 use crate::plan::expand;
 use crate::slurm::{array_states, job_state, squeue_alive, submissions};
-use crate::task::{state, FailedMarker, TaskState};
+use crate::task::{state, FailedMarker, RunProgress, TaskState};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -24,6 +24,8 @@ pub struct StatusReport {
     pub orphaned: Vec<(usize, LockInfo)>,
     /// Last attempt failed.
     pub failed: Vec<(usize, FailedMarker)>,
+    /// Interrupted at a checkpoint; the next attempt resumes the run from there.
+    pub resumable: Vec<(usize, RunProgress)>,
     /// Nothing usable yet.
     pub missing: Vec<usize>,
     /// SLURM's view of the latest submission's array tasks (index → state), when `squeue` answers.
@@ -41,7 +43,7 @@ impl StatusReport {
     /// The human-readable report.
     pub fn render(&self) -> String {
         let mut s = format!(
-            "{} tasks: {} done, {} running, {} failed, {} missing{}{}\n",
+            "{} tasks: {} done, {} running, {} failed, {} missing{}{}{}\n",
             self.n_tasks,
             self.done.len(),
             self.running.len(),
@@ -52,7 +54,8 @@ impl StatusReport {
             } else {
                 format!(", {} awaiting analysis", self.needs_analysis.len())
             },
-            if self.orphaned.is_empty() { String::new() } else { format!(", {} orphaned", self.orphaned.len()) }
+            if self.orphaned.is_empty() { String::new() } else { format!(", {} orphaned", self.orphaned.len()) },
+            if self.resumable.is_empty() { String::new() } else { format!(", {} resumable", self.resumable.len()) }
         );
         for (i, info) in &self.running {
             let job = info.slurm_job.as_deref().map(|j| format!(", SLURM job {j}")).unwrap_or_default();
@@ -66,6 +69,12 @@ impl StatusReport {
         }
         for (i, f) in &self.failed {
             s.push_str(&format!("  failed   task {i}: {} ({}); log: {}\n", f.stage, f.reason, f.log.display()));
+        }
+        for (i, p) in &self.resumable {
+            s.push_str(&format!(
+                "  resumable task {i}: stopped at t = {:.4} l0/g with {} cells; the next run resumes it there\n",
+                p.time, p.cells
+            ));
         }
         if !self.missing.is_empty() {
             s.push_str(&format!("  missing  tasks {}\n", ranges(&self.missing)));
@@ -117,6 +126,7 @@ pub fn status(m: &Manifest, use_squeue: bool) -> Result<StatusReport, SweepError
             TaskState::Running(info) => r.running.push((t.index, info)),
             TaskState::Orphaned(info) => r.orphaned.push((t.index, info)),
             TaskState::Failed(f) => r.failed.push((t.index, f)),
+            TaskState::Resumable(p) => r.resumable.push((t.index, p)),
             TaskState::Missing => r.missing.push(t.index),
         }
     }

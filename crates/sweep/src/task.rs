@@ -118,8 +118,27 @@ pub enum TaskState {
     Orphaned(LockInfo),
     /// The last attempt failed.
     Failed(FailedMarker),
-    /// Never run, interrupted, or run for a different config (a stale marker).
+    /// Interrupted: its run of the current config stopped at a checkpoint, and the next attempt
+    /// resumes it ([`resumable`]). Holds the run's progress at its last checkpoint.
+    Resumable(RunProgress),
+    /// Never run, interrupted before a checkpoint, or run for a different config (a stale marker).
     Missing,
+}
+
+/// How far an interrupted run got: its run.json at the last checkpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunProgress {
+    /// Cells alive.
+    pub cells: u64,
+    /// Simulated time, l0/g.
+    pub time: f64,
+}
+
+/// The progress recorded in the task's run.json, if it can be read.
+fn run_progress(task: &Task) -> Option<RunProgress> {
+    let text = std::fs::read_to_string(task_run(&task.dir).run_json()).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    Some(RunProgress { cells: v.get("cells")?.as_u64()?, time: v.get("time")?.as_f64()? })
 }
 
 /// What [`run_task`] did.
@@ -189,6 +208,11 @@ pub fn state(m: &Manifest, task: &Task, slurm_live: &dyn Fn(&str) -> Option<bool
     if let Ok(text) = std::fs::read_to_string(task.dir.join(FAILED_FILE)) {
         if let Ok(f) = serde_json::from_str::<FailedMarker>(&text) {
             return TaskState::Failed(f);
+        }
+    }
+    if resumable(task) {
+        if let Some(p) = run_progress(task) {
+            return TaskState::Resumable(p);
         }
     }
     TaskState::Missing
