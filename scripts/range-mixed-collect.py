@@ -9,8 +9,9 @@ and strain_front.csv of `colony analyze strains RUN --spatial --frames -1` (docs
 radius", "Heterozygosity on rings", "Strains at the front"; measured once, kept), writes DEST/colonies.csv (one row
 per colony: aspect ratio, seed, cells, radius, time, steps, wall time, the sectors at each ring), and prints
 docs/GENETICS.md's tables: per aspect ratio the mean ± standard error, over the colonies whose ring is inside (≥
-half of its points in a rod), of the number of sectors at rings r = 4, 6, … l0, and of H/H_mix at the lags
-HET_LAGS. Standard library only."""
+half of its points in a rod), of the number of sectors at rings r = 4, 6, … l0, of H/H_mix at the lags
+HET_LAGS, and of H/H_mix at the first lag on each colony's outermost ring inside (colonies.csv: r_outer,
+h_ratio_outer). Standard library only."""
 import csv
 import json
 import math
@@ -73,6 +74,10 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         "rings": rings,
         "het": het,
     })
+    # the outermost ring inside the colony (covered ≥ half) and H/H_mix there at the first lag
+    inside = [r for (r, lag) in het if lag == HET_LAGS[0]]
+    rows[-1]["r_outer"] = max(inside) if inside else ""
+    rows[-1]["h_ratio_outer"] = het[(max(inside), HET_LAGS[0])] if inside else ""
 
 radii = sorted({r for row in rows for r, (cov, _) in row["rings"].items() if cov >= MIN_COVERED})
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
@@ -112,3 +117,12 @@ for lag in HET_LAGS:
             x = [row["het"][(r, lag)] for row in v if (r, lag) in row["het"]]
             cells.append("–" if not x else "{:.2f} ± {:.2f} ({})".format(*mean_se(x), len(x)))
         print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
+
+print(f"\nH/H_mix at a lag of 1/{1 / HET_LAGS[0]:g} turn on each colony's outermost ring inside")
+print("| a | colonies | ring radius, mean (l0) | H/H_mix there, mean ± s.e. |")
+print("|---|---|---|---|")
+for a in aspects:
+    v = [r for r in rows if r["aspect_ratio"] == a and r["r_outer"] != ""]
+    if v:
+        print("| {:g} | {} | {:.1f} | {:.2f} ± {:.2f} |".format(
+            a, len(v), sum(r["r_outer"] for r in v) / len(v), *mean_se([r["h_ratio_outer"] for r in v])))
