@@ -301,9 +301,9 @@ pub fn run_task(
     if existing.is_none() {
         // A stale marker (other config) must not survive a partial re-run.
         let _ = std::fs::remove_file(task.dir.join(DONE_FILE));
-        let mut resumed = resumable(task);
+        let mut resume = resumable(task);
         loop {
-            let args: Vec<OsString> = if resumed {
+            let args: Vec<OsString> = if resume {
                 vec!["run".into(), "--resume".into(), run_dir.clone().into()]
             } else {
                 let started = StartedMarker { config_hash: config_hash(task) };
@@ -325,9 +325,9 @@ pub fn run_task(
                     if let Some(info) = run_writer(&task.dir) {
                         return Ok(TaskOutcome::Busy(info));
                     }
-                    if resumed {
+                    if resume {
                         // a checkpoint that cannot be resumed: start the run again (the log says why)
-                        resumed = false;
+                        resume = false;
                         continue;
                     }
                     return fail("run", describe(&s));
