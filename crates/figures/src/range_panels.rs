@@ -159,11 +159,7 @@ fn ring_curves(runs: Vec<(f64, Vec<(f64, f64)>)>) -> SectorCurves {
 
 pub fn gen3(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let curves = sector_curves(set)?;
-    if curves.is_empty() {
-        return Err(FiguresError::Unavailable(
-            "no run starts well mixed ([assign_strains] mode = \"fractions\" with two or more strains)".into(),
-        ));
-    }
+    require_mixed_runs(&curves)?;
     let mut ax = plots::axes("radius r / l₀", "sectors on the ring of radius r", "Sectors versus radius at the end")
         .legend_at(Some(Corner::UpperRight));
     // a sector is counted from where it is min_run wide, so a ring holds at most 2πr/min_run
@@ -176,22 +172,12 @@ pub fn gen3(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let cap: Vec<f64> = ceiling.iter().map(|r| std::f64::consts::TAU * r / min_run).collect();
     let label = format!("2πr/min_run, min_run = {} l₀", fmt_num(min_run));
     ax.line(&ceiling, &cap, LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(&label))?;
-    let mut has = false;
-    for (k, (a, runs, curve)) in curves.iter().enumerate() {
-        let color = colony_render::color::palette(k);
-        let label = format!("l₀/d₀ = {} ({runs} runs)", fmt_num(*a));
-        has |= plots::error_curve_in(&mut ax, curve, &label, color)?;
-    }
-    plots::finish(ax, has, "no ring of a well-mixed run lies inside its colony")
+    finish_ring_curves(ax, &curves)
 }
 
 pub fn gen4(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let curves = heterozygosity_curves(set, GEN4_LAG)?;
-    if curves.is_empty() {
-        return Err(FiguresError::Unavailable(
-            "no run starts well mixed ([assign_strains] mode = \"fractions\" with two or more strains)".into(),
-        ));
-    }
+    require_mixed_runs(&curves)?;
     let title = format!("Heterozygosity at a lag of 1/{} turn", fmt_num(1.0 / GEN4_LAG));
     let mut ax =
         plots::axes("radius r / l₀", "H / H_mix on the ring of radius r", &title).legend_at(Some(Corner::LowerRight));
@@ -199,6 +185,21 @@ pub fn gen4(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     let r_max = curves.iter().flat_map(|c| c.2.iter().map(|p| p.0)).fold(0.0, f64::max);
     let label = "well mixed, H = H_mix";
     ax.line(&[0.0, r_max], &[1.0, 1.0], LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(label))?;
+    finish_ring_curves(ax, &curves)
+}
+
+/// The error of gen3 and gen4 for a set without a well-mixed run.
+fn require_mixed_runs(curves: &SectorCurves) -> Result<(), FiguresError> {
+    if curves.is_empty() {
+        return Err(FiguresError::Unavailable(
+            "no run starts well mixed ([assign_strains] mode = \"fractions\" with two or more strains)".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// gen3's and gen4's curves, one per aspect ratio, onto `ax`, and the finished drawing.
+fn finish_ring_curves(mut ax: colony_render::plot::Axes, curves: &SectorCurves) -> Result<Drawing, FiguresError> {
     let mut has = false;
     for (k, (a, runs, curve)) in curves.iter().enumerate() {
         let color = colony_render::color::palette(k);
