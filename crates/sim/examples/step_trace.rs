@@ -16,7 +16,14 @@ fn run() {
     let arg = |k: usize, d: f64| a.get(k).map(|s| s.parse().unwrap()).unwrap_or(d);
     let (aspect, n0, n1, seed) = (arg(1, 1.0), arg(2, 500.0) as usize, arg(3, 520.0) as usize, arg(4, 1.0) as u64);
     let stiffness_ratio = arg(5, Params::default().stiffness_ratio);
-    let p = Params { aspect_ratio: aspect, max_cells: n1 as u64, max_time: 1e9, seed, stiffness_ratio, ..Params::default() };
+    let p = Params {
+        aspect_ratio: aspect,
+        max_cells: n1 as u64,
+        max_time: 1e9,
+        seed,
+        stiffness_ratio,
+        ..Params::default()
+    };
     let mut sim = Simulation::new(p.clone(), initial_state(&p).unwrap());
     while sim.num_cells() < n0 {
         sim.step(1.0).unwrap();
