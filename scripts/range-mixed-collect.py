@@ -11,7 +11,9 @@ per colony: aspect ratio, seed, cells, radius, time, steps, wall time, the secto
 docs/GENETICS.md's tables: per aspect ratio the mean ± standard error, over the colonies whose ring is inside (≥
 half of its points in a rod), of the number of sectors at rings r = 4, 6, … l0, of H/H_mix at the lags
 HET_LAGS, and of H/H_mix at the first lag on each colony's outermost ring inside (colonies.csv: r_outer,
-h_ratio_outer). Standard library only."""
+h_ratio_outer), and of H/H_mix at the first lag against the expansion r − R0, R0 = √(mask area/π) at the first
+frame with the strains assigned (colonies.csv: r0), in bins of EXPANSION_BIN l0 (each colony's rings in a bin
+averaged first). Standard library only."""
 import csv
 import json
 import math
@@ -27,6 +29,16 @@ src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
 SPATIAL = ["strain_sectors.csv", "strain_heterozygosity.csv", "strain_front.csv"]
 HET_LAGS = [1 / 32, 1 / 8]  # turns: the two lags of the heterozygosity tables
 MIN_COVERED = 0.5  # as panel gen3 (crates/figures/src/range_panels.rs)
+EXPANSION_BIN = 2.0  # l0: the bins of r − R0
+
+
+def assignment_radius(analysis, at_cells):
+    """√(mask area/π) at the first frame of frames.csv with at least at_cells cells (the strains' assignment)."""
+    with open(os.path.join(analysis, "frames.csv")) as f:
+        for r in csv.DictReader(f):
+            if int(r["n_cells"]) >= at_cells and r["mask_area"]:
+                return math.sqrt(float(r["mask_area"]) / math.pi)
+    return float("nan")
 
 
 def spatial(run_dir, out_analysis):
@@ -71,6 +83,7 @@ for name in sorted(os.listdir(os.path.join(src, "tasks"))):
         "time": run["time"],
         "steps": run["steps"],
         "wall_time_s": round(run["wall_time_s"], 1),
+        "r0": round(assignment_radius(analysis, p["assign_strains"]["at_cells"]), 3),
         "rings": rings,
         "het": het,
     })
@@ -126,3 +139,21 @@ for a in aspects:
     if v:
         print("| {:g} | {} | {:.1f} | {:.2f} ± {:.2f} |".format(
             a, len(v), sum(r["r_outer"] for r in v) / len(v), *mean_se([r["h_ratio_outer"] for r in v])))
+
+print(f"\nH/H_mix at a lag of 1/{1 / HET_LAGS[0]:g} turn against the expansion r − R0 (bins of {EXPANSION_BIN:g} l0)")
+bins = sorted({math.floor((r - row["r0"]) / EXPANSION_BIN) for row in rows for (r, lag) in row["het"]
+               if lag == HET_LAGS[0] and r >= row["r0"]})
+print("| a | R0, mean (l0) | " + " | ".join(f"{b * EXPANSION_BIN:g}–{(b + 1) * EXPANSION_BIN:g}" for b in bins) + " |")
+print("|---|---|" + "---|" * len(bins))
+for a in aspects:
+    v = [r for r in rows if r["aspect_ratio"] == a]
+    cells = []
+    for b in bins:
+        x = []
+        for row in v:
+            h = [val for (r, lag), val in row["het"].items()
+                 if lag == HET_LAGS[0] and r >= row["r0"] and math.floor((r - row["r0"]) / EXPANSION_BIN) == b]
+            if h:
+                x.append(sum(h) / len(h))
+        cells.append("–" if not x else "{:.2f} ± {:.2f} ({})".format(*mean_se(x), len(x)))
+    print("| {:g} | {:.1f} | ".format(a, sum(r["r0"] for r in v) / len(v)) + " | ".join(cells) + " |")
