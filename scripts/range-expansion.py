@@ -5,19 +5,11 @@ with the strains assigned (R0), and the front speed dR/dt over a range of R.
 R: the 99th percentile of the centres' distance from their centroid. The front's angle: 180 bins of angle about the
 centroid; in each, the cells whose centres lie within 1 l0 of the bin's outermost centre; the bin is the mutant's when
 most of those are of strain K (default 1). A run without strains reports R and dR/dt only (a pure colony's speed).
-Needs numpy and gsd (.venv-test has both)."""
+`measure` is imported by scripts/huygens-table.py. Needs numpy and gsd (.venv-test has both)."""
 import argparse
 
 import gsd.hoomd
 import numpy as np
-
-ap = argparse.ArgumentParser()
-ap.add_argument("runs", nargs="+")
-ap.add_argument("--speed-range", nargs=2, type=float, default=(8.0, 12.0))
-ap.add_argument("--mutant", type=int, default=1)
-ap.add_argument("--bins", type=int, default=180)
-ap.add_argument("--fit-from", type=float, default=0.0, help="fit the log spiral over R ≥ this (l0) only")
-args = ap.parse_args()
 
 
 def front_share(p, typ, c, r, bins, mutant):
@@ -35,7 +27,10 @@ def front_share(p, typ, c, r, bins, mutant):
     return own / seen
 
 
-for run in args.runs:
+def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1):
+    """One run's front: a dict of N and R at the first frame of ≥ 50 cells and at the last, the speed dR/dt over
+    speed_range (nan with fewer than four frames in it), and where the mutant is present its share at R0 and at
+    the end and the log-spiral fit over R ≥ fit_from (tan_theta; the fit's R range)."""
     rows = []
     with gsd.hoomd.open(f"{run}/trajectory.gsd") as traj:
         for f in traj:
@@ -46,18 +41,41 @@ for run in args.runs:
             c = p.mean(0)
             r = np.hypot(p[:, 0] - c[0], p[:, 1] - c[1])
             typ = f.particles.typeid
-            share = front_share(p, typ, c, r, args.bins, args.mutant) if (typ == args.mutant).any() else np.nan
+            share = front_share(p, typ, c, r, bins, mutant) if (typ == mutant).any() else np.nan
             rows.append((float(f.log["time"][0]), n, float(np.quantile(r, 0.99)), share))
     a = np.array(rows)
-    lo, hi = args.speed_range
+    lo, hi = speed_range
     m = (a[:, 2] >= lo) & (a[:, 2] <= hi)
-    speed = np.polyfit(a[m, 0], a[m, 2], 1)[0] if m.sum() > 3 else np.nan
-    print(f"{run}: N {a[0,1]:.0f} → {a[-1,1]:.0f}, R {a[0,2]:.2f} → {a[-1,2]:.2f}; dR/dt over R ∈ [{lo:g}, {hi:g}]: {speed:.3f} ({m.sum()} frames)")
+    out = {"n0": a[0, 1], "n_end": a[-1, 1], "r_first": a[0, 2], "r_end": a[-1, 2], "speed_frames": int(m.sum()),
+           "speed": np.polyfit(a[m, 0], a[m, 2], 1)[0] if m.sum() > 3 else np.nan}
     s = ~np.isnan(a[:, 3])
     if s.sum() > 3:
-        R0 = a[s][0, 2]
-        s &= a[:, 2] >= args.fit_from
-        x, y = np.log(a[s, 2] / R0), a[s, 3]
+        out["r0"], out["share0"] = a[s][0, 2], a[s][0, 3]
+        s &= a[:, 2] >= fit_from
+        x, y = np.log(a[s, 2] / out["r0"]), a[s, 3]
         coef = np.polyfit(x, y, 1)
-        print(f"  front share {a[~np.isnan(a[:, 3])][0, 3]:.3f} at R0 = {R0:.2f} (assigned) → {y[-1]:.3f} at R = {a[-1,2]:.2f}; "
-              f"fit over R ∈ [{a[s][0, 2]:.2f}, {a[-1, 2]:.2f}]: {coef[1]:.4f} + {coef[0]:.4f}·ln(R/R0), tan θ = π·slope = {np.pi * coef[0]:.3f}")
+        out.update(share_end=y[-1], fit_lo=a[s][0, 2], intercept=coef[1], slope=coef[0], tan_theta=np.pi * coef[0])
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--speed-range", nargs=2, type=float, default=(8.0, 12.0))
+    ap.add_argument("--mutant", type=int, default=1)
+    ap.add_argument("--bins", type=int, default=180)
+    ap.add_argument("--fit-from", type=float, default=0.0, help="fit the log spiral over R ≥ this (l0) only")
+    args = ap.parse_args()
+    for run in args.runs:
+        m = measure(run, tuple(args.speed_range), args.fit_from, args.bins, args.mutant)
+        lo, hi = args.speed_range
+        print(f"{run}: N {m['n0']:.0f} → {m['n_end']:.0f}, R {m['r_first']:.2f} → {m['r_end']:.2f}; "
+              f"dR/dt over R ∈ [{lo:g}, {hi:g}]: {m['speed']:.3f} ({m['speed_frames']} frames)")
+        if "tan_theta" in m:
+            print(f"  front share {m['share0']:.3f} at R0 = {m['r0']:.2f} (assigned) → {m['share_end']:.3f} at R = "
+                  f"{m['r_end']:.2f}; fit over R ∈ [{m['fit_lo']:.2f}, {m['r_end']:.2f}]: {m['intercept']:.4f} + "
+                  f"{m['slope']:.4f}·ln(R/R0), tan θ = π·slope = {m['tan_theta']:.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+"""The Huygens sector test per aspect ratio (docs/GENETICS.md, "Range expansions"): from a directory of runs of
+docs/examples/range-sector.toml and its pure colonies, named aA-sector-sS, aA-pure-wild-sS and aA-pure-mutant-sS,
+the pure colonies' front speeds over R ∈ [LO, HI], their ratio v_m/v_w and the construction's tan θ = √(ratio² − 1),
+and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ LO, with the mean ± s.e.
+  python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...]
+Runs not yet complete (run.json status) are skipped. Needs numpy and gsd (.venv-test has both)."""
+import argparse
+import glob
+import importlib.util
+import json
+import math
+import os
+import re
+
+spec = importlib.util.spec_from_file_location("range_expansion", os.path.join(os.path.dirname(__file__),
+                                                                             "range-expansion.py"))
+range_expansion = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(range_expansion)
+
+
+def complete(run):
+    try:
+        return json.load(open(os.path.join(run, "run.json")))["status"] == "complete"
+    except (OSError, ValueError, KeyError):
+        return False
+
+
+def mean_se(x):
+    m = sum(x) / len(x)
+    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+    return m, se
+
+
+ap = argparse.ArgumentParser()
+ap.add_argument("runs")
+ap.add_argument("--window", nargs=3, action="append", required=True, metavar=("A", "LO", "HI"),
+                help="aspect ratio, and the R range (l0) of the speeds and of the late fit")
+args = ap.parse_args()
+
+for a, lo, hi in args.window:
+    lo, hi = float(lo), float(hi)
+    speeds = {}
+    for kind in ("wild", "mutant"):
+        v = [range_expansion.measure(r, (lo, hi))["speed"] for r in sorted(glob.glob(f"{args.runs}/a{a}-pure-{kind}-s*"))
+             if complete(r)]
+        speeds[kind] = sum(v) / len(v) if v else float("nan")
+    ratio = speeds["mutant"] / speeds["wild"]
+    pred = math.sqrt(ratio * ratio - 1) if ratio > 1 else float("nan")
+    print(f"\na = {a}: pure colonies dR/dt over R ∈ [{lo:g}, {hi:g}]: wild {speeds['wild']:.3f}, mutant "
+          f"{speeds['mutant']:.3f}; ratio {ratio:.3f}; Huygens tan θ = √(ratio² − 1) = {pred:.3f}")
+    print("| colony | dR/dt | mutant share of the front: at R0 → at the end | tan θ from R0 | over R ≥ LO |")
+    print("|---|---|---|---|---|")
+    runs = sorted(glob.glob(f"{args.runs}/a{a}-sector-s*"), key=lambda r: int(re.search(r"-s(\d+)$", r).group(1)))
+    early, late = [], []
+    for r in filter(complete, runs):
+        m0 = range_expansion.measure(r, (lo, hi), 0.0)
+        m1 = range_expansion.measure(r, (lo, hi), lo)
+        early.append(m0["tan_theta"])
+        late.append(m1["tan_theta"])
+        print(f"| {os.path.basename(r)} | {m0['speed']:.3f} | {m0['share0']:.3f} → {m0['share_end']:.3f} "
+              f"(R = {m0['r_end']:.1f}) | {m0['tan_theta']:.3f} | {m1['tan_theta']:.3f} |")
+    if early:
+        (me, se), (ml, sl) = mean_se(early), mean_se(late)
+        print(f"| mean ± s.e. ({len(early)} colonies) | | | {me:.3f} ± {se:.3f} | {ml:.3f} ± {sl:.3f} |")
+        print(f"late fit against the construction: ({ml:.3f} − {pred:.3f}) / {sl:.3f} = {(ml - pred) / sl:.1f} s.e.")
