@@ -12,6 +12,8 @@ import math
 import os
 import re
 
+from sweep_tables import mean_se
+
 spec = importlib.util.spec_from_file_location("range_expansion", os.path.join(os.path.dirname(__file__),
                                                                              "range-expansion.py"))
 range_expansion = importlib.util.module_from_spec(spec)
@@ -24,11 +26,6 @@ def complete(run):
     except (OSError, ValueError, KeyError):
         return False
 
-
-def mean_se(x):
-    m = sum(x) / len(x)
-    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
-    return m, se
 
 
 ap = argparse.ArgumentParser()

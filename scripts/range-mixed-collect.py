@@ -23,7 +23,7 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import copy_small
+from sweep_tables import copy_small, mean_se
 
 src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
 SPATIAL = ["strain_sectors.csv", "strain_heterozygosity.csv", "strain_front.csv"]
@@ -101,11 +101,6 @@ with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
         ring = [row["rings"][r][1] if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED else "" for r in radii]
         w.writerow([row[k] for k in keys] + ring)
 
-
-def mean_se(x):
-    m = sum(x) / len(x)
-    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
-    return m, se
 
 show = [r for r in radii if r >= 4 and r % 2 == 0]
 aspects = sorted({r["aspect_ratio"] for r in rows})

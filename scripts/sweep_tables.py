@@ -1,5 +1,7 @@
-"""What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py): copying a finished
-sweep task's small files — the ones `colony figures` redraws the across-run panels from — into the repository."""
+"""What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
+scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
+across-run panels from — into the repository, and the mean ± standard error of their tables."""
+import math
 import os
 import shutil
 
@@ -14,3 +16,10 @@ def copy_small(task, out):
     shutil.copyfile(os.path.join(task, "run", "run.json"), os.path.join(out, "run", "run.json"))
     for f in SMALL:
         shutil.copyfile(os.path.join(task, "run", "analysis", f), os.path.join(out, "run", "analysis", f))
+
+
+def mean_se(x):
+    """Mean and standard error of the mean of the numbers x (the error nan for fewer than two)."""
+    m = sum(x) / len(x)
+    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+    return m, se
