@@ -1,7 +1,9 @@
 //! Per-step trace of the implicit solver (development aid): grow to N0 quietly, then print one
 //! line per step up to N1 — dt, step scale, and what each counter of the solver did in that step.
 //! Also prints, at N0 and at N1, the touching pairs' mean and largest overlap in d0 and their
-//! number per cell (what sets how far a step can move cells before contacts open or close).
+//! number per cell (what sets how far a step can move cells before contacts open or close); the
+//! neighbour list it rebuilds at N0 reorders the cells, so the trace after it differs in its last
+//! bits from one without that rebuild.
 //! Usage: cargo run --release -p colony-sim --example step_trace -- ASPECT N0 N1 [SEED [STIFFNESS_RATIO]]
 use colony_sim::contact::{hertz_contact, RodGeom};
 use colony_sim::initial::initial_state;
