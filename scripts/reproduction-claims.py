@@ -56,8 +56,11 @@ def ttest_zero(x):
 
 print(f"# {len(runs)} colonies: " + ", ".join(f"a = {a:g}: {len(by_a[a])}" for a in aspects))
 total_run = sum(r["run"]["wall_time_s"] for r in runs)
-total_task = sum(json.load(open(f"{r['dir']}/done.json"))["seconds"] for r in runs)
-print(f"wall time: growth {total_run / 3600:.2f} h, growth + analysis {total_task / 3600:.2f} h (sum over tasks, 1 thread each)")
+# done.json times the task's last attempt only: for a run resumed across sessions that is its last segment, while
+# run.json's wall time sums every segment, so the larger of the two is taken (that task's analysis then uncounted)
+total_task = sum(max(json.load(open(f"{r['dir']}/done.json"))["seconds"], r["run"]["wall_time_s"]) for r in runs)
+print(f"wall time: growth {total_run / 3600:.2f} h, growth + analysis {total_task / 3600:.2f} h (sum over tasks, 1 thread "
+      "each; a resumed run's analysis not counted)")
 out["wall_time_s"] = {"growth": total_run, "task": total_task, "colonies": len(runs)}
 
 # ---- claims 9-12: across aspect ratios ----------------------------------------------------------------
