@@ -1,7 +1,8 @@
 """The Huygens sector test per aspect ratio (docs/GENETICS.md, "Range expansions"): from a directory of runs of
 docs/examples/range-sector.toml and its pure colonies, named aA-sector-sS, aA-pure-wild-sS and aA-pure-mutant-sS,
 the pure colonies' front speeds over R ∈ [LO, HI], their ratio v_m/v_w and the construction's tan θ = √(ratio² − 1),
-and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ LO, with the mean ± s.e.
+and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ LO, with the mean ± s.e. (the
+construction's own s.e. from the pure colonies' spread where there are two or more of each).
   python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...]
 Runs not yet complete (run.json status) are skipped. Needs numpy and gsd (.venv-test has both)."""
 import argparse
@@ -36,15 +37,20 @@ args = ap.parse_args()
 
 for a, lo, hi in args.window:
     lo, hi = float(lo), float(hi)
-    speeds = {}
+    speeds, errs, counts = {}, {}, {}
     for kind in ("wild", "mutant"):
         v = [range_expansion.measure(r, (lo, hi))["speed"] for r in sorted(glob.glob(f"{args.runs}/a{a}-pure-{kind}-s*"))
              if complete(r)]
-        speeds[kind] = sum(v) / len(v) if v else float("nan")
+        speeds[kind], errs[kind] = mean_se(v) if v else (float("nan"), float("nan"))
+        counts[kind] = len(v)
     ratio = speeds["mutant"] / speeds["wild"]
     pred = math.sqrt(ratio * ratio - 1) if ratio > 1 else float("nan")
-    print(f"\na = {a}: pure colonies dR/dt over R ∈ [{lo:g}, {hi:g}]: wild {speeds['wild']:.3f}, mutant "
-          f"{speeds['mutant']:.3f}; ratio {ratio:.3f}; Huygens tan θ = √(ratio² − 1) = {pred:.3f}")
+    # standard errors propagated to first order (nan with one pure colony of a kind)
+    ratio_se = ratio * math.hypot(errs["wild"] / speeds["wild"], errs["mutant"] / speeds["mutant"])
+    pred_se = ratio / pred * ratio_se
+    print(f"\na = {a}: pure colonies dR/dt over R ∈ [{lo:g}, {hi:g}]: wild {speeds['wild']:.3f} ± {errs['wild']:.3f} "
+          f"({counts['wild']}), mutant {speeds['mutant']:.3f} ± {errs['mutant']:.3f} ({counts['mutant']}); ratio "
+          f"{ratio:.3f} ± {ratio_se:.3f}; Huygens tan θ = √(ratio² − 1) = {pred:.3f} ± {pred_se:.3f}")
     print("| colony | dR/dt | mutant share of the front: at R0 → at the end | tan θ from R0 | over R ≥ LO |")
     print("|---|---|---|---|---|")
     runs = sorted(glob.glob(f"{args.runs}/a{a}-sector-s*"), key=lambda r: int(re.search(r"-s(\d+)$", r).group(1)))
@@ -59,4 +65,6 @@ for a, lo, hi in args.window:
     if early:
         (me, se), (ml, sl) = mean_se(early), mean_se(late)
         print(f"| mean ± s.e. ({len(early)} colonies) | | | {me:.3f} ± {se:.3f} | {ml:.3f} ± {sl:.3f} |")
-        print(f"late fit against the construction: ({ml:.3f} − {pred:.3f}) / {sl:.3f} = {(ml - pred) / sl:.1f} s.e.")
+        both = math.hypot(sl, pred_se) if not math.isnan(pred_se) else sl
+        print(f"late fit against the construction: ({ml:.3f} − {pred:.3f}) / {both:.3f} = {(ml - pred) / both:.1f} s.e. "
+              "(the fit's and, where known, the construction's)")
