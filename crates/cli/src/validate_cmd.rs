@@ -13,7 +13,9 @@
 //!
 //! Outputs in `--out DIR`: `config.json` (the flags that define the colonies),
 //! `runs.csv` (one row per run, appended and fsynced as each run ends; a rerun
-//! skips the runs already there) and `table.md` (also printed to stdout).
+//! skips the runs already there) and `table.md` (also printed to stdout). With
+//! `--checkpoint-every T` a run in progress keeps a checkpoint in `partial/` and a rerun
+//! continues it (`validate/grow.rs`).
 
 #[path = "validate/grow.rs"]
 mod grow;
@@ -41,6 +43,7 @@ use std::sync::Mutex;
 pub const RUNS: &str = "runs.csv";
 pub const TABLE: &str = "table.md";
 pub const CONFIG: &str = "config.json";
+pub const PARTIAL: &str = "partial";
 
 pub fn command() -> Command {
     let list = |name: &'static str| Arg::new(name).long(name).value_name("KEY=VALUE").action(ArgAction::Append);
@@ -50,7 +53,8 @@ pub fn command() -> Command {
             "Each (aspect, seed) colony is grown to --cells with integrator = explicit and with integrator = implicit\n\
              for each --gps value, and measured with the analysis library (area, overlaps, order, defects, τ̄, H0).\n\
              With --reference implicit only the implicit colonies are grown, compared against the smallest --gps.\n\
-             Rerunning with the same --out skips the runs already in runs.csv. Values of --set are TOML scalars\n\
+             Rerunning with the same --out skips the runs already in runs.csv; with --checkpoint-every it also\n\
+             continues the runs a kill interrupted, from DIR/partial/. Values of --set are TOML scalars\n\
              checked like `colony run`'s parameters; bad values are errors (exit code 2) before anything runs.",
         )
         .arg(Arg::new("cells").long("cells").value_name("N").required(true).value_parser(clap::value_parser!(u64)).help("grow each colony to N cells"))
@@ -66,6 +70,7 @@ pub fn command() -> Command {
                 .default_value("explicit")
                 .help("the reference column: explicit runs, or `implicit`: no explicit runs, the smallest --gps is the reference (a convergence study at sizes the explicit integrator cannot reach)"),
         )
+        .arg(Arg::new("checkpoint-every").long("checkpoint-every").value_name("T").value_parser(clap::value_parser!(f64)).help("keep a checkpoint of each run in progress every T of simulated time [l0/g] in DIR/partial/, so that a rerun continues a killed run (the neighbour list is rebuilt at each checkpoint, so the colonies differ in their last bits from runs without; recorded in config.json)"))
         .arg(list("set").help("parameter for every run (repeatable), e.g. --set division_noise=0.02"))
         .arg(list("implicit-set").help("parameter for the implicit runs only (repeatable)"))
         .arg(list("explicit-set").help("parameter for the explicit runs only (repeatable)"))
@@ -110,9 +115,17 @@ fn write_atomically(path: &Path, text: &str) -> Result<()> {
     std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
-/// Grow and measure one colony.
-fn run_one(key: RunKey, params: &Params, allele_cells: usize) -> Result<Row> {
-    let mut g = grow::grow(params, allele_cells)?;
+/// The checkpoint file of run `key` in `dir`.
+fn partial_path(dir: &Path, key: &RunKey) -> PathBuf {
+    let gps = key.gps.map(|g| format!("-gps{g}")).unwrap_or_default();
+    dir.join(format!("a{}-s{}-{}{gps}.ckpt", key.aspect, key.seed, key.side.name()))
+}
+
+/// Grow and measure one colony (with its checkpoints in `partial`, every `every`, if given).
+fn run_one(key: RunKey, params: &Params, allele_cells: usize, partial: Option<(&Path, f64)>) -> Result<Row> {
+    let checkpoints =
+        partial.map(|(dir, every)| grow::Checkpoints { path: partial_path(dir, &key), every, stop_after: None });
+    let mut g = grow::grow(params, allele_cells, checkpoints.as_ref())?;
     let stats = measure::measure(&mut g, allele_cells)?;
     let s = &g.sim.stats;
     // the simulation's counters (prefixed: the implicit integrator has its own `rebuilds`), then the integrator's
@@ -134,6 +147,7 @@ fn run_all(
     jobs: &[&(RunKey, Params)],
     threads: usize,
     allele_cells: usize,
+    partial: Option<(&Path, f64)>,
     done: &(dyn Fn(RunKey, Result<Row>) + Sync),
 ) {
     let next = AtomicUsize::new(0);
@@ -145,7 +159,7 @@ fn run_all(
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some((key, params)) = jobs.get(i) else { break };
                     let result = match &pool {
-                        Ok(pool) => pool.install(|| run_one(*key, params, allele_cells)),
+                        Ok(pool) => pool.install(|| run_one(*key, params, allele_cells, partial)),
                         Err(e) => Err(anyhow!("cannot start a worker thread pool: {e}")),
                     };
                     done(*key, result);
@@ -171,6 +185,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
         } else {
             record::Side::Explicit
         },
+        checkpoint_every: m.get_one::<f64>("checkpoint-every").copied(),
     })?;
     let out = m.get_one::<PathBuf>("out").expect("required");
     check_config(out, &plan)?;
@@ -210,7 +225,12 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
             }
         }
     };
-    run_all(&pending, rayon::current_num_threads(), plan.config.allele_cells as usize, &done);
+    let partial_dir = out.join(PARTIAL);
+    if plan.config.checkpoint_every.is_some() {
+        std::fs::create_dir_all(&partial_dir).with_context(|| format!("creating {}", partial_dir.display()))?;
+    }
+    let partial = plan.config.checkpoint_every.map(|every| (partial_dir.as_path(), every));
+    run_all(&pending, rayon::current_num_threads(), plan.config.allele_cells as usize, partial, &done);
     let failures = failures.into_inner().expect("no writer panicked");
     let rows = record::load(&runs_path)?;
     let text = table::render(&plan, &rows);

@@ -27,6 +27,9 @@ pub struct Config {
     /// the reference column: the explicit runs, or (`--reference implicit`, no explicit runs)
     /// the implicit column with the smallest gps
     pub reference: Side,
+    /// `--checkpoint-every`: simulated time between a run's checkpoints (None: none). Part of
+    /// what defines the colonies, since the neighbour list is rebuilt at each checkpoint.
+    pub checkpoint_every: Option<f64>,
 }
 
 impl Config {
@@ -41,6 +44,9 @@ impl Config {
         // recorded only when not the default, so directories made before the flag existed still match
         if self.reference == Side::Implicit {
             v["reference"] = "implicit".into();
+        }
+        if let Some(t) = self.checkpoint_every {
+            v["checkpoint_every"] = t.into();
         }
         v
     }
@@ -126,6 +132,7 @@ pub struct Flags<'a> {
     pub implicit_set: Vec<String>,
     pub explicit_set: Vec<String>,
     pub reference: Side,
+    pub checkpoint_every: Option<f64>,
 }
 
 /// Default allele assignment: the seed's N = 100, or N/2 in colonies smaller than
@@ -175,6 +182,13 @@ impl Plan {
                 f.cells
             )));
         }
+        if let Some(t) = f.checkpoint_every {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(UsageError(format!(
+                    "invalid value for `--checkpoint-every`: {t} (expected a simulated time > 0, in l0/g)"
+                )));
+            }
+        }
         let mut runs = Vec::new();
         for &aspect in &aspects {
             for seed in 1..=f.seeds {
@@ -204,6 +218,7 @@ impl Plan {
             implicit_set: f.implicit_set,
             explicit_set: f.explicit_set,
             reference: f.reference,
+            checkpoint_every: f.checkpoint_every,
         };
         Ok(Plan { config, aspects, seeds: f.seeds, gps, runs })
     }
@@ -224,6 +239,7 @@ mod tests {
             implicit_set: vec![],
             explicit_set: vec![],
             reference: Side::Explicit,
+            checkpoint_every: None,
         }
     }
 
@@ -291,6 +307,9 @@ mod tests {
         let e = err(Flags { allele_cells: Some(41), ..flags("5", "0.1") });
         assert!(e.contains("--allele-cells"), "{e}");
         assert!(err(Flags { seeds: 0, ..flags("5", "0.1") }).contains("--seeds"));
+        for bad in [0.0, -1.0, f64::NAN] {
+            assert!(err(Flags { checkpoint_every: Some(bad), ..flags("5", "0.1") }).contains("--checkpoint-every"));
+        }
     }
 
     #[test]
