@@ -102,16 +102,23 @@ with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
         w.writerow([row[k] for k in keys] + ring)
 
 
+def cell(x, digits=2):
+    """A table cell: mean ± s.e. (count) of the numbers x, or – for none."""
+    return "–" if not x else f"{{:.{digits}f}} ± {{:.{digits}f}} ({{}})".format(*mean_se(x), len(x))
+
+
+def colonies_of(a):
+    return [r for r in rows if r["aspect_ratio"] == a]
+
+
 show = [r for r in radii if r >= 4 and r % 2 == 0]
 aspects = sorted({r["aspect_ratio"] for r in rows})
 print("| a | colonies | edge radius, mean (l0) | " + " | ".join(f"r = {r:g}" for r in show) + " |")
 print("|---|---|---|" + "---|" * len(show))
 for a in aspects:
-    v = [r for r in rows if r["aspect_ratio"] == a]
-    cells = []
-    for r in show:
-        x = [row["rings"][r][1] for row in v if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED]
-        cells.append("–" if not x else "{:.1f} ± {:.1f} ({})".format(*mean_se(x), len(x)))
+    v = colonies_of(a)
+    cells = [cell([row["rings"][r][1] for row in v if r in row["rings"] and row["rings"][r][0] >= MIN_COVERED], 1)
+             for r in show]
     edge = sum(r["edge_radius"] for r in v) / len(v)
     print(f"| {a:g} | {len(v)} | {edge:.1f} | " + " | ".join(cells) + " |")
 for lag in HET_LAGS:
@@ -119,11 +126,8 @@ for lag in HET_LAGS:
     print("| a | colonies | " + " | ".join(f"r = {r:g}" for r in show) + " |")
     print("|---|---|" + "---|" * len(show))
     for a in aspects:
-        v = [r for r in rows if r["aspect_ratio"] == a]
-        cells = []
-        for r in show:
-            x = [row["het"][(r, lag)] for row in v if (r, lag) in row["het"]]
-            cells.append("–" if not x else "{:.2f} ± {:.2f} ({})".format(*mean_se(x), len(x)))
+        v = colonies_of(a)
+        cells = [cell([row["het"][(r, lag)] for row in v if (r, lag) in row["het"]]) for r in show]
         print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
 
 print(f"\nH/H_mix at a lag of 1/{1 / HET_LAGS[0]:g} turn on each colony's outermost ring inside")
@@ -141,7 +145,7 @@ bins = sorted({math.floor((r - row["r0"]) / EXPANSION_BIN) for row in rows for (
 print("| a | R0, mean (l0) | " + " | ".join(f"{b * EXPANSION_BIN:g}–{(b + 1) * EXPANSION_BIN:g}" for b in bins) + " |")
 print("|---|---|" + "---|" * len(bins))
 for a in aspects:
-    v = [r for r in rows if r["aspect_ratio"] == a]
+    v = colonies_of(a)
     cells = []
     for b in bins:
         x = []
@@ -150,5 +154,5 @@ for a in aspects:
                  if lag == HET_LAGS[0] and r >= row["r0"] and math.floor((r - row["r0"]) / EXPANSION_BIN) == b]
             if h:
                 x.append(sum(h) / len(h))
-        cells.append("–" if not x else "{:.2f} ± {:.2f} ({})".format(*mean_se(x), len(x)))
+        cells.append(cell(x))
     print("| {:g} | {:.1f} | ".format(a, sum(r["r0"] for r in v) / len(v)) + " | ".join(cells) + " |")
