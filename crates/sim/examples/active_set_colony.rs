@@ -6,7 +6,7 @@
 //!
 //!   cargo run --release -p colony-sim --example active_set_colony -- CELLS [key=value ...]
 //!
-//! keys: seed (1), aspect_ratio (10), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
+//! keys: seed (1), aspect_ratio (10), pressure=P (`growth_pressure` p_c; default off), speed (0 = no active set; else `[active_set] speed`), steps (10), growth
 //! (0.01), every (0.25: sample interval in l0/g), nutrient (1; 0 = the seed's model, no field),
 //! diffusion (the `[nutrient]` D; default 100), patch=R (start from a +1/2-defect patch of radius R),
 //! max_time (stop there too), pregrow=N (first grow N rods in the seed's model, then switch the
@@ -45,6 +45,7 @@ fn run() {
         let x = || v.parse::<f64>().expect("a number");
         match k {
             "seed" => p.seed = x() as u64,
+            "pressure" => p.growth_pressure = Some(x()),
             "aspect_ratio" => p.aspect_ratio = x(),
             "speed" => speed = x(),
             "steps" => a.steps = x() as u64,
@@ -92,7 +93,7 @@ fn run() {
     }
     let mut sim = Simulation::new(p.clone(), start);
     println!("# {:?}", p.active_set);
-    println!("# t N R S max_h/d0 awake_frac steps wall_s nutrient_s newton cg awake_cell_steps solved_cell_steps");
+    println!("# t N R S max_h/d0 awake_frac steps wall_s nutrient_s newton cg awake_cell_steps solved_cell_steps p50 p90 p_max (contact pressure, F0/l0)");
     let d0 = p.diameter();
     let wall = Instant::now();
     let mut next = sim.state.time;
@@ -109,9 +110,13 @@ fn run() {
                 None => 1.0,
             };
             let (t, n) = (sim.state.time, c.len());
-            let h = sim.refresh().unwrap().max_overlap / d0;
+            let forces = sim.refresh().unwrap().clone();
+            let h = forces.max_overlap / d0;
+            let mut pr = forces.pressure(&sim.state.colony, sim.neighbor_list());
+            pr.sort_by(f64::total_cmp);
+            let q = |f: f64| pr[((pr.len() - 1) as f64 * f) as usize];
             println!(
-                "{t:.3} {n} {:.4} {s:.4} {h:.4} {awake:.4} {} {:.2} {:.2} {} {} {} {}",
+                "{t:.3} {n} {:.4} {s:.4} {h:.4} {awake:.4} {} {:.2} {:.2} {} {} {} {} {:.4e} {:.4e} {:.4e}",
                 (2.0 * r2).sqrt(),
                 sim.stats.steps,
                 wall.elapsed().as_secs_f64(),
@@ -120,6 +125,9 @@ fn run() {
                 diag(&sim, "cg_iterations"),
                 diag(&sim, "awake_cells"),
                 diag(&sim, "solved_cells"),
+                q(0.5),
+                q(0.9),
+                q(1.0),
             );
             next += every;
         }
