@@ -3,7 +3,9 @@ docs/examples/range-sector.toml and its pure colonies, named aA-sector-sS, aA-pu
 the pure colonies' front speeds over R ∈ [LO, HI], their ratio v_m/v_w and the construction's tan θ = √(ratio² − 1),
 and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ LO, with the mean ± s.e. (the
 construction's own s.e. from the pure colonies' spread where there are two or more of each).
-  python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...]
+  python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...] [--split A R ...]
+--split A R also fits each colony of aspect ratio A over LO ≤ R' < R and over R' ≥ R separately (mean ± s.e. of
+each): whether the late slope still rises toward the construction.
 Runs not yet complete (run.json status) are skipped. Needs numpy and gsd (.venv-test has both)."""
 import argparse
 import glob
@@ -33,7 +35,10 @@ ap = argparse.ArgumentParser()
 ap.add_argument("runs")
 ap.add_argument("--window", nargs=3, action="append", required=True, metavar=("A", "LO", "HI"),
                 help="aspect ratio, and the R range (l0) of the speeds and of the late fit")
+ap.add_argument("--split", nargs=2, action="append", default=[], metavar=("A", "R"),
+                help="aspect ratio, and the radius (l0) at which the late fit is also split in two")
 args = ap.parse_args()
+splits = {a: float(r) for a, r in args.split}
 
 for a, lo, hi in args.window:
     lo, hi = float(lo), float(hi)
@@ -54,8 +59,11 @@ for a, lo, hi in args.window:
     print("| colony | dR/dt | mutant share of the front: at R0 → at the end | tan θ from R0 | over R ≥ LO |")
     print("|---|---|---|---|---|")
     runs = sorted(glob.glob(f"{args.runs}/a{a}-sector-s*"), key=lambda r: int(re.search(r"-s(\d+)$", r).group(1)))
-    early, late = [], []
+    early, late, halves = [], [], ([], [])
     for r in filter(complete, runs):
+        if a in splits:
+            halves[0].append(range_expansion.measure(r, (lo, hi), lo, fit_to=splits[a])["tan_theta"])
+            halves[1].append(range_expansion.measure(r, (lo, hi), splits[a])["tan_theta"])
         m0 = range_expansion.measure(r, (lo, hi), 0.0)
         m1 = range_expansion.measure(r, (lo, hi), lo)
         early.append(m0["tan_theta"])
@@ -68,3 +76,7 @@ for a, lo, hi in args.window:
         both = math.hypot(sl, pred_se) if not math.isnan(pred_se) else sl
         print(f"late fit against the construction: ({ml:.3f} − {pred:.3f}) / {both:.3f} = {(ml - pred) / both:.1f} s.e. "
               "(the fit's and, where known, the construction's)")
+    if a in splits and early:
+        (m0, s0), (m1, s1) = mean_se(halves[0]), mean_se(halves[1])
+        print(f"split at R = {splits[a]:g}: tan θ over [{lo:g}, {splits[a]:g}) {m0:.3f} ± {s0:.3f}, over R ≥ {splits[a]:g} "
+              f"{m1:.3f} ± {s1:.3f} ({len(halves[1])} colonies)")

@@ -27,10 +27,11 @@ def front_share(p, typ, c, r, bins, mutant):
     return own / seen
 
 
-def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1):
+def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1, fit_to=np.inf):
     """One run's front: a dict of N and R at the first frame of ≥ 50 cells and at the last, the speed dR/dt over
     speed_range (nan with fewer than four frames in it), and where the mutant is present its share at R0 and at
-    the end and the log-spiral fit over R ≥ fit_from (tan_theta; the fit's R range)."""
+    the end and the log-spiral fit over fit_from ≤ R ≤ fit_to (tan_theta, nan with fewer than four frames there;
+    the fit's R range)."""
     rows = []
     with gsd.hoomd.open(f"{run}/trajectory.gsd") as traj:
         for f in traj:
@@ -51,9 +52,9 @@ def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1):
     s = ~np.isnan(a[:, 3])
     if s.sum() > 3:
         out["r0"], out["share0"] = a[s][0, 2], a[s][0, 3]
-        s &= a[:, 2] >= fit_from
+        s &= (a[:, 2] >= fit_from) & (a[:, 2] <= fit_to)
         x, y = np.log(a[s, 2] / out["r0"]), a[s, 3]
-        coef = np.polyfit(x, y, 1)
+        coef = np.polyfit(x, y, 1) if s.sum() > 3 else (np.nan, np.nan)
         out.update(share_end=y[-1], fit_lo=a[s][0, 2], intercept=coef[1], slope=coef[0], tan_theta=np.pi * coef[0])
     return out
 

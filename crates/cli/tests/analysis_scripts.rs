@@ -1,0 +1,30 @@
+//! The study scripts' measures against synthetic inputs whose answer is known (scripts/tests/, pytest in the test
+//! venv that scripts/test.sh sets up): the front speed and the log-spiral slope of a mutant sector that
+//! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn python() -> PathBuf {
+    std::env::var("COLONY_TEST_PYTHON").map(PathBuf::from).unwrap_or_else(|_| root().join(".venv-test/bin/python"))
+}
+
+#[test]
+fn the_range_expansion_fit_recovers_a_known_sector_and_front_speed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let tests = root().join("scripts/tests/test_range_expansion.py");
+    let out = Command::new(python())
+        .current_dir(tmp.path())
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
+        .arg(&tests)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("{}: {e} (run scripts/setup-python.sh, or set COLONY_TEST_PYTHON)", python().display())
+        });
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "pytest scripts/tests/test_range_expansion.py:\n{text}");
+    assert!(text.contains("5 passed"), "{text}");
+}
