@@ -78,5 +78,6 @@ for a, lo, hi in args.window:
               "(the fit's and, where known, the construction's)")
     if a in splits and early:
         (m0, s0), (m1, s1) = mean_se(halves[0]), mean_se(halves[1])
+        dm, ds = mean_se([b - e for e, b in zip(*halves)])
         print(f"split at R = {splits[a]:g}: tan θ over [{lo:g}, {splits[a]:g}) {m0:.3f} ± {s0:.3f}, over R ≥ {splits[a]:g} "
-              f"{m1:.3f} ± {s1:.3f} ({len(halves[1])} colonies)")
+              f"{m1:.3f} ± {s1:.3f} ({len(halves[1])} colonies); the rise, paired over colonies, {dm:.3f} ± {ds:.3f}")
