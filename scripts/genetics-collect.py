@@ -17,14 +17,13 @@ DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of
 there (it surfed) by both criteria with Wilson 95 % intervals. Standard library only."""
 import csv
 import json
-import math
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
 
-from sweep_tables import copy_small
+from sweep_tables import copy_small, mean_se, wilson
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
@@ -101,9 +100,7 @@ print("|---|---|---|---|---|---|")
 groups = sorted({(r["aspect_ratio"], r["growth_factor"]) for r in rows})
 for a, g in groups:
     v = [r for r in rows if r["aspect_ratio"] == a and r["growth_factor"] == g]
-    x = [r["mutant_fraction"] for r in v]
-    m = sum(x) / len(x)
-    se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
+    m, se = mean_se([r["mutant_fraction"] for r in v])
     n = sum(r["cells"] for r in v) / len(v)
     n0 = v[0]["n0"]
     law = (1 / n0) * (n / n0) ** (g - 1)
@@ -117,20 +114,13 @@ if colony:
         v = [r for r in rows if r["aspect_ratio"] == a and r["growth_factor"] == g]
 
         def ms(x):
-            m = sum(x) / len(x)
-            se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
-            return f"{m:.3f} ± {se:.3f}"
+            return "{:.3f} ± {:.3f}".format(*mean_se(x))
 
         comp = ms([r["clone_compactness"] for r in v])
         ext = ms([r["clone_r_max"] - r["clone_r_min"] for r in v])
         print(f"| {a:g} | {g:g} | {len(v)} | {comp} | {ext} |")
 
 if front:
-
-    def wilson(k, n, z=1.96):
-        c = (k + z * z / 2) / (n + z * z)
-        h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
-        return c - h, c + h
 
     print()
     print("| a | colonies | in the outer bin r/R ≥ 0.9 | share, Wilson 95 % | within 1 l0 of the edge (surfed) | share, Wilson 95 % | its rods there, mean (surfers) | its share of the edge's angle, mean (surfers) |")

@@ -1,6 +1,7 @@
 """What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
 scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
-across-run panels from — into the repository, and the mean ± standard error of their tables."""
+across-run panels from — into the repository, the mean ± standard error of their tables, and the Wilson score
+interval of a share. Tested in scripts/tests/test_sweep_tables.py."""
 import math
 import os
 import shutil
@@ -23,3 +24,10 @@ def mean_se(x):
     m = sum(x) / len(x)
     se = math.sqrt(sum((y - m) ** 2 for y in x) / (len(x) - 1) / len(x)) if len(x) > 1 else float("nan")
     return m, se
+
+
+def wilson(k, n, z=1.96):
+    """The Wilson score interval (lo, hi) of the share k/n at the normal quantile z (1.96: 95 %)."""
+    c = (k + z * z / 2) / (n + z * z)
+    h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+    return c - h, c + h

@@ -1,6 +1,7 @@
 //! The study scripts' measures against synthetic inputs whose answer is known (scripts/tests/, pytest in the test
 //! venv that scripts/test.sh sets up): the front speed and the log-spiral slope of a mutant sector that
-//! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction.
+//! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction; the
+//! collectors' mean ± s.e. and Wilson interval (scripts/sweep_tables.py) against scipy.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -13,9 +14,9 @@ fn python() -> PathBuf {
 }
 
 #[test]
-fn the_range_expansion_fit_recovers_a_known_sector_and_front_speed() {
+fn the_study_scripts_recover_known_answers() {
     let tmp = tempfile::tempdir().unwrap();
-    let tests = root().join("scripts/tests/test_range_expansion.py");
+    let tests = root().join("scripts/tests");
     let out = Command::new(python())
         .current_dir(tmp.path())
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
@@ -25,6 +26,6 @@ fn the_range_expansion_fit_recovers_a_known_sector_and_front_speed() {
             panic!("{}: {e} (run scripts/setup-python.sh, or set COLONY_TEST_PYTHON)", python().display())
         });
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "pytest scripts/tests/test_range_expansion.py:\n{text}");
-    assert!(text.contains("5 passed"), "{text}");
+    assert!(out.status.success(), "pytest scripts/tests:\n{text}");
+    assert!(text.contains("14 passed"), "{text}");
 }
