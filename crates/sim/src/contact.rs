@@ -53,6 +53,15 @@ impl RodGeom {
     }
 }
 
+/// Whether two rods can touch: their centres are closer than the sum of their half
+/// backbones plus d0 (a bound on the backbone distance that costs one product).
+#[inline]
+pub fn may_touch(a: &RodGeom, b: &RodGeom, d0: f64) -> bool {
+    let (dx, dy) = (a.center[0] - b.center[0], a.center[1] - b.center[1]);
+    let r = a.half_backbone + b.half_backbone + d0;
+    dx * dx + dy * dy < r * r
+}
+
 /// Result of one pair contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contact {

@@ -6,7 +6,7 @@
 //! sum has a fixed order, so the result is bit-identical for any thread count.
 
 use crate::colony::Colony;
-use crate::contact::{hertz_contact, Contact, ContactLaw, RodGeom};
+use crate::contact::{hertz_contact, may_touch, Contact, ContactLaw, RodGeom};
 use crate::contact_smoothed::smoothed_contact;
 use crate::neighbor::VerletList;
 use crate::parallel::MIN_CHUNK;
@@ -89,7 +89,10 @@ impl Forces {
         self.pairs.resize(list.pairs.len(), Contact::default());
         self.pairs.par_iter_mut().with_min_len(MIN_CHUNK).zip(list.pairs.par_iter()).for_each(|(out, p)| {
             let (a, b) = (&geom[p[0] as usize], &geom[p[1] as usize]);
-            *out = if law.phi_c > 0.0 {
+            *out = if !may_touch(a, b, law.d0) {
+                // most listed pairs are a skin apart: no force, and no closest points to find
+                Contact::default()
+            } else if law.phi_c > 0.0 {
                 let pc = smoothed_contact(a, b, law.f0_sqrt_d0, law.d0, law.phi_c);
                 Contact {
                     force: [pc.f[0], pc.f[1]],
@@ -201,6 +204,7 @@ impl Forces {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact_smoothed::smoothed_contact;
     use crate::rng::{uniform, Purpose};
     use colony_geometry::cross;
 
@@ -232,6 +236,40 @@ mod tests {
         let l: f64 = (0..c.len()).map(|i| cross([c.x[i], c.y[i]], [f.fx[i], f.fy[i]]) + f.torque[i]).sum();
         assert!(sx.abs() < 1e-12 * scale && sy.abs() < 1e-12 * scale, "{sx} {sy} {scale}");
         assert!(l.abs() < 1e-11 * scale * 20.0, "{l}");
+    }
+
+    /// Against a brute force over every pair of the colony (no list, no `may_touch` shortcut), for the seed's
+    /// point law and the blended one: the same per-cell forces and torques, and the same contact count.
+    #[test]
+    fn forces_equal_the_all_pairs_sum() {
+        let d0 = 0.1;
+        for phi_c in [0.0, 0.02] {
+            let mut c = dense_colony(300);
+            let mut vl = VerletList::default();
+            vl.rebuild(&mut c, d0, 0.05);
+            let law = ContactLaw { d0, f0_sqrt_d0: 2e6 * d0.sqrt(), phi_c };
+            let mut f = Forces::default();
+            f.compute(&c, &vl, law);
+            let geom: Vec<RodGeom> =
+                (0..c.len()).map(|i| RodGeom::new(c.x[i], c.y[i], c.theta[i], c.length[i], d0)).collect();
+            let (mut fx, mut fy, mut t, mut contacts) = (vec![0.0; c.len()], vec![0.0; c.len()], vec![0.0; c.len()], 0);
+            for i in 0..c.len() {
+                for j in i + 1..c.len() {
+                    let pc = smoothed_contact(&geom[i], &geom[j], law.f0_sqrt_d0, d0, phi_c);
+                    if pc.overlap > 0.0 {
+                        contacts += 1;
+                        (fx[i], fy[i], t[i]) = (fx[i] + pc.f[0], fy[i] + pc.f[1], t[i] + pc.f[2]);
+                        (fx[j], fy[j], t[j]) = (fx[j] + pc.f[3], fy[j] + pc.f[4], t[j] + pc.f[5]);
+                    }
+                }
+            }
+            assert!(contacts > 200 && contacts == f.contacts, "{contacts} against {}", f.contacts);
+            let scale = fx.iter().map(|v: &f64| v.abs()).fold(0.0, f64::max);
+            for i in 0..c.len() {
+                assert!((f.fx[i] - fx[i]).abs() <= 1e-9 * scale && (f.fy[i] - fy[i]).abs() <= 1e-9 * scale, "cell {i}");
+                assert!((f.torque[i] - t[i]).abs() <= 1e-9 * scale, "cell {i}: {} against {}", f.torque[i], t[i]);
+            }
+        }
     }
 
     #[test]

@@ -21,7 +21,7 @@
 
 use super::linalg::{det_sum, det_sums, CHUNK, V3};
 use crate::colony::Colony;
-use crate::contact::{ContactLaw, RodGeom};
+use crate::contact::{may_touch, ContactLaw, RodGeom};
 use crate::contact_smoothed::{smoothed_contact, PairContact};
 use crate::neighbor::VerletList;
 use crate::walls::{WallTerm, Walls};
@@ -55,15 +55,6 @@ pub struct PairBlock {
     pub ij: [f32; 9],
     pub jj: [f32; 6],
     pub touching: bool,
-}
-
-/// Whether two rods can touch: their centres are closer than the sum of their half
-/// backbones plus d0 (a bound on the backbone distance that costs one product).
-#[inline]
-pub fn may_touch(a: &RodGeom, b: &RodGeom, d0: f64) -> bool {
-    let (dx, dy) = (a.center[0] - b.center[0], a.center[1] - b.center[1]);
-    let r = a.half_backbone + b.half_backbone + d0;
-    dx * dx + dy * dy < r * r
 }
 
 /// The terms of the pair (a, b) and, when they touch, its Gauss–Newton block: one
