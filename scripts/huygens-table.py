@@ -5,7 +5,7 @@ and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ 
 construction's own s.e. from the pure colonies' spread where there are two or more of each).
   python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...] [--split A R ...]
 --split A R also fits each colony of aspect ratio A over LO ≤ R' < R and over R' ≥ R separately (mean ± s.e. of
-each): whether the late slope still rises toward the construction.
+each, and of the rise paired over colonies): whether the late slope still rises toward the construction.
 Runs not yet complete (run.json status) are skipped. Needs numpy and gsd (.venv-test has both)."""
 import argparse
 import glob
