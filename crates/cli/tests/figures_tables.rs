@@ -178,3 +178,58 @@ fn edit_line(text: &str, n: usize, f: impl Fn(&str) -> String) -> String {
     }
     out
 }
+
+/// Two well-mixed runs (two strains given at random at 100 cells), each analysed with
+/// `colony analyze` and `colony analyze strains --spatial --frames -1`, and their tables alone:
+/// the range panels gen3, gen4 and gen5 (against the expansion r − R0, whose R0 the trajectory
+/// path measures on the frame of the assignment and the table path reads from frames.csv) are
+/// byte for byte the same from both.
+#[test]
+fn range_panels_from_the_tables_are_those_from_the_trajectories() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (full, tables) = (tmp.path().join("full"), tmp.path().join("tables"));
+    let config = tmp.path().join("mixed.toml");
+    std::fs::write(
+        &config,
+        "max_cells = 600\nframe_interval = 0.25\n[assign_strains]\nmode = \"fractions\"\nfractions = [0.5, 0.5]\n\
+         at_cells = 100\n[[strains]]\nname = \"A\"\n[[strains]]\nname = \"B\"\n",
+    )
+    .unwrap();
+    for (task, a) in [("0000", "5"), ("0001", "2")] {
+        let run = full.join("tasks").join(task).join("run");
+        let r = run.to_str().unwrap();
+        ok(&["run", "-q", "--config", config.to_str().unwrap(), "--aspect-ratio", a, "--out", r]);
+        ok(&["analyze", "-q", r]);
+        ok(&["analyze", "strains", "-q", r, "--spatial", "--frames", "-1"]);
+        let dst = tables.join("tasks").join(task).join("run");
+        std::fs::create_dir_all(dst.join("analysis")).unwrap();
+        std::fs::copy(run.join("run.json"), dst.join("run.json")).unwrap();
+        for name in ["summary.json", "frames.csv", "order.csv", "strain_heterozygosity.csv", "strain_sectors.csv"] {
+            std::fs::copy(run.join("analysis").join(name), dst.join("analysis").join(name)).unwrap();
+        }
+    }
+    // R0 itself, from the frame of the assignment and from frames.csv: the same bits
+    for task in ["0000", "0001"] {
+        let r0 = |root: &Path| {
+            let dir = root.join("tasks").join(task).join("run");
+            colony_figures::source::RunSource::open(&dir, None).unwrap().assignment_radius().unwrap()
+        };
+        let (x, y) = (r0(&full), r0(&tables));
+        assert!(x.is_some_and(|r| r > 1.0) && x.map(f64::to_bits) == y.map(f64::to_bits), "R0 {x:?} against {y:?}");
+    }
+    let out = tempfile::tempdir().unwrap();
+    let (a, b) = (out.path().join("from_trajectories"), out.path().join("from_tables"));
+    let panels = "gen3,gen4,gen5";
+    let said_a = ok(&["figures", full.to_str().unwrap(), "--panels", panels, "--out", a.to_str().unwrap()]);
+    let said_b = ok(&["figures", tables.to_str().unwrap(), "--panels", panels, "--out", b.to_str().unwrap()]);
+    assert!(!said_a.contains("skipped") && !said_b.contains("skipped"), "{said_a}\n{said_b}");
+    for id in ["gen3_sectors_vs_radius", "gen4_heterozygosity_vs_radius", "gen5_heterozygosity_vs_expansion"] {
+        for ext in ["svg", "png"] {
+            let name = format!("{id}.{ext}");
+            let (x, y) = (std::fs::read(a.join(&name)).unwrap(), std::fs::read(b.join(&name)).unwrap());
+            assert!(x == y, "{name} differs between the trajectory and the table path");
+        }
+        let svg = std::fs::read_to_string(a.join(format!("{id}.svg"))).unwrap();
+        assert!(!svg.contains("no data") && svg.contains("(1 runs)"), "{id}: a curve per aspect ratio");
+    }
+}

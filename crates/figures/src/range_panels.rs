@@ -130,6 +130,41 @@ pub fn heterozygosity_curves(set: &RunSet, lag: f64) -> Result<SectorCurves, Fig
     Ok(ring_curves(runs))
 }
 
+/// The bin width of panel gen5's expansion r − R0, in l0 (scripts/range-mixed-collect.py's bins).
+pub const GEN5_BIN: f64 = 2.0;
+
+/// H/H_mix at the lag `lag` (turns) against the expansion r − R0 (R0: [`RunSource::assignment_radius`])
+/// of the well-mixed runs of `set`, in bins of `bin` l0 from r = R0 outward: each run's rings in a bin
+/// (covered ≥ half, with H and a well-mixed H > 0, as gen4) averaged first, then per aspect ratio the
+/// mean and standard error over the runs with a value in the bin, at the bin's centre. So colonies of
+/// different R0 (a = 10 starts smaller than a = 2 at the same cell count) are compared at equal
+/// expansion. A run without R0 (strains not assigned at a cell count) is left out.
+pub fn expansion_curves(set: &RunSet, lag: f64, bin: f64) -> Result<SectorCurves, FiguresError> {
+    let mut runs: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
+    for c in set.runs.iter().filter(|c| well_mixed(c)) {
+        let Some(r0) = c.assignment_radius()? else { continue };
+        let rings = c.heterozygosity_rings()?;
+        let ratio = |g: &HeterozygosityRing| {
+            let h = g.lags.iter().find(|h| h.lag == lag)?.h?;
+            g.h_mixed.filter(|&m| m > 0.0).map(|m| h / m)
+        };
+        let mut bins: Vec<(i64, f64, usize)> = Vec::new();
+        for g in rings.iter().filter(|g| g.covered >= MIN_COVERED && g.r >= r0) {
+            let Some(v) = ratio(g) else { continue };
+            let b = ((g.r - r0) / bin).floor() as i64;
+            match bins.iter_mut().find(|e| e.0 == b) {
+                Some(e) => (e.1, e.2) = (e.1 + v, e.2 + 1),
+                None => bins.push((b, v, 1)),
+            }
+        }
+        runs.push((
+            c.aspect_ratio(),
+            bins.into_iter().map(|(b, sum, n)| ((b as f64 + 0.5) * bin, sum / n as f64)).collect(),
+        ));
+    }
+    Ok(ring_curves(runs))
+}
+
 /// Per aspect ratio in increasing order, per ring radius, mean and standard error over the runs
 /// that have a value at that ring; `runs` is (aspect ratio, (r, value) per ring) per run.
 fn ring_curves(runs: Vec<(f64, Vec<(f64, f64)>)>) -> SectorCurves {
@@ -188,7 +223,19 @@ pub fn gen4(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
     finish_ring_curves(ax, &curves)
 }
 
-/// The error of gen3 and gen4 for a set without a well-mixed run.
+pub fn gen5(set: &RunSet, _: &PanelOptions) -> Result<Drawing, FiguresError> {
+    let curves = expansion_curves(set, GEN4_LAG, GEN5_BIN)?;
+    require_mixed_runs(&curves)?;
+    let title = format!("Heterozygosity at equal expansion, lag 1/{} turn", fmt_num(1.0 / GEN4_LAG));
+    let x_label = format!("expansion r − R₀ / l₀ (bins of {} l₀)", fmt_num(GEN5_BIN));
+    let mut ax = plots::axes(&x_label, "H / H_mix on the rings", &title).legend_at(Some(Corner::LowerLeft));
+    let x_max = curves.iter().flat_map(|c| c.2.iter().map(|p| p.0)).fold(0.0, f64::max) + 0.5 * GEN5_BIN;
+    let label = "well mixed, H = H_mix";
+    ax.line(&[0.0, x_max], &[1.0, 1.0], LineSpec::new(Color::rgb(150, 150, 150)).dashed().width(1.0).label(label))?;
+    finish_ring_curves(ax, &curves)
+}
+
+/// The error of gen3, gen4 and gen5 for a set without a well-mixed run.
 fn require_mixed_runs(curves: &SectorCurves) -> Result<(), FiguresError> {
     if curves.is_empty() {
         return Err(FiguresError::Unavailable(

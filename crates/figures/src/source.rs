@@ -9,6 +9,7 @@ use crate::error::FiguresError;
 use crate::run_data::RunData;
 use crate::table_parse;
 use crate::tables::{has_tables, RunTables};
+use colony_analysis::fields::{compute_fields, FieldParams};
 use colony_analysis::msd::MsdResult;
 use colony_analysis::order::Curve;
 use colony_analysis::phylo::TauSummary;
@@ -229,6 +230,26 @@ impl RunSource {
                 Ok(table_parse::last_heterozygosity_csv(&path)?)
             }
         }
+    }
+
+    /// The colony's radius when its strains were assigned, R0 = √(A/π) with A the fields' mask area
+    /// at the first frame of at least `[assign_strains] at_cells` rods (frames.csv: the first such
+    /// row's `mask_area`). None for a run whose strains are not assigned at a cell count.
+    pub fn assignment_radius(&self) -> Result<Option<f64>, FiguresError> {
+        let Some(at) = self.param("assign_strains").and_then(|a| a.get("at_cells")).and_then(|n| n.as_u64()) else {
+            return Ok(None);
+        };
+        let area = match self {
+            RunSource::Trajectory(c) => {
+                let k = c.run.frame_with_at_least(at as usize);
+                let snap = c.run.snapshot(k)?;
+                let fields = compute_fields(&snap, &FieldParams::default())
+                    .map_err(|e| FiguresError::analysis(format!("fields of frame {k}"), e))?;
+                (c.run.counts[k] >= at as usize).then(|| fields.mask_area())
+            }
+            RunSource::Tables(t) => t.frames.iter().find(|f| f.n_cells >= at as usize).and_then(|f| f.mask_area),
+        };
+        Ok(area.map(|a| (a / std::f64::consts::PI).sqrt()))
     }
 
     /// The single mutant's rods at the colony's front at the chosen frame and the depth that

@@ -137,11 +137,14 @@ pub struct FrameRow {
     /// Heterozygosity: ensemble mean and standard deviation.
     pub h0: Option<f64>,
     pub h0_sd: Option<f64>,
+    /// The colony's area from the fields' mask (l0²).
+    pub mask_area: Option<f64>,
 }
 
 /// `frames.csv`.
 pub fn frames_csv(path: &Path) -> Result<Vec<FrameRow>, TableError> {
-    let cols = ["frame", "time", "n_cells", "s", "correlation_length", "tau_mean", "tau_sd", "h0", "h0_sd"];
+    let cols =
+        ["frame", "time", "n_cells", "s", "correlation_length", "tau_mean", "tau_sd", "h0", "h0_sd", "mask_area"];
     read_table(path, &cols, |c| {
         Ok(FrameRow {
             frame: count(&c[0])?,
@@ -153,6 +156,7 @@ pub fn frames_csv(path: &Path) -> Result<Vec<FrameRow>, TableError> {
             tau_sd: c[6].real_or_empty()?,
             h0: c[7].real_or_empty()?,
             h0_sd: c[8].real_or_empty()?,
+            mask_area: c[9].real_or_empty()?,
         })
     })
 }

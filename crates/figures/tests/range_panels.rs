@@ -10,7 +10,9 @@
 mod common;
 
 use colony_figures::figures::open_runs;
-use colony_figures::range_panels::{heterozygosity_curves, sector_curves, surfing_counts, GEN4_LAG};
+use colony_figures::range_panels::{
+    expansion_curves, heterozygosity_curves, sector_curves, surfing_counts, GEN4_LAG, GEN5_BIN,
+};
 use colony_figures::{make_figures, FiguresOptions};
 use std::path::Path;
 
@@ -97,7 +99,7 @@ fn runs_without_strains_skip_both_panels() {
     let r = make_figures(&o).unwrap();
     let why = r.panels[0].skipped.as_deref().expect("skipped");
     assert!(why.contains("no run has a single mutant"), "{why}");
-    for panel in ["gen3", "gen4"] {
+    for panel in ["gen3", "gen4", "gen5"] {
         let r = make_figures(&FiguresOptions { panels: Some(panel.into()), ..o.clone() }).unwrap();
         let why = r.panels[0].skipped.as_deref().expect("skipped");
         assert!(why.contains("no run starts well mixed"), "{panel}: {why}");
@@ -199,4 +201,40 @@ fn heterozygosity_is_averaged_per_ring_over_the_runs_that_cover_it() {
     let r = make_figures(&o).unwrap();
     let why = r.panels[0].skipped.as_deref().expect("skipped");
     assert!(why.contains("strain_heterozygosity.csv") && why.contains("--spatial"), "{why}");
+}
+
+/// gen5: H/H_mix against the expansion r − R0. The fixtures' frames.csv gives R0 = √(10/π) ≈ 1.784 (mask
+/// area 10 at the first frame of ≥ 100 rods, the assignment's at_cells); rings below R0, mostly outside, or
+/// without H are left out, each run's rings in a 2 l0 bin are averaged first, then the runs.
+#[test]
+fn heterozygosity_is_binned_by_expansion_per_run_first() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().join("sweep");
+    for (task, ar, seed) in [("0000", 2.0, 1), ("0001", 2.0, 2)] {
+        mixed_run(&root.join(format!("tasks/{task}/run")), ar, seed, &[(1.0, 1.0, 1)]);
+    }
+    // run 1: r = 1 is inside R0 (left out); r = 2 and 3 fall in bin 0 (0.22 and 1.22 past R0): (1 + 0.5)/2;
+    // r = 4 in bin 1 (2.22): 0.4. Run 2: r = 2 in bin 0: 0.5; r = 4 mostly outside (left out)
+    heterozygosity_table(
+        &root.join("tasks/0000/run"),
+        &[(1.0, 1.0, "0.5", "0.1"), (2.0, 1.0, "0.5", "0.5"), (3.0, 1.0, "0.5", "0.25"), (4.0, 1.0, "0.5", "0.2")],
+    );
+    heterozygosity_table(&root.join("tasks/0001/run"), &[(2.0, 1.0, "0.5", "0.25"), (4.0, 0.3, "0.5", "0.5")]);
+    let set = open_runs(std::slice::from_ref(&root), None).unwrap();
+    let r0 = set.runs[0].assignment_radius().unwrap().unwrap();
+    assert!((r0 - (10.0 / std::f64::consts::PI).sqrt()).abs() < 1e-12, "{r0}");
+    let curves = expansion_curves(&set, GEN4_LAG, GEN5_BIN).unwrap();
+    // bin 0: runs 0.75 and 0.5, mean 0.625, s.e. 0.125; bin 1: run 1 alone
+    assert_eq!(curves, vec![(2.0, 2, vec![(1.0, 0.625, 0.125), (3.0, 0.4, 0.0)])]);
+    let o = FiguresOptions {
+        dirs: vec![root],
+        out: Some(tmp.path().join("out")),
+        panels: Some("gen5".into()),
+        svg: true,
+        ..Default::default()
+    };
+    let r = make_figures(&o).unwrap();
+    assert!(r.panels.iter().all(|p| p.skipped.is_none()), "{:#?}", r.panels);
+    let svg = std::fs::read_to_string(tmp.path().join("out/gen5_heterozygosity_vs_expansion.svg")).unwrap();
+    assert!(svg.contains("l₀/d₀ = 2 (2 runs)") && svg.contains("r − R₀"), "legend and axis");
 }
