@@ -118,16 +118,22 @@ pub fn heterozygosity_curves(set: &RunSet, lag: f64) -> Result<SectorCurves, Fig
     let mut runs: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
     for c in set.runs.iter().filter(|c| well_mixed(c)) {
         let rings = c.heterozygosity_rings()?;
-        let ratio = |g: &HeterozygosityRing| {
-            let h = g.lags.iter().find(|h| h.lag == lag)?.h?;
-            g.h_mixed.filter(|&m| m > 0.0).map(|m| h / m)
-        };
         runs.push((
             c.aspect_ratio(),
-            rings.iter().filter(|g| g.covered >= MIN_COVERED).filter_map(|g| Some((g.r, ratio(g)?))).collect(),
+            rings
+                .iter()
+                .filter(|g| g.covered >= MIN_COVERED)
+                .filter_map(|g| Some((g.r, mixing_ratio(g, lag)?)))
+                .collect(),
         ));
     }
     Ok(ring_curves(runs))
+}
+
+/// H/H_mix of ring `g` at the lag `lag` (turns): None without H there or without a well-mixed H > 0.
+fn mixing_ratio(g: &HeterozygosityRing, lag: f64) -> Option<f64> {
+    let h = g.lags.iter().find(|h| h.lag == lag)?.h?;
+    g.h_mixed.filter(|&m| m > 0.0).map(|m| h / m)
 }
 
 /// The bin width of panel gen5's expansion r − R0, in l0 (scripts/range-mixed-collect.py's bins).
@@ -144,13 +150,9 @@ pub fn expansion_curves(set: &RunSet, lag: f64, bin: f64) -> Result<SectorCurves
     for c in set.runs.iter().filter(|c| well_mixed(c)) {
         let Some(r0) = c.assignment_radius()? else { continue };
         let rings = c.heterozygosity_rings()?;
-        let ratio = |g: &HeterozygosityRing| {
-            let h = g.lags.iter().find(|h| h.lag == lag)?.h?;
-            g.h_mixed.filter(|&m| m > 0.0).map(|m| h / m)
-        };
         let mut bins: Vec<(i64, f64, usize)> = Vec::new();
         for g in rings.iter().filter(|g| g.covered >= MIN_COVERED && g.r >= r0) {
-            let Some(v) = ratio(g) else { continue };
+            let Some(v) = mixing_ratio(g, lag) else { continue };
             let b = ((g.r - r0) / bin).floor() as i64;
             match bins.iter_mut().find(|e| e.0 == b) {
                 Some(e) => (e.1, e.2) = (e.1 + v, e.2 + 1),
