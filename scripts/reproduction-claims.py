@@ -7,6 +7,7 @@ seed; error bars are over colonies (seeds) unless a line says otherwise, because
 import csv, glob, json, math, sys, tomllib
 import numpy as np
 from scipy import stats
+from fits import broken_stick
 
 root = sys.argv[1]
 json_out = sys.argv[sys.argv.index("--json") + 1] if "--json" in sys.argv else None
@@ -114,25 +115,12 @@ if 1.0 in by_a and 2.0 in by_a:
         x2 = [r["summary"][key] for r in by_a[2.0]]
         print(f"a = 1 ({len(x1)} colonies) against a = 2 ({len(x2)}): {name} {np.mean(x1):.3f} vs {np.mean(x2):.3f}, "
               f"difference {np.mean(x1) - np.mean(x2):+.3f} = {(np.mean(x1) - np.mean(x2)) / np.std(x2, ddof=1):+.1f} s.d. of a = 2's colonies")
-# broken-stick fit τ̄(a) = c + s·min(a, a*) over the colonies with a ≥ 2: the plateau onset a*
+# broken-stick fit τ̄(a) = c + s·min(a, a*) over the colonies with a ≥ 2: the plateau onset a*, and its 95 % profile
+# interval (scripts/fits.py)
 fit = [r for r in runs if r["a"] >= 2.0]
 A = np.array([r["a"] for r in fit]); T = np.array([r["summary"]["tau_bar"] for r in fit])
-best = None
-for astar in np.arange(3.0, 15.01, 0.05):
-    X = np.column_stack([np.ones_like(A), np.minimum(A, astar)])
-    coef, res, *_ = np.linalg.lstsq(X, T, rcond=None)
-    sse = float(((X @ coef - T) ** 2).sum())
-    if best is None or sse < best[0]:
-        best = (sse, astar, coef)
-sse, astar, coef = best
-# profile-likelihood 95% interval of a*: ΔSSE/σ² ≤ 3.84 with σ² = SSE/(n − 3)
-s2 = sse / (len(T) - 3)
-ok = []
-for a2 in np.arange(3.0, 15.01, 0.05):
-    X = np.column_stack([np.ones_like(A), np.minimum(A, a2)])
-    coef2, *_ = np.linalg.lstsq(X, T, rcond=None)
-    if (((X @ coef2 - T) ** 2).sum() - sse) / s2 <= 3.84:
-        ok.append(a2)
+astar, coef, (ok_lo, ok_hi) = broken_stick(A, T)
+ok = [ok_lo, ok_hi]
 print(f"broken-stick fit of τ̄(a) over the {len(T)} colonies with a ≥ 2: plateau from a* = {astar:.2f} (95 % profile interval {min(ok):.2f}–{max(ok):.2f}), "
       f"slope below {coef[1]:.3f} per unit a, plateau τ̄ = {coef[0] + coef[1] * astar:.2f}")
 out["tau_breakpoint"] = {"a_star": astar, "lo": min(ok), "hi": max(ok), "slope": coef[1], "plateau": coef[0] + coef[1] * astar}

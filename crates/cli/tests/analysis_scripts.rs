@@ -1,7 +1,8 @@
 //! The study scripts' measures against synthetic inputs whose answer is known (scripts/tests/, pytest in the test
 //! venv that scripts/test.sh sets up): the front speed and the log-spiral slope of a mutant sector that
 //! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction; the
-//! collectors' mean ± s.e. and Wilson interval (scripts/sweep_tables.py) against scipy.
+//! collectors' mean ± s.e. and Wilson interval (scripts/sweep_tables.py) against scipy; the broken-stick fit of
+//! τ̄(a) (scripts/fits.py) on data of a known onset.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -27,5 +28,5 @@ fn the_study_scripts_recover_known_answers() {
         });
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "pytest scripts/tests:\n{text}");
-    assert!(text.contains("14 passed"), "{text}");
+    assert!(text.contains("17 passed"), "{text}");
 }
