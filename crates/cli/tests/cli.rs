@@ -291,6 +291,9 @@ fn bad_input_is_exit_code_2_with_the_field_named_and_nothing_written() {
     expect_usage_error(&["run", "--config", cfg.to_str().unwrap(), "--out", o], "aspect_ratio");
     expect_usage_error(&["run", "--aspect-ratio", "0.5", "--out", o], "aspect_ratio");
     expect_usage_error(&["run", "--aspect-ratio", "nan", "--out", o], "aspect_ratio");
+    // a regression (crates/cli/tests/hostile.rs found it): a number so large that the run would never end
+    std::fs::write(&cfg, "aspect_ratio = 4.1e70\n").unwrap();
+    expect_usage_error(&["run", "--config", cfg.to_str().unwrap(), "--out", o], "aspect_ratio");
     expect_usage_error(&["run", "--stiffness-ratio", "0", "--out", o], "stiffness_ratio");
     expect_usage_error(&["run", "--stiffness-ratio", "-1e-7", "--out", o], "stiffness_ratio");
     expect_usage_error(&["run", "--max-time", "-1", "--out", o], "max_time");

@@ -124,6 +124,12 @@ impl Default for Params {
 /// Default `contact_blend_angle` with the implicit integrator (rad).
 pub const IMPLICIT_BLEND_ANGLE: f64 = 0.02;
 
+/// The largest aspect ratio a run accepts. Both integrators' steps scale with d0 = l0/a (the explicit one's
+/// displacement bound, the implicit one's growth per step), so the cost of a run grows ∝ a: at 10³ a colony of a few
+/// cells is still seconds, while an aspect ratio of 10⁷⁰ (a mistyped value, found by crates/cli/tests/hostile.rs)
+/// would never finish.
+pub const MAX_ASPECT_RATIO: f64 = 1000.0;
+
 /// The most frames a run may write: max_time / frame_interval ≤ 10⁶. Each frame costs a
 /// neighbour rebuild, a GSD frame and (by default) a checkpoint, so this bounds a run's
 /// frames 500× above the default (2,000); it also keeps t + frame_interval > t at every
@@ -155,7 +161,7 @@ pub struct FieldDoc {
 
 /// Every parameter, in the order `--help` lists them.
 pub const FIELDS: &[FieldDoc] = &[
-    FieldDoc { name: "aspect_ratio", unit: "l0/d0", help: "cell aspect ratio a = l0/d0 at division; d0 = 1/a. Range ≥ 1. Default 10" },
+    FieldDoc { name: "aspect_ratio", unit: "l0/d0", help: "cell aspect ratio a = l0/d0 at division; d0 = 1/a. Range [1, 1000] (the step scales with d0, so a run's cost grows ∝ a). Default 10" },
     FieldDoc { name: "stiffness_ratio", unit: "g·ζ/(F0·l0)", help: "growth-to-contact stiffness ratio; F0 = 1/stiffness_ratio. Range > 0. Default 5e-7 (the seed's value)" },
     FieldDoc { name: "max_cells", unit: "cells", help: "stop when the colony holds this many cells. Range ≥ 1. Default 25000" },
     FieldDoc { name: "max_time", unit: "l0/g", help: "stop at this simulated time. Range > 0. Default 100" },
@@ -336,10 +342,15 @@ impl Params {
         }
         let pos = |v: f64| v.is_finite() && v > 0.0;
         check(
-            self.aspect_ratio.is_finite() && self.aspect_ratio >= 1.0,
+            self.aspect_ratio.is_finite() && (1.0..=MAX_ASPECT_RATIO).contains(&self.aspect_ratio),
             "aspect_ratio",
-            self.aspect_ratio,
-            "a finite number ≥ 1",
+            // 4.1e70, not its 71 digits
+            if self.aspect_ratio.abs() >= 1e6 {
+                format!("{:e}", self.aspect_ratio)
+            } else {
+                self.aspect_ratio.to_string()
+            },
+            format!("a number in [1, {MAX_ASPECT_RATIO}]"),
         )?;
         strain::validate(&self.strains, self.diameter())?;
         crate::mutation::validate(&self.mutation, self.strains.len(), !self.strains.is_empty())?;
@@ -528,6 +539,9 @@ mod tests {
         for (text, field) in [
             ("aspect_ratio = 0.5", "aspect_ratio"),
             ("aspect_ratio = nan", "aspect_ratio"),
+            // a regression: a value that validates as a number but makes a run that never ends
+            ("aspect_ratio = 4.1e70", "aspect_ratio"),
+            ("aspect_ratio = 1000.5", "aspect_ratio"),
             ("stiffness_ratio = 0.0", "stiffness_ratio"),
             ("stiffness_ratio = -1e-7", "stiffness_ratio"),
             ("max_cells = 0", "max_cells"),
