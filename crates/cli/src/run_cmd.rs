@@ -103,6 +103,17 @@ pub fn command() -> Command {
                     "continue the killed run in DIR from its last checkpoint (bit-identical to an uninterrupted run)",
                 ),
         )
+        .arg(
+            Arg::new("extend")
+                .long("extend")
+                .value_name("DIR")
+                .value_parser(clap::value_parser!(PathBuf))
+                .conflicts_with_all(["config", "out", "force", "resume"])
+                .help(
+                    "grow the run in DIR on from its last state to new limits, given by --max-cells and/or \
+                     --max-time (its frames kept; docs/OUTPUT.md \"Extending a run\")",
+                ),
+        )
         .arg(Arg::new("quiet").long("quiet").short('q').action(ArgAction::SetTrue).help("no progress output"));
     for f in FIELDS {
         // initial_csv is spelled `--initial PATH`; the strain table and the mutation matrix are
@@ -117,13 +128,16 @@ pub fn command() -> Command {
         if f.name == "initial" {
             help.push_str("; or a path to a CSV of rods (x, y, theta, length, optional strain), which implies csv");
         }
+        // an extension changes the limits only
+        let excludes: &[&str] =
+            if ["max_cells", "max_time"].contains(&f.name) { &["resume"] } else { &["resume", "extend"] };
         c = c.arg(
             Arg::new(f.name)
                 .allow_hyphen_values(true)
                 .long(Box::leak(flag(f.name).into_boxed_str()) as &str)
                 .value_name("VALUE")
                 .help(help)
-                .conflicts_with("resume"),
+                .conflicts_with_all(excludes),
         );
     }
     c
@@ -185,6 +199,45 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     Ok(params)
 }
 
+/// `--extend DIR`: the new limits from `--max-cells` / `--max-time`, then [`run::extend`]; a
+/// refused extension is bad input (exit 2) and leaves DIR as it was.
+fn extend(m: &ArgMatches, dir: &Path, cb: &mut (dyn FnMut(&run::Progress) + Send)) -> Result<run::RunSummary> {
+    if !dir.join(CHECKPOINT).exists() {
+        return Err(UsageError(format!(
+            "--extend {}: no {} there (not a colony run directory?)",
+            dir.display(),
+            CHECKPOINT
+        ))
+        .into());
+    }
+    let value = |name: &str| m.try_get_one::<String>(name).ok().flatten().cloned();
+    let max_cells = match value("max_cells") {
+        Some(v) => Some(v.parse::<u64>().map_err(|_| UsageError(format!("--max-cells {v}: expected an integer ≥ 1")))?),
+        None => None,
+    };
+    let max_time = match value("max_time") {
+        Some(v) => {
+            Some(v.parse::<f64>().map_err(|_| UsageError(format!("--max-time {v}: expected a number > 0 (l0/g)")))?)
+        }
+        None => None,
+    };
+    if max_cells.is_none() && max_time.is_none() {
+        return Err(UsageError(format!(
+            "--extend {}: give the new limit, --max-cells N and/or --max-time T",
+            dir.display()
+        ))
+        .into());
+    }
+    let limits = run::Limits { max_cells, max_time };
+    run::extend(dir, &limits, cb).map_err(|e| {
+        if e.is_bad_input() {
+            anyhow::Error::new(UsageError(format!("--extend {}: {e}", dir.display())))
+        } else {
+            anyhow::Error::new(e)
+        }
+    })
+}
+
 /// Make `out` ready for a fresh run and take its lock ([`run::prepare_fresh`]); a wrong directory is bad input
 /// (exit 2), a directory another `colony run` writes is refused with the holder named (exit 1).
 fn prepare_out(out: &Path, force: bool) -> Result<RunLock> {
@@ -213,7 +266,9 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
             reporter.update(p)
         }
     };
-    let summary = if let Some(dir) = m.get_one::<PathBuf>("resume") {
+    let summary = if let Some(dir) = m.get_one::<PathBuf>("extend") {
+        extend(m, dir, &mut cb)?
+    } else if let Some(dir) = m.get_one::<PathBuf>("resume") {
         if !dir.join(CHECKPOINT).exists() {
             return Err(UsageError(format!(
                 "--resume {}: no {} there (not a colony run directory?)",

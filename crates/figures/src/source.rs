@@ -242,10 +242,15 @@ impl RunSource {
         let area = match self {
             RunSource::Trajectory(c) => {
                 let k = c.run.frame_with_at_least(at as usize);
-                let snap = c.run.snapshot(k)?;
-                let fields = compute_fields(&snap, &FieldParams::default())
-                    .map_err(|e| FiguresError::analysis(format!("fields of frame {k}"), e))?;
-                (c.run.counts[k] >= at as usize).then(|| fields.mask_area())
+                if c.run.counts[k] < at as usize {
+                    // no frame reached the assignment: nothing to measure
+                    None
+                } else {
+                    let snap = c.run.snapshot(k)?;
+                    let fields = compute_fields(&snap, &FieldParams::default())
+                        .map_err(|e| FiguresError::analysis(format!("fields of frame {k}"), e))?;
+                    Some(fields.mask_area())
+                }
             }
             RunSource::Tables(t) => t.frames.iter().find(|f| f.n_cells >= at as usize).and_then(|f| f.mask_area),
         };

@@ -59,6 +59,27 @@ pub struct RunJson<P = serde_json::Value> {
     pub deaths: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub outflows: Option<u64>,
+    /// Each time the run's limits were raised (`colony run --extend`, docs/OUTPUT.md "Extending
+    /// a run"), oldest first; absent for a run never extended, so its run.json keeps its layout.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extensions: Vec<Extension>,
+}
+
+/// One raising of a run's limits: where the run stood and the limits before and after.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Extension {
+    /// frames in the trajectory when it was extended: the continuation's frames start at this index
+    pub frames: u64,
+    /// the simulated time (l0/g) and live cells of the state it continued from
+    pub time: f64,
+    pub cells: usize,
+    /// the limits before and after
+    pub from_max_cells: u64,
+    pub from_max_time: f64,
+    pub max_cells: u64,
+    pub max_time: f64,
+    /// when (RFC 3339, UTC)
+    pub date: String,
 }
 
 impl<P> RunJson<P> {

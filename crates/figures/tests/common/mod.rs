@@ -118,6 +118,7 @@ pub fn write_run_json(dir: &Path, params: serde_json::Value, integrator: &str, c
         geometry: None,
         deaths: None,
         outflows: None,
+        extensions: Vec::new(),
     };
     colony_format::run_json::write(&dir.join(colony_format::layout::RUN_JSON), &run).unwrap();
 }

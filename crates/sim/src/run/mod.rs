@@ -15,9 +15,11 @@
 //! as one never interrupted (docs/OUTPUT.md).
 
 pub mod checkpoint;
+pub mod extend;
 pub mod fresh;
 pub mod output;
 
+pub use extend::{extend, ExtendError, Limits};
 pub use fresh::{prepare_fresh, FreshDirError};
 
 use crate::colony::State;
@@ -28,6 +30,7 @@ use checkpoint::{Checkpoint, CheckpointError};
 use colony_format::fsutil::write_atomic;
 use colony_format::layout::{CHECKPOINT, FAILURE_GSD, LINEAGE, RUN_JSON, TRAJECTORY};
 use colony_format::lock::{LockError, RunLock};
+use colony_format::run_json::Extension;
 use colony_format::run_json::{self, rfc3339, RunJson, RunStatus, RUN_JSON_FORMAT};
 use colony_format::trajectory;
 use colony_gsd::{GsdError, GsdReader, GsdWriter};
@@ -84,6 +87,8 @@ struct Driver<'p> {
     session: Instant,
     session_steps0: u64,
     start_time: String,
+    /// the run's earlier extensions ([`extend`]), carried into every run.json
+    extensions: Vec<Extension>,
     progress: &'p mut (dyn FnMut(&Progress) + Send),
 }
 
@@ -111,6 +116,7 @@ pub fn start(
         session: Instant::now(),
         session_steps0: 0,
         start_time: rfc3339(SystemTime::now()),
+        extensions: Vec::new(),
         progress,
     };
     d.run(true)
@@ -121,15 +127,31 @@ pub fn start(
 /// is taken (a second writer fails with [`RunError::Locked`]) before anything
 /// is written, and the checkpoint is read again under it.
 pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Result<RunSummary, RunError> {
-    if let (_, Some(done)) = inspect(out)? {
+    if let Some(done) = already_complete(&inspect(out)?) {
         return Ok(done);
     }
     let _lock = RunLock::acquire(out)?;
     // another writer may have moved the run on (or finished it) before we held the lock
-    let ck = match inspect(out)? {
-        (_, Some(done)) => return Ok(done),
-        (ck, None) => ck,
-    };
+    let found = inspect(out)?;
+    if let Some(done) = already_complete(&found) {
+        return Ok(done);
+    }
+    let (ck, recorded) = found;
+    check_trajectory(out, &ck)?;
+    let extensions = recorded.map(|r| r.extensions).unwrap_or_default();
+    let d = reopen(out, &ck, extensions, progress)?;
+    if ck.complete && d.done().is_some() {
+        // killed between the final checkpoint and its run.json
+        let s = d.summary(RunStatus::Complete, d.done().unwrap_or_default(), None);
+        d.write_run_json(&s)?;
+        return Ok(s);
+    }
+    d.run(false)
+}
+
+/// The trajectory must hold the checkpoint's frames and be this run's: its frame at the
+/// checkpoint is the checkpoint's state. Reads only.
+fn check_trajectory(out: &Path, ck: &Checkpoint) -> Result<(), RunError> {
     let ck_path = out.join(CHECKPOINT);
     let gsd_path = out.join(TRAJECTORY);
     let reader = GsdReader::open(&gsd_path)?;
@@ -145,8 +167,7 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         }
         .into());
     }
-    // the trajectory must be this run's: its frame at the checkpoint is the checkpoint's state
-    if ck.frames_written > 0 && !same_frame(&reader, ck.frames_written - 1, &ck)? {
+    if ck.frames_written > 0 && !same_frame(&reader, ck.frames_written - 1, ck)? {
         return Err(CheckpointError::Mismatch {
             path: ck_path.display().to_string(),
             what: format!(
@@ -157,9 +178,19 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         }
         .into());
     }
-    drop(reader);
-    // the file as the uninterrupted writer had it after the checkpoint's frame, and that writer
-    let gsd = GsdWriter::open_truncated(&gsd_path, ck.frames_written)?;
+    Ok(())
+}
+
+/// The writer of a checked run continued from its checkpoint `ck` (with `ck.params`, which
+/// an extension has given new limits): the trajectory and the nutrient frames cut back to the
+/// checkpoint, as the uninterrupted writer had them, and the simulation as that frame left it.
+fn reopen<'p>(
+    out: &Path,
+    ck: &Checkpoint,
+    extensions: Vec<Extension>,
+    progress: &'p mut (dyn FnMut(&Progress) + Send),
+) -> Result<Driver<'p>, RunError> {
+    let gsd = GsdWriter::open_truncated(&out.join(TRAJECTORY), ck.frames_written)?;
     // the nutrient frames likewise: none from after the checkpoint, no interrupted temporaries
     let run_dir = colony_format::RunDir::new(out.to_path_buf());
     colony_format::nutrient::clean_after(&run_dir, ck.frames_written).map_err(io_err(&run_dir.nutrient_dir()))?;
@@ -171,7 +202,7 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
     sim.refresh()?;
     sim.stats = ck.stats();
     let steps0 = sim.stats.steps;
-    let d = Driver {
+    Ok(Driver {
         sim,
         out: out.to_path_buf(),
         gsd,
@@ -181,15 +212,9 @@ pub fn resume(out: &Path, progress: &mut (dyn FnMut(&Progress) + Send)) -> Resul
         session: Instant::now(),
         session_steps0: steps0,
         start_time: ck.start_time.clone(),
+        extensions,
         progress,
-    };
-    if ck.complete {
-        // killed between the final checkpoint and its run.json
-        let s = d.summary(RunStatus::Complete, d.done().unwrap_or_default(), None);
-        d.write_run_json(&s)?;
-        return Ok(s);
-    }
-    d.run(false)
+    })
 }
 
 /// Whether frame `k` of the trajectory is the frame of the checkpoint's state, as the run wrote
@@ -205,43 +230,59 @@ fn same_frame(reader: &GsdReader, k: u64, ck: &Checkpoint) -> Result<bool, RunEr
     Ok(stored == expected)
 }
 
-/// The checkpoint of the run in `out` (verified, and checked to hold run.json's parameters),
-/// and, when both say the run is complete, its run.json with the stop reason "already
-/// complete"; `None` there when there is work to do.
+/// The checkpoint of the run in `out` (verified, and checked to hold run.json's parameters)
+/// and its run.json, if readable. An extension whose run.json was written but no checkpoint
+/// since ([`extend`]: run.json's parameters are the checkpoint's with other limits, and its
+/// last extension names them) is taken up: the checkpoint is returned with run.json's limits.
 fn inspect(out: &Path) -> Result<(Checkpoint, Option<RunSummary>), RunError> {
     let ck_path = out.join(CHECKPOINT);
-    let ck = checkpoint::load(&ck_path)?;
+    let mut ck = checkpoint::load(&ck_path)?;
     let recorded = run_json::read::<Params>(&out.join(RUN_JSON)).ok();
-    if let Some(hash) = recorded.as_ref().and_then(|r| r.params_hash.as_ref()) {
-        if *hash != checkpoint::params_hash(&ck.params) {
-            return Err(CheckpointError::Mismatch {
-                path: ck_path.display().to_string(),
-                what: format!(
-                    "its parameters are not those of {RUN_JSON} in the same directory (copied from another run?)"
-                ),
+    if let Some(r) = &recorded {
+        let hash = checkpoint::params_hash(&ck.params);
+        if r.params_hash.as_ref().is_some_and(|h| *h != hash) {
+            if !extend::is_pending(&ck.params, r) {
+                return Err(CheckpointError::Mismatch {
+                    path: ck_path.display().to_string(),
+                    what: format!(
+                        "its parameters are not those of {RUN_JSON} in the same directory (copied from another run?)"
+                    ),
+                }
+                .into());
             }
-            .into());
+            ck.params = r.params.clone();
         }
     }
-    let done = recorded
+    Ok((ck, recorded))
+}
+
+/// When the checkpoint and run.json both say the run is complete: its run.json with the stop
+/// reason "already complete"; `None` when there is work to do.
+fn already_complete((ck, recorded): &(Checkpoint, Option<RunSummary>)) -> Option<RunSummary> {
+    recorded
+        .as_ref()
         .filter(|r| ck.complete && r.status == RunStatus::Complete)
-        .map(|r| RunSummary { stop_reason: "already complete".into(), ..r });
-    Ok((ck, done))
+        .map(|r| RunSummary { stop_reason: "already complete".into(), ..r.clone() })
+}
+
+/// Why a run with `p` stops at `state`, or `None` while it goes on.
+fn stop_reason(p: &Params, state: &State) -> Option<String> {
+    let cells = state.colony.len();
+    if cells == 0 {
+        // every cell died or flowed out (only a run that removes cells gets here)
+        Some("no live cells left".into())
+    } else if cells as u64 >= p.max_cells {
+        Some(format!("reached max_cells = {}", p.max_cells))
+    } else if state.time >= p.max_time {
+        Some(format!("reached max_time = {}", p.max_time))
+    } else {
+        None
+    }
 }
 
 impl Driver<'_> {
     fn done(&self) -> Option<String> {
-        let p = &self.sim.params;
-        if self.sim.num_cells() == 0 {
-            // every cell died or flowed out (only a run that removes cells gets here)
-            Some("no live cells left".into())
-        } else if self.sim.num_cells() as u64 >= p.max_cells {
-            Some(format!("reached max_cells = {}", p.max_cells))
-        } else if self.sim.state.time >= p.max_time {
-            Some(format!("reached max_time = {}", p.max_time))
-        } else {
-            None
-        }
+        stop_reason(&self.sim.params, &self.sim.state)
     }
 
     fn wall(&self) -> f64 {
@@ -426,6 +467,7 @@ impl Driver<'_> {
             geometry: (!self.sim.params.walls.is_empty()).then(|| crate::walls::geometry_json(&self.sim.params.walls)),
             deaths: removes.then_some(deaths),
             outflows: removes.then_some(outflows),
+            extensions: self.extensions.clone(),
         }
     }
 }
