@@ -21,7 +21,7 @@ from . import analysis  # noqa: F401  (colony.analysis)
 from . import _colony
 from ._colony import Trajectory
 
-__all__ = ["open", "run", "Run", "analysis"]
+__all__ = ["open", "run", "resume", "extend", "Run", "analysis"]
 
 
 class Run:
@@ -103,6 +103,71 @@ def _jsonable(v):
     raise ValueError(f"parameter value {v!r}: expected a number, string, bool, list or dict")
 
 
+class _progress:
+    """The engine's progress callback for `progress` (see `run`), as a context that closes the bar."""
+
+    def __init__(self, progress, total, out):
+        self.bar, self.callback, self.own = None, None, not callable(progress)
+        if callable(progress):
+            self.callback = progress
+        elif progress:
+            try:
+                from tqdm.auto import tqdm
+
+                try:
+                    total = int(total)
+                except (TypeError, ValueError):
+                    total = None  # a bad max_cells: the engine's ValueError names it
+                bar = self.bar = tqdm(total=total, unit="cells", desc=f"colony → {os.fspath(out)}")
+
+                def callback(cells, max_cells, time, max_time):
+                    bar.total = max_cells
+                    bar.n = min(cells, max_cells)
+                    bar.set_postfix_str(f"t = {time:.2f}", refresh=False)
+                    bar.refresh()
+            except ImportError:
+
+                def callback(cells, max_cells, time, max_time):
+                    print(f"\rcolony: {cells} / {max_cells} cells, t = {time:.2f}", end="", flush=True)
+            self.callback = callback
+
+    def __enter__(self):
+        return self.callback
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.close()
+        elif self.callback is not None and self.own:
+            print()
+        return False
+
+
+def resume(out, progress=True):
+    """Continue the run in `out` from its last checkpoint, as ``colony run --resume out`` does (bit for bit the
+    uninterrupted run; a complete run is left as it is), and return ``colony.open(out)``. A directory without a
+    run, or a checkpoint that is damaged or another run's, raises ValueError. `progress` as in `run`."""
+    with _progress(progress, 0, out) as callback:
+        _colony.resume(os.fspath(out), callback)
+    return Run(out)
+
+
+def extend(out, max_cells=None, max_time=None, progress=True):
+    """Grow the run in `out` on from its last state to new limits, as ``colony run --extend out --max-cells N``
+    does (docs/OUTPUT.md, "Extending a run": the frames written stay, run.json records the extension), and return
+    ``colony.open(out)``. At least one of `max_cells`, `max_time` is given, beyond where the run stands; a refused
+    extension raises ValueError naming the limit, and leaves `out` as it was. `progress` as in `run`."""
+    for name, v, kind in (("max_cells", max_cells, int), ("max_time", max_time, float)):
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float, np.number))
+                              or (kind is int and int(v) != v)):
+            raise ValueError(f"{name} = {v!r}: expected {'an integer' if kind is int else 'a number'}")
+    if max_cells is not None and max_cells < 1:
+        raise ValueError(f"max_cells = {max_cells!r}: expected an integer ≥ 1")
+    cells = None if max_cells is None else int(max_cells)
+    with _progress(progress, cells or 0, out) as callback:
+        _colony.extend(os.fspath(out), cells, None if max_time is None else float(max_time), callback)
+    return Run(out)
+
+
 def run(out="runs/default", force=False, progress=True, **params):
     """Grow a colony into the directory `out` in this process and return ``colony.open(out)``.
 
@@ -116,29 +181,6 @@ def run(out="runs/default", force=False, progress=True, **params):
         text = json.dumps(params, default=_jsonable)
     except (TypeError, ValueError) as e:
         raise ValueError(str(e)) from None
-    bar, callback = None, None
-    if callable(progress):
-        callback = progress
-    elif progress:
-        try:
-            from tqdm.auto import tqdm
-
-            bar = tqdm(total=int(params.get("max_cells", 25000)), unit="cells", desc=f"colony → {os.fspath(out)}")
-
-            def callback(cells, max_cells, time, max_time):
-                bar.total = max_cells
-                bar.n = min(cells, max_cells)
-                bar.set_postfix_str(f"t = {time:.2f}", refresh=False)
-                bar.refresh()
-        except ImportError:
-
-            def callback(cells, max_cells, time, max_time):
-                print(f"\rcolony: {cells} / {max_cells} cells, t = {time:.2f}", end="", flush=True)
-    try:
+    with _progress(progress, params.get("max_cells", 25000), out) as callback:
         _colony.run(os.fspath(out), text, bool(force), callback)
-    finally:
-        if bar is not None:
-            bar.close()
-        elif callback is not None and not callable(progress):
-            print()
     return Run(out)

@@ -308,5 +308,7 @@ fn _colony(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mixing, m)?)?;
     m.add_function(wrap_pyfunction!(tau_time, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::resume, m)?)?;
+    m.add_function(wrap_pyfunction!(run::extend, m)?)?;
     Ok(())
 }

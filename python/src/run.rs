@@ -1,6 +1,9 @@
 //! `colony.run`: the engine in-process, with the parameters, names, defaults and validation of `colony run`.
+use colony_format::layout::CHECKPOINT;
 use colony_sim::params::Params;
-use colony_sim::run::{prepare_fresh, start, FreshDirError, Progress};
+use colony_sim::run::{
+    extend as extend_run, prepare_fresh, resume as resume_run, start, FreshDirError, Limits, Progress, RunError,
+};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use std::path::Path;
@@ -52,15 +55,67 @@ pub fn run(py: Python<'_>, out: &str, params_json: &str, force: bool, progress: 
         )),
         e => PyRuntimeError::new_err(e.to_string()),
     })?;
-    let mut report = |p: &Progress| {
-        if let Some(f) = &progress {
+    let mut report = reporter(&progress);
+    py.allow_threads(|| start(params, state, &lock, &mut report))
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    Ok(())
+}
+
+/// The engine's progress callback calling `progress(cells, max_cells, time, max_time)`, if given.
+fn reporter(progress: &Option<PyObject>) -> impl FnMut(&Progress) + Send + '_ {
+    move |p: &Progress| {
+        if let Some(f) = progress {
             // a progress display that fails must not stop the run
             Python::with_gil(|py| {
                 let _ = f.call1(py, (p.cells, p.max_cells, p.time, p.max_time));
             });
         }
-    };
-    py.allow_threads(|| start(params, state, &lock, &mut report))
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    }
+}
+
+/// `out` must hold a run: its checkpoint (ValueError naming `out` otherwise).
+fn require_run(out: &str) -> PyResult<()> {
+    if Path::new(out).join(CHECKPOINT).is_file() {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!("out: no {CHECKPOINT} in {out} (not a colony run directory?)")))
+    }
+}
+
+/// Continue the run in `out` from its last checkpoint, as `colony run --resume` does (a complete run is
+/// left as it is). A damaged checkpoint, or one of another run, is a ValueError.
+#[pyfunction]
+#[pyo3(signature = (out, progress = None))]
+pub fn resume(py: Python<'_>, out: &str, progress: Option<PyObject>) -> PyResult<()> {
+    require_run(out)?;
+    let mut report = reporter(&progress);
+    py.allow_threads(|| resume_run(Path::new(out), &mut report)).map_err(|e| match e {
+        RunError::Checkpoint(_) => PyValueError::new_err(format!("out: {e}")),
+        e => PyRuntimeError::new_err(e.to_string()),
+    })?;
+    Ok(())
+}
+
+/// Grow the run in `out` on to new limits, as `colony run --extend` does; a refused extension (a limit
+/// not beyond the run, an invalid value, no limit) is a ValueError naming the limit, with `out` unchanged.
+#[pyfunction]
+#[pyo3(signature = (out, max_cells = None, max_time = None, progress = None))]
+pub fn extend(
+    py: Python<'_>,
+    out: &str,
+    max_cells: Option<u64>,
+    max_time: Option<f64>,
+    progress: Option<PyObject>,
+) -> PyResult<()> {
+    require_run(out)?;
+    let limits = Limits { max_cells, max_time };
+    let mut report = reporter(&progress);
+    py.allow_threads(|| extend_run(Path::new(out), &limits, &mut report)).map_err(|e| {
+        if e.is_bad_input() {
+            PyValueError::new_err(e.to_string())
+        } else {
+            PyRuntimeError::new_err(e.to_string())
+        }
+    })?;
     Ok(())
 }

@@ -2,6 +2,7 @@
 crates/cli/tests/python_package.rs): python package_check.py RUN_DIR COLONY_BINARY WORK_DIR."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -139,6 +140,42 @@ except ValueError as e:
     assert "not empty" in str(e) and "force=True" in str(e), str(e)
 else:
     raise AssertionError("colony.run replaced a run without force=True")
+
+# colony.extend: the command line's extension byte for byte; colony.resume of a complete run changes nothing
+base = colony.run(os.path.join(work, "base"), progress=False, max_cells=150, seed=2)
+frames_before = len(base)
+cli_copy = os.path.join(work, "base-cli")
+shutil.copytree(base.path, cli_copy)
+subprocess.run([binary, "run", "-q", "--extend", cli_copy, "--max-cells", "400"], check=True)
+ext = colony.extend(base.path, max_cells=400, progress=False)
+for name in ("trajectory.gsd", "lineage.csv"):
+    a, b = (open(os.path.join(d, name), "rb").read() for d in (cli_copy, ext.path))
+    assert a == b, f"colony.extend's {name} differs from colony run --extend's"
+assert ext.params["max_cells"] == 400 and len(ext) > frames_before and len(ext.frame(-1)) >= 400
+files = {n: open(os.path.join(ext.path, n), "rb").read() for n in ("trajectory.gsd", "lineage.csv", "run.json")}
+assert len(colony.resume(ext.path, progress=False)) == len(ext)
+assert files == {n: open(os.path.join(ext.path, n), "rb").read() for n in files}, "resume changed a complete run"
+for kwargs, words in [
+    (dict(max_cells=100), ["max_cells", "already has"]),
+    (dict(), ["max_cells or max_time"]),
+    (dict(max_time=-1.0), ["max_time"]),
+    (dict(max_cells=2.5), ["max_cells", "integer"]),
+    (dict(max_cells=0), ["max_cells", "≥ 1"]),
+]:
+    try:
+        colony.extend(ext.path, progress=False, **kwargs)
+    except ValueError as e:
+        assert all(w in str(e) for w in words), (str(e), words)
+    else:
+        raise AssertionError(f"no ValueError for extend({kwargs})")
+    assert files == {n: open(os.path.join(ext.path, n), "rb").read() for n in files}, f"extend({kwargs}) wrote"
+for call in (lambda: colony.resume(work, progress=False), lambda: colony.extend(work, max_cells=5, progress=False)):
+    try:
+        call()
+    except ValueError as e:
+        assert "not a colony run directory" in str(e), str(e)
+    else:
+        raise AssertionError("no ValueError for a directory without a run")
 
 # strains: colony.run takes the strain table as config keys; frames carry the strain, as lineage.csv does
 mixed = colony.run(os.path.join(work, "mixed"), progress=False, max_cells=300,
