@@ -190,7 +190,7 @@ fn reopen<'p>(
     extensions: Vec<Extension>,
     progress: &'p mut (dyn FnMut(&Progress) + Send),
 ) -> Result<Driver<'p>, RunError> {
-    let gsd = GsdWriter::open_truncated(&out.join(TRAJECTORY), ck.frames_written)?;
+    let gsd = GsdWriter::open_truncated(out.join(TRAJECTORY), ck.frames_written)?;
     // the nutrient frames likewise: none from after the checkpoint, no interrupted temporaries
     let run_dir = colony_format::RunDir::new(out.to_path_buf());
     colony_format::nutrient::clean_after(&run_dir, ck.frames_written).map_err(io_err(&run_dir.nutrient_dir()))?;
