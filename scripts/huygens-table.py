@@ -3,49 +3,49 @@ docs/examples/range-sector.toml and its pure colonies, named aA-sector-sS, aA-pu
 the pure colonies' front speeds over R ∈ [LO, HI], their ratio v_m/v_w and the construction's tan θ = √(ratio² − 1),
 and every sector colony's log-spiral slope tan θ fitted from R0 and from R ≥ LO, with the mean ± s.e. (the
 construction's own s.e. from the pure colonies' spread where there are two or more of each).
-  python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...] [--split A R ...]
+  python scripts/huygens-table.py RUNS --window A LO HI [--window A LO HI ...] [--split A R ...] [--write-fronts CSV]
+  python scripts/huygens-table.py --fronts CSV --window A LO HI ...   (the same table from the fronts alone)
 --split A R also fits each colony of aspect ratio A over LO ≤ R' < R and over R' ≥ R separately (mean ± s.e. of
 each, and of the rise paired over colonies): whether the late slope still rises toward the construction.
-Runs not yet complete (run.json status) are skipped. Needs numpy and gsd (.venv-test has both)."""
+Runs not yet complete (run.json status) are skipped. --write-fronts writes every colony's front per frame (columns
+aspect_ratio, kind, seed, time, n, R, share; range-expansion.py's `front_rows`) to CSV, from which --fronts prints the
+same table without the trajectories (docs/genetics/huygens/fronts.csv is that file for GENETICS.md's tables).
+Needs numpy, and gsd to read runs (.venv-test has both)."""
 import argparse
-import glob
-import importlib.util
-import json
 import math
-import os
-import re
 
+from huygens_fronts import fronts_from_runs, range_expansion, read_fronts, write_fronts
 from sweep_tables import mean_se
-
-spec = importlib.util.spec_from_file_location("range_expansion", os.path.join(os.path.dirname(__file__),
-                                                                             "range-expansion.py"))
-range_expansion = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(range_expansion)
-
-
-def complete(run):
-    try:
-        return json.load(open(os.path.join(run, "run.json")))["status"] == "complete"
-    except (OSError, ValueError, KeyError):
-        return False
-
 
 
 ap = argparse.ArgumentParser()
-ap.add_argument("runs")
+ap.add_argument("runs", nargs="?")
+ap.add_argument("--fronts", help="read the colonies' fronts from this CSV (--write-fronts) instead of RUNS")
+ap.add_argument("--write-fronts", help="write the colonies' fronts to this CSV")
 ap.add_argument("--window", nargs=3, action="append", required=True, metavar=("A", "LO", "HI"),
                 help="aspect ratio, and the R range (l0) of the speeds and of the late fit")
 ap.add_argument("--split", nargs=2, action="append", default=[], metavar=("A", "R"),
                 help="aspect ratio, and the radius (l0) at which the late fit is also split in two")
 args = ap.parse_args()
+if (args.runs is None) == (args.fronts is None):
+    raise SystemExit("give RUNS or --fronts CSV")
 splits = {a: float(r) for a, r in args.split}
+fronts = read_fronts(args.fronts) if args.fronts else fronts_from_runs(args.runs, [w[0] for w in args.window])
+if args.write_fronts:
+    write_fronts(args.write_fronts, fronts)
 
+
+def colonies(a, kind):
+    """(seed, rows) of aspect ratio `a` and `kind`, by seed."""
+    return sorted(((s, rows) for (ka, k, s), rows in fronts.items() if ka == a and k == kind), key=lambda e: e[0])
+
+
+measure = range_expansion.measure_rows
 for a, lo, hi in args.window:
     lo, hi = float(lo), float(hi)
     speeds, errs, counts = {}, {}, {}
     for kind in ("wild", "mutant"):
-        v = [range_expansion.measure(r, (lo, hi))["speed"] for r in sorted(glob.glob(f"{args.runs}/a{a}-pure-{kind}-s*"))
-             if complete(r)]
+        v = [measure(rows, (lo, hi))["speed"] for _, rows in colonies(a, f"pure-{kind}")]
         speeds[kind], errs[kind] = mean_se(v) if v else (float("nan"), float("nan"))
         counts[kind] = len(v)
     ratio = speeds["mutant"] / speeds["wild"]
@@ -58,17 +58,16 @@ for a, lo, hi in args.window:
           f"{ratio:.3f} ± {ratio_se:.3f}; Huygens tan θ = √(ratio² − 1) = {pred:.3f} ± {pred_se:.3f}")
     print("| colony | dR/dt | mutant share of the front: at R0 → at the end | tan θ from R0 | over R ≥ LO |")
     print("|---|---|---|---|---|")
-    runs = sorted(glob.glob(f"{args.runs}/a{a}-sector-s*"), key=lambda r: int(re.search(r"-s(\d+)$", r).group(1)))
     early, late, halves = [], [], ([], [])
-    for r in filter(complete, runs):
+    for seed, rows in colonies(a, "sector"):
         if a in splits:
-            halves[0].append(range_expansion.measure(r, (lo, hi), lo, fit_to=splits[a])["tan_theta"])
-            halves[1].append(range_expansion.measure(r, (lo, hi), splits[a])["tan_theta"])
-        m0 = range_expansion.measure(r, (lo, hi), 0.0)
-        m1 = range_expansion.measure(r, (lo, hi), lo)
+            halves[0].append(measure(rows, (lo, hi), lo, fit_to=splits[a])["tan_theta"])
+            halves[1].append(measure(rows, (lo, hi), splits[a])["tan_theta"])
+        m0 = measure(rows, (lo, hi), 0.0)
+        m1 = measure(rows, (lo, hi), lo)
         early.append(m0["tan_theta"])
         late.append(m1["tan_theta"])
-        print(f"| {os.path.basename(r)} | {m0['speed']:.3f} | {m0['share0']:.3f} → {m0['share_end']:.3f} "
+        print(f"| a{a}-sector-s{seed} | {m0['speed']:.3f} | {m0['share0']:.3f} → {m0['share_end']:.3f} "
               f"(R = {m0['r_end']:.1f}) | {m0['tan_theta']:.3f} | {m1['tan_theta']:.3f} |")
     if early:
         (me, se), (ml, sl) = mean_se(early), mean_se(late)

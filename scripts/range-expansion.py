@@ -27,11 +27,9 @@ def front_share(p, typ, c, r, bins, mutant):
     return own / seen
 
 
-def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1, fit_to=np.inf):
-    """One run's front: a dict of N and R at the first frame of ≥ 50 cells and at the last, the speed dR/dt over
-    speed_range (nan with fewer than four frames in it), and where the mutant is present its share at R0 and at
-    the end and the log-spiral fit over fit_from ≤ R ≤ fit_to (tan_theta, nan with fewer than four frames there;
-    the fit's R range)."""
+def front_rows(run, bins=180, mutant=1):
+    """One run's front per frame of ≥ 50 cells: an array of rows (time, N, R, the mutant's share of the front's
+    angle; nan where the frame has no mutant)."""
     rows = []
     with gsd.hoomd.open(f"{run}/trajectory.gsd") as traj:
         for f in traj:
@@ -44,7 +42,14 @@ def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1, fit_
             typ = f.particles.typeid
             share = front_share(p, typ, c, r, bins, mutant) if (typ == mutant).any() else np.nan
             rows.append((float(f.log["time"][0]), n, float(np.quantile(r, 0.99)), share))
-    a = np.array(rows)
+    return np.array(rows, dtype=float)
+
+
+def measure_rows(a, speed_range=(8.0, 12.0), fit_from=0.0, fit_to=np.inf):
+    """The measures of `front_rows`' array `a`: a dict of N and R at the first row and at the last, the speed dR/dt
+    over speed_range (nan with fewer than four frames in it), and where the mutant is present its share at R0 and at
+    the end and the log-spiral fit over fit_from ≤ R ≤ fit_to (tan_theta, nan with fewer than four frames there;
+    the fit's R range)."""
     lo, hi = speed_range
     m = (a[:, 2] >= lo) & (a[:, 2] <= hi)
     out = {"n0": a[0, 1], "n_end": a[-1, 1], "r_first": a[0, 2], "r_end": a[-1, 2], "speed_frames": int(m.sum()),
@@ -57,6 +62,11 @@ def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1, fit_
         coef = np.polyfit(x, y, 1) if s.sum() > 3 else (np.nan, np.nan)
         out.update(share_end=y[-1], fit_lo=a[s][0, 2], intercept=coef[1], slope=coef[0], tan_theta=np.pi * coef[0])
     return out
+
+
+def measure(run, speed_range=(8.0, 12.0), fit_from=0.0, bins=180, mutant=1, fit_to=np.inf):
+    """`measure_rows` of the run's `front_rows`."""
+    return measure_rows(front_rows(run, bins, mutant), speed_range, fit_from, fit_to)
 
 
 def main():

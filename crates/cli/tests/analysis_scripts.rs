@@ -2,7 +2,8 @@
 //! venv that scripts/test.sh sets up): the front speed and the log-spiral slope of a mutant sector that
 //! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction; the
 //! collectors' mean ± s.e. and Wilson interval (scripts/sweep_tables.py) against scipy; the broken-stick fit of
-//! τ̄(a) (scripts/fits.py) on data of a known onset.
+//! τ̄(a) (scripts/fits.py) on data of a known onset; the Huygens fronts' CSV round trip (scripts/huygens_fronts.py) and
+//! the binned mean of scripts/plot-huygens.py.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -28,5 +29,5 @@ fn the_study_scripts_recover_known_answers() {
         });
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "pytest scripts/tests:\n{text}");
-    assert!(text.contains("17 passed"), "{text}");
+    assert!(text.contains("19 passed"), "{text}");
 }
