@@ -290,6 +290,29 @@ proptest! {
         std::fs::write(copy.join("run.json"), json.replace("\"complete\"", "\"running\"")).unwrap();
         colony_in(t.path(), &["run", "-q", "--resume", "run"]);
     }
+
+    /// run.json and checkpoint.bin, one of them mutated, through `colony run --extend` and then
+    /// `--resume` (the extension's commit point is run.json, which resume reads to take it up).
+    #[test]
+    fn extensions(ms in prop::collection::vec(mutation(), 1..3), which in 0..2usize) {
+        let t = case_dir();
+        let copy = t.path().join("run");
+        std::fs::create_dir_all(&copy).unwrap();
+        for e in std::fs::read_dir(base_run()).unwrap().flatten() {
+            if e.path().is_file() {
+                std::fs::copy(e.path(), copy.join(e.file_name())).unwrap();
+            }
+        }
+        let name = ["run.json", "checkpoint.bin"][which];
+        let mut data = std::fs::read(copy.join(name)).unwrap_or_default();
+        for m in &ms {
+            data = apply(&data, m);
+        }
+        std::fs::write(copy.join(name), &data).unwrap();
+        let e = colony_in(t.path(), &["run", "-q", "--extend", "run", "--max-cells", "20"]);
+        prop_assert!([0, 1, 2].contains(&e.code), "exit {}: {}", e.code, e.stderr);
+        colony_in(t.path(), &["run", "-q", "--resume", "run"]);
+    }
 }
 
 /// Library level: the checkpoint envelope reader on mutated files returns a typed result.
