@@ -50,3 +50,5 @@ def test_the_binned_mean_averages_each_curve_in_a_bin_first():
     assert m[:, 0] == pytest.approx([0.025, 0.075])
     assert m[:, 1] == pytest.approx([3.0, 5.0])
     assert m[0, 2] == pytest.approx(np.std([2.0, 4.0], ddof=1) / math.sqrt(2)) and m[1, 2] == 0.0
+    # bin 1 is reached by one curve of two: below a share of 0.8, left out
+    assert plot_huygens.binned_mean(curves, 0.05, min_share=0.8)[:, 0] == pytest.approx([0.025])
