@@ -1,7 +1,8 @@
 //! `colony run --extend DIR --max-cells N`: a complete run grown on to new limits. Its frames
 //! are kept, the extension is deterministic and recorded in run.json, a killed extension
 //! resumes bit for bit (also when killed at its commit point, before any checkpoint holds the
-//! new limits), and a refused extension is exit code 2 with the directory unchanged.
+//! new limits), a nutrient run carries its field on, and a refused extension is exit code 2 with
+//! the directory unchanged.
 
 mod common;
 
@@ -173,4 +174,38 @@ fn a_refused_extension_is_exit_2_naming_the_limit_and_changes_nothing() {
     let out = colony().args(["run", "-q", "--extend", none.to_str().unwrap(), "--max-cells", "5"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no checkpoint.bin"));
+}
+
+/// A nutrient-limited run: the field travels in the checkpoint, so the extension carries it on,
+/// and its nutrient frames continue on their cadence (every frame here), the same for two copies.
+#[test]
+fn a_nutrient_run_extends_with_its_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = common::config(
+        tmp.path(),
+        "aspect_ratio = 5\nmax_cells = 150\nframe_interval = 0.1\nseed = 2\n[nutrient]\ndiffusion = 20\n\
+         half_saturation = 0.5\nmargin = 1.5\nspacing = 0.25\noutput_every = 1\n",
+    );
+    let a = tmp.path().join("a");
+    run_ok(&["run", "-q", "--config", cfg.to_str().unwrap(), "--out", a.to_str().unwrap()]);
+    let b = tmp.path().join("b");
+    copy_dir(&a, &b);
+    copy_dir(&a.join("nutrient"), &b.join("nutrient"));
+    let before = std::fs::read_dir(a.join("nutrient")).unwrap().count();
+    for d in [&a, &b] {
+        run_ok(&["run", "-q", "--extend", d.to_str().unwrap(), "--max-cells", "300"]);
+    }
+    let with_field = |d: &Path| {
+        let mut v = outputs(d);
+        let mut names: Vec<PathBuf> =
+            std::fs::read_dir(d.join("nutrient")).unwrap().map(|e| e.unwrap().path()).collect();
+        names.sort();
+        v.extend(names.into_iter().map(|p| (p.strip_prefix(d).unwrap().to_path_buf(), read(&p))));
+        v
+    };
+    assert_same_files(&with_field(&a), &with_field(&b), "between two extensions of one nutrient run");
+    // a .npy and a .json per frame (output_every = 1), the extension's frames included
+    let after = std::fs::read_dir(a.join("nutrient")).unwrap().count();
+    assert!(after > before, "{before} nutrient files before the extension, {after} after");
+    assert_eq!(after, 2 * frames(&a).len(), "{after} nutrient files for {} frames", frames(&a).len());
 }
