@@ -199,17 +199,19 @@ pub fn params_from(m: &ArgMatches) -> Result<Params> {
     Ok(params)
 }
 
+/// The run directory named by `flag` must hold a checkpoint (exit 2 otherwise).
+fn require_checkpoint(flag: &str, dir: &Path) -> Result<()> {
+    if dir.join(CHECKPOINT).exists() {
+        Ok(())
+    } else {
+        Err(UsageError(format!("{flag} {}: no {CHECKPOINT} there (not a colony run directory?)", dir.display())).into())
+    }
+}
+
 /// `--extend DIR`: the new limits from `--max-cells` / `--max-time`, then [`run::extend`]; a
 /// refused extension is bad input (exit 2) and leaves DIR as it was.
 fn extend(m: &ArgMatches, dir: &Path, cb: &mut (dyn FnMut(&run::Progress) + Send)) -> Result<run::RunSummary> {
-    if !dir.join(CHECKPOINT).exists() {
-        return Err(UsageError(format!(
-            "--extend {}: no {} there (not a colony run directory?)",
-            dir.display(),
-            CHECKPOINT
-        ))
-        .into());
-    }
+    require_checkpoint("--extend", dir)?;
     let value = |name: &str| m.try_get_one::<String>(name).ok().flatten().cloned();
     let max_cells = match value("max_cells") {
         Some(v) => Some(v.parse::<u64>().map_err(|_| UsageError(format!("--max-cells {v}: expected an integer ≥ 1")))?),
@@ -269,14 +271,7 @@ pub fn execute(m: &ArgMatches) -> Result<()> {
     let summary = if let Some(dir) = m.get_one::<PathBuf>("extend") {
         extend(m, dir, &mut cb)?
     } else if let Some(dir) = m.get_one::<PathBuf>("resume") {
-        if !dir.join(CHECKPOINT).exists() {
-            return Err(UsageError(format!(
-                "--resume {}: no {} there (not a colony run directory?)",
-                dir.display(),
-                CHECKPOINT
-            ))
-            .into());
-        }
+        require_checkpoint("--resume", dir)?;
         // a checkpoint that fails its checks is bad input: the user named it
         run::resume(dir, &mut cb).map_err(|e| match e {
             run::RunError::Checkpoint(_) => anyhow::Error::new(UsageError(e.to_string())),
