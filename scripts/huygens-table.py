@@ -10,7 +10,7 @@ each, and of the rise paired over colonies): whether the late slope still rises 
 Runs not yet complete (run.json status) are skipped. --write-fronts writes every colony's front per frame (columns
 aspect_ratio, kind, seed, time, n, R, share; range-expansion.py's `front_rows`) to CSV, from which --fronts prints the
 same table without the trajectories (docs/genetics/huygens/fronts.csv is that file for GENETICS.md's tables).
-Needs numpy, and gsd to read runs (.venv-test has both)."""
+Needs numpy and gsd (.venv-test has both)."""
 import argparse
 import math
 

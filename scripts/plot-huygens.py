@@ -5,7 +5,7 @@ colonies reach), and two lines of the
 construction's slope tan θ/π (tan θ = √(ratio² − 1), the pure colonies' speed ratio over R ∈ [LO, HI]): from the
 mean share at R0 (dotted) and from the mean share at R = LO (dashed), where the late fit of the tables starts.
     .venv-test/bin/python scripts/plot-huygens.py FRONTS.csv OUT.png --window A LO HI [--window ...]
-FRONTS.csv: scripts/huygens-table.py --write-fronts (docs/genetics/huygens/fronts.csv). Needs numpy and matplotlib."""
+FRONTS.csv: scripts/huygens-table.py --write-fronts (docs/genetics/huygens/fronts.csv). Needs numpy, gsd and matplotlib."""
 import argparse
 import math
 
