@@ -14,7 +14,8 @@ Needs numpy and gsd (.venv-test has both)."""
 import argparse
 import math
 
-from huygens_fronts import fronts_from_runs, range_expansion, read_fronts, write_fronts
+from huygens_fronts import (colonies, construction, fronts_from_runs, pure_speeds, range_expansion, read_fronts,
+                            write_fronts)
 from sweep_tables import mean_se
 
 
@@ -35,21 +36,15 @@ if args.write_fronts:
     write_fronts(args.write_fronts, fronts)
 
 
-def colonies(a, kind):
-    """(seed, rows) of aspect ratio `a` and `kind`, by seed."""
-    return sorted(((s, rows) for (ka, k, s), rows in fronts.items() if ka == a and k == kind), key=lambda e: e[0])
-
-
 measure = range_expansion.measure_rows
 for a, lo, hi in args.window:
     lo, hi = float(lo), float(hi)
     speeds, errs, counts = {}, {}, {}
-    for kind in ("wild", "mutant"):
-        v = [measure(rows, (lo, hi))["speed"] for _, rows in colonies(a, f"pure-{kind}")]
+    for kind, v in pure_speeds(fronts, a, (lo, hi)).items():
         speeds[kind], errs[kind] = mean_se(v) if v else (float("nan"), float("nan"))
         counts[kind] = len(v)
     ratio = speeds["mutant"] / speeds["wild"]
-    pred = math.sqrt(ratio * ratio - 1) if ratio > 1 else float("nan")
+    pred = construction(ratio)
     # standard errors propagated to first order (nan with one pure colony of a kind)
     ratio_se = ratio * math.hypot(errs["wild"] / speeds["wild"], errs["mutant"] / speeds["mutant"])
     pred_se = ratio / pred * ratio_se
@@ -59,7 +54,7 @@ for a, lo, hi in args.window:
     print("| colony | dR/dt | mutant share of the front: at R0 → at the end | tan θ from R0 | over R ≥ LO |")
     print("|---|---|---|---|---|")
     early, late, halves = [], [], ([], [])
-    for seed, rows in colonies(a, "sector"):
+    for seed, rows in colonies(fronts, a, "sector"):
         if a in splits:
             halves[0].append(measure(rows, (lo, hi), lo, fit_to=splits[a])["tan_theta"])
             halves[1].append(measure(rows, (lo, hi), splits[a])["tan_theta"])

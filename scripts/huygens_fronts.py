@@ -62,3 +62,19 @@ def read_fronts(path):
             a, kind, seed, *values = line.strip().split(",")
             rows.setdefault((a, kind, int(seed)), []).append([float(v) for v in values])
     return {k: np.array(v) for k, v in rows.items()}
+
+
+def colonies(fronts, a, kind):
+    """(seed, rows) of aspect ratio `a` and `kind` in `fronts`, by seed."""
+    return sorted(((s, rows) for (ka, k, s), rows in fronts.items() if ka == a and k == kind), key=lambda e: e[0])
+
+
+def pure_speeds(fronts, a, speed_range):
+    """{"wild": [...], "mutant": [...]}: the front speed dR/dt over `speed_range` of each pure colony of `a`, by seed."""
+    return {kind: [range_expansion.measure_rows(rows, speed_range)["speed"] for _, rows in
+                   colonies(fronts, a, f"pure-{kind}")] for kind in ("wild", "mutant")}
+
+
+def construction(ratio):
+    """The Huygens construction's tan θ = √(ratio² − 1) for the speed ratio v_m/v_w; nan where ratio ≤ 1."""
+    return math.sqrt(ratio * ratio - 1) if ratio > 1 else float("nan")

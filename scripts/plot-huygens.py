@@ -15,7 +15,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from huygens_fronts import range_expansion, read_fronts  # noqa: E402
+from huygens_fronts import construction, pure_speeds, read_fronts  # noqa: E402
 
 BIN = 0.05
 # the mean is drawn where at least this share of the colonies reach
@@ -39,17 +39,6 @@ def binned_mean(curves, bin_width=BIN, min_share=0.0):
         se = v.std(ddof=1) / math.sqrt(len(v)) if len(v) > 1 else 0.0
         out.append(((b + 0.5) * bin_width, v.mean(), se))
     return np.array(out)
-
-
-def construction(fronts, a, lo, hi):
-    """tan θ of the construction from the pure colonies' speeds over [lo, hi], or nan without both kinds."""
-    speed = {}
-    for kind in ("wild", "mutant"):
-        v = [range_expansion.measure_rows(r, (lo, hi))["speed"] for (ka, k, _), r in fronts.items()
-             if ka == a and k == f"pure-{kind}"]
-        speed[kind] = np.mean(v) if v else np.nan
-    ratio = speed["mutant"] / speed["wild"]
-    return math.sqrt(ratio * ratio - 1) if ratio > 1 else np.nan
 
 
 def main():
@@ -78,7 +67,8 @@ def main():
         mean = binned_mean([(x, y) for x, y, _ in curves], min_share=MIN_SHARE)
         ax.fill_between(mean[:, 0], mean[:, 1] - mean[:, 2], mean[:, 1] + mean[:, 2], color="C0", alpha=0.3, lw=0)
         ax.plot(mean[:, 0], mean[:, 1], color="C0", lw=1.5, label=f"sectors, mean ± s.e. ({len(curves)} colonies)")
-        tan = construction(fronts, a, lo, hi)
+        v = pure_speeds(fronts, a, (lo, hi))
+        tan = construction(np.mean(v["mutant"]) / np.mean(v["wild"])) if v["wild"] and v["mutant"] else np.nan
         if not math.isnan(tan):
             x_end = max(x[-1] for x, _, _ in curves)
             x_lo = float(np.mean([math.log(lo / r0) for _, _, r0 in curves]))
