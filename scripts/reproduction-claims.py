@@ -115,6 +115,29 @@ if 1.0 in by_a and 2.0 in by_a:
         x2 = [r["summary"][key] for r in by_a[2.0]]
         print(f"a = 1 ({len(x1)} colonies) against a = 2 ({len(x2)}): {name} {np.mean(x1):.3f} vs {np.mean(x2):.3f}, "
               f"difference {np.mean(x1) - np.mean(x2):+.3f} = {(np.mean(x1) - np.mean(x2)) / np.std(x2, ddof=1):+.1f} s.d. of a = 2's colonies")
+    # when a = 1 passes a = 2: τ̄ at the first frame with N ≥ N_k (tau_time.csv), per aspect ratio
+    sizes = (500, 1000, 2000, 4000, 8000, 16000, 24000)
+    print("τ̄ at the first frame with N ≥ N_k, mean ± s.e. over colonies:")
+    print("| a | " + " | ".join(f"N ≥ {n:,}" for n in sizes) + " |")
+    print("|---|" + "---|" * len(sizes))
+    out["tau_by_size"] = {}
+    for a in (1.0, 2.0, 3.0):
+        if a not in by_a:
+            continue
+        cols = []
+        for n in sizes:
+            v = []
+            for rr in by_a[a]:
+                tt = read_csv(f"{rr['dir']}/run/analysis/tau_time.csv")
+                k = np.flatnonzero((tt["n_cells"] >= n) & ~np.isnan(tt["tau_mean"]))
+                if len(k):
+                    v.append(tt["tau_mean"][k[0]])
+            cols.append(mean_se(v))
+        out["tau_by_size"][f"{a:g}"] = [{"n": n, "mean": m, "se": e, "colonies": c} for n, (m, e, c) in zip(sizes, cols)]
+        print(f"| {a:g} | " + " | ".join(f"{m:.2f} ± {e:.2f}" for m, e, _ in cols) + " |")
+    s1 = [r["summary"]["S"] for r in by_a[1.0]]
+    print(f"a = 1: global nematic order S at the last frame {min(s1):.4f}–{max(s1):.4f} (disks feel no torque, so each "
+          "keeps the founder's axis up to the division kicks)")
 # broken-stick fit τ̄(a) = c + s·min(a, a*) over the colonies with a ≥ 2: the plateau onset a*, and its 95 % profile
 # interval (scripts/fits.py)
 fit = [r for r in runs if r["a"] >= 2.0]
