@@ -6,7 +6,8 @@ import csv, glob, json, math, sys
 N = 8000
 rows = []
 if len(sys.argv) not in (3, 4):
-    sys.exit("usage: division-axes.py STUDY_TASKS RUNS [OUT.csv]")
+    print("usage: division-axes.py STUDY_TASKS RUNS [OUT.csv]", file=sys.stderr)
+    sys.exit(2)
 study, runs = sys.argv[1], sys.argv[2]
 for t in sorted(glob.glob(f"{study}/*/")):
     cfg = open(f"{t}config.toml").read()
