@@ -124,11 +124,11 @@ if 1.0 in by_a and 2.0 in by_a:
     for a in (1.0, 2.0, 3.0):
         if a not in by_a:
             continue
+        tts = [read_csv(f"{rr['dir']}/run/analysis/tau_time.csv") for rr in by_a[a]]
         cols = []
         for n in sizes:
             v = []
-            for rr in by_a[a]:
-                tt = read_csv(f"{rr['dir']}/run/analysis/tau_time.csv")
+            for tt in tts:
                 k = np.flatnonzero((tt["n_cells"] >= n) & ~np.isnan(tt["tau_mean"]))
                 if len(k):
                     v.append(tt["tau_mean"][k[0]])
