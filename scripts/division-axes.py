@@ -2,7 +2,7 @@
 η = π/2 (isotropic division axes; RUNS/iso8k-aA-sS, each analysed by `colony analyze`) against the study's colonies
 (η = 0.01; their frames.csv interpolated linearly in ln N between the frames on either side of 8,000):
   python3 scripts/division-axes.py docs/reproduction/paper-implicit/tasks RUNS [OUT.csv]"""
-import csv, glob, json, math, sys
+import csv, glob, json, math, sys, tomllib
 N = 8000
 rows = []
 if len(sys.argv) not in (3, 4):
@@ -10,8 +10,9 @@ if len(sys.argv) not in (3, 4):
     sys.exit(2)
 study, runs = sys.argv[1], sys.argv[2]
 for t in sorted(glob.glob(f"{study}/*/")):
-    cfg = open(f"{t}config.toml").read()
-    a = float(cfg.split("aspect_ratio = ")[1].split("\n")[0]); seed = int(cfg.split("seed = ")[1].split("\n")[0])
+    with open(f"{t}config.toml", "rb") as f:
+        cfg = tomllib.load(f)
+    a, seed = float(cfg["aspect_ratio"]), int(cfg["seed"])
     if a not in (1.0, 2.0):
         continue
     fr = [r for r in csv.DictReader(open(f"{t}run/analysis/frames.csv")) if r["tau_mean"] and r["H0"]]
