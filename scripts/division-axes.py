@@ -3,6 +3,9 @@
 (η = 0.01; their frames.csv interpolated linearly in ln N between the frames on either side of 8,000):
   python3 scripts/division-axes.py docs/reproduction/paper-implicit/tasks RUNS [OUT.csv]"""
 import csv, glob, json, math, sys, tomllib
+
+from sweep_tables import mean_se
+
 N = 8000
 rows = []
 if len(sys.argv) not in (3, 4):
@@ -35,9 +38,6 @@ if out:
         wr.writeheader()
         for r in rows:
             wr.writerow(r)
-def ms(v):
-    m = sum(v) / len(v)
-    return m, (math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1) / len(v)) if len(v) > 1 else float("nan")), len(v)
 print("| a | division axes | colonies | τ̄ at 8,000 rods | H0·l0 | S |")
 print("|---|---|---|---|---|---|")
 for a in (1.0, 2.0):
@@ -45,5 +45,5 @@ for a in (1.0, 2.0):
         sel = [r for r in rows if r["aspect_ratio"] == a and r["division_noise"] == eta]
         if not sel:
             continue
-        t, h, s = (ms([r[k] for r in sel]) for k in ("tau_bar", "H0", "S"))
-        print(f"| {a:g} | {label} | {t[2]} | {t[0]:.2f} ± {t[1]:.2f} | {h[0]:.3f} ± {h[1]:.3f} | {s[0]:.3f} |")
+        t, h, s = (mean_se([r[k] for r in sel]) for k in ("tau_bar", "H0", "S"))
+        print(f"| {a:g} | {label} | {len(sel)} | {t[0]:.2f} ± {t[1]:.2f} | {h[0]:.3f} ± {h[1]:.3f} | {s[0]:.3f} |")
