@@ -341,6 +341,32 @@ fn opt(v: Option<f64>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
 }
 
+/// H0 of the alleles a run carries (one labelling per frame, no ensemble): rows of
+/// (time, cells, mixing), header
+/// `time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs`.
+pub fn write_given_mixing_csv<'a, W: Write>(
+    rows: impl IntoIterator<Item = (f64, usize, &'a Mixing)>,
+    mut w: W,
+) -> std::io::Result<()> {
+    writeln!(w, "time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs")?;
+    for (time, n_cells, m) in rows {
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{}",
+            time,
+            n_cells,
+            opt(m.h0),
+            opt(m.h0_pairs),
+            m.c_by,
+            m.a_b,
+            m.a_y,
+            m.touching_pairs,
+            m.different_pairs
+        )?;
+    }
+    Ok(())
+}
+
 /// H0 versus time, header
 /// `time,n_cells,n_labelled,H0,H0_sd,H0_pairs,H0_pairs_sd,blue_fraction`.
 pub fn write_mixing_csv<W: Write>(res: &MixingResult, mut w: W) -> std::io::Result<()> {

@@ -18,6 +18,7 @@
 
 use crate::interface::square_length;
 use crate::nearest_rod::NearestRod;
+use crate::neighbors::{backbone, backbone_bounds};
 use crate::snapshot::Snapshot;
 use crate::strain_labels::{positive, strain_labels, StrainSpaceError};
 use serde::Serialize;
@@ -76,14 +77,7 @@ pub fn clone_shape(
     if mine.is_empty() {
         return Ok(empty);
     }
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for &i in &mine {
-        let (a, b) = crate::neighbors::backbone(snap, i);
-        x0 = x0.min(a[0].min(b[0]));
-        y0 = y0.min(a[1].min(b[1]));
-        x1 = x1.max(a[0].max(b[0]));
-        y1 = y1.max(a[1].max(b[1]));
-    }
+    let (x0, y0, x1, y1) = backbone_bounds(mine.iter().map(|&i| backbone(snap, i)));
     let (x0, y0) = (x0 - cap, y0 - cap);
     let nx = ((x1 + cap - x0) / h).ceil() as usize + 1;
     let ny = ((y1 + cap - y0) / h).ceil() as usize + 1;

@@ -436,22 +436,9 @@ fn mixing_cmd(input: &Input, p: &AnalysisParams, out: Option<&Path>) -> Result<V
         if let Some(o) = out {
             make_dir(o)?;
             let path = o.join("mixing.csv");
-            let mut text = String::from("time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs\n");
-            let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-            for (f, m) in input.frames.iter().zip(&res) {
-                text += &format!(
-                    "{},{},{},{},{},{},{},{},{}\n",
-                    f.time,
-                    f.rods.len(),
-                    opt(m.h0),
-                    opt(m.h0_pairs),
-                    m.c_by,
-                    m.a_b,
-                    m.a_y,
-                    m.touching_pairs,
-                    m.different_pairs
-                );
-            }
+            let mut text = Vec::new();
+            let rows = input.frames.iter().zip(&res).map(|(f, m)| (f.time, f.rods.len(), m));
+            crate::alleles::write_given_mixing_csv(rows, &mut text).expect("writing to memory");
             std::fs::write(&path, text).map_err(AnalyzeError::write(&path))?;
         }
         return Ok(per_frame(input, res.iter().map(to_value).collect()));

@@ -25,7 +25,7 @@
 //! each end of a contact line where it meets the colony edge (squares with a
 //! corner outside the colony are skipped).
 
-use crate::neighbors::backbone;
+use crate::neighbors::{backbone, backbone_bounds};
 use crate::snapshot::Snapshot;
 use serde::Serialize;
 
@@ -122,13 +122,7 @@ pub fn contact_lines(snap: &Snapshot, labellings: &[&[u32]], spacing: f64) -> Re
     let cap = radius + 3.0 * h;
     debug_assert!(cap > radius + h);
     let bbs: Vec<_> = (0..snap.rods.len()).map(|i| backbone(snap, i)).collect();
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for &(a, b) in &bbs {
-        x0 = x0.min(a[0].min(b[0]));
-        y0 = y0.min(a[1].min(b[1]));
-        x1 = x1.max(a[0].max(b[0]));
-        y1 = y1.max(a[1].max(b[1]));
-    }
+    let (x0, y0, x1, y1) = backbone_bounds(bbs.iter().copied());
     let (x0, y0) = (x0 - cap, y0 - cap);
     let nx = ((x1 + cap - x0) / h).ceil() as usize + 1;
     let ny = ((y1 + cap - y0) / h).ceil() as usize + 1;

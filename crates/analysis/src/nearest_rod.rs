@@ -5,7 +5,7 @@
 //! overlaps, so a query needs only the cell holding the point: every backbone within reach of
 //! the point is in that cell.
 
-use crate::neighbors::backbone;
+use crate::neighbors::{backbone, backbone_bounds};
 use crate::snapshot::Snapshot;
 use colony_geometry::{distance_point_segment, Vec2};
 
@@ -27,16 +27,7 @@ impl NearestRod {
     /// Bins the rods of `snap` for queries within `reach` (> 0, finite; rods finite).
     pub fn new(snap: &Snapshot, reach: f64) -> Self {
         let bbs: Vec<(Vec2, Vec2)> = (0..snap.rods.len()).map(|i| backbone(snap, i)).collect();
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-        for &(a, b) in &bbs {
-            x0 = x0.min(a[0].min(b[0]));
-            y0 = y0.min(a[1].min(b[1]));
-            x1 = x1.max(a[0].max(b[0]));
-            y1 = y1.max(a[1].max(b[1]));
-        }
-        if bbs.is_empty() {
-            (x0, y0, x1, y1) = (0.0, 0.0, 0.0, 0.0);
-        }
+        let (x0, y0, x1, y1) = if bbs.is_empty() { (0.0, 0.0, 0.0, 0.0) } else { backbone_bounds(bbs.iter().copied()) };
         let (x0, y0) = (x0 - reach, y0 - reach);
         let (w, h) = (x1 + reach - x0, y1 + reach - y0);
         // cells of 2·reach, coarser when that would give more than ~4 cells per rod

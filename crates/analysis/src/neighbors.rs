@@ -236,6 +236,19 @@ pub fn backbone(snap: &Snapshot, i: usize) -> (Vec2, Vec2) {
     ([r.x - h * c, r.y - h * s], [r.x + h * c, r.y + h * s])
 }
 
+/// The box `(x0, y0, x1, y1)` that holds every end of the backbones `bbs`
+/// (from [`backbone`]); `(MAX, MAX, MIN, MIN)` when there are none, so callers test emptiness.
+pub(crate) fn backbone_bounds(bbs: impl IntoIterator<Item = (Vec2, Vec2)>) -> (f64, f64, f64, f64) {
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for (a, b) in bbs {
+        x0 = x0.min(a[0].min(b[0]));
+        y0 = y0.min(a[1].min(b[1]));
+        x1 = x1.max(a[0].max(b[0]));
+        y1 = y1.max(a[1].max(b[1]));
+    }
+    (x0, y0, x1, y1)
+}
+
 /// Pairs of rods in contact: backbone–backbone distance
 /// ([`colony_geometry::distance_segment_segment`]) < d0 + `tolerance` (spherocylinders of diameter d0 overlap when that distance is < d0).
 /// Sorted (i, j), i < j. Candidates come from [`pairs_within`] on the centres

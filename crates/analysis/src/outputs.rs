@@ -2,7 +2,7 @@
 //! by [`crate::pipeline::analyze`] while the fields are in memory). Every file and column
 //! is described in docs/ANALYSIS.md, "Outputs".
 
-use crate::alleles::write_mixing_csv;
+use crate::alleles::{write_given_mixing_csv, write_mixing_csv};
 use crate::analyze_error::AnalyzeError;
 use crate::defects::write_defects_csv;
 use crate::phylo::{write_tau_cells_csv, write_tau_time_csv};
@@ -86,24 +86,7 @@ pub fn write_outputs(a: &Analysis, out: &Path) -> Result<(), AnalyzeError> {
     match &a.mixing {
         Some(MixingOutcome::Ensemble(r)) => write_file(&out.join("mixing.csv"), |w| write_mixing_csv(r, w))?,
         Some(MixingOutcome::Given(v)) => write_file(&out.join("mixing.csv"), |w| {
-            writeln!(w, "time,n_cells,H0,H0_pairs,C_BY,A_B,A_Y,touching_pairs,different_pairs")?;
-            for (k, m) in v {
-                let f = &a.frames[*k];
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{},{},{}",
-                    f.time,
-                    f.n_cells,
-                    opt(m.h0),
-                    opt(m.h0_pairs),
-                    m.c_by,
-                    m.a_b,
-                    m.a_y,
-                    m.touching_pairs,
-                    m.different_pairs
-                )?;
-            }
-            Ok(())
+            write_given_mixing_csv(v.iter().map(|(k, m)| (a.frames[*k].time, a.frames[*k].n_cells, m)), w)
         })?,
         None => {}
     }
