@@ -7,7 +7,8 @@ panel gen3 without trajectories (config.toml, done.json, run/run.json, run/analy
 order.csv, strains.csv) to DEST/tasks/NNNN/, adds the last frame's strain_sectors.csv, strain_heterozygosity.csv
 and strain_front.csv of `colony analyze strains RUN --spatial --frames -1` (docs/ANALYSIS.md "Sectors versus
 radius", "Heterozygosity on rings", "Strains at the front"; measured once, kept), writes DEST/colonies.csv (one row
-per colony: aspect ratio, seed, cells, radius, time, steps, wall time, the sectors at each ring), and prints
+per colony: aspect ratio, seed, cells, radius, time, steps, wall time, the sectors at each ring) over every colony
+collected into DEST (so a study grown on several machines accumulates there), and prints
 docs/GENETICS.md's tables: per aspect ratio the mean ± standard error, over the colonies whose ring is inside (≥
 half of its points in a rod), of the number of sectors at rings r = 4, 6, … l0, of H/H_mix at the lags
 HET_LAGS, and of H/H_mix at the first lag on each colony's outermost ring inside (colonies.csv: r_outer,
@@ -52,16 +53,22 @@ def spatial(run_dir, out_analysis):
             shutil.copyfile(os.path.join(tmp, f), os.path.join(out_analysis, f))
 
 
-rows = []
 for name in sorted(os.listdir(os.path.join(src, "tasks"))):
     task = os.path.join(src, "tasks", name)
     if not os.path.isfile(os.path.join(task, "done.json")):
         continue
     out = os.path.join(dest, "tasks", name)
-    analysis = os.path.join(out, "run", "analysis")
     copy_small(task, out)
-    spatial(os.path.join(task, "run"), analysis)
-    run = json.load(open(os.path.join(task, "run", "run.json")))
+    spatial(os.path.join(task, "run"), os.path.join(out, "run", "analysis"))
+
+# the tables cover every colony collected into DEST, from this SWEEP_OUT or an earlier one (another machine)
+rows = []
+for name in sorted(os.listdir(os.path.join(dest, "tasks"))):
+    out = os.path.join(dest, "tasks", name)
+    if not os.path.isfile(os.path.join(out, "done.json")):
+        continue
+    analysis = os.path.join(out, "run", "analysis")
+    run = json.load(open(os.path.join(out, "run", "run.json")))
     p = run["params"]
     with open(os.path.join(analysis, "strain_sectors.csv")) as f:
         rings = {float(r["r"]): (float(r["covered"]), int(r["sectors"])) for r in csv.DictReader(f)}
