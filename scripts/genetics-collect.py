@@ -5,7 +5,7 @@
 For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to
 redraw the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/
 summary.json, frames.csv, order.csv, strains.csv) to DEST/tasks/NNNN/, writes DEST/colonies.csv (one row per
-colony: aspect ratio, growth factor f, seed, cells, mutant cells and fraction, time, steps, wall time), and prints
+colony collected into DEST, from this SWEEP_OUT or an earlier one: aspect ratio, growth factor f, seed, cells, mutant cells and fraction, time, steps, wall time), and prints
 the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its standard error against the
 well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at the last frame
 (`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial extent,
@@ -62,20 +62,25 @@ def clone_shape(run_dir, out, name):
     json.dump(shape, open(cache, "w"))
     return shape
 
-rows = []
 for name in sorted(os.listdir(os.path.join(src, "tasks"))):
     task = os.path.join(src, "tasks", name)
-    if not os.path.isfile(os.path.join(task, "done.json")):
-        continue
+    if os.path.isfile(os.path.join(task, "done.json")):
+        copy_small(task, os.path.join(dest, "tasks", name))
+
+# the tables cover every colony collected into DEST, from this SWEEP_OUT or an earlier one (another machine,
+# whose clone shapes are in DEST's clone.json)
+rows = []
+for name in sorted(os.listdir(os.path.join(dest, "tasks"))):
     out = os.path.join(dest, "tasks", name)
-    copy_small(task, out)
-    run = json.load(open(os.path.join(task, "run", "run.json")))
-    summary = json.load(open(os.path.join(task, "run", "analysis", "summary.json")))
+    if not os.path.isfile(os.path.join(out, "done.json")):
+        continue
+    run = json.load(open(os.path.join(out, "run", "run.json")))
+    summary = json.load(open(os.path.join(out, "run", "analysis", "summary.json")))
     p = run["params"]
     k = p["assign_strains"]["mutant"]
     strain = p["strains"][k]
     fate = summary["strains"]["fates"][strain["name"]]
-    shape = clone_shape(os.path.join(task, "run"), out, strain["name"]) if colony else {}
+    shape = clone_shape(os.path.join(src, "tasks", name, "run"), out, strain["name"]) if colony else {}
     rows.append({
         "task": name,
         "aspect_ratio": p["aspect_ratio"],

@@ -1,5 +1,5 @@
-"""scripts/range-mixed-collect.py over a study grown on two machines: what the second collection writes covers the
-colonies of the first too. Run by crates/cli/tests/analysis_scripts.rs (pytest)."""
+"""scripts/range-mixed-collect.py and scripts/genetics-collect.py over a study grown on two machines: what the second
+collection writes covers the colonies of the first too. Run by crates/cli/tests/analysis_scripts.rs (pytest)."""
 import csv
 import json
 import os
@@ -50,3 +50,22 @@ def test_a_second_collection_keeps_the_colonies_of_the_first(tmp_path):
     assert "| 10 | 2 | 15.0 | 6.0 ± 2.0 (2) |" in out
     # R0 = √(314.159/π) = 10 l0: the ring at r = 12 is in the bin 2–4 l0 past it, H/H_mix = 0.5 in both
     assert "| 10 | 10.0 | 0.50 ± 0.00 (2) |" in out
+
+
+def test_genetics_collect_keeps_the_colonies_of_an_earlier_collection(tmp_path):
+    script = os.path.join(HERE, "..", "genetics-collect.py")
+    dest = tmp_path / "dest"
+    for machine, index, fraction in [("one", 0, 0.25), ("two", 1, 0.75)]:
+        write_task(str(tmp_path / machine), str(dest), index, index + 1, 4)
+        task = tmp_path / machine / "tasks" / f"{index:04d}"
+        run = json.load(open(task / "run" / "run.json"))
+        run["params"]["strains"] = [{"name": "wild", "growth_factor": 1.0}, {"name": "mutant", "growth_factor": 1.1}]
+        run["params"]["assign_strains"]["mutant"] = 1
+        json.dump(run, open(task / "run" / "run.json", "w"))
+        summary = {"strains": {"fates": {"mutant": {"final_count": 1, "final_fraction": fraction}}}}
+        json.dump(summary, open(task / "run" / "analysis" / "summary.json", "w"))
+        out = subprocess.run([sys.executable, script, str(tmp_path / machine), str(dest)],
+                             capture_output=True, text=True, check=True).stdout
+    rows = list(csv.DictReader(open(dest / "colonies.csv")))
+    assert [(r["task"], r["mutant_fraction"]) for r in rows] == [("0000", "0.25"), ("0001", "0.75")]
+    assert "| 10 | 1.1 | 2 | 0.5000 ± 0.2500 |" in out
