@@ -3,7 +3,8 @@
 //! scripts/range-expansion.py fits and scripts/huygens-table.py compares with the Huygens construction; the
 //! collectors' mean ± s.e. and Wilson interval (scripts/sweep_tables.py) against scipy; the broken-stick fit of
 //! τ̄(a) (scripts/fits.py) on data of a known onset; the Huygens fronts' CSV round trip (scripts/huygens_fronts.py) and
-//! the binned mean of scripts/plot-huygens.py.
+//! the binned mean of scripts/plot-huygens.py; the collectors (scripts/range-mixed-collect.py, genetics-collect.py)
+//! over a study collected from two machines.
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -29,5 +30,5 @@ fn the_study_scripts_recover_known_answers() {
         });
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "pytest scripts/tests:\n{text}");
-    assert!(text.contains("19 passed"), "{text}");
+    assert!(text.contains("21 passed"), "{text}");
 }
