@@ -2,19 +2,19 @@
 
   python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep [COLONY_BINARY] [--front]
 
-For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to
-redraw the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/
-summary.json, frames.csv, order.csv, strains.csv) to DEST/tasks/NNNN/, writes DEST/colonies.csv (one row per
-colony collected into DEST, from this SWEEP_OUT or an earlier one: aspect ratio, growth factor f, seed, cells,
-mutant cells and fraction, time, steps, wall time), and prints the per-(a, f) table of docs/GENETICS.md: the mean
-final mutant fraction ± its standard error against the well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at the last frame
-(`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial extent,
-compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. With --front (the range
+For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to redraw
+the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/ summary.json,
+frames.csv, order.csv, strains.csv) to DEST/tasks/NNNN/, writes DEST/colonies.csv (one row per colony collected into
+DEST, from this SWEEP_OUT or an earlier one: aspect ratio, growth factor f, seed, cells, mutant cells and fraction,
+time, steps, wall time), and prints the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its
+standard error against the well-mixed law (1/N0)(N/N0)^(f-1). With COLONY_BINARY, also the mutant clone's shape at
+the last frame (`colony analyze strains RUN --spatial`, docs/ANALYSIS.md "Strains in space": area, perimeter, radial
+extent, compactness 4πA/P²), kept in DEST/tasks/NNNN/clone.json so that it is measured once. With --front (the range
 preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant at the last frame in the outermost
-radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 1 l0 of the colony's edge and its
-share of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
-DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still
-there (it surfed) by both criteria with Wilson 95 % intervals. Standard library only."""
+radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 1 l0 of the colony's edge and its share
+of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
+DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
+(it surfed) by both criteria with Wilson 95 % intervals. Standard library only."""
 import csv
 import json
 import os
