@@ -3,7 +3,7 @@
   python3 scripts/genetics-collect.py SWEEP_OUT docs/genetics/sweep [COLONY_BINARY] [--front]
 
 For every finished task of SWEEP_OUT (its done.json), copies the small files that `colony figures` needs to redraw
-the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/ summary.json,
+the study's panel without trajectories (config.toml, done.json, run/run.json and run/analysis/summary.json,
 frames.csv, order.csv, strains.csv) to DEST/tasks/NNNN/, writes DEST/colonies.csv (one row per colony collected into
 DEST, from this SWEEP_OUT or an earlier one: aspect ratio, growth factor f, seed, cells, mutant cells and fraction,
 time, steps, wall time), and prints the per-(a, f) table of docs/GENETICS.md: the mean final mutant fraction ± its
