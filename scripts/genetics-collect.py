@@ -23,7 +23,7 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import copy_small, mean_se, wilson
+from sweep_tables import collect_finished, collected, mean_se, wilson
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
@@ -62,18 +62,12 @@ def clone_shape(run_dir, out, name):
     json.dump(shape, open(cache, "w"))
     return shape
 
-for name in sorted(os.listdir(os.path.join(src, "tasks"))):
-    task = os.path.join(src, "tasks", name)
-    if os.path.isfile(os.path.join(task, "done.json")):
-        copy_small(task, os.path.join(dest, "tasks", name))
+collect_finished(src, dest)
 
 # the tables cover every colony collected into DEST, from this SWEEP_OUT or an earlier one (another machine,
 # whose clone shapes are in DEST's clone.json)
 rows = []
-for name in sorted(os.listdir(os.path.join(dest, "tasks"))):
-    out = os.path.join(dest, "tasks", name)
-    if not os.path.isfile(os.path.join(out, "done.json")):
-        continue
+for name, out in collected(dest):
     run = json.load(open(os.path.join(out, "run", "run.json")))
     summary = json.load(open(os.path.join(out, "run", "analysis", "summary.json")))
     p = run["params"]

@@ -24,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import copy_small, mean_se
+from sweep_tables import collect_finished, collected, mean_se
 
 src, dest, colony = sys.argv[1], sys.argv[2], sys.argv[3]
 SPATIAL = ["strain_sectors.csv", "strain_heterozygosity.csv", "strain_front.csv"]
@@ -53,20 +53,11 @@ def spatial(run_dir, out_analysis):
             shutil.copyfile(os.path.join(tmp, f), os.path.join(out_analysis, f))
 
 
-for name in sorted(os.listdir(os.path.join(src, "tasks"))):
-    task = os.path.join(src, "tasks", name)
-    if not os.path.isfile(os.path.join(task, "done.json")):
-        continue
-    out = os.path.join(dest, "tasks", name)
-    copy_small(task, out)
-    spatial(os.path.join(task, "run"), os.path.join(out, "run", "analysis"))
+collect_finished(src, dest, lambda task, out: spatial(os.path.join(task, "run"), os.path.join(out, "run", "analysis")))
 
 # the tables cover every colony collected into DEST, from this SWEEP_OUT or an earlier one (another machine)
 rows = []
-for name in sorted(os.listdir(os.path.join(dest, "tasks"))):
-    out = os.path.join(dest, "tasks", name)
-    if not os.path.isfile(os.path.join(out, "done.json")):
-        continue
+for name, out in collected(dest):
     analysis = os.path.join(out, "run", "analysis")
     run = json.load(open(os.path.join(out, "run", "run.json")))
     p = run["params"]

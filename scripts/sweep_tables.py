@@ -1,6 +1,6 @@
 """What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
 scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
-across-run panels from — into the repository, the mean ± standard error of their tables, and the Wilson score
+across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of their tables, and the Wilson score
 interval of a share. Tested in scripts/tests/test_sweep_tables.py."""
 import math
 import os
@@ -17,6 +17,26 @@ def copy_small(task, out):
     shutil.copyfile(os.path.join(task, "run", "run.json"), os.path.join(out, "run", "run.json"))
     for f in SMALL:
         shutil.copyfile(os.path.join(task, "run", "analysis", f), os.path.join(out, "run", "analysis", f))
+
+
+def collect_finished(src, dest, each=None):
+    """Copies every finished task (its done.json) of sweep output `src` into `dest`/tasks/NNNN with copy_small, then
+    calls each(task, out) on it when given (a collector's own measurements of the trajectory)."""
+    for name in sorted(os.listdir(os.path.join(src, "tasks"))):
+        task = os.path.join(src, "tasks", name)
+        if os.path.isfile(os.path.join(task, "done.json")):
+            out = os.path.join(dest, "tasks", name)
+            copy_small(task, out)
+            if each:
+                each(task, out)
+
+
+def collected(dest):
+    """(name, directory) of every colony collected into `dest`, from any sweep output (any machine), by name."""
+    tasks = os.path.join(dest, "tasks")
+    for name in sorted(os.listdir(tasks)):
+        if os.path.isfile(os.path.join(tasks, name, "done.json")):
+            yield name, os.path.join(tasks, name)
 
 
 def mean_se(x):
