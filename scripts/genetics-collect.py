@@ -14,7 +14,8 @@ preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant at
 radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 1 l0 of the colony's edge and its share
 of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
 DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
-(it surfed) by both criteria with Wilson 95 % intervals. Standard library only."""
+(it surfed) by both criteria with Wilson 95 % intervals, and Fisher's exact test of the surfed share between every
+pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
 import csv
 import json
 import os
@@ -23,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import collect_finished, collected, mean_se, wilson
+from sweep_tables import collect_finished, collected, fisher_exact, mean_se, wilson
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
@@ -134,3 +135,14 @@ if front:
         cells = f"{sum(r['clone_edge_cells'] for r in surf) / ke:.1f}" if surf else "–"
         arc = f"{sum(r['clone_edge_arc'] for r in surf) / ke:.4f}" if surf else "–"
         print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {ke} | {ke / len(v):.2f} [{elo:.2f}, {ehi:.2f}] | {cells} | {arc} |")
+
+    # every pair of aspect ratios, surfed (within 1 l0 of the edge) against not: no correction for the pairs
+    aspects = sorted({r["aspect_ratio"] for r in rows})
+    surfed = {a: [r["clone_edge_cells"] > 0 for r in rows if r["aspect_ratio"] == a] for a in aspects}
+    print()
+    print("| a against a | surfed | Fisher's exact test, two-sided p |")
+    print("|---|---|---|")
+    for i, a in enumerate(aspects):
+        for b in aspects[i + 1:]:
+            ka, na, kb, nb = sum(surfed[a]), len(surfed[a]), sum(surfed[b]), len(surfed[b])
+            print(f"| {a:g} against {b:g} | {ka}/{na} against {kb}/{nb} | {fisher_exact(ka, na, kb, nb):.3f} |")

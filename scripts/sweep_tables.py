@@ -1,7 +1,7 @@
 """What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
 scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
-across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of their tables, and the Wilson score
-interval of a share. Tested in scripts/tests/test_sweep_tables.py."""
+across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of their tables, the Wilson score
+interval of a share and Fisher's exact test of two shares. Tested in scripts/tests/test_sweep_tables.py."""
 import math
 import os
 import shutil
@@ -51,3 +51,17 @@ def wilson(k, n, z=1.96):
     c = (k + z * z / 2) / (n + z * z)
     h = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
     return c - h, c + h
+
+
+def fisher_exact(k1, n1, k2, n2):
+    """Two-sided p of Fisher's exact test that k1 of n1 and k2 of n2 are draws of one share: the hypergeometric
+    probability, given both margins, of every table at most as likely as the observed one (Fisher 1935; the
+    convention of scipy.stats.fisher_exact, ties within a relative 1e-7)."""
+    total, hits = n1 + n2, k1 + k2
+    lo, hi = max(0, hits - n2), min(n1, hits)
+
+    def prob(x):
+        return math.comb(n1, x) * math.comb(n2, hits - x) / math.comb(total, hits)
+
+    observed = prob(k1)
+    return min(1.0, sum(q for q in map(prob, range(lo, hi + 1)) if q <= observed * (1 + 1e-7)))

@@ -1,5 +1,6 @@
 """scripts/sweep_tables.py against independent implementations: the standard error of the mean against
-scipy.stats.sem, the Wilson score interval against scipy.stats.binomtest(...).proportion_ci(method="wilson")."""
+scipy.stats.sem, the Wilson score interval against scipy.stats.binomtest(...).proportion_ci(method="wilson"), Fisher's exact test
+against scipy.stats.fisher_exact."""
 import math
 import os
 import sys
@@ -9,7 +10,7 @@ import pytest
 from scipy import stats
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from sweep_tables import mean_se, wilson  # noqa: E402
+from sweep_tables import fisher_exact, mean_se, wilson  # noqa: E402
 
 
 @pytest.mark.parametrize("x", [[1.0, 2.0], [0.62, 0.77, 1.03, 0.5, 0.9], list(np.random.default_rng(3).normal(2, 1, 30))])
@@ -30,3 +31,10 @@ def test_wilson_interval(k, n):
     lo, hi = wilson(k, n, z=stats.norm.ppf(0.975))
     assert lo == pytest.approx(ci.low, abs=1e-12)
     assert hi == pytest.approx(ci.high, abs=1e-12)
+
+
+@pytest.mark.parametrize("k1, n1, k2, n2", [(27, 30, 60, 60), (30, 30, 27, 30), (3, 3, 1, 2), (12, 30, 20, 30),
+                                            (0, 30, 0, 30), (5, 7, 2, 9), (15, 30, 15, 30)])
+def test_fisher_exact(k1, n1, k2, n2):
+    _, p = stats.fisher_exact([[k1, n1 - k1], [k2, n2 - k2]], alternative="two-sided")
+    assert fisher_exact(k1, n1, k2, n2) == pytest.approx(p, rel=1e-9)

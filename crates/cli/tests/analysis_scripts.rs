@@ -30,5 +30,6 @@ fn the_study_scripts_recover_known_answers() {
         });
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "pytest scripts/tests:\n{text}");
-    assert!(text.contains("21 passed"), "{text}");
+    // every script test ran: none skipped for a missing package, none deselected
+    assert!(text.contains(" passed") && !text.contains("skipped") && !text.contains("deselected"), "{text}");
 }
