@@ -1,7 +1,8 @@
 """What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
 scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
-across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of their tables, the Wilson score
-interval of a share and Fisher's exact test of two shares. Tested in scripts/tests/test_sweep_tables.py."""
+across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of
+their tables, the Wilson score interval of a share and Fisher's exact test of two shares. Tested in
+scripts/tests/test_sweep_tables.py."""
 import math
 import os
 import shutil

@@ -1,6 +1,6 @@
 """scripts/sweep_tables.py against independent implementations: the standard error of the mean against
-scipy.stats.sem, the Wilson score interval against scipy.stats.binomtest(...).proportion_ci(method="wilson"), Fisher's exact test
-against scipy.stats.fisher_exact."""
+scipy.stats.sem, the Wilson score interval against scipy.stats.binomtest(...).proportion_ci(method="wilson"),
+Fisher's exact test against scipy.stats.fisher_exact."""
 import math
 import os
 import sys
