@@ -14,7 +14,8 @@ preset's surfing study, docs/GENETICS.md "Range expansions"), also the mutant at
 radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 1 l0 of the colony's edge and its share
 of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
 DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
-(it surfed) by both criteria with Wilson 95 % intervals, and Fisher's exact test of the surfed share between every
+(it surfed) by both criteria with Wilson 95 % intervals, the same share at the front as the colony's edge passes
+R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), and Fisher's exact test of the surfed share between every
 pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
 import csv
 import json
@@ -24,12 +25,13 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import collect_finished, collected, fisher_exact, mean_se, wilson
+from sweep_tables import at_front_by_expansion, collect_finished, collected, fisher_exact, mean_se, wilson
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
 src, dest = argv[1], argv[2]
 colony = argv[3] if len(argv) > 3 else None
+EXPANSION = [1.25, 1.5, 2.0, 2.5]  # R/R0: where the survival table looks at the mutant
 
 
 def clone_shape(run_dir, out, name):
@@ -90,8 +92,12 @@ for name, out in collected(dest):
         "wall_time_s": round(run["wall_time_s"], 1),
         **{f"clone_{k}": v for k, v in shape.items()},
     })
+    if front:
+        with open(os.path.join(out, "run", "analysis", "strain_front.csv")) as f:
+            _, rows[-1]["at_front"] = at_front_by_expansion(list(csv.DictReader(f)), strain["name"], rows[-1]["n0"],
+                                                            EXPANSION)
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else ["task"])
+    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "at_front"] if rows else ["task"], extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
 
@@ -135,6 +141,19 @@ if front:
         cells = f"{sum(r['clone_edge_cells'] for r in surf) / ke:.1f}" if surf else "–"
         arc = f"{sum(r['clone_edge_arc'] for r in surf) / ke:.4f}" if surf else "–"
         print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {ke} | {ke / len(v):.2f} [{elo:.2f}, {ehi:.2f}] | {cells} | {arc} |")
+
+    # the same as the colony expands: at the front at the first frame whose edge radius reaches q·R0
+    print()
+    print("| a | colonies | " + " | ".join(f"at the front at R = {q:g} R0" for q in EXPANSION) + " |")
+    print("|---|---|" + "---|" * len(EXPANSION))
+    for a in sorted({r["aspect_ratio"] for r in rows}):
+        v = [r for r in rows if r["aspect_ratio"] == a]
+        cells = []
+        for j in range(len(EXPANSION)):
+            at = [r["at_front"][j] for r in v if r["at_front"][j] is not None]
+            lo, hi = wilson(sum(at), len(at)) if at else (float("nan"), float("nan"))
+            cells.append(f"{sum(at)}/{len(at)} [{lo:.2f}, {hi:.2f}]" if at else "–")
+        print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
 
     # every pair of aspect ratios, surfed (within 1 l0 of the edge) against not: no correction for the pairs
     aspects = sorted({r["aspect_ratio"] for r in rows})

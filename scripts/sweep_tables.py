@@ -1,7 +1,8 @@
 """What the study collectors share (scripts/genetics-collect.py, scripts/range-mixed-collect.py,
 scripts/huygens-table.py): copying a finished sweep task's small files — the ones `colony figures` redraws the
 across-run panels from — into the repository, listing every colony collected there, the mean ± standard error of
-their tables, the Wilson score interval of a share and Fisher's exact test of two shares. Tested in
+their tables, the Wilson score interval of a share, Fisher's exact test of two shares and whether a mutant is at
+the front as its colony expands. Tested in
 scripts/tests/test_sweep_tables.py."""
 import math
 import os
@@ -66,3 +67,17 @@ def fisher_exact(k1, n1, k2, n2):
 
     observed = prob(k1)
     return min(1.0, sum(q for q in map(prob, range(lo, hi + 1)) if q <= observed * (1 + 1e-7)))
+
+
+def at_front_by_expansion(front, strain, n0, ratios):
+    """Whether `strain` has rods at the front (strain_front.csv's front_<strain>, docs/ANALYSIS.md "Strains at the
+    front") at the first frame whose edge radius reaches q·R0, for each q of `ratios`; R0 is the edge radius at the
+    first frame with at least n0 cells (the strains' assignment). `front`: the rows of strain_front.csv as dicts.
+    Returns R0 and one entry per ratio: True, False, or None where the colony never reaches q·R0."""
+    grown = [r for r in front if int(r["n_cells"]) >= n0]
+    r0 = float(grown[0]["edge_radius"])
+    out = []
+    for q in ratios:
+        hit = next((r for r in grown if float(r["edge_radius"]) >= q * r0), None)
+        out.append(None if hit is None else int(hit[f"front_{strain}"]) > 0)
+    return r0, out

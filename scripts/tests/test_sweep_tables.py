@@ -1,6 +1,7 @@
 """scripts/sweep_tables.py against independent implementations: the standard error of the mean against
 scipy.stats.sem, the Wilson score interval against scipy.stats.binomtest(...).proportion_ci(method="wilson"),
-Fisher's exact test against scipy.stats.fisher_exact."""
+Fisher's exact test against scipy.stats.fisher_exact; the mutant at the front by expansion on a hand-made
+strain_front.csv."""
 import math
 import os
 import sys
@@ -10,7 +11,7 @@ import pytest
 from scipy import stats
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from sweep_tables import fisher_exact, mean_se, wilson  # noqa: E402
+from sweep_tables import at_front_by_expansion, fisher_exact, mean_se, wilson  # noqa: E402
 
 
 @pytest.mark.parametrize("x", [[1.0, 2.0], [0.62, 0.77, 1.03, 0.5, 0.9], list(np.random.default_rng(3).normal(2, 1, 30))])
@@ -38,3 +39,15 @@ def test_wilson_interval(k, n):
 def test_fisher_exact(k1, n1, k2, n2):
     _, p = stats.fisher_exact([[k1, n1 - k1], [k2, n2 - k2]], alternative="two-sided")
     assert fisher_exact(k1, n1, k2, n2) == pytest.approx(p, rel=1e-9)
+
+
+def test_at_front_by_expansion():
+    # the mutant is at the front until the edge passes 1.5·R0 (R0 = 10 at the first frame of ≥ 1,000 cells), gone from
+    # 1.6·R0 on; the colony ends at 2.2·R0
+    radius = [4.0, 10.0, 12.0, 15.0, 16.0, 20.0, 22.0]
+    mutant = [0, 1, 2, 3, 0, 0, 0]
+    cells = [100, 1000, 1500, 2300, 2600, 4000, 4800]
+    front = [{"n_cells": str(n), "edge_radius": str(r), "front_mutant": str(m)} for n, r, m in zip(cells, radius, mutant)]
+    r0, at = at_front_by_expansion(front, "mutant", 1000, [1.0, 1.2, 1.5, 1.55, 2.0, 2.5])
+    assert r0 == 10.0
+    assert at == [True, True, True, False, False, None]
