@@ -15,8 +15,8 @@ radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 
 of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
 DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
 (it surfed) by both criteria with Wilson 95 % intervals, the same share at the front as the colony's edge passes
-R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), and Fisher's exact test of the surfed share between every
-pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
+R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), and Fisher's exact test of the surfed share
+between every pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
 import csv
 import json
 import os
@@ -97,7 +97,9 @@ for name, out in collected(dest):
             _, rows[-1]["at_front"] = at_front_by_expansion(list(csv.DictReader(f)), strain["name"], rows[-1]["n0"],
                                                             EXPANSION)
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "at_front"] if rows else ["task"], extrasaction="ignore")
+    # at_front (the survival table's) is not a column
+    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "at_front"] if rows else ["task"],
+                       extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
 
@@ -143,20 +145,19 @@ if front:
         print(f"| {a:g} | {len(v)} | {k} | {k / len(v):.2f} [{lo:.2f}, {hi:.2f}] | {ke} | {ke / len(v):.2f} [{elo:.2f}, {ehi:.2f}] | {cells} | {arc} |")
 
     # the same as the colony expands: at the front at the first frame whose edge radius reaches q·R0
+    aspects = sorted({r["aspect_ratio"] for r in rows})
     print()
     print("| a | colonies | " + " | ".join(f"at the front at R = {q:g} R0" for q in EXPANSION) + " |")
     print("|---|---|" + "---|" * len(EXPANSION))
-    for a in sorted({r["aspect_ratio"] for r in rows}):
+    for a in aspects:
         v = [r for r in rows if r["aspect_ratio"] == a]
         cells = []
         for j in range(len(EXPANSION)):
             at = [r["at_front"][j] for r in v if r["at_front"][j] is not None]
-            lo, hi = wilson(sum(at), len(at)) if at else (float("nan"), float("nan"))
-            cells.append(f"{sum(at)}/{len(at)} [{lo:.2f}, {hi:.2f}]" if at else "–")
+            cells.append("{}/{} [{:.2f}, {:.2f}]".format(sum(at), len(at), *wilson(sum(at), len(at))) if at else "–")
         print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
 
     # every pair of aspect ratios, surfed (within 1 l0 of the edge) against not: no correction for the pairs
-    aspects = sorted({r["aspect_ratio"] for r in rows})
     surfed = {a: [r["clone_edge_cells"] > 0 for r in rows if r["aspect_ratio"] == a] for a in aspects}
     print()
     print("| a against a | surfed | Fisher's exact test, two-sided p |")
