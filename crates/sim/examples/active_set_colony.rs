@@ -13,7 +13,7 @@
 //! nutrient on; max_time counts from there), lattice=R (start from a disk of radius R of aligned
 //! rods in staggered rows, lengths spread evenly over [l0/2, l0): a state of any size in no time,
 //! for the cost per step of a large starving colony), solve_every and spacing (the `[nutrient]`
-//! keys).
+//! keys), growth_per_step (`implicit_growth_per_step`, the accuracy bound on the step; 0.05).
 
 use colony_sim::active_set::ActiveSet;
 use colony_sim::initial::{state_from_rods, InitialRod};
@@ -63,6 +63,7 @@ fn run() {
             "spacing" => field.spacing = x(),
             "max_time" => p.max_time = x(),
             "pregrow" => pregrow = x() as usize,
+            "growth_per_step" => p.implicit_growth_per_step = x(),
             _ => panic!("unknown key {k}"),
         }
     }
