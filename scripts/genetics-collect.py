@@ -15,7 +15,8 @@ radial bin (r/R ≥ 0.9, `strain_radial.csv`) and at the front (its rods within 
 of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"; the table is copied to
 DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
 (it surfed) by both criteria with Wilson 95 % intervals, the same share at the front as the colony's edge passes
-R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), and Fisher's exact test of the surfed share
+R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), the radius at which each mutant lost by the end
+was last at the front, and Fisher's exact test of the surfed share
 between every pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
 import csv
 import json
@@ -25,7 +26,7 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import at_front_by_expansion, collect_finished, collected, fisher_exact, mean_se, wilson
+from sweep_tables import at_front_by_expansion, collect_finished, collected, fisher_exact, last_at_front, mean_se, wilson
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
@@ -94,11 +95,12 @@ for name, out in collected(dest):
     })
     if front:
         with open(os.path.join(out, "run", "analysis", "strain_front.csv")) as f:
-            _, rows[-1]["at_front"] = at_front_by_expansion(list(csv.DictReader(f)), strain["name"], rows[-1]["n0"],
-                                                            EXPANSION)
+            table = list(csv.DictReader(f))
+        _, rows[-1]["at_front"] = at_front_by_expansion(table, strain["name"], rows[-1]["n0"], EXPANSION)
+        rows[-1]["last_at_front"] = last_at_front(table, strain["name"], rows[-1]["n0"])
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
-    # at_front (the survival table's) is not a column
-    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k != "at_front"] if rows else ["task"],
+    # at_front and last_at_front (the survival tables') are not columns
+    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k not in ("at_front", "last_at_front")] if rows else ["task"],
                        extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
@@ -156,6 +158,17 @@ if front:
             at = [r["at_front"][j] for r in v if r["at_front"][j] is not None]
             cells.append("{}/{} [{:.2f}, {:.2f}]".format(sum(at), len(at), *wilson(sum(at), len(at))) if at else "–")
         print(f"| {a:g} | {len(v)} | " + " | ".join(cells) + " |")
+
+    # the mutants not at the front at the end: where they were last there, and how far the colony grew after
+    lost = [r for r in rows if r["clone_edge_cells"] == 0]
+    if lost:
+        print()
+        print("| a | seed | task | last at the front at R = | the colony's end |")
+        print("|---|---|---|---|---|")
+        for r in sorted(lost, key=lambda r: (r["aspect_ratio"], r["seed"])):
+            seen, end = r["last_at_front"]
+            seen = "never" if seen is None else f"{seen:.2f} R0"
+            print(f"| {r['aspect_ratio']:g} | {r['seed']} | {r['task']} | {seen} | {end:.2f} R0 |")
 
     # every pair of aspect ratios, surfed (within 1 l0 of the edge) against not: no correction for the pairs
     surfed = {a: [r["clone_edge_cells"] > 0 for r in rows if r["aspect_ratio"] == a] for a in aspects}

@@ -81,3 +81,13 @@ def at_front_by_expansion(front, strain, n0, ratios):
         hit = next((r for r in grown if float(r["edge_radius"]) >= q * r0), None)
         out.append(None if hit is None else int(hit[f"front_{strain}"]) > 0)
     return r0, out
+
+
+def last_at_front(front, strain, n0):
+    """The edge radius, in units of R0 (as `at_front_by_expansion`), of the last frame at or after the assignment where
+    `strain` has rods at the front, and of the colony's last frame: where a lost strain was last seen at the front, and
+    how far the colony grew after that. The first is None where the strain is never at the front."""
+    grown = [r for r in front if int(r["n_cells"]) >= n0]
+    r0 = float(grown[0]["edge_radius"])
+    seen = [float(r["edge_radius"]) for r in grown if int(r[f"front_{strain}"]) > 0]
+    return (seen[-1] / r0 if seen else None), float(grown[-1]["edge_radius"]) / r0

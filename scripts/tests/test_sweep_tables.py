@@ -11,7 +11,7 @@ import pytest
 from scipy import stats
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from sweep_tables import at_front_by_expansion, fisher_exact, mean_se, wilson  # noqa: E402
+from sweep_tables import at_front_by_expansion, fisher_exact, last_at_front, mean_se, wilson  # noqa: E402
 
 
 @pytest.mark.parametrize("x", [[1.0, 2.0], [0.62, 0.77, 1.03, 0.5, 0.9], list(np.random.default_rng(3).normal(2, 1, 30))])
@@ -51,3 +51,15 @@ def test_at_front_by_expansion():
     r0, at = at_front_by_expansion(front, "mutant", 1000, [1.0, 1.2, 1.5, 1.55, 2.0, 2.5])
     assert r0 == 10.0
     assert at == [True, True, True, False, False, None]
+
+
+def test_last_at_front():
+    # the same colony: last at the front at 15 (1.5·R0), it ends at 22 (2.2·R0); a frame before the assignment with
+    # the mutant's label set must not count, and a strain never at the front gives None
+    radius = [4.0, 10.0, 12.0, 15.0, 16.0, 20.0, 22.0]
+    mutant = [0, 1, 2, 3, 0, 0, 0]
+    cells = [100, 1000, 1500, 2300, 2600, 4000, 4800]
+    front = [{"n_cells": str(n), "edge_radius": str(r), "front_mutant": str(m), "front_other": str(int(n == 100))}
+             for n, r, m in zip(cells, radius, mutant)]
+    assert last_at_front(front, "mutant", 1000) == (1.5, 2.2)
+    assert last_at_front(front, "other", 1000) == (None, 2.2)
