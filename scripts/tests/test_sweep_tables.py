@@ -54,12 +54,14 @@ def test_at_front_by_expansion():
 
 
 def test_last_at_front():
-    # the same colony: last at the front at 15 (1.5·R0), it ends at 22 (2.2·R0); a frame before the assignment with
-    # the mutant's label set must not count, and a strain never at the front gives None
+    # R0 = 10 as above; the mutant leaves the front at 1.5·R0, is back at 1.6·R0 and gone from 2.0·R0, so it was last
+    # there at 1.6·R0 though absent at 1.5·R0; the colony ends at 2.2·R0. A frame before the assignment with the
+    # label set must not count, and a strain never at the front gives None
     radius = [4.0, 10.0, 12.0, 15.0, 16.0, 20.0, 22.0]
-    mutant = [0, 1, 2, 3, 0, 0, 0]
+    mutant = [0, 1, 2, 0, 3, 0, 0]
     cells = [100, 1000, 1500, 2300, 2600, 4000, 4800]
     front = [{"n_cells": str(n), "edge_radius": str(r), "front_mutant": str(m), "front_other": str(int(n == 100))}
              for n, r, m in zip(cells, radius, mutant)]
-    assert last_at_front(front, "mutant", 1000) == (1.5, 2.2)
+    assert at_front_by_expansion(front, "mutant", 1000, [1.5])[1] == [False]
+    assert last_at_front(front, "mutant", 1000) == (1.6, 2.2)
     assert last_at_front(front, "other", 1000) == (None, 2.2)
