@@ -26,7 +26,8 @@ import subprocess
 import sys
 import tempfile
 
-from sweep_tables import at_front_by_expansion, collect_finished, collected, fisher_exact, last_at_front, mean_se, wilson
+from sweep_tables import (at_front_by_expansion, collect_finished, collected, fisher_exact, last_at_front, mean_se,
+                          wilson)
 
 front = "--front" in sys.argv
 argv = [a for a in sys.argv if a != "--front"]
@@ -100,8 +101,8 @@ for name, out in collected(dest):
         rows[-1]["last_at_front"] = last_at_front(table, strain["name"], rows[-1]["n0"])
 with open(os.path.join(dest, "colonies.csv"), "w", newline="") as f:
     # at_front and last_at_front (the survival tables') are not columns
-    w = csv.DictWriter(f, fieldnames=[k for k in rows[0] if k not in ("at_front", "last_at_front")] if rows else ["task"],
-                       extrasaction="ignore")
+    columns = [k for k in rows[0] if k not in ("at_front", "last_at_front")] if rows else ["task"]
+    w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore")
     w.writeheader()
     w.writerows(rows)
 
