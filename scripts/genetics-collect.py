@@ -16,8 +16,8 @@ of the edge's angle, `strain_front.csv`, docs/ANALYSIS.md "Strains at the front"
 DEST/tasks/NNNN/run/analysis/ for panel gen2), and per aspect ratio the share of colonies whose mutant is still there
 (it surfed) by both criteria with Wilson 95 % intervals, the same share at the front as the colony's edge passes
 R = q·R0 for q in EXPANSION (R0 its edge radius at the assignment), the radius at which each mutant lost by the end
-was last at the front, and Fisher's exact test of the surfed share
-between every pair of aspect ratios (two-sided, not corrected for the number of pairs). Standard library only."""
+was last at the front, and Fisher's exact test of the surfed share between every pair of aspect ratios (two-sided,
+not corrected for the number of pairs). Standard library only."""
 import csv
 import json
 import os

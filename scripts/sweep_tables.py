@@ -69,13 +69,19 @@ def fisher_exact(k1, n1, k2, n2):
     return min(1.0, sum(q for q in map(prob, range(lo, hi + 1)) if q <= observed * (1 + 1e-7)))
 
 
+def _since_assignment(front, n0):
+    """The rows of strain_front.csv from the first frame with at least n0 cells (the strains' assignment) on, and R0,
+    the edge radius there."""
+    grown = [r for r in front if int(r["n_cells"]) >= n0]
+    return grown, float(grown[0]["edge_radius"])
+
+
 def at_front_by_expansion(front, strain, n0, ratios):
     """Whether `strain` has rods at the front (strain_front.csv's front_<strain>, docs/ANALYSIS.md "Strains at the
     front") at the first frame whose edge radius reaches q·R0, for each q of `ratios`; R0 is the edge radius at the
     first frame with at least n0 cells (the strains' assignment). `front`: the rows of strain_front.csv as dicts.
     Returns R0 and one entry per ratio: True, False, or None where the colony never reaches q·R0."""
-    grown = [r for r in front if int(r["n_cells"]) >= n0]
-    r0 = float(grown[0]["edge_radius"])
+    grown, r0 = _since_assignment(front, n0)
     out = []
     for q in ratios:
         hit = next((r for r in grown if float(r["edge_radius"]) >= q * r0), None)
@@ -87,7 +93,6 @@ def last_at_front(front, strain, n0):
     """The edge radius, in units of R0 (as `at_front_by_expansion`), of the last frame at or after the assignment where
     `strain` has rods at the front, and of the colony's last frame: where a lost strain was last seen at the front, and
     how far the colony grew after that. The first is None where the strain is never at the front."""
-    grown = [r for r in front if int(r["n_cells"]) >= n0]
-    r0 = float(grown[0]["edge_radius"])
+    grown, r0 = _since_assignment(front, n0)
     seen = [float(r["edge_radius"]) for r in grown if int(r[f"front_{strain}"]) > 0]
     return (seen[-1] / r0 if seen else None), float(grown[-1]["edge_radius"]) / r0
