@@ -13,7 +13,9 @@
 //! nutrient on; max_time counts from there), lattice=R (start from a disk of radius R of aligned
 //! rods in staggered rows, lengths spread evenly over [l0/2, l0): a state of any size in no time,
 //! for the cost per step of a large starving colony), solve_every and spacing (the `[nutrient]`
-//! keys), growth_per_step (`implicit_growth_per_step`, the accuracy bound on the step; 0.05).
+//! keys), growth_per_step (`implicit_growth_per_step`, the accuracy bound on the step; 0.05),
+//! tolerance (`implicit_tolerance`; 3e-2), profile (1: at the end, the cells' motion by depth below
+//! the edge and the interior's rigid motion, [`depth_profile`]).
 
 use colony_sim::active_set::ActiveSet;
 use colony_sim::initial::{state_from_rods, InitialRod};
@@ -40,6 +42,7 @@ fn run() {
     let mut field = Nutrient::default();
     let mut pregrow = 0;
     let mut lattice = 0.0;
+    let mut profile = false;
     for kv in &args[1..] {
         let (k, v) = kv.split_once('=').expect("key=value");
         let x = || v.parse::<f64>().expect("a number");
@@ -64,6 +67,8 @@ fn run() {
             "max_time" => p.max_time = x(),
             "pregrow" => pregrow = x() as usize,
             "growth_per_step" => p.implicit_growth_per_step = x(),
+            "tolerance" => p.implicit_tolerance = x(),
+            "profile" => profile = x() != 0.0,
             _ => panic!("unknown key {k}"),
         }
     }
@@ -135,10 +140,72 @@ fn run() {
         if done {
             println!("# {:?}", sim.integrator().diagnostics());
             println!("# nutrient stage: {:?}", sim.stats.nutrient_parts);
+            if profile {
+                depth_profile(&sim.state.colony);
+            }
             break;
         }
         sim.step_toward(next).unwrap();
     }
+}
+
+/// Where the cells move, from the velocities of the last step: in bins of 2 l0 of depth below the
+/// outermost centre (distance from the centroid), the cells, their backbone speed (p50, p90, as
+/// the sleep rule measures it), radial velocity (p50) and growth rate g·f (p50); then, for the
+/// interior deeper than 8 l0, its rigid motion (mean velocity, and the rotation Ω about its own
+/// centroid by least squares, Ω = Σ r × (v − ⟨v⟩) / Σ r²) and the speed left after subtracting it.
+/// A radial flow from growth inside r is v_r = (1/r)∫ g·f r′ dr′; what is neither radial nor rigid
+/// is the packing's own rearrangement.
+fn depth_profile(c: &colony_sim::Colony) {
+    use colony_sim::active_set::motion_speed;
+    let n = c.len() as f64;
+    let (cx, cy) = (c.x.iter().sum::<f64>() / n, c.y.iter().sum::<f64>() / n);
+    let r: Vec<f64> = (0..c.len()).map(|i| (c.x[i] - cx).hypot(c.y[i] - cy)).collect();
+    let edge = r.iter().copied().fold(0.0, f64::max);
+    let quantile = |mut v: Vec<f64>, q: f64| {
+        v.sort_by(f64::total_cmp);
+        v.get(((v.len().max(1) - 1) as f64 * q) as usize).copied().unwrap_or(f64::NAN)
+    };
+    let speed = |i: usize| motion_speed(c.vx[i], c.vy[i], c.omega[i], c.length[i]);
+    let mut bins: Vec<Vec<usize>> = vec![Vec::new(); (edge / 2.0) as usize + 1];
+    for i in 0..c.len() {
+        bins[((edge - r[i]) / 2.0) as usize].push(i);
+    }
+    println!("# depth (l0) cells speed_p50 speed_p90 v_r_p50 growth_p50");
+    for (k, b) in bins.iter().enumerate() {
+        let v_r = b.iter().map(|&i| (c.vx[i] * (c.x[i] - cx) + c.vy[i] * (c.y[i] - cy)) / r[i].max(1e-12));
+        println!(
+            "# {} {} {:.4} {:.4} {:.4} {:.4}",
+            2 * k,
+            b.len(),
+            quantile(b.iter().map(|&i| speed(i)).collect(), 0.5),
+            quantile(b.iter().map(|&i| speed(i)).collect(), 0.9),
+            quantile(v_r.collect(), 0.5),
+            quantile(b.iter().map(|&i| c.growth_rate[i] * c.growth_factor[i]).collect(), 0.5),
+        );
+    }
+    let inner: Vec<usize> = (0..c.len()).filter(|&i| edge - r[i] > 8.0).collect();
+    if inner.is_empty() {
+        return;
+    }
+    let k = inner.len() as f64;
+    let mean = |f: &dyn Fn(usize) -> f64| inner.iter().map(|&i| f(i)).sum::<f64>() / k;
+    let (ux, uy, ix, iy) = (mean(&|i| c.vx[i]), mean(&|i| c.vy[i]), mean(&|i| c.x[i]), mean(&|i| c.y[i]));
+    let moment = mean(&|i| (c.x[i] - ix) * (c.vy[i] - uy) - (c.y[i] - iy) * (c.vx[i] - ux));
+    let w = moment / mean(&|i| (c.x[i] - ix).powi(2) + (c.y[i] - iy).powi(2));
+    let left: Vec<f64> = inner
+        .iter()
+        .map(|&i| {
+            let (dx, dy) = (c.x[i] - ix, c.y[i] - iy);
+            motion_speed(c.vx[i] - ux + w * dy, c.vy[i] - uy - w * dx, c.omega[i] - w, c.length[i])
+        })
+        .collect();
+    println!(
+        "# interior (deeper than 8 l0): {} cells, mean velocity ({ux:.4}, {uy:.4}), rotation {w:.5}; speed without them p50 {:.4} p90 {:.4}",
+        inner.len(),
+        quantile(left.clone(), 0.5),
+        quantile(left, 0.9),
+    );
 }
 
 /// Rods along x in rows d0·1.02 apart, centres 1.02 l0 apart along a row (every other row shifted
