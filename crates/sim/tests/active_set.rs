@@ -270,3 +270,41 @@ fn colony_measures_agree_with_and_without_the_active_set() {
 fn colony_measures_agree_with_and_without_the_active_set_long() {
     compare_with_and_without(10.0, 2.0, 1..9);
 }
+
+/// A run's progress reports count the cells awake: at the end of a run, the last report's count is
+/// the number of cells the final checkpoint holds awake (its sleep states, written by another
+/// path), some asleep and some not; without an active set the reports carry no count.
+#[test]
+fn progress_reports_count_the_cells_awake() {
+    use colony_format::lock::RunLock;
+    use colony_sim::nutrient::config::Nutrient;
+    use colony_sim::run;
+    let base = Params {
+        aspect_ratio: 5.0,
+        initial: InitialKind::PlusHalfDefect,
+        defect_radius: 5.0,
+        max_time: 0.6,
+        frame_interval: 0.3,
+        nutrient: Some(Nutrient { diffusion: 4.0, margin: 1.5, output_every: 0, ..Nutrient::default() }),
+        ..Params::default()
+    };
+    for active_set in [Some(ON), None] {
+        let params = Params { active_set, ..base.clone() };
+        let tmp = tempfile::tempdir().unwrap();
+        let lock = RunLock::acquire(tmp.path()).unwrap();
+        let mut last = None;
+        let state = initial_state(&params).unwrap();
+        run::start(params, state, &lock, &mut |p: &run::Progress| last = Some(p.clone())).unwrap();
+        let last = last.expect("a report");
+        let end = run::checkpoint::load(&tmp.path().join("checkpoint.bin")).unwrap().state.colony;
+        assert_eq!(last.cells, end.len());
+        match active_set {
+            Some(a) => {
+                let awake = end.sleep.iter().filter(|s| !s.asleep(a.steps)).count();
+                assert_eq!(last.awake, Some(awake));
+                assert!(awake > 0 && awake < end.len(), "{awake} of {} awake", end.len());
+            }
+            None => assert_eq!(last.awake, None),
+        }
+    }
+}

@@ -71,6 +71,8 @@ pub struct Progress {
     /// steps per wall second in this session
     pub steps_per_second: f64,
     pub last_dt: f64,
+    /// with `[active_set]`: the cells awake (not asleep) now; `None` without an active set
+    pub awake: Option<usize>,
 }
 
 /// The end of a run, as written to run.json (colony-format's typed run.json).
@@ -290,6 +292,8 @@ impl Driver<'_> {
 
     fn report(&mut self) {
         let secs = self.session.elapsed().as_secs_f64().max(1e-9);
+        let sleep = &self.sim.state.colony.sleep;
+        let awake = self.sim.params.active_set.map(|a| sleep.iter().filter(|s| !s.asleep(a.steps)).count());
         let p = Progress {
             cells: self.sim.num_cells(),
             max_cells: self.sim.params.max_cells,
@@ -299,6 +303,7 @@ impl Driver<'_> {
             frames: self.frames_written,
             steps_per_second: (self.sim.stats.steps - self.session_steps0) as f64 / secs,
             last_dt: self.sim.stats.last_dt,
+            awake,
         };
         (self.progress)(&p);
     }
