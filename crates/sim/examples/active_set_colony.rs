@@ -174,12 +174,13 @@ fn depth_profile(c: &colony_sim::Colony) {
     println!("# depth (l0) cells speed_p50 speed_p90 v_r_p50 growth_p50");
     for (k, b) in bins.iter().enumerate() {
         let v_r = b.iter().map(|&i| (c.vx[i] * (c.x[i] - cx) + c.vy[i] * (c.y[i] - cy)) / r[i].max(1e-12));
+        let speeds: Vec<f64> = b.iter().map(|&i| speed(i)).collect();
         println!(
             "# {} {} {:.4} {:.4} {:.4} {:.4}",
             2 * k,
             b.len(),
-            quantile(b.iter().map(|&i| speed(i)).collect(), 0.5),
-            quantile(b.iter().map(|&i| speed(i)).collect(), 0.9),
+            quantile(speeds.clone(), 0.5),
+            quantile(speeds, 0.9),
             quantile(v_r.collect(), 0.5),
             quantile(b.iter().map(|&i| c.growth_rate[i] * c.growth_factor[i]).collect(), 0.5),
         );
