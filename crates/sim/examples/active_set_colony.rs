@@ -112,7 +112,7 @@ fn run() {
             let r2 = (0..c.len()).map(|i| (c.x[i] - cx).powi(2) + (c.y[i] - cy).powi(2)).sum::<f64>() / m;
             let s = local_order(c, 2.0);
             let awake = match &p.active_set {
-                Some(a) => c.sleep.iter().filter(|s| !s.asleep(a.steps)).count() as f64 / m,
+                Some(a) => colony_sim::active_set::awake_count(c, a) as f64 / m,
                 None => 1.0,
             };
             let (t, n) = (sim.state.time, c.len());

@@ -112,6 +112,11 @@ pub fn any_asleep(c: &Colony, a: &ActiveSet) -> bool {
     c.sleep.iter().any(|s| s.asleep(a.steps))
 }
 
+/// How many live cells are awake (not asleep).
+pub fn awake_count(c: &Colony, a: &ActiveSet) -> usize {
+    c.sleep.iter().filter(|s| !s.asleep(a.steps)).count()
+}
+
 /// Wake every cell (rule (e): after a removal).
 pub fn wake_all(c: &mut Colony) {
     for s in &mut c.sleep {

@@ -292,8 +292,7 @@ impl Driver<'_> {
 
     fn report(&mut self) {
         let secs = self.session.elapsed().as_secs_f64().max(1e-9);
-        let sleep = &self.sim.state.colony.sleep;
-        let awake = self.sim.params.active_set.map(|a| sleep.iter().filter(|s| !s.asleep(a.steps)).count());
+        let awake = self.sim.params.active_set.map(|a| crate::active_set::awake_count(&self.sim.state.colony, &a));
         let p = Progress {
             cells: self.sim.num_cells(),
             max_cells: self.sim.params.max_cells,
